@@ -1,0 +1,48 @@
+# Helpers shared by every camploc target. Flags are attached to targets, never
+# set globally, so each module states exactly what it builds with.
+
+# camploc_target_defaults(<target>)
+#   C++20, warnings on (errors when CAMPLOC_WERROR is set), and the sanitizer
+#   flags of the CAMPLOC_SANITIZE build.
+function(camploc_target_defaults target)
+    target_compile_features(${target} PUBLIC cxx_std_20)
+    set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
+    target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow
+        -Wnon-virtual-dtor -Wold-style-cast -Wcast-align -Woverloaded-virtual
+        $<$<BOOL:${CAMPLOC_WERROR}>:-Werror>)
+    if(CAMPLOC_SANITIZE)
+        target_compile_options(${target} PRIVATE -fsanitize=address,undefined
+            -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+        target_link_options(${target} PUBLIC -fsanitize=address,undefined)
+    endif()
+endfunction()
+
+# camploc_add_library(<name> SOURCES ... [PUBLIC_DEPS ...] [PRIVATE_DEPS ...])
+#   A module library camploc_<name> with alias camploc::<name>; its public
+#   headers live in <dir>/include/camploc/<name>/.
+function(camploc_add_library name)
+    cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+    add_library(camploc_${name} ${ARG_SOURCES})
+    add_library(camploc::${name} ALIAS camploc_${name})
+    target_include_directories(camploc_${name} PUBLIC
+        $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+    target_link_libraries(camploc_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+    set_target_properties(camploc_${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+    camploc_target_defaults(camploc_${name})
+endfunction()
+
+# camploc_add_test(<name> SOURCES ... DEPS ... [LABELS ...])
+#   A GoogleTest executable registered with ctest test by test.
+function(camploc_add_test name)
+    cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+    add_executable(${name} ${ARG_SOURCES})
+    target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
+    camploc_target_defaults(${name})
+    target_compile_definitions(${name} PRIVATE
+        CAMPLOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    if(NOT ARG_LABELS)
+        set(ARG_LABELS unit)
+    endif()
+    gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}"
+        DISCOVERY_TIMEOUT 60)
+endfunction()

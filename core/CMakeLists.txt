@@ -1,0 +1,5 @@
+# core: vocabulary types shared by every module (frame, pose, place belief,
+# result type, time), logging, and validating YAML access. No devices.
+camploc_add_library(core
+    SOURCES src/files.cpp src/log.cpp src/result.cpp src/yaml.cpp
+    PUBLIC_DEPS opencv_core Eigen3::Eigen fmt::fmt ${CAMPLOC_YAML_TARGET})

@@ -1,0 +1,140 @@
+// Logging: levelled, categorised, with structured fields.
+//
+// A Logger is a cheap value object owned by the component that logs; it holds
+// its category and threshold. The only process-wide state is the sink that
+// records go to (stderr by default; the daemon installs the journal sink from
+// hal/ when it runs under systemd). Levels come from configuration (LogConfig).
+#pragma once
+
+#include <fmt/format.h>
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace camploc {
+
+/// Severity, ordered; values follow syslog priorities where they exist.
+enum class LogLevel { kDebug = 7, kInfo = 6, kNotice = 5, kWarning = 4, kError = 3 };
+
+std::string_view toString(LogLevel level);
+/// Parses "debug", "info", "notice", "warning", "error"; false if unknown.
+bool parseLogLevel(std::string_view text, LogLevel* level);
+
+/// A structured field (journal field name upper case, e.g. {"PLACE", "fuel"}).
+struct LogField {
+    std::string key;
+    std::string value;
+};
+
+struct LogRecord {
+    LogLevel level = LogLevel::kInfo;
+    std::string_view category;
+    std::string_view message;
+    const std::vector<LogField>* fields = nullptr;  ///< may be null
+};
+
+/// Where records go. Implementations are thread-safe.
+class LogSink {
+public:
+    virtual ~LogSink() = default;
+    virtual void write(const LogRecord& record) = 0;
+};
+
+/// Writes "LEVEL category: message key=value ..." lines to stderr.
+class StderrLogSink final : public LogSink {
+public:
+    void write(const LogRecord& record) override;
+};
+
+/// Keeps records in memory; for tests.
+class MemoryLogSink final : public LogSink {
+public:
+    struct Entry {
+        LogLevel level;
+        std::string category;
+        std::string message;
+        std::vector<LogField> fields;
+    };
+    void write(const LogRecord& record) override;
+    std::vector<Entry> entries() const;
+
+private:
+    mutable std::mutex mutex_;
+    std::vector<Entry> entries_;
+};
+
+/// Installs the process-wide sink; returns the previous one. nullptr restores
+/// the stderr sink.
+std::shared_ptr<LogSink> setLogSink(std::shared_ptr<LogSink> sink);
+std::shared_ptr<LogSink> logSink();
+
+/// Log levels from configuration: a default and per-category overrides.
+struct LogConfig {
+    LogLevel defaultLevel = LogLevel::kInfo;
+    std::map<std::string, LogLevel, std::less<>> categories;
+
+    LogLevel levelFor(std::string_view category) const;
+};
+
+class Logger {
+public:
+    explicit Logger(std::string category, LogLevel threshold = LogLevel::kInfo)
+        : category_(std::move(category)), threshold_(threshold) {}
+    Logger(std::string category, const LogConfig& config)
+        : category_(std::move(category)), threshold_(config.levelFor(category_)) {}
+
+    const std::string& category() const { return category_; }
+    LogLevel threshold() const { return threshold_; }
+    bool enabled(LogLevel level) const {
+        return static_cast<int>(level) <= static_cast<int>(threshold_);
+    }
+
+    template <typename... Args>
+    void log(LogLevel level, fmt::format_string<Args...> format, Args&&... args) const {
+        if (enabled(level)) {
+            emit(level, fmt::format(format, std::forward<Args>(args)...), nullptr);
+        }
+    }
+    /// Logs with structured fields (journal fields; key=value on stderr).
+    template <typename... Args>
+    void logFields(LogLevel level, const std::vector<LogField>& fields,
+                   fmt::format_string<Args...> format, Args&&... args) const {
+        if (enabled(level)) {
+            emit(level, fmt::format(format, std::forward<Args>(args)...), &fields);
+        }
+    }
+    template <typename... Args>
+    void debug(fmt::format_string<Args...> f, Args&&... a) const {
+        log(LogLevel::kDebug, f, std::forward<Args>(a)...);
+    }
+    template <typename... Args>
+    void info(fmt::format_string<Args...> f, Args&&... a) const {
+        log(LogLevel::kInfo, f, std::forward<Args>(a)...);
+    }
+    template <typename... Args>
+    void notice(fmt::format_string<Args...> f, Args&&... a) const {
+        log(LogLevel::kNotice, f, std::forward<Args>(a)...);
+    }
+    template <typename... Args>
+    void warning(fmt::format_string<Args...> f, Args&&... a) const {
+        log(LogLevel::kWarning, f, std::forward<Args>(a)...);
+    }
+    template <typename... Args>
+    void error(fmt::format_string<Args...> f, Args&&... a) const {
+        log(LogLevel::kError, f, std::forward<Args>(a)...);
+    }
+
+private:
+    void emit(LogLevel level, const std::string& message,
+              const std::vector<LogField>* fields) const;
+
+    std::string category_;
+    LogLevel threshold_;
+};
+
+}  // namespace camploc

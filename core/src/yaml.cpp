@@ -1,0 +1,207 @@
+#include <camploc/core/yaml.h>
+
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+namespace camploc {
+
+YamlValue::YamlValue(YAML::Node node, std::shared_ptr<const std::string> file, std::string path)
+    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)) {}
+
+std::string YamlValue::location() const {
+    const YAML::Mark mark = node_.Mark();
+    if (mark.is_null()) {
+        return *file_;
+    }
+    return fmt::format("{}:{}:{}", *file_, mark.line + 1, mark.column + 1);
+}
+
+std::string YamlValue::found() const {
+    if (!node_.IsDefined() || node_.IsNull()) {
+        return "nothing";
+    }
+    if (node_.IsScalar()) {
+        return "'" + node_.Scalar() + "'";
+    }
+    return node_.IsMap() ? "a map" : "a list";
+}
+
+void YamlValue::fail(std::string_view expected) const {
+    throw ConfigError(fmt::format("{}: {}: expected {}, found {}", location(),
+                                  path_.empty() ? "(top level)" : path_, expected, found()));
+}
+
+void YamlValue::failMessage(std::string_view message) const {
+    throw ConfigError(fmt::format("{}: {}: {}", location(), path_.empty() ? "(top level)" : path_,
+                                  message));
+}
+
+double YamlValue::asDouble(double min, double max) const {
+    const std::string expected = fmt::format("a number in [{}, {}]", min, max);
+    if (!node_.IsScalar()) {
+        fail(expected);
+    }
+    const std::string& text = node_.Scalar();
+    // strtod, not yaml-cpp's conversion: it would accept ".nan" and ".inf".
+    errno = 0;
+    char* end = nullptr;
+    const double v = std::strtod(text.c_str(), &end);
+    if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v)) {
+        fail(expected);
+    }
+    if (v < min || v > max) {
+        fail(expected);
+    }
+    return v;
+}
+
+std::int64_t YamlValue::asInt(std::int64_t min, std::int64_t max) const {
+    const std::string expected = fmt::format("a whole number in [{}, {}]", min, max);
+    if (!node_.IsScalar()) {
+        fail(expected);
+    }
+    const std::string& text = node_.Scalar();
+    errno = 0;
+    char* end = nullptr;
+    const long long v = std::strtoll(text.c_str(), &end, 10);
+    if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || v < min ||
+        v > max) {
+        fail(expected);
+    }
+    return v;
+}
+
+bool YamlValue::asBool() const {
+    if (node_.IsScalar()) {
+        const std::string& t = node_.Scalar();
+        if (t == "true" || t == "yes" || t == "on") {
+            return true;
+        }
+        if (t == "false" || t == "no" || t == "off") {
+            return false;
+        }
+    }
+    fail("true or false");
+}
+
+std::string YamlValue::asString() const {
+    if (!node_.IsScalar()) {
+        fail("a string");
+    }
+    return node_.Scalar();
+}
+
+std::string YamlValue::asNonEmptyString() const {
+    if (!node_.IsScalar() || node_.Scalar().empty()) {
+        fail("a non-empty string");
+    }
+    return node_.Scalar();
+}
+
+std::vector<YamlValue> YamlValue::items() const {
+    if (!node_.IsSequence()) {
+        fail("a list");
+    }
+    std::vector<YamlValue> out;
+    out.reserve(node_.size());
+    for (std::size_t i = 0; i < node_.size(); ++i) {
+        out.emplace_back(node_[i], file_, fmt::format("{}[{}]", path_, i));
+    }
+    return out;
+}
+
+YamlMap YamlValue::asMap() const { return YamlMap(*this); }
+
+YamlMap::YamlMap(const YamlValue& value) : value_(value) {
+    if (!value_.isMap()) {
+        value_.fail("a map of keys");
+    }
+}
+
+bool YamlMap::has(std::string_view key) const {
+    const YAML::Node n = value_.node()[std::string(key)];
+    return n.IsDefined() && !n.IsNull();
+}
+
+YamlValue YamlMap::child(std::string_view key) const {
+    const std::string path =
+        value_.path().empty() ? std::string(key) : value_.path() + "." + std::string(key);
+    return YamlValue(value_.node()[std::string(key)],
+                     value_.filePtr(), path);
+}
+
+YamlValue YamlMap::required(std::string_view key) {
+    seen_.insert(std::string(key));
+    if (!has(key)) {
+        const std::string path =
+            value_.path().empty() ? std::string(key) : value_.path() + "." + std::string(key);
+        value_.failMessage(fmt::format("required key '{}' is missing", path));
+    }
+    return child(key);
+}
+
+std::optional<YamlValue> YamlMap::optional(std::string_view key) {
+    seen_.insert(std::string(key));
+    if (!has(key)) {
+        return std::nullopt;
+    }
+    return child(key);
+}
+
+std::vector<std::string> YamlMap::keys() const {
+    std::vector<std::string> out;
+    for (const auto& kv : value_.node()) {
+        out.push_back(kv.first.as<std::string>());
+    }
+    return out;
+}
+
+void YamlMap::finish() const {
+    for (const auto& kv : value_.node()) {
+        const std::string key = kv.first.as<std::string>();
+        if (seen_.count(key) == 0) {
+            std::string accepted;
+            for (const std::string& s : seen_) {
+                accepted += accepted.empty() ? "" : ", ";
+                accepted += s;
+            }
+            const std::string path = value_.path().empty() ? key : value_.path() + "." + key;
+            YamlValue(kv.first, value_.filePtr(), path)
+                .failMessage(fmt::format("unknown key '{}' (accepted here: {})", key,
+                                         accepted.empty() ? "none" : accepted));
+        }
+    }
+}
+
+YamlMap loadYamlString(const std::string& text, const std::string& name) {
+    YAML::Node root;
+    try {
+        root = YAML::Load(text);
+    } catch (const YAML::Exception& e) {
+        throw ConfigError(fmt::format("{}:{}:{}: YAML syntax error: {}", name, e.mark.line + 1,
+                                      e.mark.column + 1, e.msg));
+    }
+    YamlValue top(root, std::make_shared<const std::string>(name), "");
+    if (!root.IsMap()) {
+        throw ConfigError(fmt::format("{}: expected a map of keys at the top level", name));
+    }
+    return YamlMap(top);
+}
+
+YamlMap loadYamlFile(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) {
+        throw ConfigError(fmt::format("{}: cannot open: {}", path.string(), std::strerror(errno)));
+    }
+    std::ostringstream text;
+    text << in.rdbuf();
+    return loadYamlString(text.str(), path.string());
+}
+
+}  // namespace camploc

@@ -1,0 +1,391 @@
+#include <camploc/hal/recording.h>
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+#include <zlib.h>
+
+#include <opencv2/imgcodecs.hpp>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+
+#include <camploc/core/files.h>
+#include <camploc/core/yaml.h>
+
+namespace camploc::hal {
+
+namespace {
+
+constexpr const char* kIndexMagic = "# camploc-recording-index 1";
+constexpr const char* kHeaderFile = "recording.yaml";
+constexpr const char* kIndexFile = "index.tsv";
+
+std::uint32_t crc32Of(const std::string& text) {
+    return static_cast<std::uint32_t>(
+        ::crc32(0L, reinterpret_cast<const Bytef*>(text.data()), static_cast<uInt>(text.size())));
+}
+
+std::vector<std::string> splitTabs(const std::string& line) {
+    std::vector<std::string> out;
+    std::size_t start = 0;
+    while (true) {
+        const std::size_t tab = line.find('\t', start);
+        out.push_back(line.substr(start, tab - start));
+        if (tab == std::string::npos) {
+            break;
+        }
+        start = tab + 1;
+    }
+    return out;
+}
+
+bool parseDouble(const std::string& s, double* v) {
+    errno = 0;
+    char* end = nullptr;
+    *v = std::strtod(s.c_str(), &end);
+    return !s.empty() && end == s.c_str() + s.size() && errno != ERANGE && std::isfinite(*v);
+}
+
+bool parseInt64(const std::string& s, long long* v) {
+    errno = 0;
+    char* end = nullptr;
+    *v = std::strtoll(s.c_str(), &end, 10);
+    return !s.empty() && end == s.c_str() + s.size() && errno != ERANGE;
+}
+
+Status writeAll(int fd, const std::string& data, const std::filesystem::path& what) {
+    std::size_t done = 0;
+    while (done < data.size()) {
+        const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
+        if (n < 0 && errno == EINTR) {
+            continue;
+        }
+        if (n < 0) {
+            return fail(ErrorCode::kIo,
+                        fmt::format("{}: write failed: {}", what.string(), std::strerror(errno)));
+        }
+        done += static_cast<std::size_t>(n);
+    }
+    return {};
+}
+
+}  // namespace
+
+std::string formatIndexLine(const RecordingEntry& e) {
+    std::string line = fmt::format("{}\t{}\t{}\t", e.sequence, e.captureNs, e.file);
+    if (e.truth) {
+        line += fmt::format("{:.6f}\t{:.6f}\t{:.6f}\t{}\t{}\t", e.truth->pose.xEastM,
+                            e.truth->pose.yNorthM, radToDeg(e.truth->pose.yawRad),
+                            e.truth->placeId, e.truth->conditions);
+    } else {
+        line += "\t\t\t\t\t";
+    }
+    line += fmt::format("{:08x}", crc32Of(line));
+    return line;
+}
+
+Result<RecordingEntry> parseIndexLine(const std::string& line) {
+    const std::vector<std::string> f = splitTabs(line);
+    if (f.size() != 9) {
+        return fail(ErrorCode::kCorrupt,
+                    fmt::format("expected 9 tab-separated fields, found {}", f.size()));
+    }
+    const std::size_t crcStart = line.size() - f[8].size();
+    if (f[8].size() != 8 || fmt::format("{:08x}", crc32Of(line.substr(0, crcStart))) != f[8]) {
+        return fail(ErrorCode::kCorrupt, "CRC mismatch");
+    }
+    RecordingEntry e;
+    long long seq = 0;
+    long long ns = 0;
+    if (!parseInt64(f[0], &seq) || seq < 0) {
+        return fail(ErrorCode::kCorrupt, fmt::format("sequence: bad number '{}'", f[0]));
+    }
+    if (!parseInt64(f[1], &ns)) {
+        return fail(ErrorCode::kCorrupt, fmt::format("capture_ns: bad number '{}'", f[1]));
+    }
+    if (f[2].empty() || f[2].find("..") != std::string::npos || f[2].front() == '/') {
+        return fail(ErrorCode::kCorrupt,
+                    fmt::format("file: '{}' is not a path inside the recording", f[2]));
+    }
+    e.sequence = static_cast<std::uint64_t>(seq);
+    e.captureNs = ns;
+    e.file = f[2];
+    const bool anyTruth = !(f[3].empty() && f[4].empty() && f[5].empty() && f[6].empty());
+    if (anyTruth) {
+        GroundTruth t;
+        double yawDeg = 0.0;
+        long long place = 0;
+        if (!parseDouble(f[3], &t.pose.xEastM) || !parseDouble(f[4], &t.pose.yNorthM) ||
+            !parseDouble(f[5], &yawDeg)) {
+            return fail(ErrorCode::kCorrupt, "x_m, y_m, yaw_deg: expected three numbers");
+        }
+        if (!parseInt64(f[6], &place) || place < -1 || place > 250) {
+            return fail(ErrorCode::kCorrupt,
+                        fmt::format("place_id: expected -1..250, found '{}'", f[6]));
+        }
+        t.pose.yawRad = wrapAngleRad(degToRad(yawDeg));
+        t.placeId = static_cast<int>(place);
+        t.conditions = f[7];
+        e.truth = t;
+    }
+    return e;
+}
+
+std::string formatRecordingHeader(const RecordingHeader& h) {
+    YAML::Emitter out;
+    out.SetDoublePrecision(12);
+    out << YAML::BeginMap;
+    out << YAML::Key << "format" << YAML::Value << "camploc-recording";
+    out << YAML::Key << "version" << YAML::Value << h.version;
+    out << YAML::Key << "source" << YAML::Value << h.source;
+    out << YAML::Key << "width_px" << YAML::Value << h.widthPx;
+    out << YAML::Key << "height_px" << YAML::Value << h.heightPx;
+    out << YAML::Key << "pixel_format" << YAML::Value << h.pixelFormat;
+    out << YAML::Key << "frame_rate_hz" << YAML::Value << h.frameRateHz;
+    out << YAML::Key << "image_codec" << YAML::Value << h.imageCodec;
+    if (!h.site.empty()) {
+        out << YAML::Key << "site" << YAML::Value << h.site;
+    }
+    if (h.intrinsics) {
+        out << YAML::Key << "intrinsics" << YAML::Value << YAML::Flow << YAML::BeginMap;
+        out << YAML::Key << "fx_px" << YAML::Value << h.intrinsics->fxPx;
+        out << YAML::Key << "fy_px" << YAML::Value << h.intrinsics->fyPx;
+        out << YAML::Key << "cx_px" << YAML::Value << h.intrinsics->cxPx;
+        out << YAML::Key << "cy_px" << YAML::Value << h.intrinsics->cyPx;
+        out << YAML::EndMap;
+    }
+    out << YAML::EndMap;
+    return std::string(out.c_str()) + "\n";
+}
+
+Result<RecordingHeader> parseRecordingHeader(const std::string& text, const std::string& name) {
+    try {
+        YamlMap m = loadYamlString(text, name);
+        RecordingHeader h;
+        if (m.required("format").asString() != "camploc-recording") {
+            m.required("format").fail("'camploc-recording'");
+        }
+        h.version = static_cast<int>(m.required("version").asInt(1, 1));
+        h.source = m.required("source").asString();
+        h.widthPx = static_cast<int>(m.required("width_px").asInt(1, 16384));
+        h.heightPx = static_cast<int>(m.required("height_px").asInt(1, 16384));
+        h.pixelFormat = m.required("pixel_format").asEnum<std::string>(
+            {{"bgr8", "bgr8"}, {"gray8", "gray8"}});
+        h.frameRateHz = m.required("frame_rate_hz").asDouble(0.0, 1000.0);
+        h.imageCodec =
+            m.required("image_codec").asEnum<std::string>({{"png", "png"}, {"jpg", "jpg"}});
+        if (auto s = m.optional("site")) {
+            h.site = s->asString();
+        }
+        if (auto i = m.optional("intrinsics")) {
+            YamlMap im = i->asMap();
+            CameraIntrinsics k;
+            k.fxPx = im.required("fx_px").asDouble(1e-3, 1e6);
+            k.fyPx = im.required("fy_px").asDouble(1e-3, 1e6);
+            k.cxPx = im.required("cx_px").asDouble(-1e6, 1e6);
+            k.cyPx = im.required("cy_px").asDouble(-1e6, 1e6);
+            im.finish();
+            h.intrinsics = k;
+        }
+        m.finish();
+        return h;
+    } catch (const ConfigError& e) {
+        return fail(ErrorCode::kCorrupt, e.what());
+    }
+}
+
+RecordingWriter::RecordingWriter(std::filesystem::path folder, RecordingHeader header,
+                                 int indexFd)
+    : folder_(std::move(folder)), header_(std::move(header)), indexFd_(indexFd) {}
+
+RecordingWriter::RecordingWriter(RecordingWriter&& o) noexcept
+    : syncEvery(o.syncEvery),
+      folder_(std::move(o.folder_)),
+      header_(std::move(o.header_)),
+      indexFd_(std::exchange(o.indexFd_, -1)),
+      frames_(o.frames_) {}
+
+RecordingWriter& RecordingWriter::operator=(RecordingWriter&& o) noexcept {
+    if (this != &o) {
+        (void)close();
+        syncEvery = o.syncEvery;
+        folder_ = std::move(o.folder_);
+        header_ = std::move(o.header_);
+        indexFd_ = std::exchange(o.indexFd_, -1);
+        frames_ = o.frames_;
+    }
+    return *this;
+}
+
+RecordingWriter::~RecordingWriter() { (void)close(); }
+
+Result<RecordingWriter> RecordingWriter::create(const std::filesystem::path& folder,
+                                                const RecordingHeader& header) {
+    std::error_code ec;
+    if (std::filesystem::exists(folder, ec) && !std::filesystem::is_empty(folder, ec)) {
+        return fail(ErrorCode::kInvalidArgument,
+                    fmt::format("{}: exists and is not empty; refusing to overwrite a recording",
+                                folder.string()));
+    }
+    std::filesystem::create_directories(folder / "frames", ec);
+    if (ec) {
+        return fail(ErrorCode::kIo,
+                    fmt::format("{}: cannot create: {}", folder.string(), ec.message()));
+    }
+    if (Status s = writeFileAtomically(folder / kHeaderFile, formatRecordingHeader(header)); !s) {
+        return s.error();
+    }
+    const std::filesystem::path index = folder / kIndexFile;
+    const int fd = ::open(index.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_APPEND | O_CLOEXEC, 0644);
+    if (fd < 0) {
+        return fail(ErrorCode::kIo,
+                    fmt::format("{}: cannot create: {}", index.string(), std::strerror(errno)));
+    }
+    if (Status s = writeAll(fd, std::string(kIndexMagic) + "\n", index); !s) {
+        ::close(fd);
+        return s.error();
+    }
+    return RecordingWriter(folder, header, fd);
+}
+
+Status RecordingWriter::append(const Frame& frame) {
+    if (indexFd_ < 0) {
+        return fail(ErrorCode::kInvalidArgument,
+                    fmt::format("{}: recording is closed", folder_.string()));
+    }
+    if (frame.image.empty()) {
+        return fail(ErrorCode::kInvalidArgument, "cannot record an empty image");
+    }
+    RecordingEntry e;
+    e.sequence = frame.sequence;
+    e.captureNs = frame.captureNs;
+    e.file = fmt::format("frames/{:08d}.{}", frames_, header_.imageCodec);
+    e.truth = frame.truth;
+    if (e.truth && e.truth->conditions.find_first_of("\t\n\r") != std::string::npos) {
+        return fail(ErrorCode::kInvalidArgument, "conditions must not contain tabs or newlines");
+    }
+    std::vector<uchar> encoded;
+    if (!cv::imencode("." + header_.imageCodec, frame.image, encoded)) {
+        return fail(ErrorCode::kIo, fmt::format("cannot encode frame {} as {}", frame.sequence,
+                                                header_.imageCodec));
+    }
+    if (Status s = writeFileAtomically(
+            folder_ / e.file,
+            std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
+        !s) {
+        return s;
+    }
+    if (Status s = writeAll(indexFd_, formatIndexLine(e) + "\n", folder_ / kIndexFile); !s) {
+        return s;
+    }
+    ++frames_;
+    if (syncEvery > 0 && frames_ % static_cast<std::uint64_t>(syncEvery) == 0) {
+        ::fdatasync(indexFd_);
+    }
+    return {};
+}
+
+Status RecordingWriter::close() {
+    if (indexFd_ < 0) {
+        return {};
+    }
+    const int fd = std::exchange(indexFd_, -1);
+    const bool synced = ::fdatasync(fd) == 0;
+    const bool closed = ::close(fd) == 0;
+    if (!synced || !closed) {
+        return fail(ErrorCode::kIo, fmt::format("{}: closing the index failed: {}",
+                                                (folder_ / kIndexFile).string(),
+                                                std::strerror(errno)));
+    }
+    return {};
+}
+
+Result<RecordingReader> RecordingReader::open(const std::filesystem::path& folder) {
+    RecordingReader r;
+    r.folder_ = folder;
+    Result<std::string> headerText = readFile(folder / kHeaderFile);
+    if (!headerText) {
+        return fail(ErrorCode::kNotFound,
+                    fmt::format("{} is not a recording: {}", folder.string(),
+                                headerText.error().message));
+    }
+    Result<RecordingHeader> header =
+        parseRecordingHeader(*headerText, (folder / kHeaderFile).string());
+    if (!header) {
+        return header.error();
+    }
+    r.header_ = *header;
+    const std::filesystem::path indexPath = folder / kIndexFile;
+    Result<std::string> index = readFile(indexPath);
+    if (!index) {
+        return index.error();
+    }
+    const std::string& text = *index;
+    std::size_t pos = 0;
+    int lineNo = 0;
+    while (pos < text.size()) {
+        const std::size_t nl = text.find('\n', pos);
+        ++lineNo;
+        if (nl == std::string::npos) {
+            r.warnings_.push_back(fmt::format(
+                "{}:{}: incomplete last line (the recording was cut off); stopping at the last "
+                "complete frame ({} frames)",
+                indexPath.string(), lineNo, r.entries_.size()));
+            break;
+        }
+        const std::string line = text.substr(pos, nl - pos);
+        pos = nl + 1;
+        if (lineNo == 1) {
+            if (line != kIndexMagic) {
+                return fail(ErrorCode::kCorrupt,
+                            fmt::format("{}:1: expected '{}', found '{}'", indexPath.string(),
+                                        kIndexMagic, line.substr(0, 80)));
+            }
+            continue;
+        }
+        Result<RecordingEntry> e = parseIndexLine(line);
+        if (!e) {
+            r.warnings_.push_back(fmt::format(
+                "{}:{}: {}; stopping at the last complete frame ({} frames)",
+                indexPath.string(), lineNo, e.error().message, r.entries_.size()));
+            break;
+        }
+        r.entries_.push_back(std::move(*e));
+    }
+    if (lineNo == 0) {
+        return fail(ErrorCode::kCorrupt,
+                    fmt::format("{}: empty index, expected '{}'", indexPath.string(), kIndexMagic));
+    }
+    return r;
+}
+
+Result<Frame> RecordingReader::loadFrame(std::size_t i) const {
+    if (i >= entries_.size()) {
+        return fail(ErrorCode::kInvalidArgument,
+                    fmt::format("{}: frame {} requested, recording has {}", folder_.string(), i,
+                                entries_.size()));
+    }
+    const RecordingEntry& e = entries_[i];
+    const std::filesystem::path path = folder_ / e.file;
+    const int flags = header_.pixelFormat == "gray8" ? cv::IMREAD_GRAYSCALE : cv::IMREAD_COLOR;
+    Frame f;
+    f.image = cv::imread(path.string(), flags);
+    if (f.image.empty()) {
+        std::error_code ec;
+        return fail(std::filesystem::exists(path, ec) ? ErrorCode::kCorrupt : ErrorCode::kNotFound,
+                    fmt::format("{}: {}", path.string(),
+                                std::filesystem::exists(path, ec) ? "cannot decode the image"
+                                                                   : "image file is missing"));
+    }
+    f.captureNs = e.captureNs;
+    f.sequence = e.sequence;
+    f.source = "recording:" + folder_.string();
+    f.truth = e.truth;
+    return f;
+}
+
+}  // namespace camploc::hal

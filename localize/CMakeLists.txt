@@ -1,0 +1,7 @@
+# localize: pure computation on images and maps (site descriptions, survey
+# manifests, descriptors, models, geometric matching, geodesy). It never links
+# hal or daemon and does no device I/O.
+camploc_add_library(localize
+    SOURCES src/site.cpp src/survey.cpp
+    PUBLIC_DEPS camploc::core)
+

@@ -1,0 +1,37 @@
+# Layer 1: unit tests (GoogleTest), one executable per module.
+camploc_add_test(core_test
+    SOURCES unit/result_test.cpp unit/log_test.cpp unit/yaml_test.cpp unit/files_test.cpp
+    DEPS camploc::core)
+camploc_add_test(localize_base_test
+    SOURCES unit/site_test.cpp unit/survey_test.cpp
+    DEPS camploc::localize)
+camploc_add_test(hal_base_test
+    SOURCES unit/clock_test.cpp unit/recording_test.cpp unit/journal_log_sink_test.cpp
+    DEPS camploc::hal opencv_imgcodecs)
+camploc_add_test(daemon_config_test
+    SOURCES unit/config_test.cpp
+    DEPS camploc::daemon)
+
+# Command-line tools, tested through ctest with their expected output.
+if(CAMPLOC_BUILD_TOOLS)
+    add_test(NAME cli.camploc_help COMMAND camploc --help)
+    set_tests_properties(cli.camploc_help PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "config.*site")
+    add_test(NAME cli.config_check_example
+        COMMAND camploc config check ${PROJECT_SOURCE_DIR}/config/camplocd.yaml)
+    set_tests_properties(cli.config_check_example PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "camplocd.yaml: valid \\(loop 10 Hz, log level info")
+    add_test(NAME cli.config_check_bad
+        COMMAND camploc config check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-unknown-key.yaml)
+    set_tests_properties(cli.config_check_bad PROPERTIES LABELS cli WILL_FAIL TRUE)
+    add_test(NAME cli.config_check_bad_message
+        COMMAND camploc config check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-unknown-key.yaml)
+    set_tests_properties(cli.config_check_bad_message PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "bad-unknown-key.yaml:5:3: loop.rate: unknown key 'rate'")
+    add_test(NAME cli.camplocd_version COMMAND camplocd --version)
+    set_tests_properties(cli.camplocd_version PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "^camplocd ${PROJECT_VERSION}")
+    add_test(NAME cli.camplocd_check_config
+        COMMAND camplocd --check-config -c ${PROJECT_SOURCE_DIR}/config/camplocd.yaml)
+    set_tests_properties(cli.camplocd_check_config PROPERTIES LABELS cli)
+endif()

@@ -1,0 +1,60 @@
+#include <camploc/core/log.h>
+#include <gtest/gtest.h>
+
+namespace camploc {
+namespace {
+
+class LogTest : public ::testing::Test {
+protected:
+    void SetUp() override { previous_ = setLogSink(sink_); }
+    void TearDown() override { setLogSink(previous_); }
+    std::shared_ptr<MemoryLogSink> sink_ = std::make_shared<MemoryLogSink>();
+    std::shared_ptr<LogSink> previous_;
+};
+
+TEST_F(LogTest, ThresholdFiltersLowerLevels) {
+    const Logger log("camera", LogLevel::kWarning);
+    log.info("dropped {}", 1);
+    log.warning("kept {}", 2);
+    log.error("kept {}", 3);
+    const auto entries = sink_->entries();
+    ASSERT_EQ(entries.size(), 2u) << "info is below the warning threshold and must be dropped";
+    EXPECT_EQ(entries[0].message, "kept 2");
+    EXPECT_EQ(entries[0].category, "camera");
+    EXPECT_EQ(entries[1].level, LogLevel::kError);
+}
+
+TEST_F(LogTest, LevelsComeFromConfigurationPerCategory) {
+    LogConfig config;
+    config.defaultLevel = LogLevel::kWarning;
+    config.categories["can"] = LogLevel::kDebug;
+    const Logger can("can", config);
+    const Logger camera("camera", config);
+    can.debug("frame");
+    camera.info("not shown");
+    ASSERT_EQ(sink_->entries().size(), 1u);
+    EXPECT_EQ(sink_->entries()[0].category, "can");
+}
+
+TEST_F(LogTest, StructuredFieldsReachTheSink) {
+    const Logger log("daemon", LogLevel::kInfo);
+    log.logFields(LogLevel::kInfo, {{"PLACE", "fuel-station"}, {"MODE", "tracking"}}, "tick {}", 7);
+    const auto entries = sink_->entries();
+    ASSERT_EQ(entries.size(), 1u);
+    ASSERT_EQ(entries[0].fields.size(), 2u);
+    EXPECT_EQ(entries[0].fields[0].key, "PLACE");
+    EXPECT_EQ(entries[0].fields[0].value, "fuel-station");
+}
+
+TEST(LogLevel, ParsesEveryNameAndRejectsOthers) {
+    LogLevel l = LogLevel::kInfo;
+    EXPECT_TRUE(parseLogLevel("debug", &l));
+    EXPECT_EQ(l, LogLevel::kDebug);
+    EXPECT_TRUE(parseLogLevel("error", &l));
+    EXPECT_EQ(l, LogLevel::kError);
+    EXPECT_FALSE(parseLogLevel("verbose", &l));
+    EXPECT_EQ(l, LogLevel::kError) << "a failed parse must leave the level unchanged";
+}
+
+}  // namespace
+}  // namespace camploc

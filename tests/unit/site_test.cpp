@@ -1,0 +1,89 @@
+#include <camploc/core/yaml.h>
+#include <camploc/localize/site.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace camploc::localize {
+namespace {
+
+using ::testing::HasSubstr;
+
+const char* kSite = R"(site:
+  name: test-camp
+  origin: {latitude_deg: 75.1, longitude_deg: -42.32, height_m: 2900}
+places:
+  - {id: 1, name: garage, tags: [garage], centroid_m: [0, 0],
+     grids: [{name: g1, origin_m: [1, 2], spacing_m: 0.3048, rows: 4, cols: 5, headings: 8}]}
+  - {id: 2, name: fuel, tags: [fuel], extent_m: [[0, 0], [4, 0], [4, 3]]}
+  - {id: 3, name: tents, tags: [restricted]}
+  - {id: 7, name: dome}
+edges:
+  - [1, 2]
+  - [2, 3]
+  - [3, 7]
+)";
+
+std::string errorOf(const std::string& text) {
+    try {
+        parseSiteDescription(text, "site.yaml");
+    } catch (const ConfigError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+TEST(Site, ParsesPlacesTagsGridsAndAdjacency) {
+    const SiteDescription s = parseSiteDescription(kSite, "site.yaml");
+    EXPECT_EQ(s.name(), "test-camp");
+    EXPECT_NEAR(s.origin().latitudeDeg, 75.1, 1e-12);
+    ASSERT_EQ(s.placeCount(), 4u);
+    EXPECT_TRUE(s.places()[2].hasTag("restricted"));
+    EXPECT_EQ(s.indexOfId(7), 3u);
+    EXPECT_EQ(s.indexOfName("fuel"), 1u);
+    EXPECT_FALSE(s.indexOfId(99).has_value());
+    EXPECT_EQ(s.neighbours(1), (std::vector<std::size_t>{0, 2}));
+    ASSERT_EQ(s.places()[0].grids.size(), 1u);
+    const SurveyGrid& g = s.places()[0].grids[0];
+    EXPECT_EQ(g.cellCount(), 20);
+    EXPECT_NEAR(g.cellCentreM(6).x(), 1 + 0.3048, 1e-12) << "cell 6 is row 1, col 1";
+    EXPECT_NEAR(g.cellCentreM(6).y(), 2 + 0.3048, 1e-12);
+    EXPECT_DOUBLE_EQ(g.headingYawDeg(3), 135.0);
+}
+
+TEST(Site, HopDistancesAreBreadthFirst) {
+    const SiteDescription s = parseSiteDescription(kSite, "site.yaml");
+    EXPECT_EQ(s.hopDistances(0), (std::vector<int>{0, 1, 2, 3}));
+    EXPECT_EQ(s.hopDistances(2), (std::vector<int>{2, 1, 0, 1}));
+}
+
+TEST(Site, RoundTripsThroughItsTextFormat) {
+    const SiteDescription a = parseSiteDescription(kSite, "site.yaml");
+    const SiteDescription b = parseSiteDescription(formatSiteDescription(a), "again.yaml");
+    ASSERT_EQ(b.placeCount(), a.placeCount());
+    EXPECT_EQ(b.edges(), a.edges());
+    EXPECT_EQ(b.places()[1].extentM.size(), 3u);
+    EXPECT_EQ(b.places()[0].grids[0].name, "g1");
+    EXPECT_NEAR(b.places()[0].grids[0].spacingM, 0.3048, 1e-12);
+    EXPECT_EQ(formatSiteDescription(b), formatSiteDescription(a)) << "formatting must be stable";
+}
+
+TEST(Site, RejectsBadDescriptionsWithAClearMessage) {
+    std::string dupId = kSite;
+    dupId.replace(dupId.find("id: 7"), 5, "id: 3");
+    EXPECT_THAT(errorOf(dupId), HasSubstr("id 3 is used twice"));
+
+    std::string badEdge = kSite;
+    badEdge.replace(badEdge.find("[3, 7]"), 6, "[3, 9]");
+    EXPECT_THAT(errorOf(badEdge), HasSubstr("edge [3, 9] names a place id that does not exist"));
+
+    std::string badLat = kSite;
+    badLat.replace(badLat.find("75.1"), 4, "95.1");
+    EXPECT_THAT(errorOf(badLat), HasSubstr("site.origin.latitude_deg: expected a number in [-90, 90]"));
+
+    std::string unknown = kSite;
+    unknown.replace(unknown.find("tags: [fuel]"), 12, "tag: [fuel]");
+    EXPECT_THAT(errorOf(unknown), HasSubstr("unknown key 'tag'"));
+}
+
+}  // namespace
+}  // namespace camploc::localize

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# Installs everything camploc needs to build, test and run, from Debian 12's
+# archive only. Idempotent: packages already present are left as they are.
+#
+#   tools/install-deps.sh            build, test and run dependencies
+#   tools/install-deps.sh --check    print what is missing, install nothing
+set -euo pipefail
+
+packages=(
+    # toolchain
+    build-essential cmake ninja-build pkg-config git clang-format
+    # libraries
+    libopencv-dev libeigen3-dev libgeographiclib-dev libcamera-dev
+    libsystemd-dev libyaml-cpp-dev libfmt-dev libcli11-dev zlib1g-dev
+    # tests and benchmarks
+    libgtest-dev libgmock-dev libbenchmark-dev
+    # reference tools the tests compare against
+    geographiclib-tools can-utils v4l-utils
+    # textures for the camp simulator (real photographs)
+    opencv-doc
+)
+
+missing=()
+for p in "${packages[@]}"; do
+    if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+        missing+=("$p")
+    fi
+done
+
+if [[ "${1:-}" == "--check" ]]; then
+    if ((${#missing[@]})); then
+        echo "missing: ${missing[*]}"
+        exit 1
+    fi
+    echo "all dependencies installed"
+    exit 0
+fi
+
+if ((${#missing[@]} == 0)); then
+    echo "install-deps: all ${#packages[@]} packages already installed"
+    exit 0
+fi
+
+sudo=""
+if [[ $(id -u) -ne 0 ]]; then
+    sudo="sudo"
+fi
+echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
+$sudo apt-get update -q
+DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
