@@ -12,6 +12,8 @@ camploc_add_test(daemon_config_test
     SOURCES unit/config_test.cpp
     DEPS camploc::daemon)
 
+# Each area adds its tests from its own tests/<area>.cmake, included here.
+
 # Command-line tools, tested through ctest with their expected output.
 if(CAMPLOC_BUILD_TOOLS)
     add_test(NAME cli.camploc_help COMMAND camploc --help)
