@@ -1,0 +1,168 @@
+#!/usr/bin/env bash
+# The bench: runs camploc's device code against real Linux kernel drivers
+# (vcan, vivid, systemd) inside a qemu virtual machine, because the build and
+# CI machines' own kernel has no CAN and no video drivers.
+#
+#   tests/bench/bench.sh [--build DIR] [--cache DIR] [--list] [SCENARIO...]
+#
+# It takes Debian's own kernel package from the archive (downloaded and
+# unpacked into the cache, never installed as this machine's kernel), builds a
+# busybox initramfs, boots the guest with the host's root file system shared
+# read-only over virtio-9p (so the freshly built binaries and the host's
+# libraries and tools run unchanged), runs each scenario in
+# tests/bench/scenarios/ inside the guest, and prints what ran, its result and
+# how long it took. Exits non-zero if any scenario fails or the guest does not
+# finish. Facts it relies on are in docs/bench.md.
+set -euo pipefail
+
+here=$(cd "$(dirname "$0")" && pwd)
+root=$(cd "$here/../.." && pwd)
+build="$root/build"
+cache="${CAMPLOC_BENCH_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/camploc-bench}"
+timeout_s=${CAMPLOC_BENCH_TIMEOUT:-900}
+list=0
+selected=()
+while (($#)); do
+    case "$1" in
+        --build) build=$(cd "$2" && pwd); shift 2 ;;
+        --cache) cache="$2"; shift 2 ;;
+        --list) list=1; shift ;;
+        -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        -*) echo "bench: unknown option $1 (see --help)" >&2; exit 2 ;;
+        *) selected+=("$1"); shift ;;
+    esac
+done
+
+scenarios=()
+for s in "$here"/scenarios/*.sh; do
+    name=$(basename "$s" .sh)
+    if ((${#selected[@]} == 0)) || [[ " ${selected[*]} " == *" $name "* ]]; then
+        scenarios+=("$name")
+    fi
+done
+if ((list)); then
+    printf '%s\n' "${scenarios[@]}"
+    exit 0
+fi
+if ((${#scenarios[@]} == 0)); then
+    echo "bench: no scenario matches: ${selected[*]}" >&2
+    exit 2
+fi
+
+log() { printf 'bench: %s\n' "$*"; }
+need() {
+    command -v "$1" >/dev/null 2>&1 || {
+        echo "bench: '$1' is missing; run tools/install-deps.sh" >&2
+        exit 2
+    }
+}
+need qemu-system-x86_64
+need busybox
+need cpio
+need depmod
+
+# --- 1. the kernel: Debian's linux-image package, unpacked into the cache ---
+mkdir -p "$cache"
+kpkg=$(apt-cache depends linux-image-amd64 2>/dev/null | awk '/Depends: linux-image-[0-9]/ {print $2; exit}')
+if [[ -z "$kpkg" ]]; then
+    log "apt has no package lists yet; running apt-get update"
+    apt-get update -q >/dev/null
+    kpkg=$(apt-cache depends linux-image-amd64 | awk '/Depends: linux-image-[0-9]/ {print $2; exit}')
+fi
+kdir="$cache/$kpkg"
+if [[ ! -f "$kdir/.unpacked" ]]; then
+    log "fetching kernel package $kpkg from the Debian archive"
+    rm -rf "$kdir" "$cache"/dl && mkdir -p "$cache/dl"
+    (cd "$cache/dl" && apt-get download -o APT::Sandbox::User=root "$kpkg" >/dev/null)
+    dpkg-deb -x "$cache"/dl/"$kpkg"_*.deb "$kdir"
+    rm -rf "$cache/dl"
+    touch "$kdir/.unpacked"
+fi
+kver=$(ls "$kdir/lib/modules" | head -n 1)
+vmlinuz="$kdir/boot/vmlinuz-$kver"
+moddir="$kdir/lib/modules/$kver"
+[[ -f "$moddir/modules.dep" ]] || depmod -b "$kdir" "$kver"
+
+# --- 2. the initramfs: busybox and the virtio-9p modules ---
+initrd="$cache/initramfs-$kver.cpio.gz"
+if [[ ! -f "$initrd" || "$here/guest-init.sh" -nt "$initrd" ]]; then
+    log "building the initramfs for $kver"
+    ird=$(mktemp -d)
+    mkdir -p "$ird"/{bin,dev,proc,sys,host,modules}
+    cp "$(command -v busybox)" "$ird/bin/busybox"
+    for app in sh mount umount insmod mkdir chroot poweroff cat echo sleep; do
+        ln -s busybox "$ird/bin/$app"
+    done
+    for m in netfs fscache 9pnet 9p virtio_ring virtio 9pnet_virtio virtio_pci_modern_dev \
+             virtio_pci_legacy_dev virtio_pci overlay; do
+        f=$(find "$moddir" -name "$m.ko" -print -quit)
+        if [[ -n "$f" ]]; then
+            cp "$f" "$ird/modules/"
+        fi
+    done
+    cp "$here/guest-init.sh" "$ird/init"
+    chmod +x "$ird/init"
+    (cd "$ird" && find . | cpio -o -H newc --quiet | gzip -1) >"$initrd"
+    rm -rf "$ird"
+fi
+
+# --- 3. the run folder, shared writable with the guest ---
+run=$(mktemp -d "$cache/run.XXXXXX")
+trap 'rm -rf "$run"' EXIT
+mkdir -p "$run/results"
+{
+    echo "CAMPLOC_ROOT='$root'"
+    echo "CAMPLOC_BUILD='$build'"
+    echo "BENCH_MODDIR='$kdir'"
+    echo "BENCH_KVER='$kver'"
+    echo "BENCH_SCENARIOS='${scenarios[*]}'"
+} >"$run/env"
+cp "$here/guest-main.sh" "$run/guest-main.sh"
+
+log "kernel $kver; scenarios: ${scenarios[*]}"
+start=$(date +%s)
+set +e
+timeout "$timeout_s" qemu-system-x86_64 -machine q35 -m 1536 -smp 2 -nographic -no-reboot \
+    -kernel "$vmlinuz" -initrd "$initrd" \
+    -append "console=ttyS0 quiet panic=-1 loglevel=3" \
+    -virtfs local,path=/,mount_tag=host,security_model=none,readonly=on,multidevs=remap \
+    -virtfs local,path="$run",mount_tag=bench,security_model=none,multidevs=remap \
+    </dev/null >"$run/console.log" 2>&1
+qrc=$?
+set -e
+elapsed=$(($(date +%s) - start))
+
+# --- 4. results ---
+failed=0
+printf '\n%-28s %-6s %8s\n' scenario result seconds
+for s in "${scenarios[@]}"; do
+    st="$run/results/$s.status"
+    if [[ -f "$st" ]]; then
+        read -r result secs <"$st"
+    else
+        result=NORUN
+        secs=-
+    fi
+    printf '%-28s %-6s %8s\n' "$s" "$result" "$secs"
+    if [[ "$result" != PASS ]]; then
+        failed=1
+        echo "---- $s log (last 40 lines) ----"
+        tail -n 40 "$run/results/$s.log" 2>/dev/null || echo "(no log)"
+    fi
+done
+printf 'guest ran %ds (qemu exit %d)\n' "$elapsed" "$qrc"
+if ((qrc == 124)); then
+    echo "bench: the guest did not finish within ${timeout_s}s" >&2
+    failed=1
+fi
+if ((failed)); then
+    echo "---- guest-main log (last 20 lines) ----"
+    tail -n 20 "$run/guest-main.log" 2>/dev/null || echo "(none)"
+    echo "---- guest console (last 60 lines) ----"
+    tail -n 60 "$run/console.log"
+    keep="$cache/last-failed-run"
+    rm -rf "$keep" && cp -r "$run" "$keep"
+    echo "bench: FAILED (logs kept in $keep)"
+    exit 1
+fi
+echo "bench: all ${#scenarios[@]} scenarios passed"
