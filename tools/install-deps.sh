@@ -18,6 +18,8 @@ packages=(
     geographiclib-tools can-utils v4l-utils
     # textures for the camp simulator (real photographs)
     opencv-doc
+    # fuzzing: clang with libFuzzer and the sanitizer runtimes
+    clang libclang-rt-14-dev
     # the qemu bench (tests/bench): a real kernel with vcan and vivid
     qemu-system-x86 busybox-static cpio kmod iproute2
 )

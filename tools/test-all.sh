@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Builds camploc and runs the whole test suite: the normal build (warnings as
-# errors) with every ctest test, then the unit tests again under
-# AddressSanitizer + UndefinedBehaviorSanitizer. Exits non-zero on any failure.
+# errors) with every ctest test; the unit tests again under AddressSanitizer +
+# UndefinedBehaviorSanitizer; the libFuzzer targets (clang) for a fixed number
+# of executions each; and the qemu bench against real kernel drivers.
+# Exits non-zero on any failure.
 #
 #   tools/test-all.sh            both builds
 #   JOBS=1 tools/test-all.sh     limit parallelism (default: nproc)
@@ -27,5 +29,17 @@ cmake --build build-asan -j "$jobs"
 step "ctest: unit tests under ASan+UBSan (build-asan/)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan --output-on-failure -j "$jobs" -L unit
+
+step "configure and build the fuzz targets with clang + libFuzzer (build-fuzz/)"
+CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+    -DCAMPLOC_FUZZ=ON -DCAMPLOC_SANITIZE=ON -DCAMPLOC_BUILD_TOOLS=OFF \
+    -DCAMPLOC_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build build-fuzz -j "$jobs" --target camploc_fuzzers
+
+step "ctest: fuzz targets, fixed executions each (build-fuzz/)"
+ctest --test-dir build-fuzz --output-on-failure -j "$jobs" -L fuzz
+
+step "bench: real kernel drivers under qemu (tests/bench/bench.sh)"
+tests/bench/bench.sh --build build
 
 step "all test stages passed"

@@ -154,17 +154,30 @@ std::optional<YamlValue> YamlMap::optional(std::string_view key) {
     return child(key);
 }
 
+namespace {
+
+// A map key as text; a key that is itself a list or map is an error (yaml-cpp
+// would throw its own exception from as<std::string>()).
+std::string keyText(const YAML::Node& key, const YamlValue& map) {
+    if (!key.IsScalar()) {
+        YamlValue(key, map.filePtr(), map.path()).fail("a plain key");
+    }
+    return key.Scalar();
+}
+
+}  // namespace
+
 std::vector<std::string> YamlMap::keys() const {
     std::vector<std::string> out;
     for (const auto& kv : value_.node()) {
-        out.push_back(kv.first.as<std::string>());
+        out.push_back(keyText(kv.first, value_));
     }
     return out;
 }
 
 void YamlMap::finish() const {
     for (const auto& kv : value_.node()) {
-        const std::string key = kv.first.as<std::string>();
+        const std::string key = keyText(kv.first, value_);
         if (seen_.count(key) == 0) {
             std::string accepted;
             for (const std::string& s : seen_) {

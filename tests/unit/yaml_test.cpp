@@ -46,6 +46,13 @@ TEST(Yaml, UnknownKeyIsAnErrorListingAcceptedKeys) {
               "t.yaml:2:1: rate: unknown key 'rate' (accepted here: rate_hz)");
 }
 
+TEST(Yaml, NonScalarKeyIsAConfigError) {
+    // Found by the fuzzer: yaml-cpp's own exception escaped from a list used as a key.
+    YamlMap m = loadYamlString("? [1, 2]\n: 3\n", "t.yaml");
+    EXPECT_THAT(errorOf([&] { m.finish(); }), HasSubstr("expected a plain key, found a list"));
+    EXPECT_THAT(errorOf([&] { m.keys(); }), HasSubstr("expected a plain key"));
+}
+
 TEST(Yaml, MissingRequiredKeyIsNamed) {
     YamlMap m = loadYamlString("a: 1\n", "t.yaml");
     EXPECT_THAT(errorOf([&] { m.required("map"); }), HasSubstr("required key 'map' is missing"));

@@ -1,0 +1,29 @@
+# Fuzz targets (libFuzzer, clang only): every parser of outside input. Built
+# when CAMPLOC_FUZZ is on; each runs as a ctest test with a fixed number of
+# executions from its seed corpus in tests/fuzz/corpus/<target>/.
+if(CAMPLOC_FUZZ)
+    if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+        message(FATAL_ERROR "CAMPLOC_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+    endif()
+    set(CAMPLOC_FUZZ_RUNS 100000 CACHE STRING "executions per fuzz target in ctest")
+    add_custom_target(camploc_fuzzers)
+    function(camploc_add_fuzzer name)
+        cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+        add_executable(fuzz_${name} ${ARG_SOURCES})
+        target_link_libraries(fuzz_${name} PRIVATE ${ARG_DEPS})
+        camploc_target_defaults(fuzz_${name})
+        add_dependencies(camploc_fuzzers fuzz_${name})
+        target_compile_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+        target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+        set(work ${CMAKE_CURRENT_BINARY_DIR}/fuzz-corpus/${name})
+        add_test(NAME fuzz.${name}
+            COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
+                    ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run-fuzzer.sh $<TARGET_FILE:fuzz_${name}>
+                    ${work} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${name} ${CAMPLOC_FUZZ_RUNS})
+        set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 900)
+    endfunction()
+
+    camploc_add_fuzzer(daemon_config SOURCES fuzz/daemon_config_fuzzer.cpp DEPS camploc::daemon)
+    camploc_add_fuzzer(site SOURCES fuzz/site_fuzzer.cpp DEPS camploc::localize)
+    camploc_add_fuzzer(recording_index SOURCES fuzz/recording_index_fuzzer.cpp DEPS camploc::hal)
+endif()
