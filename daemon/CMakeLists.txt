@@ -8,6 +8,7 @@ camploc_add_library(daemon
     PUBLIC_DEPS camploc::core camploc::localize camploc::hal)
 target_include_directories(camploc_daemon PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
+include(runtime.cmake)
 
 add_executable(camplocd src/camplocd_main.cpp)
 target_link_libraries(camplocd PRIVATE camploc::daemon CLI11::CLI11)

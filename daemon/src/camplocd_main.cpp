@@ -1,10 +1,10 @@
 // camplocd: the camploc localization daemon.
-#include <CLI/CLI.hpp>
-#include <fmt/format.h>
-
 #include <cstdlib>
 #include <exception>
 #include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
 
 #include <camploc/core/log.h>
 #include <camploc/core/yaml.h>
@@ -14,9 +14,10 @@
 
 int main(int argc, char** argv) {
     using namespace camploc;
-    CLI::App app{"camplocd: camera-only localization daemon for a polar rover.\n"
-                 "Reads its configuration, localizes the rover in the camp map from camera\n"
-                 "frames and publishes the pose on the CAN bus."};
+    CLI::App app{
+        "camplocd: camera-only localization daemon for a polar rover.\n"
+        "Reads its configuration, localizes the rover in the camp map from camera\n"
+        "frames and publishes the pose on the CAN bus."};
     std::string configPath = "/etc/camploc/camplocd.yaml";
     bool checkOnly = false;
     app.add_option("-c,--config", configPath, "configuration file")->capture_default_str();

@@ -1,9 +1,8 @@
-#include <camploc/daemon/config.h>
-
 #include <fmt/format.h>
 
 #include <camploc/core/files.h>
 #include <camploc/core/yaml.h>
+#include <camploc/daemon/config.h>
 
 namespace camploc::daemon {
 
