@@ -78,6 +78,8 @@ endforeach()
 
 # --- installation to FHS paths ---
 install(FILES config/camplocd.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/camploc)
+install(FILES systemd/camplocd.service DESTINATION lib/systemd/system)
+install(FILES systemd/camploc.sysusers DESTINATION lib/sysusers.d RENAME camploc.conf)
 
 message(STATUS "camploc ${PROJECT_VERSION} configuration summary")
 message(STATUS "  build type        ${CMAKE_BUILD_TYPE}")

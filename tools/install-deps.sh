@@ -16,6 +16,8 @@ packages=(
     libgtest-dev libgmock-dev libbenchmark-dev
     # reference tools the tests compare against
     geographiclib-tools can-utils v4l-utils
+    # systemd-analyze for the unit file checks
+    systemd
     # textures for the camp simulator (real photographs)
     opencv-doc
 )
