@@ -90,7 +90,7 @@ if [[ ! -f "$initrd" || "$here/guest-init.sh" -nt "$initrd" ]]; then
     ird=$(mktemp -d)
     mkdir -p "$ird"/{bin,dev,proc,sys,host,modules}
     cp "$(command -v busybox)" "$ird/bin/busybox"
-    for app in sh mount umount insmod mkdir chroot poweroff cat echo sleep; do
+    for app in sh mount umount insmod mkdir chroot poweroff cat echo sleep switch_root; do
         ln -s busybox "$ird/bin/$app"
     done
     for m in netfs fscache 9pnet 9p virtio_ring virtio 9pnet_virtio virtio_pci_modern_dev \
@@ -106,30 +106,59 @@ if [[ ! -f "$initrd" || "$here/guest-init.sh" -nt "$initrd" ]]; then
     rm -rf "$ird"
 fi
 
-# --- 3. the run folder, shared writable with the guest ---
+# --- 3. boot the guest: once chrooted for the plain scenarios, once under
+#        systemd for those whose first line is "# bench: systemd" ---
 run=$(mktemp -d "$cache/run.XXXXXX")
 trap 'rm -rf "$run"' EXIT
 mkdir -p "$run/results"
-{
-    echo "CAMPLOC_ROOT='$root'"
-    echo "CAMPLOC_BUILD='$build'"
-    echo "BENCH_MODDIR='$kdir'"
-    echo "BENCH_KVER='$kver'"
-    echo "BENCH_SCENARIOS='${scenarios[*]}'"
-} >"$run/env"
-cp "$here/guest-main.sh" "$run/guest-main.sh"
+plain=()
+sysd=()
+for s in "${scenarios[@]}"; do
+    if head -n 1 "$here/scenarios/$s.sh" | grep -q '^# bench: systemd'; then
+        sysd+=("$s")
+    else
+        plain+=("$s")
+    fi
+done
 
-log "kernel $kver; scenarios: ${scenarios[*]}"
+qemu_failed=0
+boot() {  # boot MODE SCENARIO...
+    local mode=$1
+    shift
+    {
+        echo "CAMPLOC_ROOT='$root'"
+        echo "CAMPLOC_BUILD='$build'"
+        echo "BENCH_MODDIR='$kdir'"
+        echo "BENCH_KVER='$kver'"
+        echo "BENCH_SCENARIOS='$*'"
+    } >"$run/env"
+    cp "$here/guest-main.sh" "$run/guest-main.sh"
+    local extra=""
+    if [[ $mode == systemd ]]; then
+        extra="systemd.unit=bench.target systemd.show_status=0 systemd.log_level=warning"
+    fi
+    log "booting kernel $kver ($mode): $*"
+    local t0 rc
+    t0=$(date +%s)
+    set +e
+    timeout "$timeout_s" qemu-system-x86_64 -machine q35 -m 1536 -smp 2 -nographic -no-reboot \
+        -kernel "$vmlinuz" -initrd "$initrd" \
+        -append "console=ttyS0 quiet panic=-1 loglevel=3 bench.mode=$mode $extra" \
+        -virtfs local,path=/,mount_tag=host,security_model=none,readonly=on,multidevs=remap \
+        -virtfs local,path="$run",mount_tag=bench,security_model=none,multidevs=remap \
+        </dev/null >"$run/console-$mode.log" 2>&1
+    rc=$?
+    set -e
+    cat "$run/guest-main.log" >>"$run/guest-main-$mode.log" 2>/dev/null || true
+    log "guest ($mode) ran $(($(date +%s) - t0))s, qemu exit $rc"
+    if ((rc == 124)); then
+        echo "bench: the $mode guest did not finish within ${timeout_s}s" >&2
+        qemu_failed=1
+    fi
+}
 start=$(date +%s)
-set +e
-timeout "$timeout_s" qemu-system-x86_64 -machine q35 -m 1536 -smp 2 -nographic -no-reboot \
-    -kernel "$vmlinuz" -initrd "$initrd" \
-    -append "console=ttyS0 quiet panic=-1 loglevel=3" \
-    -virtfs local,path=/,mount_tag=host,security_model=none,readonly=on,multidevs=remap \
-    -virtfs local,path="$run",mount_tag=bench,security_model=none,multidevs=remap \
-    </dev/null >"$run/console.log" 2>&1
-qrc=$?
-set -e
+if ((${#plain[@]})); then boot chroot "${plain[@]}"; fi
+if ((${#sysd[@]})); then boot systemd "${sysd[@]}"; fi
 elapsed=$(($(date +%s) - start))
 
 # --- 4. results ---
@@ -150,16 +179,16 @@ for s in "${scenarios[@]}"; do
         tail -n 40 "$run/results/$s.log" 2>/dev/null || echo "(no log)"
     fi
 done
-printf 'guest ran %ds (qemu exit %d)\n' "$elapsed" "$qrc"
-if ((qrc == 124)); then
-    echo "bench: the guest did not finish within ${timeout_s}s" >&2
+printf 'bench ran %ds in all\n' "$elapsed"
+if ((qemu_failed)); then
     failed=1
 fi
 if ((failed)); then
-    echo "---- guest-main log (last 20 lines) ----"
-    tail -n 20 "$run/guest-main.log" 2>/dev/null || echo "(none)"
-    echo "---- guest console (last 60 lines) ----"
-    tail -n 60 "$run/console.log"
+    for f in "$run"/guest-main-*.log "$run"/console-*.log; do
+        [[ -f $f ]] || continue
+        echo "---- $(basename "$f") (last 30 lines) ----"
+        tail -n 30 "$f"
+    done
     keep="$cache/last-failed-run"
     rm -rf "$keep" && cp -r "$run" "$keep"
     echo "bench: FAILED (logs kept in $keep)"
