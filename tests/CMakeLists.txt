@@ -15,6 +15,7 @@ camploc_add_test(daemon_config_test
 # Each area adds its tests from its own tests/<area>.cmake, included here.
 include(daemon_runtime.cmake)
 include(fuzz.cmake)
+include(route.cmake)
 
 # Command-line tools, tested through ctest with their expected output.
 if(CAMPLOC_BUILD_TOOLS)

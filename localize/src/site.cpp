@@ -1,15 +1,15 @@
-#include <camploc/localize/site.h>
-
-#include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
+#include <cmath>
 #include <deque>
 #include <set>
 #include <stdexcept>
 
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
 #include <camploc/core/files.h>
 #include <camploc/core/yaml.h>
+#include <camploc/localize/site.h>
 
 namespace camploc::localize {
 
@@ -17,13 +17,14 @@ bool Place::hasTag(std::string_view tag) const {
     return std::find(tags.begin(), tags.end(), tag) != tags.end();
 }
 
-SiteDescription::SiteDescription(std::string name, GeodeticOrigin origin,
-                                 std::vector<Place> places,
-                                 std::vector<std::pair<int, int>> edgesById)
+SiteDescription::SiteDescription(std::string name, GeodeticOrigin origin, std::vector<Place> places,
+                                 std::vector<std::pair<int, int>> edgesById,
+                                 std::vector<EdgeDetail> details)
     : name_(std::move(name)),
       origin_(origin),
       places_(std::move(places)),
-      edges_(std::move(edgesById)) {
+      edges_(std::move(edgesById)),
+      details_(std::move(details)) {
     auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
     if (name_.empty()) {
         bad("site name is empty");
@@ -68,10 +69,23 @@ SiteDescription::SiteDescription(std::string name, GeodeticOrigin origin,
                 bad(fmt::format("place '{}': grid names must be unique and non-empty", p.name));
             }
             if (!(g.spacingM > 0.0) || g.rows < 1 || g.cols < 1 || g.headings < 1) {
-                bad(fmt::format("place '{}', grid '{}': spacing, rows, cols and headings must be "
+                bad(
+                    fmt::format("place '{}', grid '{}': spacing, rows, cols and headings must be "
                                 "positive",
                                 p.name, g.name));
             }
+        }
+    }
+    if (details_.empty()) {
+        details_.resize(edges_.size());
+    }
+    if (details_.size() != edges_.size()) {
+        bad(fmt::format("{} edge details given for {} edges", details_.size(), edges_.size()));
+    }
+    for (std::size_t e = 0; e < edges_.size(); ++e) {
+        if (details_[e].costM && !(*details_[e].costM > 0.0 && std::isfinite(*details_[e].costM))) {
+            bad(fmt::format("edge [{}, {}]: cost must be a positive number", edges_[e].first,
+                            edges_[e].second));
         }
     }
     adjacency_.assign(places_.size(), {});
@@ -147,9 +161,12 @@ SurveyGrid readGrid(const YamlValue& v) {
     g.name = m.required("name").asNonEmptyString();
     g.originM = readPoint(m.required("origin_m"));
     g.spacingM = m.required("spacing_m").asDouble(0.01, 100.0);
-    if (auto r = m.optional("rows")) g.rows = static_cast<int>(r->asInt(1, 100));
-    if (auto c = m.optional("cols")) g.cols = static_cast<int>(c->asInt(1, 100));
-    if (auto h = m.optional("headings")) g.headings = static_cast<int>(h->asInt(1, 360));
+    if (auto r = m.optional("rows"))
+        g.rows = static_cast<int>(r->asInt(1, 100));
+    if (auto c = m.optional("cols"))
+        g.cols = static_cast<int>(c->asInt(1, 100));
+    if (auto h = m.optional("headings"))
+        g.headings = static_cast<int>(h->asInt(1, 360));
     m.finish();
     return g;
 }
@@ -200,19 +217,38 @@ SiteDescription parseSiteDescription(const std::string& yamlText, const std::str
         places.push_back(std::move(p));
     }
     std::vector<std::pair<int, int>> edges;
+    std::vector<EdgeDetail> details;
     if (auto ev = root.optional("edges")) {
         for (const YamlValue& e : ev->items()) {
-            const std::vector<YamlValue> ab = e.items();
+            EdgeDetail detail;
+            std::optional<YamlMap> em;
+            YamlValue pair = e;
+            if (e.isMap()) {
+                em.emplace(e.asMap());
+                pair = em->required("places");
+                if (auto c = em->optional("cost_m")) {
+                    detail.costM = c->asDouble(1e-6, 1e7);
+                }
+                if (auto w = em->optional("waypoints_m")) {
+                    for (const YamlValue& wv : w->items()) {
+                        detail.waypointsM.push_back(readPoint(wv));
+                    }
+                }
+                em->finish();
+            }
+            const std::vector<YamlValue> ab = pair.items();
             if (ab.size() != 2) {
-                e.fail("an edge [place id, place id]");
+                pair.fail("an edge [place id, place id]");
             }
             edges.emplace_back(static_cast<int>(ab[0].asInt(0, 250)),
                                static_cast<int>(ab[1].asInt(0, 250)));
+            details.push_back(std::move(detail));
         }
     }
     root.finish();
     try {
-        return SiteDescription(siteName, origin, std::move(places), std::move(edges));
+        return SiteDescription(siteName, origin, std::move(places), std::move(edges),
+                               std::move(details));
     } catch (const std::invalid_argument& e) {
         throw ConfigError(fmt::format("{}: {}", name, e.what()));
     }
@@ -278,8 +314,27 @@ std::string formatSiteDescription(const SiteDescription& site) {
     }
     out << YAML::EndSeq;
     out << YAML::Key << "edges" << YAML::Value << YAML::BeginSeq;
-    for (const auto& [a, b] : site.edges()) {
-        out << YAML::Flow << YAML::BeginSeq << a << b << YAML::EndSeq;
+    for (std::size_t e = 0; e < site.edges().size(); ++e) {
+        const auto& [a, b] = site.edges()[e];
+        const EdgeDetail& d = site.edgeDetails()[e];
+        if (!d.costM && d.waypointsM.empty()) {
+            out << YAML::Flow << YAML::BeginSeq << a << b << YAML::EndSeq;
+            continue;
+        }
+        out << YAML::Flow << YAML::BeginMap;
+        out << YAML::Key << "places" << YAML::Value << YAML::Flow << YAML::BeginSeq << a << b
+            << YAML::EndSeq;
+        if (d.costM) {
+            out << YAML::Key << "cost_m" << YAML::Value << *d.costM;
+        }
+        if (!d.waypointsM.empty()) {
+            out << YAML::Key << "waypoints_m" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+            for (const Eigen::Vector2d& w : d.waypointsM) {
+                point(w);
+            }
+            out << YAML::EndSeq;
+        }
+        out << YAML::EndMap;
     }
     out << YAML::EndSeq;
     out << YAML::EndMap;

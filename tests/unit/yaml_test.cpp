@@ -53,6 +53,14 @@ TEST(Yaml, NonScalarKeyIsAConfigError) {
     EXPECT_THAT(errorOf([&] { m.keys(); }), HasSubstr("expected a plain key"));
 }
 
+TEST(Yaml, AssigningAValueRebindsItAndLeavesTheDocumentAlone) {
+    YamlMap m = loadYamlString("a: 1\nb: 2\n", "t.yaml");
+    YamlValue v = m.required("a");
+    v = m.required("b");
+    EXPECT_EQ(v.asInt(0, 9), 2);
+    EXPECT_EQ(m.required("a").asInt(0, 9), 1) << "assignment must not overwrite key a";
+}
+
 TEST(Yaml, MissingRequiredKeyIsNamed) {
     YamlMap m = loadYamlString("a: 1\n", "t.yaml");
     EXPECT_THAT(errorOf([&] { m.required("map"); }), HasSubstr("required key 'map' is missing"));

@@ -9,8 +9,6 @@
 // These throw ConfigError: they are for start-up, not the real-time path.
 #pragma once
 
-#include <yaml-cpp/yaml.h>
-
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -21,6 +19,8 @@
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include <yaml-cpp/yaml.h>
 
 namespace camploc {
 
@@ -34,6 +34,15 @@ class YamlMap;
 class YamlValue {
 public:
     YamlValue(YAML::Node node, std::shared_ptr<const std::string> file, std::string path);
+    YamlValue(const YamlValue&) = default;
+    /// Rebinds to the other value. (YAML::Node's own operator= would instead
+    /// overwrite the node it refers to, i.e. edit the document.)
+    YamlValue& operator=(const YamlValue& other) {
+        node_.reset(other.node_);
+        file_ = other.file_;
+        path_ = other.path_;
+        return *this;
+    }
 
     const std::string& path() const { return path_; }
     const std::string& file() const { return *file_; }

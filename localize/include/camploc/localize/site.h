@@ -19,15 +19,17 @@
 //            rows: 4, cols: 5, headings: 8}
 //   edges:
 //     - [1, 2]
+//     - {places: [2, 3], cost_m: 40, waypoints_m: [[5, 0], [9, 2]]}   # optional detail
 #pragma once
 
-#include <Eigen/Core>
 #include <cstddef>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include <Eigen/Core>
 
 namespace camploc::localize {
 
@@ -71,6 +73,13 @@ struct Place {
     bool hasTag(std::string_view tag) const;
 };
 
+/// Optional guidance detail of an edge: its traversal cost and the waypoints
+/// (site frame) a route follows between the two places' centroids.
+struct EdgeDetail {
+    std::optional<double> costM;              ///< traversal cost in metres-equivalent, > 0
+    std::vector<Eigen::Vector2d> waypointsM;  ///< in order from the first place to the second
+};
+
 /// An immutable, validated site description. Places are addressed by index
 /// (their position in places()) inside the localizer and by id outside it.
 class SiteDescription {
@@ -79,8 +88,10 @@ public:
     /// between distinct existing places without duplicates, origin in range,
     /// grids with positive sizes. Throws std::invalid_argument naming the
     /// offending place or edge.
+    /// `details`, when given, has one entry per edge (same order).
     SiteDescription(std::string name, GeodeticOrigin origin, std::vector<Place> places,
-                    std::vector<std::pair<int, int>> edgesById);
+                    std::vector<std::pair<int, int>> edgesById,
+                    std::vector<EdgeDetail> details = {});
 
     const std::string& name() const { return name_; }
     const GeodeticOrigin& origin() const { return origin_; }
@@ -88,6 +99,8 @@ public:
     std::size_t placeCount() const { return places_.size(); }
     /// Edges as pairs of place ids, as given.
     const std::vector<std::pair<int, int>>& edges() const { return edges_; }
+    /// One entry per edge, parallel to edges().
+    const std::vector<EdgeDetail>& edgeDetails() const { return details_; }
 
     std::optional<std::size_t> indexOfId(int id) const;
     std::optional<std::size_t> indexOfName(std::string_view name) const;
@@ -104,6 +117,7 @@ private:
     GeodeticOrigin origin_;
     std::vector<Place> places_;
     std::vector<std::pair<int, int>> edges_;
+    std::vector<EdgeDetail> details_;
     std::vector<std::vector<std::size_t>> adjacency_;
 };
 
