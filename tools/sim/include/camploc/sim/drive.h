@@ -1,0 +1,66 @@
+// Simulated drives: a route through the camp's places (like Table 4.4 of the
+// dissertation) sampled at a frame rate into a trajectory, rendered and
+// written as a recording (hal::RecordingWriter) with the ground-truth pose,
+// place and conditions of every frame.
+//
+// The rover turns on the spot towards the next place at turnRateDegPerS,
+// drives there in a straight line at speedMps, and waits dwellS. A stop
+// written "*name" is a kidnapping: the rover is teleported there. Frames in
+// whiteout windows get the whiteout conditions.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <camploc/core/result.h>
+#include <camploc/core/time.h>
+#include <camploc/sim/conditions.h>
+#include <camploc/sim/renderer.h>
+#include <camploc/sim/survey.h>
+
+namespace camploc::sim {
+
+struct DriveOptions {
+    std::vector<std::string> route;  ///< place names, '*' prefix = teleport there
+    double rateHz = 10.0;
+    double speedMps = 1.5;
+    double turnRateDegPerS = 30.0;
+    double dwellS = 1.0;
+    double exposureS = 1.0 / 60.0;  ///< turning smears the image by yaw rate x exposure
+    std::vector<std::pair<double, double>> whiteoutS;  ///< [start, end) windows, seconds
+    Conditions conditions;                             ///< the weather of the whole drive
+    Conditions whiteout = [] {
+        Conditions c;
+        c.fogPerM = 0.15;
+        c.streaks = 120;
+        c.contrast = 0.2;
+        return c;
+    }();
+    std::uint64_t seed = 1;
+    MonotonicNs startNs = 1'000'000'000;
+    std::string imageCodec = "png";
+};
+
+struct DriveFrame {
+    MonotonicNs captureNs = 0;
+    SitePose pose;
+    int placeId = -1;
+    Conditions conditions;
+    bool teleported = false;  ///< first frame after a kidnapping
+};
+
+/// Samples the route. Errors name an unknown place or a bad option.
+/// `camera` sets how much turning smears the image.
+Result<std::vector<DriveFrame>> planDrive(const Scene& scene, const CameraModel& camera,
+                                          const DriveOptions& options);
+
+/// Renders the frames and writes the recording into `folder` (which must
+/// not exist or be empty).
+Status writeDrive(const Renderer& renderer, const std::vector<DriveFrame>& frames,
+                  const DriveOptions& options, const std::filesystem::path& folder,
+                  const ProgressFn& progress = {});
+
+}  // namespace camploc::sim

@@ -1,0 +1,247 @@
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <mutex>
+#include <random>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include <camploc/core/files.h>
+#include <camploc/localize/site.h>
+#include <camploc/sim/survey.h>
+#include <camploc/sim/textures.h>
+
+namespace camploc::sim {
+
+namespace {
+
+double unit(std::mt19937_64& rng) {
+    return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+double quantize(double v, double step) {
+    return std::round(v / step) * step;
+}
+
+}  // namespace
+
+std::vector<SurveyTask> planSurvey(const Scene& scene, const SurveyOptions& options) {
+    if (options.imageExtension != "png" && options.imageExtension != "jpg") {
+        throw std::invalid_argument("image format must be png or jpg, not '" +
+                                    options.imageExtension + "'");
+    }
+    std::set<std::string> wanted(options.places.begin(), options.places.end());
+    for (const std::string& name : wanted) {
+        if (scene.placeByName(name) == nullptr) {
+            throw std::runtime_error(
+                fmt::format("scene '{}' has no place named '{}'", scene.name, name));
+        }
+    }
+    std::vector<SurveyTask> tasks;
+    for (std::size_t pi = 0; pi < scene.places.size(); ++pi) {
+        const ScenePlace& sp = scene.places[pi];
+        const localize::Place& place = sp.place;
+        if (!wanted.empty() && wanted.count(place.name) == 0) {
+            continue;
+        }
+        const ConditionMix& mix = sp.indoor ? options.indoorMix : options.outdoorMix;
+        // Each place has its own stream, so surveying a subset of places
+        // gives the same images for those places.
+        std::mt19937_64 rng(deriveSeed(options.seed, 1000 + static_cast<std::uint64_t>(place.id)));
+        if (options.placeImages) {
+            double minX = 1e300, minY = 1e300, maxX = -1e300, maxY = -1e300;
+            for (const Eigen::Vector2d& c : place.extentM) {
+                minX = std::min(minX, c.x());
+                minY = std::min(minY, c.y());
+                maxX = std::max(maxX, c.x());
+                maxY = std::max(maxY, c.y());
+            }
+            for (int i = 0; i < options.imagesPerPlace; ++i) {
+                Eigen::Vector2d p;
+                int tries = 0;
+                do {
+                    if (++tries > 5000) {
+                        throw std::runtime_error(fmt::format(
+                            "place '{}': no free camera position inside its extent (clear of "
+                            "structures by {} m)",
+                            place.name, options.clearanceM));
+                    }
+                    p = {minX + (maxX - minX) * unit(rng), minY + (maxY - minY) * unit(rng)};
+                } while (!polygonContains(place.extentM, p) || scene.placeIdAt(p) != place.id ||
+                         scene.blocked(p, options.clearanceM));
+                const double yawDeg = quantize(-180.0 + 360.0 * unit(rng), 0.01);
+                SurveyTask t;
+                t.image.image =
+                    fmt::format("images/{}/{:05d}.{}", place.name, i, options.imageExtension);
+                t.image.placeId = place.id;
+                SitePose pose;
+                pose.xEastM = quantize(p.x(), 0.001);
+                pose.yNorthM = quantize(p.y(), 0.001);
+                pose.yawRad = wrapAngleRad(degToRad(yawDeg));
+                t.image.pose = pose;
+                t.conditions = randomConditions(mix, rng);
+                t.image.conditions = formatConditions(t.conditions);
+                t.seed = rng();
+                tasks.push_back(std::move(t));
+            }
+        }
+        if (options.gridImages) {
+            for (const localize::SurveyGrid& g : place.grids) {
+                std::mt19937_64 grng(deriveSeed(options.seed, stableHash(g.name)));
+                for (int cell = 0; cell < g.cellCount(); ++cell) {
+                    for (int bin = 0; bin < g.headings; ++bin) {
+                        for (int k = 0; k < options.imagesPerGridCellHeading; ++k) {
+                            const Eigen::Vector2d c = g.cellCentreM(cell);
+                            const double jx = (2 * unit(grng) - 1) * options.gridJitterM;
+                            const double jy = (2 * unit(grng) - 1) * options.gridJitterM;
+                            const double jyaw = (2 * unit(grng) - 1) * options.gridJitterYawDeg;
+                            SurveyTask t;
+                            t.image.image = fmt::format("images/{}/c{:02d}_h{}_{:02d}.{}", g.name,
+                                                        cell, bin, k, options.imageExtension);
+                            t.image.placeId = place.id;
+                            SitePose pose;
+                            pose.xEastM = quantize(c.x() + jx, 0.0001);
+                            pose.yNorthM = quantize(c.y() + jy, 0.0001);
+                            pose.yawRad =
+                                wrapAngleRad(degToRad(quantize(g.headingYawDeg(bin) + jyaw, 0.01)));
+                            t.image.pose = pose;
+                            t.image.gridLabel = localize::SurveyGridLabel{g.name, cell, bin};
+                            t.conditions = randomConditions(mix, grng);
+                            t.image.conditions = formatConditions(t.conditions);
+                            t.seed = grng();
+                            tasks.push_back(std::move(t));
+                        }
+                    }
+                }
+            }
+        }
+    }
+    return tasks;
+}
+
+std::string formatCameraYaml(const CameraModel& c) {
+    return fmt::format(
+        "# Simulated pinhole camera (no distortion); pixel centres at integer coordinates.\n"
+        "camera:\n"
+        "  model: pinhole\n"
+        "  width_px: {}\n"
+        "  height_px: {}\n"
+        "  fx_px: {:.6f}\n"
+        "  fy_px: {:.6f}\n"
+        "  cx_px: {:.6f}\n"
+        "  cy_px: {:.6f}\n"
+        "  height_m: {:.4f}\n"
+        "  pitch_deg: {:.4f}\n",
+        c.widthPx, c.heightPx, c.fxPx, c.fyPx, c.cxPx, c.cyPx, c.heightM, radToDeg(c.pitchRad));
+}
+
+void writeImageFile(const cv::Mat& image, const std::filesystem::path& path) {
+    const std::string ext = path.extension().string();
+    std::vector<int> params;
+    if (ext == ".png") {
+        params = {cv::IMWRITE_PNG_COMPRESSION, 1};
+    } else if (ext == ".jpg") {
+        params = {cv::IMWRITE_JPEG_QUALITY, 92};
+    } else {
+        throw std::runtime_error("cannot write '" + path.string() + "': use .png or .jpg");
+    }
+    std::vector<uchar> bytes;
+    if (!cv::imencode(ext, image, bytes, params)) {
+        throw std::runtime_error("cannot encode image '" + path.string() + "'");
+    }
+    const Status st = writeFileAtomically(
+        path, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()));
+    if (!st.ok()) {
+        throw std::runtime_error(st.error().message);
+    }
+}
+
+SurveySummary writeSurvey(const Renderer& renderer, const SurveyOptions& options,
+                          const std::filesystem::path& folder, const ProgressFn& progress) {
+    const Scene& scene = renderer.scene();
+    const std::vector<SurveyTask> tasks = planSurvey(scene, options);
+    std::set<std::filesystem::path> dirs;
+    for (const SurveyTask& t : tasks) {
+        dirs.insert((folder / t.image.image).parent_path());
+    }
+    for (const std::filesystem::path& d : dirs) {
+        std::filesystem::create_directories(d);
+    }
+    std::atomic<std::size_t> next{0};
+    std::atomic<std::size_t> done{0};
+    std::mutex errorMutex;
+    std::exception_ptr error;
+    auto worker = [&] {
+        for (;;) {
+            const std::size_t i = next.fetch_add(1);
+            if (i >= tasks.size()) {
+                return;
+            }
+            try {
+                const SurveyTask& t = tasks[i];
+                const cv::Mat img = renderer.render(*t.image.pose, t.conditions, t.seed);
+                writeImageFile(img, folder / t.image.image);
+            } catch (...) {
+                std::lock_guard<std::mutex> lock(errorMutex);
+                if (!error) {
+                    error = std::current_exception();
+                }
+                next.store(tasks.size());
+                return;
+            }
+            done.fetch_add(1);
+        }
+    };
+    const int jobs = std::max(1, options.jobs);
+    std::vector<std::thread> threads;
+    for (int j = 0; j < jobs; ++j) {
+        threads.emplace_back(worker);
+    }
+    std::size_t reported = 0;
+    while (done.load() < tasks.size()) {
+        {
+            std::lock_guard<std::mutex> lock(errorMutex);
+            if (error) {
+                break;
+            }
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+        if (progress && done.load() != reported) {
+            reported = done.load();
+            progress(reported, tasks.size());
+        }
+    }
+    for (std::thread& t : threads) {
+        t.join();
+    }
+    if (error) {
+        std::rethrow_exception(error);
+    }
+    if (progress && reported != tasks.size()) {
+        progress(tasks.size(), tasks.size());
+    }
+    SurveySummary summary;
+    std::vector<localize::SurveyImage> rows;
+    rows.reserve(tasks.size());
+    for (const SurveyTask& t : tasks) {
+        rows.push_back(t.image);
+        (t.image.gridLabel ? summary.gridImages : summary.placeImages) += 1;
+    }
+    summary.manifest = folder / "manifest.csv";
+    summary.site = folder / "site.yaml";
+    summary.camera = folder / "camera.yaml";
+    localize::saveSurveyManifest(rows, summary.manifest);
+    localize::saveSiteDescription(scene.siteDescription(), summary.site);
+    const Status st = writeFileAtomically(summary.camera, formatCameraYaml(renderer.camera()));
+    if (!st.ok()) {
+        throw std::runtime_error(st.error().message);
+    }
+    return summary;
+}
+
+}  // namespace camploc::sim
