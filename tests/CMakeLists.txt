@@ -16,6 +16,7 @@ camploc_add_test(daemon_config_test
 include(daemon_runtime.cmake)
 include(fuzz.cmake)
 include(route.cmake)
+include(sim.cmake)
 
 # Command-line tools, tested through ctest with their expected output.
 if(CAMPLOC_BUILD_TOOLS)
