@@ -6,6 +6,7 @@ configure_file(include/camploc/daemon/version.h.in
 camploc_add_library(daemon
     SOURCES src/config.cpp
     PUBLIC_DEPS camploc::core camploc::localize camploc::hal)
+include(can_protocol.cmake)
 target_include_directories(camploc_daemon PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 
