@@ -183,7 +183,9 @@ int KernelCanSocket::reopen() {
 
 std::size_t encodeKernelFrame(const CanFrame& frame, std::span<std::byte> out) {
     canid_t id = frame.id & (frame.extended ? CAN_EFF_MASK : CAN_SFF_MASK);
-    if (frame.extended) {
+    if (frame.error) {
+        id = CAN_ERR_FLAG | (frame.id & CAN_ERR_MASK);
+    } else if (frame.extended) {
         id |= CAN_EFF_FLAG;
     }
     if (frame.remote) {
