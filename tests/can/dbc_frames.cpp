@@ -1,0 +1,137 @@
+// Writes the codec's output for every message of the protocol, with the
+// codec's own decoded value of every signal, as JSON for the independent DBC
+// check (tests/can/dbc-check/check.js decodes the same bytes with candied
+// and config/camploc.dbc and compares signal by signal).
+//
+//   can_dbc_frames OUT.json
+//
+// JSON is hand-formatted here: the content is numbers and names from the
+// codec's own tables, nothing that needs escaping, so a JSON library would
+// add a dependency for no gain.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include <camploc/daemon/can_protocol.h>
+
+namespace {
+
+using namespace camploc;
+using namespace camploc::daemon::can;
+
+std::string frameJson(const std::string& caseName, const hal::CanFrame& frame) {
+    const Result<DecodedMessage> m = decodeAny(frame);
+    if (!m) {
+        throw std::runtime_error(caseName +
+                                 ": codec cannot decode its own frame: " + m.error().message);
+    }
+    if (!m->crcValid) {
+        throw std::runtime_error(caseName + ": codec wrote a bad CRC");
+    }
+    std::string data;
+    for (std::size_t i = 0; i < frame.length; ++i) {
+        data += fmt::format("{}{}", i ? "," : "", frame.data[i]);
+    }
+    std::string signals;
+    for (const DecodedSignal& s : m->signals) {
+        // Signed signals: the raw integer is the two's-complement value, as
+        // DBC decoders report it.
+        std::int64_t raw = static_cast<std::int64_t>(s.raw);
+        if (s.spec->isSigned && (s.raw >> (s.spec->length - 1)) != 0) {
+            raw -= std::int64_t{1} << s.spec->length;
+        }
+        signals += fmt::format("{}\n      \"{}\": {{\"raw\": {}, \"value\": {}}}",
+                               signals.empty() ? "" : ",", s.spec->name, raw,
+                               s.value ? fmt::format("{:.17g}", *s.value) : "null");
+    }
+    return fmt::format(
+        "    {{\"case\": \"{}\", \"message\": \"{}\", \"id\": {}, \"data\": [{}], \"signals\": "
+        "{{{}\n    }}}}",
+        caseName, m->spec->name, frame.id, data, signals);
+}
+
+template <typename M>
+void add(std::vector<std::string>& out, const std::string& name, const M& message,
+         const ProtocolConfig& config) {
+    const Result<hal::CanFrame> f = encode(message, config);
+    if (!f) {
+        throw std::runtime_error(name + ": " + f.error().message);
+    }
+    out.push_back(frameJson(name, *f));
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    if (argc != 2 || std::string(argv[1]) == "--help") {
+        std::fprintf(stderr, "usage: can_dbc_frames OUT.json\n");
+        return argc == 2 ? 0 : 2;
+    }
+    try {
+        const ProtocolConfig c;
+        std::vector<std::string> frames;
+        add(frames, "position NorthGRIP", PositionRapid{75.1, -42.32}, c);
+        add(frames, "position extremes", PositionRapid{-90.0, 179.9999999}, c);
+        add(frames, "position NA", PositionRapid{}, c);
+        add(frames, "heading true", VesselHeading{200, 1.2345, {}, {}, HeadingReference::kTrue}, c);
+        add(frames, "heading all fields",
+            VesselHeading{0, 6.2831, -0.1234, 3.1, HeadingReference::kMagnetic}, c);
+        add(frames, "heading NA", VesselHeading{}, c);
+        add(frames, "vehicle position WAIS", VehiclePosition{-79.47, -112.09}, c);
+        add(frames, "vehicle position NA", VehiclePosition{}, c);
+        add(frames, "site position", SitePosition{3, 1234.567, -7999.999}, c);
+        add(frames, "site position max", SitePosition{15, 8449.535, 0.0}, c);
+        add(frames, "site position NA", SitePosition{0, {}, {}}, c);
+        add(frames, "site heading", SiteHeading{7, std::numbers::pi / 3, 0.042, 0.0123}, c);
+        add(frames, "site heading NA", SiteHeading{8, {}, {}, {}}, c);
+        for (int mode = 0; mode <= 5; ++mode) {
+            LocalizationStatus s;
+            s.counter = static_cast<std::uint8_t>(mode);
+            s.mode = static_cast<LocalizationMode>(mode);
+            s.placeId = 10 * mode;
+            s.confidence = 0.2 * mode;
+            s.nearRestricted = mode == 3;
+            s.estimateAgeS = 0.031 * (mode + 1);
+            s.inlierCount = 37 * mode;
+            add(frames, fmt::format("status mode {}", mode), s, c);
+        }
+        add(frames, "status NA", LocalizationStatus{}, c);
+        add(frames, "heartbeat",
+            Heartbeat{2, DaemonState::kRunning, 93784, CameraState::kOk, 10.0, 1,
+                      hal::CanBusState::kErrorWarning},
+            c);
+        add(frames, "heartbeat NA", Heartbeat{}, c);
+        add(frames, "diagnostics", CanDiagnostics{5, 17, 3, 1234, 1, 2}, c);
+        add(frames, "diagnostics NA", CanDiagnostics{}, c);
+        add(frames, "ack accepted", CommandAck{1, AckResult::kAccepted, 2, 9, 42, 0}, c);
+        add(frames, "ack rejected", CommandAck{2, AckResult::kBadCrc, {}, {}, {}, 3}, c);
+        for (std::uint8_t code = 1; code <= 5; ++code) {
+            add(frames, fmt::format("command {}", code),
+                Command{static_cast<std::uint8_t>(code + 10), code,
+                        code == 2 || code == 5 ? std::optional<std::uint16_t>(code * 11)
+                                               : std::nullopt},
+                c);
+        }
+        std::string json = "{\n  \"frames\": [\n";
+        for (std::size_t i = 0; i < frames.size(); ++i) {
+            json += frames[i] + (i + 1 < frames.size() ? ",\n" : "\n");
+        }
+        json += "  ]\n}\n";
+        std::ofstream out(argv[1]);
+        out << json;
+        if (!out) {
+            std::fprintf(stderr, "can_dbc_frames: cannot write %s\n", argv[1]);
+            return 1;
+        }
+        std::printf("can_dbc_frames: wrote %zu frames to %s\n", frames.size(), argv[1]);
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "can_dbc_frames: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}
