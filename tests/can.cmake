@@ -41,3 +41,48 @@ if(CAMPLOC_NPM AND CAMPLOC_NODE)
 else()
     message(STATUS "npm/node not found: the DBC check against candied is not registered")
 endif()
+
+# camploc can decode / send, through ctest with their expected output.
+if(CAMPLOC_BUILD_TOOLS)
+    set(_can_cli ${CMAKE_CURRENT_BINARY_DIR}/can-cli)
+    file(MAKE_DIRECTORY ${_can_cli})
+    add_test(NAME cli.can_sample_log
+        COMMAND can_dbc_frames ${_can_cli}/frames.json ${_can_cli}/sample.log)
+    set_tests_properties(cli.can_sample_log PROPERTIES FIXTURES_SETUP can_cli_log LABELS cli)
+    add_test(NAME cli.can_decode_sample COMMAND camploc can decode ${_can_cli}/sample.log)
+    set_tests_properties(cli.can_decode_sample PROPERTIES FIXTURES_REQUIRED can_cli_log
+        LABELS cli PASS_REGULAR_EXPRESSION
+        "can0 0CFF5080 SitePosition from 0x80 crc ok: Counter=3 XEast=1234.567 m YNorth=-7999.999 m")
+    add_test(NAME cli.can_decode_modes COMMAND camploc can decode ${_can_cli}/sample.log)
+    set_tests_properties(cli.can_decode_modes PROPERTIES FIXTURES_REQUIRED can_cli_log
+        LABELS cli PASS_REGULAR_EXPRESSION "Mode=3\\(topological-only\\)")
+    add_test(NAME cli.can_decode_json COMMAND camploc can decode --json ${_can_cli}/sample.log)
+    set_tests_properties(cli.can_decode_json PROPERTIES FIXTURES_REQUIRED can_cli_log
+        LABELS cli PASS_REGULAR_EXPRESSION
+        "\"message\": \"PositionRapid\", \"crc_ok\": true, \"signals\": {\"Latitude\": null, \"Longitude\": null}")
+    add_test(NAME cli.can_decode_missing_file COMMAND camploc can decode ${_can_cli}/nonexistent.log)
+    set_tests_properties(cli.can_decode_missing_file PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "nonexistent.log")
+    add_test(NAME cli.can_decode_missing_file_fails
+        COMMAND camploc can decode ${_can_cli}/nonexistent.log)
+    set_tests_properties(cli.can_decode_missing_file_fails PROPERTIES LABELS cli WILL_FAIL TRUE)
+    add_test(NAME cli.can_send_log_setup COMMAND ${CMAKE_COMMAND} -E rm -f ${_can_cli}/commands.log)
+    set_tests_properties(cli.can_send_log_setup PROPERTIES FIXTURES_SETUP can_cli_cmds LABELS cli)
+    add_test(NAME cli.can_send_pause COMMAND camploc can send pause --log ${_can_cli}/commands.log)
+    set_tests_properties(cli.can_send_pause PROPERTIES FIXTURES_REQUIRED can_cli_cmds
+        FIXTURES_SETUP can_cli_cmd1 LABELS cli
+        PASS_REGULAR_EXPRESSION "appended pause \\(counter 0\\) to .*: 0CEF8027#F003FFFFFFFFFF")
+    add_test(NAME cli.can_send_prior_continues_counter
+        COMMAND camploc can send set-prior-place 12 --log ${_can_cli}/commands.log)
+    set_tests_properties(cli.can_send_prior_continues_counter PROPERTIES
+        FIXTURES_REQUIRED can_cli_cmd1 LABELS cli
+        PASS_REGULAR_EXPRESSION "appended set-prior-place \\(counter 1\\)")
+    add_test(NAME cli.can_send_needs_argument
+        COMMAND camploc can send set-prior-place --log ${_can_cli}/unused.log)
+    set_tests_properties(cli.can_send_needs_argument PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "set-prior-place needs an argument")
+    add_test(NAME cli.can_send_unknown_command
+        COMMAND camploc can send explode --log ${_can_cli}/unused.log)
+    set_tests_properties(cli.can_send_unknown_command PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "unknown command 'explode'")
+endif()

@@ -295,6 +295,7 @@ Result<std::optional<CanFrame>> CandumpLogBus::receive() {
                         fmt::format("{}:{}: CAN FD frame but CAN FD is not enabled",
                                     options_.inputPath.string(), lineNumber_));
         }
+        lastInterface_ = record->interface;
         if (record->frame.error) {
             tracker_.applyErrorFrame(record->frame);
         } else {

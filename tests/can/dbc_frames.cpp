@@ -3,7 +3,10 @@
 // check (tests/can/dbc-check/check.js decodes the same bytes with candied
 // and config/camploc.dbc and compares signal by signal).
 //
-//   can_dbc_frames OUT.json
+//   can_dbc_frames OUT.json [OUT.log]
+//
+// With OUT.log it also writes the same frames as a candump log (10 ms apart)
+// for the `camploc can decode` CLI tests.
 //
 // JSON is hand-formatted here: the content is numbers and names from the
 // codec's own tables, nothing that needs escaping, so a JSON library would
@@ -18,6 +21,7 @@
 #include <fmt/format.h>
 
 #include <camploc/daemon/can_protocol.h>
+#include <camploc/hal/candump.h>
 
 namespace {
 
@@ -55,26 +59,31 @@ std::string frameJson(const std::string& caseName, const hal::CanFrame& frame) {
         caseName, m->spec->name, frame.id, data, signals);
 }
 
+struct Collected {
+    std::vector<std::string> json;
+    std::vector<hal::CanFrame> frames;
+};
+
 template <typename M>
-void add(std::vector<std::string>& out, const std::string& name, const M& message,
-         const ProtocolConfig& config) {
+void add(Collected& out, const std::string& name, const M& message, const ProtocolConfig& config) {
     const Result<hal::CanFrame> f = encode(message, config);
     if (!f) {
         throw std::runtime_error(name + ": " + f.error().message);
     }
-    out.push_back(frameJson(name, *f));
+    out.json.push_back(frameJson(name, *f));
+    out.frames.push_back(*f);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-    if (argc != 2 || std::string(argv[1]) == "--help") {
-        std::fprintf(stderr, "usage: can_dbc_frames OUT.json\n");
+    if (argc < 2 || argc > 3 || std::string(argv[1]) == "--help") {
+        std::fprintf(stderr, "usage: can_dbc_frames OUT.json [OUT.log]\n");
         return argc == 2 ? 0 : 2;
     }
     try {
         const ProtocolConfig c;
-        std::vector<std::string> frames;
+        Collected frames;
         add(frames, "position NorthGRIP", PositionRapid{75.1, -42.32}, c);
         add(frames, "position extremes", PositionRapid{-90.0, 179.9999999}, c);
         add(frames, "position NA", PositionRapid{}, c);
@@ -118,8 +127,8 @@ int main(int argc, char** argv) {
                 c);
         }
         std::string json = "{\n  \"frames\": [\n";
-        for (std::size_t i = 0; i < frames.size(); ++i) {
-            json += frames[i] + (i + 1 < frames.size() ? ",\n" : "\n");
+        for (std::size_t i = 0; i < frames.json.size(); ++i) {
+            json += frames.json[i] + (i + 1 < frames.json.size() ? ",\n" : "\n");
         }
         json += "  ]\n}\n";
         std::ofstream out(argv[1]);
@@ -128,7 +137,20 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "can_dbc_frames: cannot write %s\n", argv[1]);
             return 1;
         }
-        std::printf("can_dbc_frames: wrote %zu frames to %s\n", frames.size(), argv[1]);
+        std::printf("can_dbc_frames: wrote %zu frames to %s\n", frames.json.size(), argv[1]);
+        if (argc == 3) {
+            std::ofstream log(argv[2]);
+            MonotonicNs t = 1'000 * kNsPerSecond;
+            for (const hal::CanFrame& f : frames.frames) {
+                log << hal::formatCandumpLine(f, "can0", t) << "\n";
+                t += 10 * kNsPerMillisecond;
+            }
+            if (!log) {
+                std::fprintf(stderr, "can_dbc_frames: cannot write %s\n", argv[2]);
+                return 1;
+            }
+            std::printf("can_dbc_frames: wrote the candump log %s\n", argv[2]);
+        }
     } catch (const std::exception& e) {
         std::fprintf(stderr, "can_dbc_frames: %s\n", e.what());
         return 1;

@@ -93,6 +93,8 @@ public:
     /// the following call goes on with the next line.
     Result<std::optional<CanFrame>> receive() override;
     CanBusStatus status() const override { return tracker_.status(); }
+    /// The interface named on the line of the last frame received.
+    const std::string& lastInterface() const { return lastInterface_; }
 
 private:
     CandumpLogBus(CandumpLogOptions options, const Clock& clock, CanIoFd out, CanIoFd in);
@@ -103,6 +105,7 @@ private:
     CanIoFd in_;
     std::string pending_;  ///< input read but not yet split into lines
     std::uint64_t lineNumber_ = 0;
+    std::string lastInterface_;
     CanStatusTracker tracker_;
 };
 
