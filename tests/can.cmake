@@ -39,7 +39,7 @@ if(CAMPLOC_NPM AND CAMPLOC_NODE)
         ENVIRONMENT "NODE_PATH=${_dbc_dir}/node_modules"
         PASS_REGULAR_EXPRESSION "signals decoded by candied equal")
 else()
-    message(STATUS "npm/node not found: the DBC check against candied is not registered")
+    message(WARNING "npm/node not found: the DBC check against candied is not registered (tools/install-deps.sh installs them)")
 endif()
 
 # camploc can decode / send, through ctest with their expected output.
@@ -85,4 +85,9 @@ if(CAMPLOC_BUILD_TOOLS)
         COMMAND camploc can send explode --log ${_can_cli}/unused.log)
     set_tests_properties(cli.can_send_unknown_command PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "unknown command 'explode'")
+endif()
+if(CAMPLOC_BUILD_TOOLS)
+    add_test(NAME cli.can_bus_load COMMAND camploc can bus-load)
+    set_tests_properties(cli.can_bus_load PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
+        "250 kbit/s: 53 frames/s, 6943 bit/s = 2.78 % nominal, 8480 bit/s = 3.39 % worst case")
 endif()

@@ -18,7 +18,12 @@ packages=(
     geographiclib-tools can-utils v4l-utils
     # textures for the camp simulator (real photographs)
     opencv-doc
+    # the CAN DBC check decodes with the npm package candied (tests/can.cmake)
+    nodejs
 )
+# Debian's nodejs comes without npm (package npm); nodesource's nodejs bundles
+# npm and conflicts with that package, so ask for it only when it is missing.
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do

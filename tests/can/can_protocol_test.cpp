@@ -242,6 +242,19 @@ TEST(Codec, DecodeAnyNamesEverySignal) {
     EXPECT_EQ(decodeAny(other).error().code, ErrorCode::kNotFound) << "not a camploc PGN";
 }
 
+TEST(BusLoad, FrameBitsAndDefaultLoad) {
+    const FrameBits ext = classicFrameBits(true, 8);
+    EXPECT_EQ(ext.nominal, 131) << "extended 8-byte frame without stuffing";
+    EXPECT_EQ(ext.worstCase, 160) << "with the worst case of 29 stuff bits";
+    const FrameBits std8 = classicFrameBits(false, 8);
+    EXPECT_EQ(std8.nominal, 111);
+    EXPECT_EQ(std8.worstCase, 135) << "the textbook worst case of a standard 8-byte frame";
+    const BusLoad at250 = defaultBusLoad(250'000);
+    EXPECT_DOUBLE_EQ(at250.framesPerSecond, 53.0) << "5 messages at 10 Hz, 3 at 1 Hz";
+    EXPECT_NEAR(at250.worstCaseShare, 53.0 * 160 / 250'000, 1e-12);
+    EXPECT_NEAR(defaultBusLoad(500'000).nominalShare, 53.0 * 131 / 500'000, 1e-12);
+}
+
 class Commands : public ::testing::Test {
 protected:
     void SetUp() override {

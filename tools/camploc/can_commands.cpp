@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -363,6 +364,25 @@ void addAddressOptions(CLI::App* cmd, CanToolOptions& o) {
 
 }  // namespace
 
+void runBusLoad(const std::vector<double>& bitRates) {
+    const can::FrameBits bits = can::classicFrameBits(true, 8);
+    fmt::print("message              PGN     rate Hz\n");
+    for (const can::MessageSpec& m : can::allMessages()) {
+        fmt::print("{:<20} 0x{:05X} {:>7}\n", m.name, m.pgn,
+                   m.defaultRateHz > 0 ? fmt::format("{:g}", m.defaultRateHz) : "event");
+    }
+    fmt::print("extended 8-byte frame: {} bits, {} with worst-case stuffing\n", bits.nominal,
+               bits.worstCase);
+    for (double rate : bitRates) {
+        const can::BusLoad load = can::defaultBusLoad(rate);
+        fmt::print(
+            "{:g} kbit/s: {:g} frames/s, {:g} bit/s = {:.2f} % nominal, {:g} bit/s = {:.2f} % "
+            "worst case\n",
+            rate / 1000, load.framesPerSecond, load.nominalBitsPerSecond, 100 * load.nominalShare,
+            load.worstCaseBitsPerSecond, 100 * load.worstCaseShare);
+    }
+}
+
 void registerCanCommands(CLI::App& app) {
     CLI::App* can = app.add_subcommand("can", "the camploc CAN protocol (decode, send commands)")
                         ->require_subcommand(1);
@@ -401,6 +421,14 @@ void registerCanCommands(CLI::App& app) {
         ->capture_default_str();
     addAddressOptions(send, *opts);
     send->callback([opts] { runSend(*opts); });
+
+    auto rates = std::make_shared<std::vector<double>>(std::vector<double>{250'000, 500'000});
+    CLI::App* load = can->add_subcommand(
+        "bus-load", "the bus load of the default message rates (stuffing worst case included)");
+    load->add_option("--bitrate", *rates, "bit rates in bit/s")
+        ->check(CLI::Range(10'000.0, 1'000'000.0))
+        ->capture_default_str();
+    load->callback([rates] { runBusLoad(*rates); });
 }
 
 }  // namespace camploc::tools
