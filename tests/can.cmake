@@ -3,7 +3,7 @@ camploc_add_test(can_geodesy_test
     SOURCES can/geodesy_test.cpp
     DEPS camploc::localize)
 camploc_add_test(can_protocol_test
-    SOURCES can/can_protocol_test.cpp
+    SOURCES can/can_protocol_test.cpp can/can_publisher_test.cpp
     DEPS camploc::daemon)
 camploc_add_test(can_transport_test
     SOURCES can/can_transport_test.cpp
