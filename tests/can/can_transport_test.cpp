@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 #include <linux/can.h>
 #include <linux/can/error.h>
+#include <unistd.h>
 
 #include <camploc/hal/can_config.h>
 #include <camploc/hal/candump.h>
