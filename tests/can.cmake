@@ -91,3 +91,11 @@ if(CAMPLOC_BUILD_TOOLS)
     set_tests_properties(cli.can_bus_load PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
         "250 kbit/s: 53 frames/s, 6943 bit/s = 2.78 % nominal, 8480 bit/s = 3.39 % worst case")
 endif()
+
+# Speed of the CAN + geodesy work per tick; prints figures, not run by ctest.
+if(CAMPLOC_BUILD_BENCHMARKS)
+    add_executable(can_benchmark benchmarks/can_benchmark.cpp)
+    target_link_libraries(can_benchmark PRIVATE camploc::daemon benchmark::benchmark
+        benchmark::benchmark_main)
+    camploc_target_defaults(can_benchmark)
+endif()
