@@ -4,7 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <camploc/core/yaml.h>
 #include <camploc/daemon/can_publisher.h>
+#include <camploc/hal/can_config.h>
 #include <camploc/hal/memory_bus.h>
 
 namespace camploc::daemon::can {
@@ -147,6 +149,28 @@ TEST(CanPublisher, HealthFramesCarryUptimeAndBusStatus) {
     ASSERT_TRUE(d.ok());
     EXPECT_EQ(d->txDropped, 1);
     EXPECT_FALSE(d->txErrorCounter.has_value()) << "not reported by the driver yet";
+}
+
+}  // namespace
+}  // namespace camploc::daemon::can
+
+namespace camploc::daemon::can {
+namespace {
+
+TEST(CanExampleConfig, ParsesWithTheDefaults) {
+    YamlMap root = loadYamlFile(std::string(CAMPLOC_SOURCE_DIR) + "/config/can.yaml");
+    const hal::CanConfig can = hal::parseCanConfig(root.required("can").asMap());
+    const ProtocolConfig protocol = parseProtocolConfig(root.required("protocol").asMap());
+    root.finish();
+    EXPECT_EQ(can.transport, hal::CanTransport::kCandumpLog);
+    EXPECT_EQ(can.logOutput.filename(), "camploc-can.log");
+    EXPECT_EQ(can.logOutput.parent_path().filename(), "config") << "relative to the file";
+    const ProtocolConfig defaults;
+    EXPECT_EQ(protocol.sourceAddress, defaults.sourceAddress) << "the DBC's ids assume 0x80";
+    EXPECT_EQ(protocol.controllerAddress, defaults.controllerAddress);
+    EXPECT_EQ(protocol.priorityPose, defaults.priorityPose);
+    EXPECT_EQ(protocol.prioritySafety, defaults.prioritySafety);
+    EXPECT_EQ(protocol.priorityHealth, defaults.priorityHealth);
 }
 
 }  // namespace
