@@ -6,3 +6,4 @@ camploc_add_library(localize
     PUBLIC_DEPS camploc::core)
 
 include(route.cmake)
+include(geodesy.cmake)

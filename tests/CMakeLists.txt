@@ -17,6 +17,7 @@ include(daemon_runtime.cmake)
 include(fuzz.cmake)
 include(route.cmake)
 include(sim.cmake)
+include(can.cmake)
 
 # Command-line tools, tested through ctest with their expected output.
 if(CAMPLOC_BUILD_TOOLS)

@@ -5,3 +5,4 @@ target_link_libraries(camploc PRIVATE camploc::daemon camploc::localize CLI11::C
 camploc_target_defaults(camploc)
 install(TARGETS camploc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 include(sim.cmake)
+include(can.cmake)

@@ -24,7 +24,12 @@ packages=(
     clang libclang-rt-14-dev
     # the qemu bench (tests/bench): a real kernel with vcan and vivid
     qemu-system-x86 busybox-static cpio kmod iproute2
+    # the CAN DBC check decodes with the npm package candied (tests/can.cmake)
+    nodejs
 )
+# Debian's nodejs comes without npm (package npm); nodesource's nodejs bundles
+# npm and conflicts with that package, so ask for it only when it is missing.
+command -v npm >/dev/null 2>&1 || packages+=(npm)
 
 missing=()
 for p in "${packages[@]}"; do

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
     tools::registerConfigCommands(app);
     tools::registerSiteCommands(app);
     tools::registerSimCommands(app);
+    tools::registerCanCommands(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
