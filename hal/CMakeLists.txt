@@ -4,3 +4,4 @@ camploc_add_library(hal
     SOURCES src/clock.cpp src/journal_log_sink.cpp src/recording.cpp
     PUBLIC_DEPS camploc::core
     PRIVATE_DEPS opencv_imgcodecs PkgConfig::SYSTEMD ZLIB::ZLIB)
+include(camera.cmake)
