@@ -12,5 +12,6 @@ int& exitCode();
 
 void registerConfigCommands(CLI::App& app);
 void registerSiteCommands(CLI::App& app);
+void registerCameraCommands(CLI::App& app);  // record, cameras
 
 }  // namespace camploc::tools

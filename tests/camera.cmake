@@ -1,0 +1,37 @@
+# Camera layer tests (issue 4): pixel conversion, configuration, registry and
+# every driver. Device tests skip with a reason when the device is absent.
+camploc_add_test(camera_test
+    SOURCES camera/pixel_convert_test.cpp camera/camera_config_test.cpp
+        camera/pattern_source_test.cpp camera/recording_source_test.cpp
+        camera/v4l2_source_test.cpp camera/libcamera_source_test.cpp
+    DEPS camploc::hal opencv_imgcodecs opencv_imgproc opencv_videoio)
+
+if(CAMPLOC_BUILD_TOOLS)
+    set(_rec ${CMAKE_CURRENT_BINARY_DIR}/cli-record-pattern)
+    add_test(NAME cli.record_pattern_clean COMMAND ${CMAKE_COMMAND} -E rm -rf ${_rec})
+    set_tests_properties(cli.record_pattern_clean PROPERTIES LABELS cli
+        FIXTURES_SETUP cli_record_pattern)
+    add_test(NAME cli.record_pattern
+        COMMAND camploc record --driver pattern --frames 5 --rate 10 --width 64 --height 48 --out ${_rec})
+    set_tests_properties(cli.record_pattern PROPERTIES LABELS cli
+        FIXTURES_REQUIRED cli_record_pattern FIXTURES_SETUP cli_recorded_pattern
+        PASS_REGULAR_EXPRESSION "recorded 5 frames in [0-9.]+ s to .*from pattern:bars")
+    add_test(NAME cli.record_replay
+        COMMAND camploc record --driver recording --input ${_rec} --out ${_rec}-copy --force)
+    set_tests_properties(cli.record_replay PROPERTIES LABELS cli
+        FIXTURES_REQUIRED cli_recorded_pattern
+        PASS_REGULAR_EXPRESSION "recorded 5 frames")
+    add_test(NAME cli.record_missing_device
+        COMMAND camploc record --driver v4l2 --device /dev/video-camploc-missing --frames 1
+            --out ${CMAKE_CURRENT_BINARY_DIR}/cli-record-missing)
+    set_tests_properties(cli.record_missing_device PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "camera device '/dev/video-camploc-missing' not found")
+    add_test(NAME cli.record_unknown_driver
+        COMMAND camploc record --driver nosuch --frames 1
+            --out ${CMAKE_CURRENT_BINARY_DIR}/cli-record-unknown)
+    set_tests_properties(cli.record_unknown_driver PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "unknown camera driver 'nosuch'; known drivers: v4l2")
+    add_test(NAME cli.cameras COMMAND camploc cameras)
+    set_tests_properties(cli.cameras PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "drivers: v4l2")
+endif()

@@ -1,0 +1,365 @@
+// camploc record: records from any camera driver into a recording folder;
+// camploc cameras: lists the camera drivers and the devices they can see.
+#include <cstdlib>
+#include <memory>
+#include <optional>
+
+#include <fmt/format.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <camploc/core/yaml.h>
+#include <camploc/hal/camera.h>
+#include <camploc/hal/clock.h>
+#include <camploc/hal/recording.h>
+
+#include "commands.h"
+
+namespace camploc::tools {
+
+namespace {
+
+struct RecordOptions {
+    std::string configFile;
+    std::string driver;
+    std::string device;
+    std::string input;
+    std::string mode;
+    std::string pixelFormat;
+    std::string output;
+    std::string pattern;
+    std::string camera;
+    int widthPx = 0;
+    int heightPx = 0;
+    double rateHz = 0.0;
+    std::string out;
+    std::uint64_t frames = 0;
+    double durationS = 0.0;
+    std::string codec = "png";
+    std::string site;
+    bool force = false;
+};
+
+// libcamera logs INFO lines to stderr by default; a command-line tool only
+// wants its errors (a user's own LIBCAMERA_LOG_LEVELS is kept).
+void quietLibcamera() {
+    ::setenv("LIBCAMERA_LOG_LEVELS", "*:ERROR", 0);
+}
+
+/// The camera configuration: from --config (its `camera:` section), then the
+/// command-line overrides, validated by the same parser as the daemon's.
+hal::CameraConfig cameraConfigFrom(const RecordOptions& o) {
+    std::filesystem::path base;
+    if (!o.configFile.empty()) {
+        YamlMap top = loadYamlFile(o.configFile);
+        base = std::filesystem::path(o.configFile).parent_path();
+        hal::CameraConfig c = hal::parseCameraConfig(top.required("camera").asMap(), base);
+        // Overrides below apply on top of the file.
+        if (!o.driver.empty()) {
+            c.driver = o.driver;
+        }
+        if (!o.device.empty()) {
+            c.v4l2.device = o.device;
+        }
+        if (!o.input.empty()) {
+            c.recording.path = o.input;
+        }
+        if (o.widthPx > 0) {
+            c.widthPx = o.widthPx;
+        }
+        if (o.heightPx > 0) {
+            c.heightPx = o.heightPx;
+        }
+        if (o.rateHz > 0.0) {
+            c.frameRateHz = o.rateHz;
+        }
+        if (!o.mode.empty()) {
+            c.recording.mode =
+                o.mode == "realtime" ? hal::ReplayMode::kRealTime : hal::ReplayMode::kLockStep;
+        }
+        return c;
+    }
+    // Without a file the options are turned into the same YAML, so errors and
+    // ranges are exactly the configuration file's.
+    std::string yaml = fmt::format("driver: {}\n", o.driver.empty() ? "pattern" : o.driver);
+    if (o.widthPx > 0) {
+        yaml += fmt::format("width_px: {}\n", o.widthPx);
+    }
+    if (o.heightPx > 0) {
+        yaml += fmt::format("height_px: {}\n", o.heightPx);
+    }
+    if (o.rateHz > 0.0) {
+        yaml += fmt::format("frame_rate_hz: {}\n", o.rateHz);
+    }
+    if (!o.output.empty()) {
+        yaml += fmt::format("output: {}\n", o.output);
+    }
+    if (!o.device.empty() || !o.pixelFormat.empty()) {
+        yaml += "v4l2:\n";
+        if (!o.device.empty()) {
+            yaml += fmt::format("  device: \"{}\"\n", o.device);
+        }
+        if (!o.pixelFormat.empty()) {
+            yaml += fmt::format("  pixel_format: {}\n", o.pixelFormat);
+        }
+    }
+    if (!o.camera.empty()) {
+        yaml += fmt::format("libcamera:\n  camera: \"{}\"\n", o.camera);
+    }
+    if (!o.input.empty()) {
+        yaml += fmt::format("recording:\n  path: \"{}\"\n", o.input);
+        if (!o.mode.empty()) {
+            yaml += fmt::format("  mode: {}\n", o.mode);
+        }
+    }
+    if (!o.pattern.empty()) {
+        yaml += fmt::format("pattern:\n  kind: {}\n", o.pattern);
+    }
+    return hal::parseCameraConfig(loadYamlString(yaml, "command line"), base);
+}
+
+/// SIGINT/SIGTERM are blocked and polled, so Ctrl-C ends a recording cleanly
+/// (index closed and synced) without a signal handler or global flag.
+class StopSignals {
+public:
+    StopSignals() {
+        sigemptyset(&set_);
+        sigaddset(&set_, SIGINT);
+        sigaddset(&set_, SIGTERM);
+        ::sigprocmask(SIG_BLOCK, &set_, &old_);
+    }
+    ~StopSignals() { ::sigprocmask(SIG_SETMASK, &old_, nullptr); }
+    StopSignals(const StopSignals&) = delete;
+    StopSignals& operator=(const StopSignals&) = delete;
+    bool pending() {
+        timespec zero{};
+        return ::sigtimedwait(&set_, nullptr, &zero) > 0;
+    }
+
+private:
+    sigset_t set_{};
+    sigset_t old_{};
+};
+
+int runRecord(const RecordOptions& o) {
+    if (o.frames == 0 && o.durationS <= 0.0 && o.input.empty()) {
+        fmt::print(stderr,
+                   "camploc record: give --frames or --duration (or --input to copy a "
+                   "whole replay)\n");
+        return 2;
+    }
+    quietLibcamera();
+    const hal::CameraConfig config = cameraConfigFrom(o);
+    const std::filesystem::path out = o.out;
+    std::error_code ec;
+    if (o.force && std::filesystem::exists(out / "recording.yaml", ec)) {
+        std::filesystem::remove_all(out, ec);
+    }
+    // A lock-step replay runs on a simulated clock (as fast as it can be
+    // written); everything else on the system's monotonic clock.
+    std::unique_ptr<hal::Clock> clock;
+    if (config.driver == "recording" && config.recording.mode == hal::ReplayMode::kLockStep) {
+        clock = std::make_unique<hal::SimulatedClock>();
+    } else {
+        clock = std::make_unique<hal::SystemClock>();
+    }
+    const hal::FrameSourceRegistry registry = hal::FrameSourceRegistry::withBuiltinDrivers();
+    Result<std::unique_ptr<hal::FrameSource>> created = registry.create(config, *clock);
+    if (!created) {
+        fmt::print(stderr, "camploc record: {}\n", created.error().message);
+        return 1;
+    }
+    hal::FrameSource& source = **created;
+    if (Status s = source.start(); !s) {
+        fmt::print(stderr, "camploc record: {}\n", s.error().message);
+        return 1;
+    }
+    const hal::StreamInfo info = source.streamInfo();
+    fmt::print(stderr, "camploc record: {} ({})\n", info.source, info.deviceFormat);
+    for (const std::string& c : info.controls) {
+        fmt::print(stderr, "  control {}\n", c);
+    }
+
+    StopSignals signals;
+    std::optional<hal::RecordingWriter> writer;
+    cv::Size frameSize;
+    const MonotonicNs startNs = clock->nowNs();
+    const MonotonicNs endNs = o.durationS > 0.0 ? startNs + secondsToNs(o.durationS) : INT64_MAX;
+    MonotonicNs lastProgressNs = 0;
+    MonotonicNs lastFrameNs = startNs;
+    std::uint64_t errors = 0;
+    const bool tty = ::isatty(2) != 0;
+    bool interrupted = false;
+    while (true) {
+        if (signals.pending()) {
+            interrupted = true;
+            break;
+        }
+        if (o.frames > 0 && writer && writer->framesWritten() >= o.frames) {
+            break;
+        }
+        const MonotonicNs now = clock->nowNs();
+        if (now >= endNs) {
+            break;
+        }
+        Result<Frame> f = source.next(std::min<MonotonicNs>(kNsPerSecond / 2, endNs - now));
+        if (!f) {
+            if (source.status().state == hal::SourceState::kEnded) {
+                break;
+            }
+            if (f.error().code == ErrorCode::kUnavailable) {
+                if (clock->nowNs() - lastFrameNs > 10 * kNsPerSecond) {
+                    fmt::print(stderr, "\ncamploc record: no frame for 10 s from {}: {}\n",
+                               info.source, f.error().message);
+                    return 1;
+                }
+                continue;
+            }
+            ++errors;
+            fmt::print(stderr, "\ncamploc record: {}\n", f.error().message);
+            if (f.error().code == ErrorCode::kDeviceLost) {
+                clock->sleepUntil(clock->nowNs() + 100 * kNsPerMillisecond);
+            }
+            continue;
+        }
+        lastFrameNs = clock->nowNs();
+        if (!writer) {
+            hal::RecordingHeader h;
+            h.source = info.source;
+            h.widthPx = f->image.cols;
+            h.heightPx = f->image.rows;
+            h.pixelFormat = f->image.channels() == 1 ? "gray8" : "bgr8";
+            h.frameRateHz = info.frameRateHz;
+            h.intrinsics = info.intrinsics;
+            h.site = o.site;
+            h.imageCodec = o.codec;
+            Result<hal::RecordingWriter> w = hal::RecordingWriter::create(out, h);
+            if (!w) {
+                fmt::print(stderr, "camploc record: {}\n", w.error().message);
+                return 1;
+            }
+            writer = std::move(*w);
+            frameSize = f->image.size();
+        }
+        if (f->image.size() != frameSize) {
+            ++errors;
+            fmt::print(stderr,
+                       "\ncamploc record: frame {} is {}x{}, the recording is {}x{}; "
+                       "skipped\n",
+                       f->sequence, f->image.cols, f->image.rows, frameSize.width,
+                       frameSize.height);
+            continue;
+        }
+        if (Status s = writer->append(*f); !s) {
+            fmt::print(stderr, "\ncamploc record: {}\n", s.error().message);
+            return 1;
+        }
+        const MonotonicNs t = clock->nowNs();
+        if (t - lastProgressNs >= kNsPerSecond / 2) {
+            lastProgressNs = t;
+            const double elapsedS = nsToSeconds(t - startNs);
+            const hal::FrameSourceStatus st = source.status();
+            fmt::print(stderr, "{}recording: {} frames, {:.1f} s, {:.1f} Hz, {} dropped{}",
+                       tty ? "\r" : "", writer->framesWritten(), elapsedS,
+                       elapsedS > 0 ? static_cast<double>(writer->framesWritten()) / elapsedS : 0.0,
+                       st.framesDropped, tty ? "   " : "\n");
+        }
+    }
+    if (tty) {
+        fmt::print(stderr, "\n");
+    }
+    if (!writer) {
+        fmt::print(stderr, "camploc record: no frame was captured from {}\n", info.source);
+        return 1;
+    }
+    if (Status s = writer->close(); !s) {
+        fmt::print(stderr, "camploc record: {}\n", s.error().message);
+        return 1;
+    }
+    const hal::FrameSourceStatus st = source.status();
+    source.stop();
+    fmt::print("recorded {} frames in {:.1f} s to {} ({} dropped, {} errors{}) from {}\n",
+               writer->framesWritten(), nsToSeconds(clock->nowNs() - startNs), out.string(),
+               st.framesDropped, errors, interrupted ? ", interrupted" : "", info.source);
+    return 0;
+}
+
+int runCameras(bool all) {
+    quietLibcamera();
+    const hal::FrameSourceRegistry registry = hal::FrameSourceRegistry::withBuiltinDrivers();
+    fmt::print("drivers: {}\n", fmt::join(registry.names(), ", "));
+    for (const hal::DriverEntry& d : registry.drivers()) {
+        fmt::print("  {:<10} {}\n", d.name, d.summary);
+    }
+    if (!hal::haveLibcamera()) {
+        fmt::print("  (libcamera: not in this build)\n");
+    }
+    int failures = 0;
+    for (const hal::DriverEntry& d : registry.drivers()) {
+        if (!d.enumerate) {
+            continue;
+        }
+        Result<std::vector<hal::CameraDescription>> cams = d.enumerate();
+        if (!cams) {
+            fmt::print("{}: {}\n", d.name, cams.error().message);
+            ++failures;
+            continue;
+        }
+        if (cams->empty()) {
+            fmt::print("{}: no cameras found\n", d.name);
+            continue;
+        }
+        for (const hal::CameraDescription& c : *cams) {
+            fmt::print("{}: {}  {}\n", d.name, c.id, c.name);
+            for (const std::string& line : c.details) {
+                if (all || line.rfind("node ", 0) == 0 || line.size() < 200) {
+                    fmt::print("    {}\n", line);
+                }
+            }
+        }
+    }
+    return failures == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+void registerCameraCommands(CLI::App& app) {
+    auto o = std::make_shared<RecordOptions>();
+    CLI::App* record =
+        app.add_subcommand("record", "record frames from a camera driver into a recording folder");
+    record->add_option("-o,--out", o->out, "recording folder to create (must not exist)")
+        ->required();
+    record->add_option("-c,--config", o->configFile,
+                       "YAML file with a 'camera:' section (e.g. the daemon configuration)");
+    record->add_option("-d,--driver", o->driver,
+                       "camera driver: v4l2, libcamera, recording, pattern (default pattern)");
+    record->add_option("--device", o->device, "v4l2 device: /dev/videoN or a /dev/v4l/by-id name");
+    record->add_option("--camera", o->camera, "libcamera camera id or index");
+    record->add_option("--input", o->input,
+                       "recording driver: recording folder, image folder or video file");
+    record->add_option("--mode", o->mode, "recording driver: lockstep (default) or realtime")
+        ->check(CLI::IsMember({"lockstep", "realtime"}));
+    record->add_option("--pixel-format", o->pixelFormat,
+                       "v4l2 format: auto, yuyv, mjpeg, grey, rgb24, bgr24");
+    record->add_option("--output-format", o->output, "frames as bgr8 (default) or gray8");
+    record->add_option("--pattern", o->pattern, "pattern driver: bars, checker, noise");
+    record->add_option("--width", o->widthPx, "requested width, pixels");
+    record->add_option("--height", o->heightPx, "requested height, pixels");
+    record->add_option("--rate", o->rateHz, "requested frame rate, Hz");
+    record->add_option("-n,--frames", o->frames, "stop after this many frames");
+    record->add_option("-t,--duration", o->durationS, "stop after this many seconds");
+    record->add_option("--codec", o->codec, "frame images: png (lossless, default) or jpg")
+        ->check(CLI::IsMember({"png", "jpg"}));
+    record->add_option("--site", o->site, "site name the recording belongs to");
+    record->add_flag("--force", o->force, "replace the output folder if it is a recording");
+    record->callback([o] { exitCode() = runRecord(*o); });
+
+    auto all = std::make_shared<bool>(false);
+    CLI::App* cameras = app.add_subcommand("cameras",
+                                           "list camera drivers and the devices they can see, with "
+                                           "formats, sizes and frame rates");
+    cameras->add_flag("--all", *all, "print every format line in full");
+    cameras->callback([all] { exitCode() = runCameras(*all); });
+}
+
+}  // namespace camploc::tools
