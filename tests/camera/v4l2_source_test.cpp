@@ -59,8 +59,44 @@ TEST(V4l2Source, MissingDeviceIsNamedInTheError) {
                 HasSubstr("camera device '/dev/video-camploc-missing' not found"));
     EXPECT_THAT(s.error().message, HasSubstr("/dev/v4l/by-id"));
     EXPECT_EQ(src->status().lastError, s.error().message) << "the status carries the reason";
+    EXPECT_EQ(src->status().state, SourceState::kLost) << "a missing device is retried";
     Result<Frame> f = src->next(0);
-    ASSERT_FALSE(f.ok()) << "a source that never started has no frames";
+    ASSERT_FALSE(f.ok()) << "a source without its device has no frames";
+    EXPECT_EQ(f.error().code, ErrorCode::kDeviceLost);
+}
+
+TEST(V4l2Source, MissingDeviceIsRetriedWithDoublingBackoff) {
+    SimulatedClock clock;
+    CameraConfig c;
+    c.driver = "v4l2";
+    c.v4l2.device = "/dev/video-camploc-missing";
+    c.v4l2.reopenInitialMs = 100;
+    c.v4l2.reopenMaxMs = 350;
+    Result<std::unique_ptr<FrameSource>> made =
+        FrameSourceRegistry::withBuiltinDrivers().create(c, clock);
+    ASSERT_TRUE(made.ok()) << made.error().message;
+    FrameSource& src = **made;
+    ASSERT_FALSE(src.start().ok());
+    Result<Frame> early = src.next(0);
+    ASSERT_FALSE(early.ok());
+    EXPECT_THAT(early.error().message, HasSubstr("next reopen in 100 ms"))
+        << "no reopen attempt before the first backoff has passed";
+    // Each failed attempt doubles the delay, up to reopen_max_ms.
+    const std::vector<std::string> expected = {"reopen attempt 1 failed", "next in 200 ms",
+                                               "reopen attempt 2 failed", "next in 350 ms",
+                                               "reopen attempt 3 failed", "next in 350 ms"};
+    MonotonicNs waitMs = 100;
+    for (std::size_t i = 0; i < expected.size(); i += 2) {
+        clock.advance(waitMs * kNsPerMillisecond);
+        Result<Frame> f = src.next(0);
+        ASSERT_FALSE(f.ok());
+        EXPECT_EQ(f.error().code, ErrorCode::kDeviceLost);
+        EXPECT_THAT(f.error().message, HasSubstr(expected[i]));
+        EXPECT_THAT(f.error().message, HasSubstr(expected[i + 1]));
+        waitMs = i == 0 ? 200 : 350;
+        EXPECT_EQ(src.status().state, SourceState::kLost);
+    }
+    EXPECT_EQ(src.status().reopenCount, 0u);
 }
 
 TEST(V4l2Source, ByIdNameIsLookedUpAndMissingOnesAreReported) {

@@ -343,7 +343,13 @@ private:
         f.sequence = meta.sequence;
         const std::optional<std::int64_t> sensorNs =
             request->metadata().get(lc::controls::SensorTimestamp);
-        f.captureNs = sensorNs ? *sensorNs : static_cast<MonotonicNs>(meta.timestamp);
+        if (sensorNs) {
+            f.captureNs = *sensorNs;
+        } else if (meta.timestamp != 0) {
+            f.captureNs = static_cast<MonotonicNs>(meta.timestamp);
+        } else {
+            f.captureNs = clock_.nowNs();  // a pipeline without timestamps
+        }
         f.source = info_.source;
         return f;
     }

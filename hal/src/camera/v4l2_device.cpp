@@ -89,8 +89,8 @@ std::vector<V4l2DeviceInfo> listV4l2Devices(bool withFormats) {
     const std::vector<std::filesystem::path> links = byIdLinks();
     for (const auto& node : nodes) {
         Result<detail::V4l2Device> dev = detail::V4l2Device::open(node);
-        if (!dev && dev.error().code != ErrorCode::kUnsupported) {
-            continue;
+        if (!dev && dev.error().code == ErrorCode::kNotFound) {
+            continue;  // vanished between listing and opening
         }
         V4l2DeviceInfo info;
         info.path = node;

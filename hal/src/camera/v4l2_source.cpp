@@ -57,12 +57,23 @@ public:
 
     std::string_view driver() const override { return "v4l2"; }
 
+    /// A device that is missing or fails to open is reported, and then
+    /// retried by next() with backoff, as after a loss (a USB camera may
+    /// appear after the daemon starts). A node that is not a usable camera,
+    /// or a format it does not offer, is a configuration error: kFailed.
     Status start() override {
         Status s = openAndStream();
         if (!s) {
-            status_.state = s.error().code == ErrorCode::kUnsupported ? SourceState::kFailed
-                                                                      : SourceState::kStopped;
+            const bool permanent = s.error().code == ErrorCode::kUnsupported ||
+                                   s.error().code == ErrorCode::kInvalidArgument;
             status_.lastError = s.error().message;
+            if (permanent) {
+                status_.state = SourceState::kFailed;
+            } else {
+                status_.state = SourceState::kLost;
+                backoffMs_ = config_.v4l2.reopenInitialMs;
+                nextReopenNs_ = clock_.nowNs() + backoffMs_ * kNsPerMillisecond;
+            }
         }
         return s;
     }
