@@ -31,6 +31,17 @@ if(CAMPLOC_BUILD_TOOLS)
             --out ${CMAKE_CURRENT_BINARY_DIR}/cli-record-unknown)
     set_tests_properties(cli.record_unknown_driver PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "unknown camera driver 'nosuch'; known drivers: v4l2")
+    set(_cfgrec ${CMAKE_CURRENT_BINARY_DIR}/cli-record-config)
+    add_test(NAME cli.record_config
+        COMMAND camploc record --config ${CMAKE_CURRENT_SOURCE_DIR}/camera/data/pattern-camera.yaml
+            --frames 3 --out ${_cfgrec} --force)
+    set_tests_properties(cli.record_config PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "recorded 3 frames .*from pattern:checker")
+    add_test(NAME cli.record_bad_config
+        COMMAND camploc record --config ${CMAKE_CURRENT_SOURCE_DIR}/camera/data/bad-camera.yaml
+            --frames 1 --out ${CMAKE_CURRENT_BINARY_DIR}/cli-record-bad)
+    set_tests_properties(cli.record_bad_config PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "bad-camera.yaml:5:19: camera.v4l2.pixel_format: expected one of auto")
     add_test(NAME cli.cameras COMMAND camploc cameras)
     set_tests_properties(cli.cameras PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "drivers: v4l2")

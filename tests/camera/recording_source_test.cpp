@@ -108,6 +108,9 @@ TEST(RecordingSource, LockStepDeliversEveryFrameWithTruthAndMovesTheClock) {
     SimulatedClock clock(1000);
     auto src = makeReplay(dir, ReplayMode::kLockStep, clock);
     ASSERT_TRUE(src);
+    EXPECT_EQ(src->streamInfo().widthPx, 0) << "nothing is known before start()";
+    Result<Frame> early = src->next(0);
+    ASSERT_FALSE(early.ok()) << "no frames before start()";
     ASSERT_TRUE(src->start().ok());
     EXPECT_EQ(src->streamInfo().widthPx, 32);
     ASSERT_TRUE(src->streamInfo().intrinsics.has_value()) << "intrinsics come from the header";
@@ -361,6 +364,7 @@ TEST(RecordingSource, VideoFileIsReadThroughVideoCapture) {
     SimulatedClock clock;
     auto src = makeReplay(file, ReplayMode::kLockStep, clock);
     ASSERT_TRUE(src);
+    EXPECT_EQ(src->streamInfo().heightPx, 0) << "streamInfo() before start() must be safe";
     Status st = src->start();
     if (!st.ok()) {
         GTEST_SKIP() << "OpenCV cannot read back its own video: " << st.error().message;

@@ -19,6 +19,7 @@
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
+#include <opencv2/videoio/registry.hpp>
 
 #include <camploc/core/log.h>
 #include <camploc/hal/pixel_convert.h>
@@ -72,9 +73,12 @@ public:
     }
     Status rewind() override { return {}; }
     StreamInfo info() const override {
-        const RecordingHeader& h = reader_->header();
         StreamInfo s;
         s.source = "recording:" + folder_.string();
+        if (!reader_) {
+            return s;  // not opened yet
+        }
+        const RecordingHeader& h = reader_->header();
         s.widthPx = h.widthPx;
         s.heightPx = h.heightPx;
         s.frameRateHz = h.frameRateHz;
@@ -83,7 +87,9 @@ public:
         s.intrinsics = h.intrinsics;
         return s;
     }
-    std::vector<std::string> warnings() const override { return reader_->warnings(); }
+    std::vector<std::string> warnings() const override {
+        return reader_ ? reader_->warnings() : std::vector<std::string>{};
+    }
 
 private:
     std::filesystem::path folder_;
@@ -175,9 +181,25 @@ public:
         : file_(std::move(file)), rateHz_(fallbackRateHz) {}
 
     Status open() override {
-        if (!capture_.open(file_.string(), cv::CAP_ANY) || !capture_.isOpened()) {
-            return fail(ErrorCode::kCorrupt,
-                        fmt::format("{}: OpenCV cannot open it as a video", file_.string()));
+        // Files are read with FFmpeg or OpenCV's own MJPEG/AVI reader only:
+        // CAP_ANY would also try GStreamer, whose plugin scan on an unreadable
+        // file is slow and leaks inside its libraries.
+        std::vector<std::string> tried;
+        for (const cv::VideoCaptureAPIs api : {cv::CAP_FFMPEG, cv::CAP_OPENCV_MJPEG}) {
+            if (!cv::videoio_registry::hasBackend(api)) {
+                continue;
+            }
+            tried.push_back(cv::videoio_registry::getBackendName(api));
+            if (capture_.open(file_.string(), api) && capture_.isOpened()) {
+                break;
+            }
+        }
+        if (!capture_.isOpened()) {
+            return fail(
+                ErrorCode::kCorrupt,
+                fmt::format(
+                    "{}: OpenCV cannot open it as a video (tried {})", file_.string(),
+                    tried.empty() ? "no file backend" : fmt::format("{}", fmt::join(tried, ", "))));
         }
         const double fps = capture_.get(cv::CAP_PROP_FPS);
         if (fps > 0.1 && fps < 1000.0) {
@@ -229,7 +251,9 @@ public:
         s.widthPx = size_.width;
         s.heightPx = size_.height;
         s.frameRateHz = rateHz_;
-        s.deviceFormat = fmt::format("video file ({})", capture_.getBackendName());
+        if (capture_.isOpened()) {
+            s.deviceFormat = fmt::format("video file ({})", capture_.getBackendName());
+        }
         return s;
     }
 
