@@ -276,6 +276,7 @@ private:
         device_.reset();
         status_.state = SourceState::kLost;
         status_.lastError = e.message;
+        attempts_ = 0;
         backoffMs_ = config_.v4l2.reopenInitialMs;
         nextReopenNs_ = clock_.nowNs() + backoffMs_ * kNsPerMillisecond;
         log_.warning("{}: camera lost ({}); reopening in {} ms", source(), e.message, backoffMs_);
