@@ -158,7 +158,9 @@ int runRecord(const RecordOptions& o) {
     // A lock-step replay runs on a simulated clock (as fast as it can be
     // written); everything else on the system's monotonic clock.
     std::unique_ptr<hal::Clock> clock;
-    if (config.driver == "recording" && config.recording.mode == hal::ReplayMode::kLockStep) {
+    const bool lockStep =
+        config.driver == "recording" && config.recording.mode == hal::ReplayMode::kLockStep;
+    if (lockStep) {
         clock = std::make_unique<hal::SimulatedClock>();
     } else {
         clock = std::make_unique<hal::SystemClock>();
@@ -278,9 +280,10 @@ int runRecord(const RecordOptions& o) {
     }
     const hal::FrameSourceStatus st = source.status();
     source.stop();
-    fmt::print("recorded {} frames in {:.1f} s to {} ({} dropped, {} errors{}) from {}\n",
-               writer->framesWritten(), nsToSeconds(clock->nowNs() - startNs), out.string(),
-               st.framesDropped, errors, interrupted ? ", interrupted" : "", info.source);
+    fmt::print("recorded {} frames in {:.1f} s{} to {} ({} dropped, {} errors{}) from {}\n",
+               writer->framesWritten(), nsToSeconds(clock->nowNs() - startNs),
+               lockStep ? " of replay time" : "", out.string(), st.framesDropped, errors,
+               interrupted ? ", interrupted" : "", info.source);
     return 0;
 }
 
