@@ -159,6 +159,23 @@ public:
             }
             requests_.push_back(std::move(request));
         }
+        {
+            // Everything the completion handler reads is set before the first
+            // request can complete.
+            std::lock_guard lock(mutex_);
+            controlsReadBack_ = false;
+            latest_.reset();
+            info_ = StreamInfo{};
+            info_.source = "libcamera:" + camera_->id();
+            info_.widthPx = widthPx_;
+            info_.heightPx = heightPx_;
+            info_.output = config_.output;
+            info_.frameRateHz = config_.frameRateHz;
+            info_.deviceFormat = fmt::format("{} {} ({} buffers)", pixelFormat_.toString(),
+                                             sc.size.toString(), requests_.size());
+            info_.intrinsics = config_.intrinsics;
+            sourceName_ = info_.source;
+        }
         camera_->requestCompleted.connect(this, &LibcameraSource::onRequestCompleted);
         camera_->disconnected.connect(this, &LibcameraSource::onDisconnected);
         lc::ControlList controls = startControls();
@@ -167,19 +184,13 @@ public:
                               fmt::format("libcamera: camera {} did not start", camera_->id())));
         }
         started_ = true;
+        {
+            std::lock_guard lock(mutex_);
+            status_.state = SourceState::kStreaming;
+        }
         for (const auto& r : requests_) {
             camera_->queueRequest(r.get());
         }
-        std::lock_guard lock(mutex_);
-        status_.state = SourceState::kStreaming;
-        info_.source = "libcamera:" + camera_->id();
-        info_.widthPx = widthPx_;
-        info_.heightPx = heightPx_;
-        info_.output = config_.output;
-        info_.frameRateHz = config_.frameRateHz;
-        info_.deviceFormat = fmt::format("{} {} ({} buffers)", pixelFormat_.toString(),
-                                         sc.size.toString(), requests_.size());
-        info_.intrinsics = config_.intrinsics;
         return {};
     }
 
@@ -304,6 +315,9 @@ private:
             const lc::FrameMetadata& meta = buffer->metadata();
             Result<Frame> frame = convert(buffer, meta, request);
             std::lock_guard lock(mutex_);
+            if (!controlsReadBack_) {
+                readBackControls(request->metadata());
+            }
             latest_ = std::move(frame);
         }
         request->reuse(lc::Request::ReuseBuffers);
@@ -350,8 +364,34 @@ private:
         } else {
             f.captureNs = clock_.nowNs();  // a pipeline without timestamps
         }
-        f.source = info_.source;
+        f.source = sourceName_;
         return f;
+    }
+
+    /// Records what the pipeline applied, from the first completed request's
+    /// metadata, next to what the configuration asked for. Caller holds mutex_.
+    void readBackControls(const lc::ControlList& metadata) {
+        controlsReadBack_ = true;
+        const CameraControls& want = config_.controls;
+        if (want.exposureUs) {
+            const auto v = metadata.get(lc::controls::ExposureTime);
+            info_.controls.push_back(fmt::format("exposure {} us (read back {})", *want.exposureUs,
+                                                 v ? fmt::format("{} us", *v) : "none"));
+        }
+        if (want.gain) {
+            const auto v = metadata.get(lc::controls::AnalogueGain);
+            info_.controls.push_back(fmt::format("analogue_gain {} (read back {})", *want.gain,
+                                                 v ? fmt::format("{}", *v) : "none"));
+        }
+        if (want.whiteBalanceK) {
+            const auto v = metadata.get(lc::controls::ColourTemperature);
+            info_.controls.push_back(fmt::format("colour_temperature {} K (read back {})",
+                                                 *want.whiteBalanceK,
+                                                 v ? fmt::format("{} K", *v) : "none"));
+        }
+        if (!info_.controls.empty()) {
+            log_.info("{}: controls {}", info_.source, fmt::join(info_.controls, ", "));
+        }
     }
 
     // libcamera's thread.
@@ -378,6 +418,8 @@ private:
     std::size_t stride_ = 0;
     bool acquired_ = false;
     bool started_ = false;
+    bool controlsReadBack_ = false;  // guarded by mutex_
+    std::string sourceName_;         // set before streaming, then read only
 
     mutable std::mutex mutex_;
     std::condition_variable cv_;
