@@ -5,3 +5,4 @@ camploc_add_library(hal
     PUBLIC_DEPS camploc::core
     PRIVATE_DEPS opencv_imgcodecs PkgConfig::SYSTEMD ZLIB::ZLIB)
 include(can.cmake)
+include(camera.cmake)

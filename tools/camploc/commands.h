@@ -14,5 +14,6 @@ void registerConfigCommands(CLI::App& app);
 void registerSiteCommands(CLI::App& app);
 void registerSimCommands(CLI::App& app);
 void registerCanCommands(CLI::App& app);
+void registerCameraCommands(CLI::App& app);  // record, cameras
 
 }  // namespace camploc::tools

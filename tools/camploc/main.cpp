@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
     tools::registerSiteCommands(app);
     tools::registerSimCommands(app);
     tools::registerCanCommands(app);
+    tools::registerCameraCommands(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
