@@ -1,6 +1,6 @@
 # Camp simulator tests (tests/sim/) and its speed benchmark.
 camploc_add_test(sim_test
-    SOURCES sim/sim_scene_test.cpp
+    SOURCES sim/sim_scene_test.cpp sim/sim_render_test.cpp sim/sim_output_test.cpp
     DEPS camploc::sim opencv_imgcodecs)
 if(CAMPLOC_BUILD_BENCHMARKS)
     add_executable(sim_benchmark benchmarks/sim_benchmark.cpp)

@@ -70,6 +70,13 @@ Lighting makeLighting(const Conditions& c) {
         l.ambient = {0.62, 0.56, 0.50};
         const double warm = std::clamp(1.0 - c.sunElevationDeg / 30.0, 0.0, 1.0);
         l.sun = cv::Vec3d(0.78 - 0.18 * warm, 0.86 - 0.06 * warm, 0.9);
+        // The camera's auto-exposure lifts a low-sun scene part of the way
+        // back towards the brightness of snow under a high sun.
+        const cv::Vec3d flat = l.light(Vector3d::UnitZ());
+        const double lum = 0.114 * flat[0] + 0.587 * flat[1] + 0.299 * flat[2];
+        const double gain = std::clamp(0.88 / lum, 1.0, 1.35);
+        l.ambient *= gain;
+        l.sun *= gain;
         l.skyHorizonBgr = {238, 228, 214};
         l.skyZenithBgr = {200, 140, 80};
         l.fogBgr = {238, 232, 224};

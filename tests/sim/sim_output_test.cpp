@@ -1,0 +1,182 @@
+// Survey and drive outputs round-trip through the foundation's readers.
+#include <cmath>
+#include <set>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include <camploc/hal/recording.h>
+#include <camploc/localize/site.h>
+#include <camploc/localize/survey.h>
+#include <camploc/sim/drive.h>
+#include <camploc/sim/survey.h>
+
+#include "sim_test_util.h"
+
+namespace camploc::sim {
+namespace {
+
+using testing::sampleCamp;
+using testing::TempDir;
+
+SurveyOptions smallSurvey() {
+    SurveyOptions o;
+    o.places = {"snow-patio", "fuel-station"};
+    o.imagesPerPlace = 4;
+    o.imagesPerGridCellHeading = 1;
+    o.seed = 11;
+    return o;
+}
+
+TEST(SimSurvey, ManifestSiteAndImagesRoundTrip) {
+    TempDir dir("survey");
+    const Renderer renderer(sampleCamp(), CameraModel::withFieldOfView(640, 240, 90.0));
+    const SurveyOptions o = smallSurvey();
+    const SurveySummary s = writeSurvey(renderer, o, dir.path());
+    EXPECT_EQ(s.placeImages, 8u) << "4 images in each of 2 places";
+    EXPECT_EQ(s.gridImages, 160u) << "the patio grid: 20 cells x 8 headings x 1 image";
+
+    const localize::SurveyManifest m = localize::loadSurveyManifest(s.manifest);
+    ASSERT_EQ(m.images.size(), 168u);
+    const localize::SiteDescription site = localize::loadSiteDescription(s.site);
+    EXPECT_EQ(site.placeCount(), sampleCamp().places.size());
+    const localize::Place& patio = site.places()[*site.indexOfName("snow-patio")];
+    ASSERT_EQ(patio.grids.size(), 1u);
+    const localize::SurveyGrid& grid = patio.grids.front();
+    std::set<std::pair<int, int>> cellsAndBins;
+    for (const localize::SurveyImage& img : m.images) {
+        ASSERT_TRUE(img.pose.has_value()) << img.image;
+        const Eigen::Vector2d p(img.pose->xEastM, img.pose->yNorthM);
+        EXPECT_EQ(sampleCamp().placeIdAt(p), img.placeId)
+            << img.image << " should lie inside its place";
+        EXPECT_FALSE(img.conditions.empty());
+        if (img.gridLabel) {
+            EXPECT_EQ(img.gridLabel->grid, grid.name);
+            cellsAndBins.insert({img.gridLabel->cell, img.gridLabel->headingBin});
+            EXPECT_LT((p - grid.cellCentreM(img.gridLabel->cell)).norm(), 0.015)
+                << "grid images sit on their cell within the 1 cm jitter";
+            const double dYaw = wrapAngleRad(
+                img.pose->yawRad - degToRad(grid.headingYawDeg(img.gridLabel->headingBin)));
+            EXPECT_LT(std::abs(radToDeg(dYaw)), 1.01) << "heading within the 1 degree jitter";
+        }
+    }
+    EXPECT_EQ(cellsAndBins.size(), 160u) << "every cell x heading bin once";
+    // Images exist, decode, and have the camera's size; camera.yaml states it.
+    for (std::size_t i = 0; i < m.images.size(); i += 17) {
+        const cv::Mat img = cv::imread(m.imagePath(m.images[i]).string(), cv::IMREAD_COLOR);
+        ASSERT_FALSE(img.empty()) << m.imagePath(m.images[i]);
+        EXPECT_EQ(img.cols, 640);
+        EXPECT_EQ(img.rows, 240);
+    }
+    const std::string cameraYaml = formatCameraYaml(renderer.camera());
+    EXPECT_NE(cameraYaml.find("fx_px: 320.000000"), std::string::npos) << cameraYaml;
+    EXPECT_TRUE(std::filesystem::exists(s.camera));
+}
+
+TEST(SimSurvey, OutputDoesNotDependOnTheNumberOfThreads) {
+    TempDir one("jobs1");
+    TempDir two("jobs2");
+    const Renderer renderer(sampleCamp(), CameraModel::withFieldOfView(640, 240, 90.0));
+    SurveyOptions o = smallSurvey();
+    o.gridImages = false;
+    o.jobs = 1;
+    (void)writeSurvey(renderer, o, one.path());
+    o.jobs = 2;
+    (void)writeSurvey(renderer, o, two.path());
+    const localize::SurveyManifest a = localize::loadSurveyManifest(one.path() / "manifest.csv");
+    const localize::SurveyManifest b = localize::loadSurveyManifest(two.path() / "manifest.csv");
+    ASSERT_EQ(a.images.size(), b.images.size());
+    for (std::size_t i = 0; i < a.images.size(); ++i) {
+        const cv::Mat ia = cv::imread(a.imagePath(a.images[i]).string(), cv::IMREAD_UNCHANGED);
+        const cv::Mat ib = cv::imread(b.imagePath(b.images[i]).string(), cv::IMREAD_UNCHANGED);
+        EXPECT_EQ(imageHash(ia), imageHash(ib)) << a.images[i].image << " differs with 2 jobs";
+    }
+}
+
+TEST(SimSurvey, UnknownPlaceIsRefused) {
+    SurveyOptions o;
+    o.places = {"no-such-place"};
+    EXPECT_THROW((void)planSurvey(sampleCamp(), o), std::runtime_error);
+}
+
+TEST(SimDrive, RecordingRoundTripsWithGroundTruth) {
+    TempDir dir("drive");
+    const CameraModel cam = CameraModel::withFieldOfView(640, 240, 90.0);
+    const Renderer renderer(sampleCamp(), cam);
+    DriveOptions o;
+    o.route = {"main-dome", "route-dome-garage", "*tent-city"};
+    o.rateHz = 5.0;
+    o.speedMps = 8.0;
+    o.dwellS = 0.4;
+    o.whiteoutS = {{1.0, 2.0}};
+    o.conditions.noiseVariance = kDissertationNoiseVariance;
+    Result<std::vector<DriveFrame>> frames = planDrive(sampleCamp(), cam, o);
+    ASSERT_TRUE(frames.ok()) << frames.error().message;
+    ASSERT_GT(frames->size(), 10u);
+    const Status st = writeDrive(renderer, *frames, o, dir.path() / "rec");
+    ASSERT_TRUE(st.ok()) << st.error().message;
+
+    Result<hal::RecordingReader> rec = hal::RecordingReader::open(dir.path() / "rec");
+    ASSERT_TRUE(rec.ok()) << rec.error().message;
+    EXPECT_TRUE(rec->warnings().empty());
+    EXPECT_EQ(rec->header().site, "sample-camp");
+    EXPECT_EQ(rec->header().widthPx, 640);
+    EXPECT_EQ(rec->header().heightPx, 240);
+    EXPECT_DOUBLE_EQ(rec->header().frameRateHz, 5.0);
+    ASSERT_TRUE(rec->header().intrinsics.has_value());
+    EXPECT_DOUBLE_EQ(rec->header().intrinsics->fxPx, 320.0);
+    ASSERT_EQ(rec->entries().size(), frames->size());
+    const int domeId = sampleCamp().placeByName("main-dome")->place.id;
+    const int tentsId = sampleCamp().placeByName("tent-city")->place.id;
+    EXPECT_EQ(rec->entries().front().truth->placeId, domeId);
+    EXPECT_EQ(rec->entries().back().truth->placeId, tentsId);
+    int whiteout = 0, teleports = 0;
+    for (std::size_t i = 0; i < frames->size(); ++i) {
+        const hal::RecordingEntry& e = rec->entries()[i];
+        const DriveFrame& f = (*frames)[i];
+        ASSERT_TRUE(e.truth.has_value());
+        EXPECT_EQ(e.captureNs, f.captureNs);
+        EXPECT_NEAR(e.truth->pose.xEastM, f.pose.xEastM, 1e-6);
+        EXPECT_NEAR(e.truth->pose.yNorthM, f.pose.yNorthM, 1e-6);
+        EXPECT_NEAR(wrapAngleRad(e.truth->pose.yawRad - f.pose.yawRad), 0.0, 1e-6);
+        EXPECT_EQ(e.truth->placeId, f.placeId);
+        whiteout += e.truth->conditions.find("fog=0.15") != std::string::npos;
+        if (i > 0) {
+            EXPECT_EQ(e.captureNs - rec->entries()[i - 1].captureNs, 200'000'000) << "5 Hz";
+            const double jump =
+                std::hypot(e.truth->pose.xEastM - rec->entries()[i - 1].truth->pose.xEastM,
+                           e.truth->pose.yNorthM - rec->entries()[i - 1].truth->pose.yNorthM);
+            if (f.teleported) {
+                ++teleports;
+                EXPECT_GT(jump, 30.0) << "a kidnapping moves the rover far";
+            } else {
+                EXPECT_LE(jump, 8.0 / 5.0 + 1e-6) << "no faster than the speed";
+            }
+        }
+    }
+    EXPECT_EQ(teleports, 1);
+    EXPECT_EQ(whiteout, 5) << "frames in the 1 s whiteout window at 5 Hz";
+    // Frames are lossless and reproduce the renderer's bytes.
+    Result<Frame> f0 = rec->loadFrame(3);
+    ASSERT_TRUE(f0.ok()) << f0.error().message;
+    EXPECT_EQ(imageHash(f0->image),
+              imageHash(renderer.render((*frames)[3].pose, (*frames)[3].conditions,
+                                        deriveSeed(o.seed, 3))));
+}
+
+TEST(SimDrive, BadRoutesAreRefused) {
+    const CameraModel cam = CameraModel::withFieldOfView(640, 240, 90.0);
+    DriveOptions o;
+    o.route = {"main-dome", "atlantis"};
+    Result<std::vector<DriveFrame>> r = planDrive(sampleCamp(), cam, o);
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("atlantis"), std::string::npos) << r.error().message;
+    o.route = {};
+    EXPECT_FALSE(planDrive(sampleCamp(), cam, o).ok());
+    o.route = {"main-dome"};
+    o.rateHz = 0;
+    EXPECT_FALSE(planDrive(sampleCamp(), cam, o).ok());
+}
+
+}  // namespace
+}  // namespace camploc::sim
