@@ -93,6 +93,31 @@ materials:
   sign-ws3: {texture: sign, colour: [200, 30, 30], colour2: [250, 250, 250], text: "FIRE EXTINGUISHER|EXIT ->", size_px: [512, 256], interior: true}
   sign-ws4: {texture: sign, colour: [240, 240, 240], colour2: [30, 30, 30], text: "TORQUE 140 NM|CHECK HYDRAULICS|LOG ALL HOURS", size_px: [512, 256], interior: true}
   sign-ws5: {texture: sign, colour: [250, 250, 250], colour2: [200, 30, 30], text: "NO SMOKING|GLYCOL STORE", size_px: [512, 256], interior: true}
+  # snow fences, one colour scheme per place
+  fence-1: {texture: stripes, colour: [153, 22, 22], colour2: [44, 89, 89], repeat_m: [1.0, 2], size_px: [64, 32]}
+  fence-14: {texture: stripes, colour: [216, 119, 86], colour2: [70, 122, 140], repeat_m: [1.25, 2], size_px: [64, 32]}
+  fence-5: {texture: stripes, colour: [216, 124, 32], colour2: [44, 66, 89], repeat_m: [1.5, 2], size_px: [64, 32]}
+  fence-18: {texture: stripes, colour: [153, 130, 61], colour2: [70, 87, 140], repeat_m: [1.75, 2], size_px: [64, 32]}
+  fence-9: {texture: stripes, colour: [216, 216, 32], colour2: [44, 44, 89], repeat_m: [1.0, 2], size_px: [64, 32]}
+  fence-22: {texture: stripes, colour: [184, 216, 86], colour2: [87, 70, 140], repeat_m: [1.25, 2], size_px: [64, 32]}
+  fence-3: {texture: stripes, colour: [87, 153, 22], colour2: [66, 44, 89], repeat_m: [1.5, 2], size_px: [64, 32]}
+  fence-16: {texture: stripes, colour: [119, 216, 86], colour2: [122, 70, 140], repeat_m: [1.75, 2], size_px: [64, 32]}
+  fence-11: {texture: stripes, colour: [32, 216, 32], colour2: [89, 44, 89], repeat_m: [1.0, 2], size_px: [64, 32]}
+  fence-24: {texture: stripes, colour: [61, 153, 84], colour2: [140, 70, 122], repeat_m: [1.25, 2], size_px: [64, 32]}
+  fence-7: {texture: stripes, colour: [32, 216, 124], colour2: [89, 44, 66], repeat_m: [1.5, 2], size_px: [64, 32]}
+  fence-26: {texture: stripes, colour: [86, 216, 184], colour2: [140, 70, 87], repeat_m: [1.75, 2], size_px: [64, 32]}
+  fence-13: {texture: stripes, colour: [22, 153, 153], colour2: [89, 44, 44], repeat_m: [1.0, 2], size_px: [64, 32]}
+  fence-2: {texture: stripes, colour: [86, 184, 216], colour2: [140, 87, 70], repeat_m: [1.25, 2], size_px: [64, 32]}
+  fence-19: {texture: stripes, colour: [32, 124, 216], colour2: [89, 66, 44], repeat_m: [1.5, 2], size_px: [64, 32]}
+  fence-6: {texture: stripes, colour: [61, 84, 153], colour2: [140, 122, 70], repeat_m: [1.75, 2], size_px: [64, 32]}
+  fence-23: {texture: stripes, colour: [32, 32, 216], colour2: [89, 89, 44], repeat_m: [1.0, 2], size_px: [64, 32]}
+  fence-10: {texture: stripes, colour: [119, 86, 216], colour2: [122, 140, 70], repeat_m: [1.25, 2], size_px: [64, 32]}
+  fence-15: {texture: stripes, colour: [87, 22, 153], colour2: [66, 89, 44], repeat_m: [1.5, 2], size_px: [64, 32]}
+  fence-4: {texture: stripes, colour: [184, 86, 216], colour2: [87, 140, 70], repeat_m: [1.75, 2], size_px: [64, 32]}
+  fence-25: {texture: stripes, colour: [216, 32, 216], colour2: [44, 89, 44], repeat_m: [1.0, 2], size_px: [64, 32]}
+  fence-8: {texture: stripes, colour: [153, 61, 130], colour2: [70, 140, 87], repeat_m: [1.25, 2], size_px: [64, 32]}
+  fence-17: {texture: stripes, colour: [216, 32, 124], colour2: [44, 89, 66], repeat_m: [1.5, 2], size_px: [64, 32]}
+  fence-12: {texture: stripes, colour: [216, 86, 119], colour2: [70, 140, 122], repeat_m: [1.75, 2], size_px: [64, 32]}
   # photographs (posters, boards, crates)
   photo-baboon: {texture: photo, photo: baboon.jpg, size_px: [384, 288], framed: true}
   iphoto-baboon: {texture: photo, photo: baboon.jpg, size_px: [384, 288], framed: true, interior: true}
@@ -174,6 +199,199 @@ materials:
   danish-flag: {texture: sign, colour: [200, 16, 46], colour2: [250, 250, 250], text: "+", size_px: [128, 96]}
 
 structures:
+  # snow fences around every outdoor place
+  - {type: panel, centre_m: [-90.25, 62.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-1, two_sided: true}
+  - {type: panel, centre_m: [-69.75, 62.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-1, two_sided: true}
+  - {type: panel, centre_m: [-90.25, 98.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-1, two_sided: true}
+  - {type: panel, centre_m: [-69.75, 98.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-1, two_sided: true}
+  - {type: panel, centre_m: [-98.0, 69.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-1, two_sided: true}
+  - {type: panel, centre_m: [-98.0, 90.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-1, two_sided: true}
+  - {type: panel, centre_m: [-62.0, 69.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-1, two_sided: true}
+  - {type: panel, centre_m: [-62.0, 90.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-1, two_sided: true}
+  - {type: panel, centre_m: [29.75, -18.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-14, two_sided: true}
+  - {type: panel, centre_m: [50.25, -18.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-14, two_sided: true}
+  - {type: panel, centre_m: [29.75, 18.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-14, two_sided: true}
+  - {type: panel, centre_m: [50.25, 18.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-14, two_sided: true}
+  - {type: panel, centre_m: [22.0, -10.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-14, two_sided: true}
+  - {type: panel, centre_m: [22.0, 10.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-14, two_sided: true}
+  - {type: panel, centre_m: [58.0, -10.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-14, two_sided: true}
+  - {type: panel, centre_m: [58.0, 10.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-14, two_sided: true}
+  - {type: panel, centre_m: [69.75, 62.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-5, two_sided: true}
+  - {type: panel, centre_m: [90.25, 62.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-5, two_sided: true}
+  - {type: panel, centre_m: [69.75, 98.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-5, two_sided: true}
+  - {type: panel, centre_m: [90.25, 98.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-5, two_sided: true}
+  - {type: panel, centre_m: [62.0, 69.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-5, two_sided: true}
+  - {type: panel, centre_m: [62.0, 90.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-5, two_sided: true}
+  - {type: panel, centre_m: [98.0, 69.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-5, two_sided: true}
+  - {type: panel, centre_m: [98.0, 90.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-5, two_sided: true}
+  - {type: panel, centre_m: [-10.25, -58.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-18, two_sided: true}
+  - {type: panel, centre_m: [10.25, -58.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-18, two_sided: true}
+  - {type: panel, centre_m: [-10.25, -22.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-18, two_sided: true}
+  - {type: panel, centre_m: [10.25, -22.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-18, two_sided: true}
+  - {type: panel, centre_m: [-18.0, -50.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-18, two_sided: true}
+  - {type: panel, centre_m: [-18.0, -29.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-18, two_sided: true}
+  - {type: panel, centre_m: [18.0, -50.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-18, two_sided: true}
+  - {type: panel, centre_m: [18.0, -29.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-18, two_sided: true}
+  - {type: panel, centre_m: [29.75, 22.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-9, two_sided: true}
+  - {type: panel, centre_m: [50.25, 22.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-9, two_sided: true}
+  - {type: panel, centre_m: [29.75, 58.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-9, two_sided: true}
+  - {type: panel, centre_m: [50.25, 58.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-9, two_sided: true}
+  - {type: panel, centre_m: [22.0, 29.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-9, two_sided: true}
+  - {type: panel, centre_m: [22.0, 50.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-9, two_sided: true}
+  - {type: panel, centre_m: [58.0, 29.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-9, two_sided: true}
+  - {type: panel, centre_m: [58.0, 50.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-9, two_sided: true}
+  - {type: panel, centre_m: [-90.25, -98.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-22, two_sided: true}
+  - {type: panel, centre_m: [-69.75, -98.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-22, two_sided: true}
+  - {type: panel, centre_m: [-90.25, -62.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-22, two_sided: true}
+  - {type: panel, centre_m: [-69.75, -62.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-22, two_sided: true}
+  - {type: panel, centre_m: [-98.0, -90.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-22, two_sided: true}
+  - {type: panel, centre_m: [-98.0, -69.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-22, two_sided: true}
+  - {type: panel, centre_m: [-62.0, -90.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-22, two_sided: true}
+  - {type: panel, centre_m: [-62.0, -69.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-22, two_sided: true}
+  - {type: panel, centre_m: [-10.25, 62.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-3, two_sided: true}
+  - {type: panel, centre_m: [10.25, 62.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-3, two_sided: true}
+  - {type: panel, centre_m: [-10.25, 98.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-3, two_sided: true}
+  - {type: panel, centre_m: [10.25, 98.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-3, two_sided: true}
+  - {type: panel, centre_m: [-18.0, 69.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-3, two_sided: true}
+  - {type: panel, centre_m: [-18.0, 90.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-3, two_sided: true}
+  - {type: panel, centre_m: [18.0, 69.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-3, two_sided: true}
+  - {type: panel, centre_m: [18.0, 90.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-3, two_sided: true}
+  - {type: panel, centre_m: [-90.25, -58.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-16, two_sided: true}
+  - {type: panel, centre_m: [-69.75, -58.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-16, two_sided: true}
+  - {type: panel, centre_m: [-90.25, -22.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-16, two_sided: true}
+  - {type: panel, centre_m: [-69.75, -22.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-16, two_sided: true}
+  - {type: panel, centre_m: [-98.0, -50.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-16, two_sided: true}
+  - {type: panel, centre_m: [-98.0, -29.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-16, two_sided: true}
+  - {type: panel, centre_m: [-62.0, -50.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-16, two_sided: true}
+  - {type: panel, centre_m: [-62.0, -29.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-16, two_sided: true}
+  - {type: panel, centre_m: [-90.25, -18.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-11, two_sided: true}
+  - {type: panel, centre_m: [-69.75, -18.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-11, two_sided: true}
+  - {type: panel, centre_m: [-90.25, 18.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-11, two_sided: true}
+  - {type: panel, centre_m: [-69.75, 18.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-11, two_sided: true}
+  - {type: panel, centre_m: [-98.0, -10.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-11, two_sided: true}
+  - {type: panel, centre_m: [-98.0, 10.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-11, two_sided: true}
+  - {type: panel, centre_m: [-62.0, -10.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-11, two_sided: true}
+  - {type: panel, centre_m: [-62.0, 10.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-11, two_sided: true}
+  - {type: panel, centre_m: [-10.25, -98.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-24, two_sided: true}
+  - {type: panel, centre_m: [10.25, -98.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-24, two_sided: true}
+  - {type: panel, centre_m: [-10.25, -62.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-24, two_sided: true}
+  - {type: panel, centre_m: [10.25, -62.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-24, two_sided: true}
+  - {type: panel, centre_m: [-18.0, -90.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-24, two_sided: true}
+  - {type: panel, centre_m: [-18.0, -69.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-24, two_sided: true}
+  - {type: panel, centre_m: [18.0, -90.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-24, two_sided: true}
+  - {type: panel, centre_m: [18.0, -69.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-24, two_sided: true}
+  - {type: panel, centre_m: [-50.25, 22.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-7, two_sided: true}
+  - {type: panel, centre_m: [-29.75, 22.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-7, two_sided: true}
+  - {type: panel, centre_m: [-50.25, 58.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-7, two_sided: true}
+  - {type: panel, centre_m: [-29.75, 58.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-7, two_sided: true}
+  - {type: panel, centre_m: [-58.0, 29.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-7, two_sided: true}
+  - {type: panel, centre_m: [-58.0, 50.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-7, two_sided: true}
+  - {type: panel, centre_m: [-22.0, 29.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-7, two_sided: true}
+  - {type: panel, centre_m: [-22.0, 50.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-7, two_sided: true}
+  - {type: panel, centre_m: [69.75, -98.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-26, two_sided: true}
+  - {type: panel, centre_m: [90.25, -98.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-26, two_sided: true}
+  - {type: panel, centre_m: [69.75, -62.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-26, two_sided: true}
+  - {type: panel, centre_m: [90.25, -62.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-26, two_sided: true}
+  - {type: panel, centre_m: [62.0, -90.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-26, two_sided: true}
+  - {type: panel, centre_m: [62.0, -69.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-26, two_sided: true}
+  - {type: panel, centre_m: [98.0, -90.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-26, two_sided: true}
+  - {type: panel, centre_m: [98.0, -69.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-26, two_sided: true}
+  - {type: panel, centre_m: [-10.25, -18.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-13, two_sided: true}
+  - {type: panel, centre_m: [10.25, -18.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-13, two_sided: true}
+  - {type: panel, centre_m: [-10.25, 18.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-13, two_sided: true}
+  - {type: panel, centre_m: [10.25, 18.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-13, two_sided: true}
+  - {type: panel, centre_m: [-18.0, -10.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-13, two_sided: true}
+  - {type: panel, centre_m: [-18.0, 10.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-13, two_sided: true}
+  - {type: panel, centre_m: [18.0, -10.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-13, two_sided: true}
+  - {type: panel, centre_m: [18.0, 10.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-13, two_sided: true}
+  - {type: panel, centre_m: [-50.25, 62.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-2, two_sided: true}
+  - {type: panel, centre_m: [-29.75, 62.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-2, two_sided: true}
+  - {type: panel, centre_m: [-50.25, 98.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-2, two_sided: true}
+  - {type: panel, centre_m: [-29.75, 98.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-2, two_sided: true}
+  - {type: panel, centre_m: [-58.0, 69.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-2, two_sided: true}
+  - {type: panel, centre_m: [-58.0, 90.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-2, two_sided: true}
+  - {type: panel, centre_m: [-22.0, 69.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-2, two_sided: true}
+  - {type: panel, centre_m: [-22.0, 90.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-2, two_sided: true}
+  - {type: panel, centre_m: [29.75, -58.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-19, two_sided: true}
+  - {type: panel, centre_m: [50.25, -58.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-19, two_sided: true}
+  - {type: panel, centre_m: [29.75, -22.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-19, two_sided: true}
+  - {type: panel, centre_m: [50.25, -22.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-19, two_sided: true}
+  - {type: panel, centre_m: [22.0, -50.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-19, two_sided: true}
+  - {type: panel, centre_m: [22.0, -29.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-19, two_sided: true}
+  - {type: panel, centre_m: [58.0, -50.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-19, two_sided: true}
+  - {type: panel, centre_m: [58.0, -29.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-19, two_sided: true}
+  - {type: panel, centre_m: [-90.25, 22.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-6, two_sided: true}
+  - {type: panel, centre_m: [-69.75, 22.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-6, two_sided: true}
+  - {type: panel, centre_m: [-90.25, 58.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-6, two_sided: true}
+  - {type: panel, centre_m: [-69.75, 58.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-6, two_sided: true}
+  - {type: panel, centre_m: [-98.0, 29.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-6, two_sided: true}
+  - {type: panel, centre_m: [-98.0, 50.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-6, two_sided: true}
+  - {type: panel, centre_m: [-62.0, 29.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-6, two_sided: true}
+  - {type: panel, centre_m: [-62.0, 50.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-6, two_sided: true}
+  - {type: panel, centre_m: [-50.25, -98.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-23, two_sided: true}
+  - {type: panel, centre_m: [-29.75, -98.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-23, two_sided: true}
+  - {type: panel, centre_m: [-50.25, -62.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-23, two_sided: true}
+  - {type: panel, centre_m: [-29.75, -62.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-23, two_sided: true}
+  - {type: panel, centre_m: [-58.0, -90.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-23, two_sided: true}
+  - {type: panel, centre_m: [-58.0, -69.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-23, two_sided: true}
+  - {type: panel, centre_m: [-22.0, -90.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-23, two_sided: true}
+  - {type: panel, centre_m: [-22.0, -69.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-23, two_sided: true}
+  - {type: panel, centre_m: [69.75, 22.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-10, two_sided: true}
+  - {type: panel, centre_m: [90.25, 22.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-10, two_sided: true}
+  - {type: panel, centre_m: [69.75, 58.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-10, two_sided: true}
+  - {type: panel, centre_m: [90.25, 58.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-10, two_sided: true}
+  - {type: panel, centre_m: [62.0, 29.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-10, two_sided: true}
+  - {type: panel, centre_m: [62.0, 50.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-10, two_sided: true}
+  - {type: panel, centre_m: [98.0, 29.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-10, two_sided: true}
+  - {type: panel, centre_m: [98.0, 50.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-10, two_sided: true}
+  - {type: panel, centre_m: [69.75, -18.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-15, two_sided: true}
+  - {type: panel, centre_m: [90.25, -18.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-15, two_sided: true}
+  - {type: panel, centre_m: [69.75, 18.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-15, two_sided: true}
+  - {type: panel, centre_m: [90.25, 18.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-15, two_sided: true}
+  - {type: panel, centre_m: [62.0, -10.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-15, two_sided: true}
+  - {type: panel, centre_m: [62.0, 10.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-15, two_sided: true}
+  - {type: panel, centre_m: [98.0, -10.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-15, two_sided: true}
+  - {type: panel, centre_m: [98.0, 10.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-15, two_sided: true}
+  - {type: panel, centre_m: [29.75, 62.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-4, two_sided: true}
+  - {type: panel, centre_m: [50.25, 62.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-4, two_sided: true}
+  - {type: panel, centre_m: [29.75, 98.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-4, two_sided: true}
+  - {type: panel, centre_m: [50.25, 98.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-4, two_sided: true}
+  - {type: panel, centre_m: [22.0, 69.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-4, two_sided: true}
+  - {type: panel, centre_m: [22.0, 90.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-4, two_sided: true}
+  - {type: panel, centre_m: [58.0, 69.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-4, two_sided: true}
+  - {type: panel, centre_m: [58.0, 90.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-4, two_sided: true}
+  - {type: panel, centre_m: [29.75, -98.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-25, two_sided: true}
+  - {type: panel, centre_m: [50.25, -98.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-25, two_sided: true}
+  - {type: panel, centre_m: [29.75, -62.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-25, two_sided: true}
+  - {type: panel, centre_m: [50.25, -62.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-25, two_sided: true}
+  - {type: panel, centre_m: [22.0, -90.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-25, two_sided: true}
+  - {type: panel, centre_m: [22.0, -69.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-25, two_sided: true}
+  - {type: panel, centre_m: [58.0, -90.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-25, two_sided: true}
+  - {type: panel, centre_m: [58.0, -69.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-25, two_sided: true}
+  - {type: panel, centre_m: [-10.25, 22.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-8, two_sided: true}
+  - {type: panel, centre_m: [10.25, 22.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-8, two_sided: true}
+  - {type: panel, centre_m: [-10.25, 58.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-8, two_sided: true}
+  - {type: panel, centre_m: [10.25, 58.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-8, two_sided: true}
+  - {type: panel, centre_m: [-18.0, 29.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-8, two_sided: true}
+  - {type: panel, centre_m: [-18.0, 50.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-8, two_sided: true}
+  - {type: panel, centre_m: [18.0, 29.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-8, two_sided: true}
+  - {type: panel, centre_m: [18.0, 50.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-8, two_sided: true}
+  - {type: panel, centre_m: [-50.25, -58.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-17, two_sided: true}
+  - {type: panel, centre_m: [-29.75, -58.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-17, two_sided: true}
+  - {type: panel, centre_m: [-50.25, -22.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-17, two_sided: true}
+  - {type: panel, centre_m: [-29.75, -22.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-17, two_sided: true}
+  - {type: panel, centre_m: [-58.0, -50.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-17, two_sided: true}
+  - {type: panel, centre_m: [-58.0, -29.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-17, two_sided: true}
+  - {type: panel, centre_m: [-22.0, -50.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-17, two_sided: true}
+  - {type: panel, centre_m: [-22.0, -29.75], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-17, two_sided: true}
+  - {type: panel, centre_m: [-50.25, -18.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-12, two_sided: true}
+  - {type: panel, centre_m: [-29.75, -18.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 90, material: fence-12, two_sided: true}
+  - {type: panel, centre_m: [-50.25, 18.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-12, two_sided: true}
+  - {type: panel, centre_m: [-29.75, 18.0], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 270, material: fence-12, two_sided: true}
+  - {type: panel, centre_m: [-58.0, -10.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-12, two_sided: true}
+  - {type: panel, centre_m: [-58.0, 10.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 0, material: fence-12, two_sided: true}
+  - {type: panel, centre_m: [-22.0, -10.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-12, two_sided: true}
+  - {type: panel, centre_m: [-22.0, 10.25], width_m: 15.5, height_m: 2.0, base_m: 0, facing_deg: 180, material: fence-12, two_sided: true}
   # runway-west (-80, 80): windsock, markers, berm
   - {type: mast, centre_m: [-90, 90], height_m: 6.0, width_m: 0.4, material: mast-stripes}
   - {type: box, centre_m: [-89.2, 90], size_m: [1.6, 0.5, 0.5], yaw_deg: 0, material: windsock, base_m: 5.2}
