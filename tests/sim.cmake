@@ -8,3 +8,31 @@ if(CAMPLOC_BUILD_BENCHMARKS)
     camploc_target_defaults(sim_benchmark)
     target_compile_definitions(sim_benchmark PRIVATE CAMPLOC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# The camploc sim commands, through ctest with their expected output.
+if(CAMPLOC_BUILD_TOOLS)
+    set(_scene ${PROJECT_SOURCE_DIR}/config/sites/sample-camp.scene.yaml)
+    add_test(NAME cli.sim_help COMMAND camploc sim --help)
+    set_tests_properties(cli.sim_help PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "survey.*drive.*render.*contact-sheet")
+    add_test(NAME cli.sim_site COMMAND camploc sim site ${_scene}
+        -o ${CMAKE_CURRENT_BINARY_DIR}/sim-sample-camp.site.yaml)
+    set_tests_properties(cli.sim_site PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "site sample-camp with 26 places and 35 edges")
+    add_test(NAME cli.sim_render COMMAND camploc sim render ${_scene}
+        -o ${CMAKE_CURRENT_BINARY_DIR}/sim-render.png --x-m 0 --y-m -80 --yaw-deg 45
+        --conditions overcast+noise)
+    set_tests_properties(cli.sim_render PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "640x240 at \\(0.00, -80.00\\) yaw 45.0 deg, place 24")
+    add_test(NAME cli.sim_bad_scene COMMAND camploc sim site
+        ${CMAKE_CURRENT_SOURCE_DIR}/data/sim-bad-key.scene.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/x.yaml)
+    set_tests_properties(cli.sim_bad_scene PROPERTIES LABELS cli WILL_FAIL TRUE)
+    add_test(NAME cli.sim_bad_scene_message COMMAND camploc sim site
+        ${CMAKE_CURRENT_SOURCE_DIR}/data/sim-bad-key.scene.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/x.yaml)
+    set_tests_properties(cli.sim_bad_scene_message PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "sim-bad-key.scene.yaml:8:[0-9]+: structures\\[0\\].*unknown key 'two_sidded'")
+    add_test(NAME cli.sim_bad_conditions COMMAND camploc sim render ${_scene}
+        -o ${CMAKE_CURRENT_BINARY_DIR}/x.png --x-m 0 --y-m 0 --yaw-deg 0 --conditions sunset)
+    set_tests_properties(cli.sim_bad_conditions PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "unknown preset 'sunset'")
+endif()

@@ -63,6 +63,14 @@ void BM_Render640x480Varied(benchmark::State& s) {
 
 }  // namespace
 
+// Images per second of the whole machine: two threads rendering at once
+// (as `camploc sim survey -j 2` does), measured in wall-clock time.
+BENCHMARK(BM_Render640x240Varied)
+    ->Name("BM_Render640x240Varied_2threads")
+    ->Threads(2)
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
 BENCHMARK(BM_Render640x240Clean)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Render640x240Varied)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(BM_Render640x480Varied)->Unit(benchmark::kMillisecond)->MinTime(2.0);

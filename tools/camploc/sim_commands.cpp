@@ -1,6 +1,7 @@
 // camploc sim ...: the camp simulator (survey, drive, render, contact-sheet,
 // site). A thin front end over camploc::sim.
 #include <chrono>
+#include <cstdio>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -140,6 +141,7 @@ void registerSurvey(CLI::App* sim) {
         }
         fmt::print("survey of scene {} ({} places) into {}\n", scene->name, scene->places.size(),
                    a->out);
+        std::fflush(stdout);  // before the progress lines on stderr
         const sim::SurveySummary s =
             sim::writeSurvey(renderer, o, a->out, progressPrinter("survey"));
         fmt::print("wrote {} place images and {} grid images; manifest {}, site {}, camera {}\n",
@@ -222,6 +224,7 @@ void registerDrive(CLI::App* sim) {
         fmt::print("drive through {} stops of scene {}: {} frames at {} Hz ({:.1f} s) into {}\n",
                    o.route.size(), scene->name, frames->size(), o.rateHz, frames->size() / o.rateHz,
                    a->out);
+        std::fflush(stdout);
         if (Status s = sim::writeDrive(renderer, *frames, o, a->out, progressPrinter("drive"));
             !s.ok()) {
             throw std::runtime_error(s.error().message);
