@@ -111,6 +111,37 @@ std::vector<Vector3d> clipNear(const std::vector<Vector3d>& poly) {
     return out;
 }
 
+// Warps a tiling texture into an image region: dst(x, y) = tex(H^-1 (x, y))
+// with the texture repeated. warpPerspective's BORDER_WRAP takes OpenCV's
+// slow per-pixel border path for every texel outside the first tile, so the
+// coordinates are wrapped here and remap samples inside the texture.
+void warpTiled(const cv::Mat& tex, const cv::Mat& M, cv::Size size, cv::Mat& dst) {
+    cv::Mat inv;
+    cv::invert(M, inv);
+    const double* h = inv.ptr<double>();
+    cv::Mat mapX(size, CV_32F), mapY(size, CV_32F);
+    const double w = tex.cols, hgt = tex.rows;
+    for (int r = 0; r < size.height; ++r) {
+        float* mx = mapX.ptr<float>(r);
+        float* my = mapY.ptr<float>(r);
+        for (int c = 0; c < size.width; ++c) {
+            const double z = h[6] * c + h[7] * r + h[8];
+            if (!(z > 1e-12)) {  // beyond the plane's horizon: masked out anyway
+                mx[c] = 0.0f;
+                my[c] = 0.0f;
+                continue;
+            }
+            double x = (h[0] * c + h[1] * r + h[2]) / z;
+            double y = (h[3] * c + h[4] * r + h[5]) / z;
+            x -= std::floor(x / w) * w;
+            y -= std::floor(y / hgt) * hgt;
+            mx[c] = static_cast<float>(x);
+            my[c] = static_cast<float>(y);
+        }
+    }
+    cv::remap(tex, dst, mapX, mapY, cv::INTER_LINEAR, cv::BORDER_WRAP);
+}
+
 struct DrawItem {
     const Face* face;
     double distanceM;
@@ -298,7 +329,7 @@ cv::Mat Renderer::render(const SitePose& pose, const Conditions& cond, std::uint
         }
         const cv::Rect roi(0, horizonRow_, W, H - horizonRow_);
         cv::Mat warped;
-        cv::warpPerspective(tile, warped, Mcv, roi.size(), cv::INTER_LINEAR, cv::BORDER_WRAP);
+        warpTiled(tile, Mcv, roi.size(), warped);
         // Per pixel: out = ((tex - flat) * w + flat) * (1 - f) + fog * f, with
         // w = exp(-d / fade) (precomputed) and f = 1 - exp(-extinction * d)
         // from a table over log-spaced distance bins.
@@ -428,8 +459,12 @@ cv::Mat Renderer::render(const SitePose& pose, const Conditions& cond, std::uint
             }
         }
         cv::Mat warped;
-        cv::warpPerspective(tex, warped, Mcv, box.size(), cv::INTER_LINEAR,
-                            mat.stretch ? cv::BORDER_REPLICATE : cv::BORDER_WRAP);
+        if (mat.stretch) {
+            cv::warpPerspective(tex, warped, Mcv, box.size(), cv::INTER_LINEAR,
+                                cv::BORDER_REPLICATE);
+        } else {
+            warpTiled(tex, Mcv, box.size(), warped);
+        }
         cv::Matx34f tr = cv::Matx34f::zeros();
         for (int k = 0; k < 3; ++k) {
             tr(k, k) = static_cast<float>(l[k] * mat.albedo * (1 - fog));
