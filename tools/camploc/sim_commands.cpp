@@ -110,6 +110,26 @@ void registerSurvey(CLI::App* sim) {
                     "share of images with Gaussian noise of variance 0.003")
         ->capture_default_str()
         ->check(CLI::Range(0.0, 1.0));
+    sim::ConditionMix& mix = a->options.outdoorMix;
+    cmd->add_option("--clear-fraction", mix.clearFraction, "share of clear skies, sun 12-30 deg")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1.0));
+    cmd->add_option("--low-sun-fraction", mix.lowSunFraction, "share of low sun, 2-10 deg")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1.0));
+    cmd->add_option("--flat-light-fraction", mix.flatLightFraction, "share of flat light")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1.0));
+    cmd->add_option("--blowing-snow-fraction", mix.blowingSnowFraction, "share of blowing snow")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1.0));
+    cmd->add_option("--blur-fraction", mix.blurFraction, "share of motion blur")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1.0));
+    cmd->add_option("--exposure-spread-ev", mix.exposureSpreadEv,
+                    "exposure varies uniformly within +- this many stops")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 3.0));
     cmd->add_option("--format", a->format, "image format")
         ->capture_default_str()
         ->check(CLI::IsMember({"png", "jpg"}));
@@ -128,6 +148,8 @@ void registerSurvey(CLI::App* sim) {
         o.placeImages = !a->noPlaces;
         o.imageExtension = a->format;
         o.indoorMix.noiseFraction = o.outdoorMix.noiseFraction;
+        o.indoorMix.blurFraction = o.outdoorMix.blurFraction;
+        o.indoorMix.exposureSpreadEv = o.outdoorMix.exposureSpreadEv;
         if (a->clean) {
             o.outdoorMix = sim::ConditionMix{.noiseFraction = 0,
                                              .blurFraction = 0,
