@@ -12,20 +12,6 @@
 
 namespace camploc::hal {
 
-CanIoFd& CanIoFd::operator=(CanIoFd&& other) noexcept {
-    if (this != &other) {
-        reset(other.release());
-    }
-    return *this;
-}
-
-void CanIoFd::reset(int fd) {
-    if (fd_ >= 0) {
-        ::close(fd_);
-    }
-    fd_ = fd;
-}
-
 namespace {
 
 int hexDigit(char c) {
@@ -196,7 +182,7 @@ Result<CandumpRecord> parseCandumpLine(std::string_view line) {
 
 // --- CandumpLogBus ---
 
-CandumpLogBus::CandumpLogBus(CandumpLogOptions options, const Clock& clock, CanIoFd out, CanIoFd in)
+CandumpLogBus::CandumpLogBus(CandumpLogOptions options, const Clock& clock, UniqueFd out, UniqueFd in)
     : options_(std::move(options)), clock_(clock), out_(std::move(out)), in_(std::move(in)) {}
 
 Result<std::unique_ptr<CandumpLogBus>> CandumpLogBus::open(const CandumpLogOptions& options,
@@ -206,7 +192,7 @@ Result<std::unique_ptr<CandumpLogBus>> CandumpLogBus::open(const CandumpLogOptio
                     fmt::format("candump interface name '{}' must be one non-empty word",
                                 options.interface));
     }
-    CanIoFd out;
+    UniqueFd out;
     if (!options.outputPath.empty()) {
         out.reset(
             ::open(options.outputPath.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644));
@@ -216,7 +202,7 @@ Result<std::unique_ptr<CandumpLogBus>> CandumpLogBus::open(const CandumpLogOptio
                                     options.outputPath.string(), std::strerror(errno)));
         }
     }
-    CanIoFd in;
+    UniqueFd in;
     if (!options.inputPath.empty()) {
         in.reset(::open(options.inputPath.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK));
         if (!in.valid()) {

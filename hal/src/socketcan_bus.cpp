@@ -30,7 +30,7 @@ bool isLinkError(int err) {
 /// Creates, configures and binds a CAN_RAW socket; on failure returns -errno
 /// and sets `what` to the call that failed.
 int openRawSocket(const std::string& interface, bool fd, const char** what) {
-    CanIoFd s(::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW));
+    UniqueFd s(::socket(PF_CAN, SOCK_RAW | SOCK_NONBLOCK | SOCK_CLOEXEC, CAN_RAW));
     if (!s.valid()) {
         *what = "socket(AF_CAN, SOCK_RAW, CAN_RAW)";
         return -errno;
@@ -100,7 +100,7 @@ Result<std::unique_ptr<KernelCanSocket>> KernelCanSocket::open(const std::string
         return fail(ErrorCode::kIo,
                     fmt::format("CAN interface '{}': {}: {}", interface, what, std::strerror(err)));
     }
-    return std::unique_ptr<KernelCanSocket>(new KernelCanSocket(interface, fd, CanIoFd(s)));
+    return std::unique_ptr<KernelCanSocket>(new KernelCanSocket(interface, fd, UniqueFd(s)));
 }
 
 int KernelCanSocket::write(std::span<const std::byte> frame) {
@@ -152,7 +152,7 @@ ssize_t KernelCanSocket::read(std::span<std::byte> buffer, CanRxMeta* meta) {
 }
 
 bool KernelCanSocket::interfaceUp() {
-    CanIoFd probe;
+    UniqueFd probe;
     int s = socket_.get();
     if (s < 0) {
         probe.reset(::socket(PF_CAN, SOCK_RAW | SOCK_CLOEXEC, CAN_RAW));

@@ -117,21 +117,6 @@ std::vector<V4l2DeviceInfo> listV4l2Devices(bool withFormats) {
 
 namespace detail {
 
-UniqueFd& UniqueFd::operator=(UniqueFd&& o) noexcept {
-    if (this != &o) {
-        reset();
-        fd_ = o.release();
-    }
-    return *this;
-}
-
-void UniqueFd::reset() {
-    if (fd_ >= 0) {
-        ::close(fd_);
-        fd_ = -1;
-    }
-}
-
 int xioctl(int fd, unsigned long request, void* arg) {
     int r = 0;
     do {

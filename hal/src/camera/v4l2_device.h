@@ -20,33 +20,12 @@
 
 #include <camploc/core/result.h>
 #include <camploc/core/time.h>
+#include <camploc/hal/unique_fd.h>
 #include <camploc/hal/v4l2.h>
 
 namespace camploc::hal::detail {
 
-/// An open file descriptor, closed by the destructor. Move-only.
-class UniqueFd {
-public:
-    UniqueFd() = default;
-    explicit UniqueFd(int fd) : fd_(fd) {}
-    UniqueFd(UniqueFd&& o) noexcept : fd_(o.release()) {}
-    UniqueFd& operator=(UniqueFd&& o) noexcept;
-    UniqueFd(const UniqueFd&) = delete;
-    UniqueFd& operator=(const UniqueFd&) = delete;
-    ~UniqueFd() { reset(); }
-
-    int get() const { return fd_; }
-    bool valid() const { return fd_ >= 0; }
-    int release() {
-        const int fd = fd_;
-        fd_ = -1;
-        return fd;
-    }
-    void reset();
-
-private:
-    int fd_ = -1;
-};
+using hal::UniqueFd;
 
 /// ioctl retried on EINTR; returns 0 or -1 with errno set.
 int xioctl(int fd, unsigned long request, void* arg);

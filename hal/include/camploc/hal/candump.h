@@ -23,6 +23,7 @@
 
 #include <camploc/core/result.h>
 #include <camploc/hal/can_bus.h>
+#include <camploc/hal/unique_fd.h>
 #include <camploc/hal/clock.h>
 
 namespace camploc::hal {
@@ -49,31 +50,6 @@ struct CandumpLogOptions {
     bool filterInterface = false;
 };
 
-/// A file descriptor of a CAN transport (socket or log file) that closes
-/// itself; move-only. (Named for its area so it cannot clash with another
-/// module's descriptor type when branches merge.)
-class CanIoFd {
-public:
-    CanIoFd() = default;
-    explicit CanIoFd(int fd) : fd_(fd) {}
-    CanIoFd(CanIoFd&& other) noexcept : fd_(other.release()) {}
-    CanIoFd& operator=(CanIoFd&& other) noexcept;
-    CanIoFd(const CanIoFd&) = delete;
-    CanIoFd& operator=(const CanIoFd&) = delete;
-    ~CanIoFd() { reset(); }
-
-    int get() const { return fd_; }
-    bool valid() const { return fd_ >= 0; }
-    int release() {
-        const int fd = fd_;
-        fd_ = -1;
-        return fd;
-    }
-    void reset(int fd = -1);
-
-private:
-    int fd_ = -1;
-};
 
 class CandumpLogBus final : public CanBus {
 public:
@@ -97,12 +73,12 @@ public:
     const std::string& lastInterface() const { return lastInterface_; }
 
 private:
-    CandumpLogBus(CandumpLogOptions options, const Clock& clock, CanIoFd out, CanIoFd in);
+    CandumpLogBus(CandumpLogOptions options, const Clock& clock, UniqueFd out, UniqueFd in);
 
     CandumpLogOptions options_;
     const Clock& clock_;
-    CanIoFd out_;
-    CanIoFd in_;
+    UniqueFd out_;
+    UniqueFd in_;
     std::string pending_;  ///< input read but not yet split into lines
     std::uint64_t lineNumber_ = 0;
     std::string lastInterface_;

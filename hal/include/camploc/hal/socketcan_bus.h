@@ -68,12 +68,12 @@ public:
     int reopen() override;
 
 private:
-    KernelCanSocket(std::string interface, bool fd, CanIoFd socket)
+    KernelCanSocket(std::string interface, bool fd, UniqueFd socket)
         : interface_(std::move(interface)), fd_(fd), socket_(std::move(socket)) {}
 
     std::string interface_;
     bool fd_;
-    CanIoFd socket_;
+    UniqueFd socket_;
 };
 
 class SocketCanBus final : public CanBus {
