@@ -1,0 +1,281 @@
+// Stage 2, geometric localization inside one place (dissertation chapter 5),
+// made real time and continuous.
+//
+// A place's GeometricModel holds posed reference views (SIFT keypoints and
+// descriptors of images whose camera pose in the site frame is known), split
+// into the dissertation's two databases: the location database (all views of
+// a cell) and the orientation database (the views of one heading within a
+// cell). A query image is matched against the location database (ratio test),
+// matches are grouped by 4-D Hough voting (Lowe 2004: x, y, orientation,
+// scale; each match votes into its neighbouring bins too) and only clusters of
+// >= 3 agreeing matches count. The cell with most cluster-supported matches
+// wins, then the heading with most such matches inside it (the 45-degree bin
+// answer). Past the dissertation, the best reference views are then verified
+// geometrically (RANSAC on the essential matrix, or a pure-rotation homography
+// when the query stands where the reference stood), the heading comes from
+// the relative rotation and the position from two or more posed references,
+// with a covariance. Too few keypoints or inliers is a refusal ("no
+// geometric fix" with the reason), and a time budget stops the stage at its
+// deadline with the best answer so far.
+//
+// Search: the linear scan (one 2-NN search per cell database, as the
+// dissertation did) or one FLANN kd-tree index over every reference
+// descriptor of the place, labelled with its view; per-cell first and second
+// neighbours are read off one k-nearest-neighbour query (see
+// docs/geometric.md for why this matches the linear scan).
+//
+// Pure computation: no device I/O, no exceptions on the localization path.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include <camploc/core/pose.h>
+#include <camploc/core/result.h>
+#include <camploc/core/time.h>
+
+namespace camploc::localize {
+
+/// Pinhole intrinsics of an undistorted image, pixels. (hal/recording.h has
+/// its own copy; localize must not include hal.)
+struct CameraIntrinsics {
+    double fxPx = 0.0;
+    double fyPx = 0.0;
+    double cxPx = 0.0;
+    double cyPx = 0.0;
+
+    bool valid() const { return fxPx > 0.0 && fyPx > 0.0; }
+    /// The intrinsics of the same camera after resizing the image by `factor`.
+    CameraIntrinsics scaled(double factor) const;
+    cv::Matx33d matrix() const;
+};
+
+/// SIFT extraction settings.
+struct FeatureOptions {
+    int maxFeatures = 500;            ///< cv::SIFT nfeatures; 0 = unlimited
+    double contrastThreshold = 0.04;  ///< cv::SIFT contrastThreshold
+    double preSmoothSigmaPx = 0.0;    ///< Gaussian blur before detection (noise remedy); 0 = off
+    double downscale = 1.0;           ///< detect on an image resized by this (<= 1)
+};
+
+/// Keypoints (in the caller's image pixels) and their SIFT descriptors
+/// (CV_32F, one 128-element row per keypoint).
+struct ImageFeatures {
+    std::vector<cv::KeyPoint> keypoints;
+    cv::Mat descriptors;
+    int widthPx = 0;
+    int heightPx = 0;
+};
+
+/// SIFT keypoints and descriptors of an 8-bit grey or BGR image. Errors: an
+/// empty image or an unsupported type (kInvalidArgument).
+Result<ImageFeatures> extractFeatures(const cv::Mat& image, const FeatureOptions& options);
+
+// ---------------------------------------------------------------------------
+// Hough clustering (section 5.1.1, Lowe 2004 section 7.3)
+
+/// One tentative match between a query keypoint and a reference keypoint.
+struct VoteMatch {
+    cv::KeyPoint query;
+    cv::KeyPoint reference;
+    int referenceView = 0;         ///< clusters never span reference views
+    int queryIndex = 0;            ///< distinct query keypoints are counted
+    double referenceMaxDimPx = 0;  ///< larger side of the reference image
+    double queryCentreXPx = 0;     ///< centre of the query image
+    double queryCentreYPx = 0;
+};
+
+struct ClusterOptions {
+    double orientationBinDeg = 30.0;    ///< Lowe: 30 degrees
+    double scaleBinLog2 = 1.0;          ///< Lowe: a factor of 2
+    double locationBinFraction = 0.25;  ///< Lowe: 0.25 x the reference image's larger side
+    int minClusterSize = 3;             ///< distinct query keypoints in one bin
+};
+
+/// For each match, whether it belongs to at least one bin (of the 16 it votes
+/// into: the two nearest bins in each of the four dimensions) that holds
+/// matches of at least minClusterSize distinct query keypoints of the same
+/// reference view. Each match predicts the similarity transform from query to
+/// reference (rotation, scale and where the query image centre lands).
+std::vector<bool> clusterSupportedMatches(const std::vector<VoteMatch>& matches,
+                                          const ClusterOptions& options);
+
+// ---------------------------------------------------------------------------
+// The model of one place
+
+/// A posed reference view. `cell` groups views taken at one position (a grid
+/// cell, or the view's own index for free posed views); `headingBin` groups
+/// the views of one heading inside a cell.
+struct ReferenceView {
+    SitePose pose;
+    int cell = 0;
+    int headingBin = 0;
+    ImageFeatures features;
+    bool inLocationDb = true;     ///< set by the selection rule
+    bool inOrientationDb = true;  ///< set by the selection rule
+};
+
+struct ModelOptions {
+    /// The dissertation's keypoint selection rule: a view's keypoints enter
+    /// the location (orientation) database only when less than
+    /// locationMatchFraction (orientationMatchFraction) of them already match
+    /// it. Off: every view enters both databases.
+    bool selectionRule = false;
+    double locationMatchFraction = 0.20;
+    double orientationMatchFraction = 0.80;
+    double ratio = 0.8;  ///< ratio test used by the selection rule
+};
+
+/// How a heading bin maps to a yaw, for the 45-degree answer: yaw of bin k =
+/// binZeroYawRad + k * binWidthRad.
+struct HeadingBins {
+    double binZeroYawRad = 0.0;
+    double binWidthRad = 0.0;  ///< 0: bins carry no yaw meaning (free posed views)
+};
+
+class GeometricModel {
+public:
+    /// Builds the databases and the search index. Throws std::invalid_argument
+    /// (start-up path) on views without descriptors of 128 columns or invalid
+    /// intrinsics.
+    /// kKeep trusts the views' inLocationDb/inOrientationDb flags (a model
+    /// read back from a map file) instead of applying the selection rule.
+    enum class DatabaseFlags { kCompute, kKeep };
+    GeometricModel(std::vector<ReferenceView> views, CameraIntrinsics intrinsics,
+                   ModelOptions options, HeadingBins headingBins = {},
+                   DatabaseFlags flags = DatabaseFlags::kCompute);
+    ~GeometricModel();
+    GeometricModel(GeometricModel&&) noexcept;
+    GeometricModel& operator=(GeometricModel&&) noexcept;
+
+    const std::vector<ReferenceView>& views() const { return views_; }
+    const CameraIntrinsics& intrinsics() const { return intrinsics_; }
+    const ModelOptions& options() const { return options_; }
+    const HeadingBins& headingBins() const { return headingBins_; }
+    /// Distinct cell labels, ascending; results name cells by label.
+    const std::vector<int>& cells() const { return cells_; }
+    std::size_t locationDbKeypoints() const;
+    std::size_t orientationDbKeypoints() const;
+
+    struct Impl;
+    const Impl& impl() const { return *impl_; }
+
+private:
+    std::vector<ReferenceView> views_;
+    CameraIntrinsics intrinsics_;
+    ModelOptions options_;
+    HeadingBins headingBins_;
+    std::vector<int> cells_;
+    std::unique_ptr<Impl> impl_;
+};
+
+/// Serialises a model (views with poses, labels, database flags, keypoints
+/// and descriptors; intrinsics; options) to a versioned byte string with a
+/// CRC-32 trailer, for the "geometric" section of the map file.
+std::string serializeGeometricModel(const GeometricModel& model);
+/// Parses serializeGeometricModel's output and rebuilds the index. Errors:
+/// kCorrupt naming what is wrong (magic, version, truncation, checksum,
+/// out-of-range value); never crashes on arbitrary input.
+Result<GeometricModel> deserializeGeometricModel(const std::string& bytes);
+
+// ---------------------------------------------------------------------------
+// Localization
+
+enum class SearchMode { kIndexed, kLinear };
+
+struct LocalizeOptions {
+    SearchMode search = SearchMode::kIndexed;
+    double ratio = 0.8;  ///< nearest clearly closer than the second
+    ClusterOptions cluster;
+    int indexNeighbours = 24;      ///< k of the one kNN query (indexed mode)
+    int indexChecks = 64;          ///< FLANN leaves visited per query
+    int minQueryKeypoints = 20;    ///< fewer: refusal
+    int minClusteredMatches = 10;  ///< winning cell needs this many: else refusal
+    bool continuous = true;        ///< verify views and estimate a continuous pose
+    int maxVerifyViews = 4;        ///< best views verified geometrically
+    int minInliers = 12;           ///< a view's RANSAC inliers to count
+    double ransacThresholdPx = 2.0;
+    /// Weight of the "near the verified references" prior relative to the
+    /// bearing constraints (resolves the position along a line of references).
+    double interpolationPriorWeight = 0.05;
+    /// Time budget: when set, the stage checks now() between steps and stops
+    /// once now() >= deadlineNs, returning the best answer so far.
+    std::optional<MonotonicNs> deadlineNs;
+    std::function<MonotonicNs()> now;
+};
+
+/// How the continuous position was obtained.
+enum class PositionSource {
+    kNone,          ///< no continuous position (bin answer only)
+    kTriangulated,  ///< bearings and positions of two or more verified references
+    kReference,     ///< one verified reference only: its position, wide covariance
+};
+
+struct VerifiedView {
+    int view = 0;
+    int inliers = 0;
+    bool rotationOnly = false;  ///< a pure rotation explained the matches
+    double yawRad = 0.0;        ///< the query's yaw implied by this view
+};
+
+struct GeometricFix {
+    int cell = 0;                  ///< winning cell label
+    int cellClusteredMatches = 0;  ///< its cluster-supported matches
+    int secondCellClusteredMatches = 0;
+    std::optional<int> headingBin;  ///< winning heading bin in the cell
+    int headingClusteredMatches = 0;
+    /// The bin answer: the cell's position (mean of its views) and the bin's
+    /// yaw (or the yaw of its best view when bins carry no yaw meaning).
+    SitePose binPose;
+    /// The continuous answer with covariance, when verification succeeded.
+    std::optional<SitePose> pose;
+    PositionSource positionSource = PositionSource::kNone;
+    std::vector<VerifiedView> verified;
+    int queryKeypoints = 0;
+    bool budgetExhausted = false;  ///< stopped at the deadline: answer is partial
+    std::string note;              ///< what was skipped and why (budget, too few inliers)
+};
+
+/// Localizes a query image's features inside the place. Errors
+/// (kUnavailable, message starting "no geometric fix: "): too few query
+/// keypoints or no cell with enough clustered matches; kTimeout when the
+/// deadline passed before any answer existed; kInvalidArgument on bad input.
+Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageFeatures& query,
+                                       const CameraIntrinsics& queryIntrinsics,
+                                       const LocalizeOptions& options);
+
+/// extractFeatures then localizeGeometric under the same time budget (the
+/// whole stage for one frame).
+Result<GeometricFix> localizeGeometricImage(const GeometricModel& model, const cv::Mat& image,
+                                            const FeatureOptions& features,
+                                            const CameraIntrinsics& queryIntrinsics,
+                                            const LocalizeOptions& options);
+
+/// Relative pose of a second camera with respect to a first from matched
+/// pixels (RANSAC on the essential matrix after normalising each side with its
+/// intrinsics). rotation maps first-camera coordinates to second-camera ones
+/// (x2 = R x1 + t); translation has unit norm. Errors: fewer than 5 points,
+/// or RANSAC found fewer than minInliers inliers (kUnavailable).
+struct RelativePose {
+    cv::Matx33d rotation;
+    cv::Vec3d translation;
+    int inliers = 0;
+    bool rotationOnly = false;
+};
+Result<RelativePose> estimateRelativePose(const std::vector<cv::Point2f>& firstPx,
+                                          const CameraIntrinsics& first,
+                                          const std::vector<cv::Point2f>& secondPx,
+                                          const CameraIntrinsics& second, double thresholdPx,
+                                          int minInliers);
+
+/// The yaw change (radians, CCW positive seen from above) of the second camera
+/// relative to the first for a camera with x right, y down, z forward.
+double yawChangeRad(const cv::Matx33d& rotationFirstToSecond);
+
+}  // namespace camploc::localize

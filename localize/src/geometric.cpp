@@ -1,0 +1,431 @@
+// Stage 2 geometric localization; see geometric.h and docs/geometric.md.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <numeric>
+#include <set>
+#include <stdexcept>
+#include <unordered_map>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/flann.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <camploc/localize/geometric.h>
+
+#include "geometric_impl.h"
+
+namespace camploc::localize {
+
+// ---------------------------------------------------------------------------
+// Intrinsics and features
+
+CameraIntrinsics CameraIntrinsics::scaled(double factor) const {
+    // Pixel centres: a pixel at u in the original lands at (u + 0.5) * f - 0.5.
+    return CameraIntrinsics{fxPx * factor, fyPx * factor, (cxPx + 0.5) * factor - 0.5,
+                            (cyPx + 0.5) * factor - 0.5};
+}
+
+cv::Matx33d CameraIntrinsics::matrix() const {
+    return cv::Matx33d(fxPx, 0.0, cxPx, 0.0, fyPx, cyPx, 0.0, 0.0, 1.0);
+}
+
+Result<ImageFeatures> extractFeatures(const cv::Mat& image, const FeatureOptions& options) {
+    if (image.empty()) {
+        return fail(ErrorCode::kInvalidArgument, "extractFeatures: empty image");
+    }
+    if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
+        return fail(ErrorCode::kInvalidArgument,
+                    fmt::format("extractFeatures: expected an 8-bit grey or BGR image, got type {}",
+                                image.type()));
+    }
+    if (!(options.downscale > 0.0 && options.downscale <= 1.0)) {
+        return fail(
+            ErrorCode::kInvalidArgument,
+            fmt::format("extractFeatures: downscale must be in (0, 1], got {}", options.downscale));
+    }
+    cv::Mat grey;
+    if (image.channels() == 3) {
+        cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+    } else {
+        grey = image;
+    }
+    if (options.downscale < 1.0) {
+        cv::Mat small;
+        cv::resize(grey, small, cv::Size(), options.downscale, options.downscale, cv::INTER_AREA);
+        grey = small;
+    }
+    if (options.preSmoothSigmaPx > 0.0) {
+        cv::Mat smooth;
+        cv::GaussianBlur(grey, smooth, cv::Size(0, 0), options.preSmoothSigmaPx);
+        grey = smooth;
+    }
+    ImageFeatures out;
+    out.widthPx = image.cols;
+    out.heightPx = image.rows;
+    // cv::SIFT::create is cheap relative to detection; creating it per call
+    // keeps this function free of shared mutable state.
+    cv::Ptr<cv::SIFT> sift =
+        cv::SIFT::create(std::max(0, options.maxFeatures), 3, options.contrastThreshold);
+    sift->detectAndCompute(grey, cv::noArray(), out.keypoints, out.descriptors);
+    if (options.downscale < 1.0) {
+        const float inv = static_cast<float>(1.0 / options.downscale);
+        for (cv::KeyPoint& k : out.keypoints) {
+            k.pt = (k.pt + cv::Point2f(0.5f, 0.5f)) * inv - cv::Point2f(0.5f, 0.5f);
+            k.size *= inv;
+        }
+    }
+    if (out.descriptors.empty()) {
+        out.descriptors = cv::Mat(0, 128, CV_32F);
+    }
+    return out;
+}
+
+// ---------------------------------------------------------------------------
+// Hough clustering
+
+namespace {
+
+struct BinKey {
+    int view, x, y, o, s;
+    bool operator==(const BinKey& b) const {
+        return view == b.view && x == b.x && y == b.y && o == b.o && s == b.s;
+    }
+};
+struct BinKeyHash {
+    std::size_t operator()(const BinKey& k) const {
+        std::size_t h = static_cast<std::size_t>(k.view) * 0x9E3779B97F4A7C15ull;
+        for (int v : {k.x, k.y, k.o, k.s}) {
+            h ^= static_cast<std::size_t>(v) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
+        }
+        return h;
+    }
+};
+
+// The two nearest bin indices of a continuous bin coordinate.
+std::array<int, 2> nearestBins(double b) {
+    const int lo = static_cast<int>(std::floor(b - 0.5));
+    return {lo, lo + 1};
+}
+
+}  // namespace
+
+std::vector<bool> clusterSupportedMatches(const std::vector<VoteMatch>& matches,
+                                          const ClusterOptions& options) {
+    std::vector<bool> supported(matches.size(), false);
+    if (matches.empty()) {
+        return supported;
+    }
+    const int orientationBins =
+        std::max(1, static_cast<int>(std::lround(360.0 / options.orientationBinDeg)));
+    std::unordered_map<BinKey, std::vector<int>, BinKeyHash> bins;
+    bins.reserve(matches.size() * 16);
+    for (std::size_t i = 0; i < matches.size(); ++i) {
+        const VoteMatch& m = matches[i];
+        const double qSize = std::max(1e-3, static_cast<double>(m.query.size));
+        const double scale = std::max(1e-6, static_cast<double>(m.reference.size)) / qSize;
+        // OpenCV keypoint angles are degrees in image coordinates (y down).
+        double dThetaDeg = static_cast<double>(m.reference.angle) - m.query.angle;
+        dThetaDeg = std::fmod(std::fmod(dThetaDeg, 360.0) + 360.0, 360.0);
+        const double dTheta = degToRad(dThetaDeg);
+        // Where the query image centre lands in the reference image under the
+        // similarity transform this match predicts.
+        const double vx = m.queryCentreXPx - m.query.pt.x;
+        const double vy = m.queryCentreYPx - m.query.pt.y;
+        const double c = std::cos(dTheta), s = std::sin(dTheta);
+        const double px = m.reference.pt.x + scale * (c * vx - s * vy);
+        const double py = m.reference.pt.y + scale * (s * vx + c * vy);
+        const double locBin = std::max(1.0, options.locationBinFraction * m.referenceMaxDimPx);
+        const auto bx = nearestBins(px / locBin);
+        const auto by = nearestBins(py / locBin);
+        const auto bo = nearestBins(dThetaDeg / options.orientationBinDeg);
+        const auto bs = nearestBins(std::log2(scale) / options.scaleBinLog2);
+        for (int x : bx) {
+            for (int y : by) {
+                for (int o : bo) {
+                    const int ow = ((o % orientationBins) + orientationBins) % orientationBins;
+                    for (int sc : bs) {
+                        bins[BinKey{m.referenceView, x, y, ow, sc}].push_back(static_cast<int>(i));
+                    }
+                }
+            }
+        }
+    }
+    for (const auto& [key, members] : bins) {
+        if (static_cast<int>(members.size()) < options.minClusterSize) {
+            continue;
+        }
+        std::set<int> distinctQuery, distinctRef;
+        for (int i : members) {
+            distinctQuery.insert(matches[i].queryIndex);
+        }
+        if (static_cast<int>(distinctQuery.size()) < options.minClusterSize) {
+            continue;
+        }
+        for (int i : members) {
+            supported[i] = true;
+        }
+    }
+    return supported;
+}
+
+// ---------------------------------------------------------------------------
+// Relative pose
+
+double yawChangeRad(const cv::Matx33d& r) {
+    // Second camera's forward axis in first-camera coordinates: R^T e_z.
+    const double fx = r(2, 0), fz = r(2, 2);
+    // Turning right (towards +x) is clockwise seen from above.
+    return -std::atan2(fx, fz);
+}
+
+Result<RelativePose> estimateRelativePose(const std::vector<cv::Point2f>& firstPx,
+                                          const CameraIntrinsics& first,
+                                          const std::vector<cv::Point2f>& secondPx,
+                                          const CameraIntrinsics& second, double thresholdPx,
+                                          int minInliers) {
+    if (firstPx.size() != secondPx.size()) {
+        return fail(ErrorCode::kInvalidArgument, "estimateRelativePose: point counts differ");
+    }
+    if (!first.valid() || !second.valid()) {
+        return fail(ErrorCode::kInvalidArgument, "estimateRelativePose: invalid intrinsics");
+    }
+    const int n = static_cast<int>(firstPx.size());
+    if (n < std::max(5, minInliers)) {
+        return fail(ErrorCode::kUnavailable,
+                    fmt::format("only {} matched points (need {})", n, std::max(5, minInliers)));
+    }
+    // Normalised coordinates let the two views have different intrinsics.
+    std::vector<cv::Point2d> p1(n), p2(n);
+    for (int i = 0; i < n; ++i) {
+        p1[i] = {(firstPx[i].x - first.cxPx) / first.fxPx,
+                 (firstPx[i].y - first.cyPx) / first.fyPx};
+        p2[i] = {(secondPx[i].x - second.cxPx) / second.fxPx,
+                 (secondPx[i].y - second.cyPx) / second.fyPx};
+    }
+    const double thr = thresholdPx / (0.5 * (second.fxPx + second.fyPx));
+    cv::Mat maskE;
+    cv::Mat e =
+        cv::findEssentialMat(p1, p2, 1.0, cv::Point2d(0, 0), cv::USAC_ACCURATE, 0.999, thr, maskE);
+    if (e.empty() || e.rows < 3) {
+        return fail(ErrorCode::kUnavailable, "essential matrix RANSAC found no model");
+    }
+    e = e.rowRange(0, 3).clone();
+    cv::Mat rMat, tMat;
+    cv::Mat maskPose = maskE.clone();
+    const int poseInliers =
+        cv::recoverPose(e, p1, p2, rMat, tMat, 1.0, cv::Point2d(0, 0), maskPose);
+    const int eInliers = cv::countNonZero(maskE);
+
+    cv::Mat maskH;
+    const cv::Mat h = cv::findHomography(p1, p2, cv::RANSAC, thr, maskH, 2000, 0.999);
+    const int hInliers = h.empty() ? 0 : cv::countNonZero(maskH);
+
+    RelativePose out;
+    bool rotationOnly = false;
+    cv::Matx33d rRot;
+    if (!h.empty() && hInliers >= 0.85 * eInliers) {
+        // A homography that is (up to scale) a rotation means no measurable
+        // translation: the second camera stands where the first stood.
+        cv::Mat w, u, vt;
+        cv::SVDecomp(h, w, u, vt);
+        const double s1 = w.at<double>(0), s3 = w.at<double>(2);
+        if (s1 > 0.0 && s3 / s1 > 0.9) {
+            cv::Mat rr = u * vt;
+            if (cv::determinant(rr) < 0) {
+                rr = -rr;
+            }
+            rRot = cv::Matx33d(rr);
+            rotationOnly = true;
+        }
+    }
+    if (rotationOnly) {
+        out.rotation = rRot;
+        out.translation = cv::Vec3d(0, 0, 0);
+        out.inliers = hInliers;
+        out.rotationOnly = true;
+    } else {
+        out.rotation = cv::Matx33d(rMat);
+        out.translation = cv::Vec3d(tMat);
+        out.inliers = poseInliers;
+    }
+    if (out.inliers < minInliers) {
+        return fail(ErrorCode::kUnavailable,
+                    fmt::format("only {} RANSAC inliers (need {})", out.inliers, minInliers));
+    }
+    return out;
+}
+
+// ---------------------------------------------------------------------------
+// The model
+
+namespace {
+
+// Fraction of `query` rows passing the ratio test against `train` (rows >= 1).
+double matchedFraction(const cv::Mat& query, const cv::Mat& train, double ratio) {
+    if (query.rows == 0 || train.rows == 0) {
+        return 0.0;
+    }
+    cv::BFMatcher matcher(cv::NORM_L2);
+    std::vector<std::vector<cv::DMatch>> knn;
+    matcher.knnMatch(query, train, knn, std::min(2, train.rows));
+    int matched = 0;
+    for (const auto& m : knn) {
+        if (m.size() == 2 && m[0].distance < ratio * m[1].distance) {
+            ++matched;
+        } else if (m.size() == 1 && train.rows == 1) {
+            // One keypoint in the database: no second neighbour to compare.
+            ++matched;
+        }
+    }
+    return static_cast<double>(matched) / query.rows;
+}
+
+void appendRows(cv::Mat& dst, const cv::Mat& rows) {
+    if (dst.empty()) {
+        dst = rows.clone();
+    } else {
+        cv::vconcat(dst, rows, dst);
+    }
+}
+
+}  // namespace
+
+GeometricModel::GeometricModel(std::vector<ReferenceView> views, CameraIntrinsics intrinsics,
+                               ModelOptions options, HeadingBins headingBins, DatabaseFlags flags)
+    : views_(std::move(views)),
+      intrinsics_(intrinsics),
+      options_(options),
+      headingBins_(headingBins),
+      impl_(std::make_unique<Impl>()) {
+    if (!intrinsics_.valid()) {
+        throw std::invalid_argument("GeometricModel: camera intrinsics must have fx, fy > 0");
+    }
+    if (views_.empty()) {
+        throw std::invalid_argument("GeometricModel: a place needs at least one reference view");
+    }
+    for (std::size_t v = 0; v < views_.size(); ++v) {
+        const ImageFeatures& f = views_[v].features;
+        if (f.descriptors.type() != CV_32F ||
+            (f.descriptors.rows > 0 && f.descriptors.cols != 128) ||
+            static_cast<std::size_t>(f.descriptors.rows) != f.keypoints.size()) {
+            throw std::invalid_argument(fmt::format(
+                "GeometricModel: view {} needs one 128-float SIFT descriptor per keypoint", v));
+        }
+        if (f.widthPx <= 0 || f.heightPx <= 0) {
+            throw std::invalid_argument(
+                fmt::format("GeometricModel: view {} has no image size", v));
+        }
+    }
+    std::set<int> cellSet;
+    for (const ReferenceView& v : views_) {
+        cellSet.insert(v.cell);
+    }
+    cells_.assign(cellSet.begin(), cellSet.end());
+    Impl& im = *impl_;
+    im.viewCellIndex.resize(views_.size());
+    for (std::size_t v = 0; v < views_.size(); ++v) {
+        im.viewCellIndex[v] = static_cast<int>(
+            std::lower_bound(cells_.begin(), cells_.end(), views_[v].cell) - cells_.begin());
+    }
+    if (flags == DatabaseFlags::kCompute && !options_.selectionRule) {
+        for (ReferenceView& v : views_) {
+            v.inLocationDb = v.inOrientationDb = v.features.descriptors.rows > 0;
+        }
+    }
+    if (flags == DatabaseFlags::kCompute && options_.selectionRule) {
+        std::vector<cv::Mat> locDb(cells_.size());
+        std::map<std::pair<int, int>, cv::Mat> oriDb;
+        for (std::size_t v = 0; v < views_.size(); ++v) {
+            ReferenceView& view = views_[v];
+            const cv::Mat& d = view.features.descriptors;
+            cv::Mat& loc = locDb[im.viewCellIndex[v]];
+            view.inLocationDb =
+                d.rows > 0 && (loc.empty() || matchedFraction(d, loc, options_.ratio) <
+                                                  options_.locationMatchFraction);
+            if (view.inLocationDb) {
+                appendRows(loc, d);
+            }
+            cv::Mat& ori = oriDb[{im.viewCellIndex[v], view.headingBin}];
+            view.inOrientationDb =
+                d.rows > 0 && (ori.empty() || matchedFraction(d, ori, options_.ratio) <
+                                                  options_.orientationMatchFraction);
+            if (view.inOrientationDb) {
+                appendRows(ori, d);
+            }
+        }
+    }
+    im.build(views_, cells_.size());
+}
+
+GeometricModel::~GeometricModel() = default;
+GeometricModel::GeometricModel(GeometricModel&&) noexcept = default;
+GeometricModel& GeometricModel::operator=(GeometricModel&&) noexcept = default;
+
+std::size_t GeometricModel::locationDbKeypoints() const {
+    std::size_t n = 0;
+    for (const ReferenceView& v : views_) {
+        n += v.inLocationDb ? v.features.keypoints.size() : 0;
+    }
+    return n;
+}
+
+std::size_t GeometricModel::orientationDbKeypoints() const {
+    std::size_t n = 0;
+    for (const ReferenceView& v : views_) {
+        n += v.inOrientationDb ? v.features.keypoints.size() : 0;
+    }
+    return n;
+}
+
+void GeometricModel::Impl::build(const std::vector<ReferenceView>& views, std::size_t cellCount) {
+    cellHeadings.assign(cellCount, {});
+    for (int db = 0; db < 2; ++db) {
+        groups[db].clear();
+    }
+    std::vector<cv::Mat> parts;
+    for (std::size_t v = 0; v < views.size(); ++v) {
+        const ReferenceView& view = views[v];
+        const int cellIndex = viewCellIndex[v];
+        auto& hs = cellHeadings[cellIndex];
+        if (std::find(hs.begin(), hs.end(), view.headingBin) == hs.end()) {
+            hs.push_back(view.headingBin);
+        }
+        const std::uint8_t flags = static_cast<std::uint8_t>(
+            (view.inLocationDb ? kLocation : 0) | (view.inOrientationDb ? kOrientation : 0));
+        if (flags == 0 || view.features.descriptors.rows == 0) {
+            continue;
+        }
+        const int first = static_cast<int>(entryView.size());
+        for (int k = 0; k < view.features.descriptors.rows; ++k) {
+            entryView.push_back(static_cast<int>(v));
+            entryKeypoint.push_back(k);
+            entryFlags.push_back(flags);
+        }
+        parts.push_back(view.features.descriptors);
+        for (int db = 0; db < 2; ++db) {
+            if ((flags & (db == 0 ? kLocation : kOrientation)) == 0) {
+                continue;
+            }
+            Group& g = groups[db][{cellIndex, view.headingBin}];
+            appendRows(g.descriptors, view.features.descriptors);
+            for (int k = 0; k < view.features.descriptors.rows; ++k) {
+                g.entries.push_back(first + k);
+            }
+        }
+    }
+    for (auto& hs : cellHeadings) {
+        std::sort(hs.begin(), hs.end());
+    }
+    if (!parts.empty()) {
+        cv::vconcat(parts, allDescriptors);
+        index = std::make_unique<cv::flann::Index>(allDescriptors, cv::flann::KDTreeIndexParams(4),
+                                                   cvflann::FLANN_DIST_L2);
+    }
+}
+
+}  // namespace camploc::localize

@@ -1,0 +1,558 @@
+// Stage 2 localization of one query image inside a place; see geometric.h.
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <unordered_map>
+
+#include <Eigen/Dense>
+#include <fmt/format.h>
+#include <opencv2/features2d.hpp>
+
+#include <camploc/localize/geometric.h>
+
+#include "geometric_impl.h"
+
+namespace camploc::localize {
+
+namespace {
+
+using Impl = GeometricModel::Impl;
+
+/// An accepted match of query keypoint `query` to union entry `entry`.
+struct Accepted {
+    int query;
+    int entry;
+};
+
+// Linear scan (the dissertation's search) of one cell in one database: per
+// heading group a nearest neighbour; the second neighbour of the ratio test is
+// the nearest from a different heading of the cell, or the second nearest when
+// the cell has one heading only (see docs/geometric.md).
+void linearMatchCell(const Impl& im, int db, int cellIndex, const cv::Mat& query, double ratio,
+                     std::vector<Accepted>& out) {
+    std::vector<const Impl::Group*> groups;
+    std::vector<int> headings;
+    for (int h : im.cellHeadings[cellIndex]) {
+        auto it = im.groups[db].find({cellIndex, h});
+        if (it != im.groups[db].end() && it->second.descriptors.rows > 0) {
+            groups.push_back(&it->second);
+            headings.push_back(h);
+        }
+    }
+    if (groups.empty()) {
+        return;
+    }
+    cv::BFMatcher matcher(cv::NORM_L2);
+    if (groups.size() == 1) {
+        const Impl::Group& g = *groups[0];
+        if (g.descriptors.rows < 2) {
+            return;
+        }
+        std::vector<std::vector<cv::DMatch>> knn;
+        matcher.knnMatch(query, g.descriptors, knn, 2);
+        for (const auto& m : knn) {
+            if (m.size() == 2 && m[0].distance < ratio * m[1].distance) {
+                out.push_back({m[0].queryIdx, g.entries[m[0].trainIdx]});
+            }
+        }
+        return;
+    }
+    const int n = query.rows;
+    std::vector<float> best(n, std::numeric_limits<float>::infinity());
+    std::vector<float> second(n, std::numeric_limits<float>::infinity());
+    std::vector<int> bestEntry(n, -1);
+    std::vector<std::vector<cv::DMatch>> perGroup(groups.size());
+    for (std::size_t gi = 0; gi < groups.size(); ++gi) {
+        std::vector<cv::DMatch> m;
+        matcher.match(query, groups[gi]->descriptors, m);
+        perGroup[gi] = std::move(m);
+    }
+    // best over groups, second = best over the other groups (headings differ).
+    for (int q = 0; q < n; ++q) {
+        std::size_t bestGroup = 0;
+        for (std::size_t gi = 0; gi < groups.size(); ++gi) {
+            const cv::DMatch& m = perGroup[gi][q];
+            if (m.distance < best[q]) {
+                best[q] = m.distance;
+                bestGroup = gi;
+                bestEntry[q] = groups[gi]->entries[m.trainIdx];
+            }
+        }
+        for (std::size_t gi = 0; gi < groups.size(); ++gi) {
+            if (gi != bestGroup) {
+                second[q] = std::min(second[q], perGroup[gi][q].distance);
+            }
+        }
+        if (bestEntry[q] >= 0 && best[q] < ratio * second[q]) {
+            out.push_back({q, bestEntry[q]});
+        }
+    }
+}
+
+struct KnnResult {
+    cv::Mat indices;  // CV_32S, rows = query keypoints
+    cv::Mat dists;    // CV_32F squared L2
+};
+
+// The indexed search: per cell, the first and second neighbours of the linear
+// scan's rule read off one global k-nearest-neighbour list. When a cell's
+// second neighbour is not in the list its distance is at least the list's
+// last, so accepting on that bound never accepts what the scan would reject.
+void indexedMatchCells(const Impl& im, const std::vector<ReferenceView>& views,
+                       const KnnResult& knn, int db, int onlyCell, double ratio,
+                       std::vector<std::vector<Accepted>>& outPerCell) {
+    const std::uint8_t flag = db == 0 ? Impl::kLocation : Impl::kOrientation;
+    const double r2 = ratio * ratio;
+    const int k = knn.indices.cols;
+    struct State {
+        int entry = -1;
+        float d1 = 0;
+        int heading = 0;
+        bool haveSecond = false;
+        float d2 = 0;
+    };
+    std::unordered_map<int, State> states;
+    for (int q = 0; q < knn.indices.rows; ++q) {
+        states.clear();
+        const int* idx = knn.indices.ptr<int>(q);
+        const float* dist = knn.dists.ptr<float>(q);
+        float last = 0.0f;
+        for (int j = 0; j < k; ++j) {
+            const int e = idx[j];
+            if (e < 0 || e >= static_cast<int>(im.entryView.size())) {
+                continue;
+            }
+            last = std::max(last, dist[j]);
+            if ((im.entryFlags[e] & flag) == 0) {
+                continue;
+            }
+            const int v = im.entryView[e];
+            const int c = im.viewCellIndex[v];
+            if (onlyCell >= 0 && c != onlyCell) {
+                continue;
+            }
+            State& s = states[c];
+            const int heading = views[v].headingBin;
+            if (s.entry < 0) {
+                s.entry = e;
+                s.d1 = dist[j];
+                s.heading = heading;
+            } else if (!s.haveSecond) {
+                const bool singleHeading = im.cellHeadings[c].size() == 1;
+                if (singleHeading || heading != s.heading) {
+                    s.haveSecond = true;
+                    s.d2 = dist[j];
+                }
+            }
+        }
+        for (const auto& [c, s] : states) {
+            const float d2 = s.haveSecond ? s.d2 : last;
+            if (s.d1 < r2 * d2) {
+                outPerCell[c].push_back({q, s.entry});
+            }
+        }
+    }
+}
+
+VoteMatch toVote(const std::vector<ReferenceView>& views, const Impl& im,
+                 const ImageFeatures& query, const Accepted& a) {
+    const int v = im.entryView[a.entry];
+    const ReferenceView& view = views[v];
+    VoteMatch m;
+    m.query = query.keypoints[a.query];
+    m.reference = view.features.keypoints[im.entryKeypoint[a.entry]];
+    m.referenceView = v;
+    m.queryIndex = a.query;
+    m.referenceMaxDimPx = std::max(view.features.widthPx, view.features.heightPx);
+    m.queryCentreXPx = 0.5 * query.widthPx;
+    m.queryCentreYPx = 0.5 * query.heightPx;
+    return m;
+}
+
+struct Scored {
+    int supported = 0;  ///< distinct query keypoints in clusters
+    std::unordered_map<int, int> perView;
+    std::unordered_map<int, int> perHeading;
+};
+
+Scored scoreMatches(const std::vector<ReferenceView>& views, const Impl& im,
+                    const ImageFeatures& query, const std::vector<Accepted>& accepted,
+                    const ClusterOptions& cluster) {
+    std::vector<VoteMatch> votes;
+    votes.reserve(accepted.size());
+    for (const Accepted& a : accepted) {
+        votes.push_back(toVote(views, im, query, a));
+    }
+    const std::vector<bool> ok = clusterSupportedMatches(votes, cluster);
+    Scored s;
+    std::vector<char> seen(query.keypoints.size(), 0);
+    std::unordered_map<int, std::vector<char>> seenHeading;
+    for (std::size_t i = 0; i < votes.size(); ++i) {
+        if (!ok[i]) {
+            continue;
+        }
+        const int q = votes[i].queryIndex;
+        const int v = votes[i].referenceView;
+        ++s.perView[v];
+        if (!seen[q]) {
+            seen[q] = 1;
+            ++s.supported;
+        }
+        auto& sh = seenHeading[views[v].headingBin];
+        if (sh.empty()) {
+            sh.assign(query.keypoints.size(), 0);
+        }
+        if (!sh[q]) {
+            sh[q] = 1;
+            ++s.perHeading[views[v].headingBin];
+        }
+    }
+    return s;
+}
+
+bool pastDeadline(const LocalizeOptions& o) {
+    return o.deadlineNs && o.now && o.now() >= *o.deadlineNs;
+}
+
+double circularMean(const std::vector<double>& anglesRad, const std::vector<double>& weights) {
+    double s = 0, c = 0;
+    for (std::size_t i = 0; i < anglesRad.size(); ++i) {
+        s += weights[i] * std::sin(anglesRad[i]);
+        c += weights[i] * std::cos(anglesRad[i]);
+    }
+    return std::atan2(s, c);
+}
+
+struct Verified {
+    VerifiedView summary;
+    Eigen::Vector2d refPos;
+    std::optional<Eigen::Vector2d> bearing;  ///< unit, site frame, reference -> query
+};
+
+std::optional<Verified> verifyView(const GeometricModel& model, int v, const ImageFeatures& query,
+                                   const CameraIntrinsics& queryIntrinsics,
+                                   const LocalizeOptions& o, std::string& why) {
+    const ReferenceView& view = model.views()[v];
+    if (view.features.descriptors.rows < 2 || query.descriptors.rows < 2) {
+        why = "too few keypoints";
+        return std::nullopt;
+    }
+    cv::BFMatcher matcher(cv::NORM_L2);
+    std::vector<std::vector<cv::DMatch>> knn;
+    matcher.knnMatch(query.descriptors, view.features.descriptors, knn, 2);
+    std::vector<cv::Point2f> refPts, qPts;
+    for (const auto& m : knn) {
+        if (m.size() == 2 && m[0].distance < o.ratio * m[1].distance) {
+            qPts.push_back(query.keypoints[m[0].queryIdx].pt);
+            refPts.push_back(view.features.keypoints[m[0].trainIdx].pt);
+        }
+    }
+    Result<RelativePose> rel = estimateRelativePose(
+        refPts, model.intrinsics(), qPts, queryIntrinsics, o.ransacThresholdPx, o.minInliers);
+    if (!rel) {
+        why = rel.error().message;
+        return std::nullopt;
+    }
+    Verified out;
+    out.summary.view = v;
+    out.summary.inliers = rel->inliers;
+    out.summary.rotationOnly = rel->rotationOnly;
+    out.summary.yawRad = wrapAngleRad(view.pose.yawRad + yawChangeRad(rel->rotation));
+    out.refPos = Eigen::Vector2d(view.pose.xEastM, view.pose.yNorthM);
+    if (!rel->rotationOnly) {
+        const cv::Vec3d c = -(rel->rotation.t() * rel->translation);  // query centre, ref camera
+        const double horiz = std::hypot(c[0], c[2]);
+        if (horiz > 0.3) {
+            const Eigen::Vector2d fwd(std::cos(view.pose.yawRad), std::sin(view.pose.yawRad));
+            const Eigen::Vector2d right(std::sin(view.pose.yawRad), -std::cos(view.pose.yawRad));
+            out.bearing = (c[0] * right + c[2] * fwd).normalized();
+        }
+    }
+    return out;
+}
+
+// Position from verified references: bearings constrain the query to lines
+// through the references, rotation-only views to the reference itself, and a
+// weak prior towards the references' weighted mean resolves what bearings
+// leave free (references on one line, as along a road). Linear least squares
+// in information form; the covariance is the inverse information scaled by
+// the residual variance.
+SitePose solvePose(const std::vector<Verified>& ok, double priorWeight) {
+    std::vector<double> yaws, weights;
+    double wSum = 0;
+    double wMax = 0;
+    for (const Verified& v : ok) {
+        wMax = std::max(wMax, static_cast<double>(v.summary.inliers));
+    }
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const Verified& v : ok) {
+        const double w = v.summary.inliers / wMax;
+        yaws.push_back(v.summary.yawRad);
+        weights.push_back(w);
+        mean += w * v.refPos;
+        wSum += w;
+    }
+    mean /= wSum;
+    Eigen::Matrix2d a = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d b = Eigen::Vector2d::Zero();
+    int dof = 0;
+    std::vector<Eigen::Matrix2d> projectors;
+    for (std::size_t i = 0; i < ok.size(); ++i) {
+        Eigen::Matrix2d p = Eigen::Matrix2d::Identity();
+        if (ok[i].bearing) {
+            p -= *ok[i].bearing * ok[i].bearing->transpose();
+            dof += 1;
+        } else {
+            dof += 2;
+        }
+        projectors.push_back(p);
+        a += weights[i] * p;
+        b += weights[i] * p * ok[i].refPos;
+    }
+    const double eps = priorWeight * wSum;
+    a += eps * Eigen::Matrix2d::Identity();
+    b += eps * mean;
+    const Eigen::Vector2d pos = a.ldlt().solve(b);
+    double resid = eps * (pos - mean).squaredNorm();
+    for (std::size_t i = 0; i < ok.size(); ++i) {
+        resid += weights[i] * (projectors[i] * (pos - ok[i].refPos)).squaredNorm();
+    }
+    const double sigma2 = std::max(resid / std::max(1, dof - 2), 0.02 * 0.02);
+    SitePose pose;
+    pose.xEastM = pos.x();
+    pose.yNorthM = pos.y();
+    pose.yawRad = wrapAngleRad(circularMean(yaws, weights));
+    const Eigen::Matrix2d cov = sigma2 * a.inverse();
+    pose.covariance.block<2, 2>(0, 0) = cov;
+    double yawVar = 0;
+    for (std::size_t i = 0; i < yaws.size(); ++i) {
+        yawVar += weights[i] * std::pow(wrapAngleRad(yaws[i] - pose.yawRad), 2);
+    }
+    yawVar /= wSum;
+    pose.covariance(2, 2) =
+        std::max(yawVar / static_cast<double>(yaws.size()), std::pow(degToRad(0.5), 2));
+    return pose;
+}
+
+}  // namespace
+
+Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageFeatures& query,
+                                       const CameraIntrinsics& queryIntrinsics,
+                                       const LocalizeOptions& o) {
+    const Impl& im = model.impl();
+    const auto& views = model.views();
+    if (!queryIntrinsics.valid()) {
+        return fail(ErrorCode::kInvalidArgument, "localizeGeometric: invalid query intrinsics");
+    }
+    if (static_cast<std::size_t>(query.descriptors.rows) != query.keypoints.size() ||
+        (query.descriptors.rows > 0 &&
+         (query.descriptors.cols != 128 || query.descriptors.type() != CV_32F))) {
+        return fail(ErrorCode::kInvalidArgument,
+                    "localizeGeometric: query needs one 128-float descriptor per keypoint");
+    }
+    const int nq = static_cast<int>(query.keypoints.size());
+    if (nq < o.minQueryKeypoints) {
+        return fail(ErrorCode::kUnavailable,
+                    fmt::format("no geometric fix: only {} keypoints in the image (need {}); "
+                                "whiteout, a blank wall or a covered lens?",
+                                nq, o.minQueryKeypoints));
+    }
+    const std::size_t cellCount = model.cells().size();
+    // --- location stage ---
+    std::vector<std::vector<Accepted>> locAccepted(cellCount);
+    KnnResult knn;
+    if (o.search == SearchMode::kIndexed) {
+        if (!im.index) {
+            return fail(ErrorCode::kUnavailable, "no geometric fix: the place has no keypoints");
+        }
+        const int k = std::clamp(o.indexNeighbours, 2, static_cast<int>(im.entryView.size()));
+        im.index->knnSearch(query.descriptors, knn.indices, knn.dists, k,
+                            cv::flann::SearchParams(o.indexChecks));
+        indexedMatchCells(im, views, knn, 0, -1, o.ratio, locAccepted);
+    } else {
+        for (std::size_t c = 0; c < cellCount; ++c) {
+            if (pastDeadline(o)) {
+                return fail(ErrorCode::kTimeout,
+                            fmt::format("no geometric fix: time budget ran out in the location "
+                                        "search after {} of {} cells",
+                                        c, cellCount));
+            }
+            linearMatchCell(im, 0, static_cast<int>(c), query.descriptors, o.ratio, locAccepted[c]);
+        }
+    }
+    std::vector<Scored> cellScores(cellCount);
+    int bestCell = -1, bestScore = 0, secondScore = 0;
+    for (std::size_t c = 0; c < cellCount; ++c) {
+        cellScores[c] = scoreMatches(views, im, query, locAccepted[c], o.cluster);
+        const int s = cellScores[c].supported;
+        if (s > bestScore) {
+            secondScore = bestScore;
+            bestScore = s;
+            bestCell = static_cast<int>(c);
+        } else if (s > secondScore) {
+            secondScore = s;
+        }
+    }
+    if (bestCell < 0 || bestScore < o.minClusteredMatches) {
+        return fail(ErrorCode::kUnavailable,
+                    fmt::format("no geometric fix: best cell has {} clustered matches (need {})",
+                                bestScore, o.minClusteredMatches));
+    }
+    GeometricFix fix;
+    fix.queryKeypoints = nq;
+    fix.cell = model.cells()[bestCell];
+    fix.cellClusteredMatches = bestScore;
+    fix.secondCellClusteredMatches = secondScore;
+    {
+        Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+        int n = 0;
+        for (std::size_t v = 0; v < views.size(); ++v) {
+            if (im.viewCellIndex[v] == bestCell) {
+                centre += Eigen::Vector2d(views[v].pose.xEastM, views[v].pose.yNorthM);
+                ++n;
+            }
+        }
+        centre /= std::max(1, n);
+        fix.binPose.xEastM = centre.x();
+        fix.binPose.yNorthM = centre.y();
+        // Position uncertainty of a cell answer: uniform over the distance to
+        // the nearest other cell.
+        double nearest = std::numeric_limits<double>::infinity();
+        for (std::size_t v = 0; v < views.size(); ++v) {
+            if (im.viewCellIndex[v] != bestCell) {
+                nearest = std::min(
+                    nearest,
+                    (Eigen::Vector2d(views[v].pose.xEastM, views[v].pose.yNorthM) - centre).norm());
+            }
+        }
+        const double var = std::isfinite(nearest) ? nearest * nearest / 12.0 : 1.0;
+        fix.binPose.covariance(0, 0) = var;
+        fix.binPose.covariance(1, 1) = var;
+    }
+    auto yawOfBestView = [&](std::optional<int> heading) {
+        int bestView = -1, bestN = -1;
+        for (const auto& [v, n] : cellScores[bestCell].perView) {
+            if ((!heading || views[v].headingBin == *heading) && n > bestN) {
+                bestN = n;
+                bestView = v;
+            }
+        }
+        return bestView >= 0 ? views[bestView].pose.yawRad : 0.0;
+    };
+    fix.binPose.yawRad = yawOfBestView(std::nullopt);
+    fix.binPose.covariance(2, 2) = std::pow(std::numbers::pi, 2) / 3.0;  // unknown: uniform
+    if (pastDeadline(o)) {
+        fix.budgetExhausted = true;
+        fix.note =
+            "time budget ran out after the location stage: heading and continuous pose skipped";
+        return fix;
+    }
+    // --- orientation stage ---
+    std::vector<Accepted> oriAccepted;
+    if (o.search == SearchMode::kIndexed) {
+        std::vector<std::vector<Accepted>> per(cellCount);
+        indexedMatchCells(im, views, knn, 1, bestCell, o.ratio, per);
+        oriAccepted = std::move(per[bestCell]);
+    } else {
+        linearMatchCell(im, 1, bestCell, query.descriptors, o.ratio, oriAccepted);
+    }
+    const Scored ori = scoreMatches(views, im, query, oriAccepted, o.cluster);
+    int bestHeadingN = 0;
+    for (const auto& [h, n] : ori.perHeading) {
+        if (n > bestHeadingN || (n == bestHeadingN && fix.headingBin && h < *fix.headingBin)) {
+            bestHeadingN = n;
+            fix.headingBin = h;
+        }
+    }
+    fix.headingClusteredMatches = bestHeadingN;
+    if (fix.headingBin) {
+        const HeadingBins& hb = model.headingBins();
+        if (hb.binWidthRad > 0) {
+            fix.binPose.yawRad = wrapAngleRad(hb.binZeroYawRad + *fix.headingBin * hb.binWidthRad);
+            fix.binPose.covariance(2, 2) = hb.binWidthRad * hb.binWidthRad / 12.0;
+        } else {
+            fix.binPose.yawRad = yawOfBestView(fix.headingBin);
+        }
+    }
+    if (!o.continuous) {
+        return fix;
+    }
+    if (pastDeadline(o)) {
+        fix.budgetExhausted = true;
+        fix.note = "time budget ran out after the orientation stage: continuous pose skipped";
+        return fix;
+    }
+    // --- continuous pose: verify the best-supported views ---
+    std::unordered_map<int, int> viewScore = cellScores[bestCell].perView;
+    for (std::size_t c = 0; c < cellCount; ++c) {
+        for (const auto& [v, n] : cellScores[c].perView) {
+            viewScore[v] = std::max(viewScore[v], n);
+        }
+    }
+    for (const auto& [v, n] : ori.perView) {
+        viewScore[v] = std::max(viewScore[v], n);
+    }
+    std::vector<std::pair<int, int>> ranked;  // (score, view)
+    for (const auto& [v, n] : viewScore) {
+        if (n >= o.cluster.minClusterSize) {
+            ranked.emplace_back(n, v);
+        }
+    }
+    std::sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) {
+        return x.first != y.first ? x.first > y.first : x.second < y.second;
+    });
+    std::vector<Verified> ok;
+    std::string lastWhy;
+    int tried = 0;
+    for (const auto& [score, v] : ranked) {
+        if (tried >= o.maxVerifyViews) {
+            break;
+        }
+        if (pastDeadline(o)) {
+            fix.budgetExhausted = true;
+            fix.note = fmt::format("time budget ran out after verifying {} views", tried);
+            break;
+        }
+        ++tried;
+        std::string why;
+        if (auto verified = verifyView(model, v, query, queryIntrinsics, o, why)) {
+            ok.push_back(*verified);
+            fix.verified.push_back(verified->summary);
+        } else {
+            lastWhy = fmt::format("view {}: {}", v, why);
+        }
+    }
+    if (ok.empty()) {
+        if (fix.note.empty()) {
+            fix.note = fmt::format("no continuous pose: no view passed geometric verification ({})",
+                                   lastWhy.empty() ? "no candidate views" : lastWhy);
+        }
+        return fix;
+    }
+    SitePose pose = solvePose(ok, o.interpolationPriorWeight);
+    if (ok.size() >= 2) {
+        fix.positionSource = PositionSource::kTriangulated;
+    } else {
+        fix.positionSource = PositionSource::kReference;
+        pose.covariance.block<2, 2>(0, 0) = fix.binPose.covariance.block<2, 2>(0, 0);
+    }
+    fix.pose = pose;
+    return fix;
+}
+
+Result<GeometricFix> localizeGeometricImage(const GeometricModel& model, const cv::Mat& image,
+                                            const FeatureOptions& features,
+                                            const CameraIntrinsics& queryIntrinsics,
+                                            const LocalizeOptions& options) {
+    Result<ImageFeatures> f = extractFeatures(image, features);
+    if (!f) {
+        return f.error();
+    }
+    if (pastDeadline(options)) {
+        return fail(ErrorCode::kTimeout,
+                    "no geometric fix: time budget ran out during SIFT extraction");
+    }
+    return localizeGeometric(model, *f, queryIntrinsics, options);
+}
+
+}  // namespace camploc::localize
