@@ -309,11 +309,23 @@ SitePose solvePose(const std::vector<Verified>& ok, double priorWeight) {
         a += weights[i] * p;
         b += weights[i] * p * ok[i].refPos;
     }
-    const double eps = priorWeight * wSum;
-    a += eps * Eigen::Matrix2d::Identity();
-    b += eps * mean;
+    // The prior acts only along directions the bearings leave weak (an
+    // eigenvalue of the bearing information below priorWeight * total
+    // weight), lifting them to that level, so well-triangulated positions are
+    // not pulled towards the references.
+    const double floorInfo = priorWeight * wSum;
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(a);
+    Eigen::Matrix2d prior = Eigen::Matrix2d::Zero();
+    for (int k = 0; k < 2; ++k) {
+        const double lift = floorInfo - eig.eigenvalues()(k);
+        if (lift > 0) {
+            prior += lift * eig.eigenvectors().col(k) * eig.eigenvectors().col(k).transpose();
+        }
+    }
+    a += prior;
+    b += prior * mean;
     const Eigen::Vector2d pos = a.ldlt().solve(b);
-    double resid = eps * (pos - mean).squaredNorm();
+    double resid = (pos - mean).dot(prior * (pos - mean));
     for (std::size_t i = 0; i < ok.size(); ++i) {
         resid += weights[i] * (projectors[i] * (pos - ok[i].refPos)).squaredNorm();
     }

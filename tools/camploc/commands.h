@@ -12,5 +12,6 @@ int& exitCode();
 
 void registerConfigCommands(CLI::App& app);
 void registerSiteCommands(CLI::App& app);
+void registerGeoCommands(CLI::App& app);
 
 }  // namespace camploc::tools

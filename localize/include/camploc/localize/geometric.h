@@ -203,7 +203,7 @@ struct LocalizeOptions {
     double ransacThresholdPx = 2.0;
     /// Weight of the "near the verified references" prior relative to the
     /// bearing constraints (resolves the position along a line of references).
-    double interpolationPriorWeight = 0.05;
+    double interpolationPriorWeight = 0.005;
     /// Time budget: when set, the stage checks now() between steps and stops
     /// once now() >= deadlineNs, returning the best answer so far.
     std::optional<MonotonicNs> deadlineNs;

@@ -1,0 +1,95 @@
+// Evaluation of stage 2 on posed image sets (docs/geometric.md): public
+// datasets with metric camera poses are reduced to the site frame's planar
+// pose (x, y, yaw about the vertical), reference views are built from some
+// images and the others are localized against them.
+//
+// Offline tooling shared by `camploc eval geo` and the regression tests: it
+// reads dataset files and decodes images (no devices). Loaders throw
+// std::runtime_error naming the file on bad input.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <camploc/core/pose.h>
+#include <camploc/localize/geometric.h>
+
+namespace camploc::localize {
+
+struct PosedImage {
+    std::filesystem::path image;
+    SitePose pose;  ///< planar ground truth in the dataset's levelled frame
+};
+
+struct PosedDataset {
+    std::string name;
+    std::vector<PosedImage> images;
+    CameraIntrinsics intrinsics;  ///< of the images after `downscale`
+    double downscale = 1.0;       ///< images are resized by this before extraction
+};
+
+/// Strecha fountain-P11: images/NNNN.jpg and gt_dense_cameras/NNNN.jpg.camera
+/// (K, distortion, R camera-to-world, centre, size). The vertical is the mean
+/// camera up axis; yaw is the optical axis's direction in the levelled plane.
+PosedDataset loadStrechaFountain(const std::filesystem::path& folder, double downscale);
+
+/// KITTI odometry sequence: image_l/NNNNNN.png, poses.txt (3x4 camera-to-world
+/// per frame), calib.txt (first line P0: fx, cx, fy, cy). Vertical as above.
+PosedDataset loadKittiSequence(const std::filesystem::path& folder);
+
+/// Converts camera-to-world rotations and centres (camera x right, y down,
+/// z forward) to planar poses: up = normalised mean of the cameras' -y axes,
+/// x axis = the world x axis projected onto the horizontal plane.
+std::vector<SitePose> levelPoses(const std::vector<cv::Matx33d>& cameraToWorld,
+                                 const std::vector<cv::Vec3d>& centres);
+
+struct EvalSample {
+    int image = 0;
+    SitePose truth;
+    SitePose estimate;           ///< continuous pose if any, else the cell answer
+    bool fix = false;            ///< a geometric fix (cell answer) was given
+    bool continuous = false;     ///< with a continuous pose
+    std::string refusal;         ///< why not, when !fix
+    int nearestReference = -1;   ///< the reference nearest to the truth (dataset index)
+    int answeredReference = -1;  ///< the winning cell's view (dataset index)
+    double positionErrorM = 0;   ///< continuous pose if any, else the cell answer
+    double headingErrorDeg = 0;
+    double positionSigmaM = 0;  ///< from the published covariance
+    double headingSigmaDeg = 0;
+    double stageMs = 0;  ///< localizeGeometric wall time (single thread)
+};
+
+struct EvalSummary {
+    int queries = 0;
+    int fixes = 0;
+    int continuous = 0;
+    int nearestReferenceChosen = 0;
+    double medianPositionErrorM = 0;
+    double p90PositionErrorM = 0;
+    double medianHeadingErrorDeg = 0;
+    double p90HeadingErrorDeg = 0;
+    double medianStageMs = 0;
+};
+
+using EvalProgress = std::function<void(int done, int total)>;
+
+/// Extracts features of every image once, then for each query set builds a
+/// model from its reference set (each reference view its own cell) and
+/// localizes the queries. `folds` pairs (references, queries) by dataset index.
+std::vector<EvalSample> evaluatePosedDataset(
+    const PosedDataset& data,
+    const std::vector<std::pair<std::vector<int>, std::vector<int>>>& folds,
+    const FeatureOptions& features, const LocalizeOptions& options,
+    const EvalProgress& progress = {});
+
+/// Leave-one-out folds over n images.
+std::vector<std::pair<std::vector<int>, std::vector<int>>> leaveOneOutFolds(int n);
+/// Even indices as references, odd as queries.
+std::vector<std::pair<std::vector<int>, std::vector<int>>> alternateFolds(int n);
+
+EvalSummary summarize(const std::vector<EvalSample>& samples);
+
+}  // namespace camploc::localize
