@@ -7,3 +7,22 @@ camploc_add_test(geo_dataset_test
     SOURCES geo/strecha_test.cpp
     DEPS camploc::localize
     LABELS dataset)
+# Speed (Google Benchmark; never run by ctest).
+if(CAMPLOC_BUILD_BENCHMARKS)
+    add_executable(geo_benchmark benchmarks/geo_benchmark.cpp)
+    target_link_libraries(geo_benchmark PRIVATE camploc::localize opencv_imgproc
+        benchmark::benchmark)
+    camploc_target_defaults(geo_benchmark)
+endif()
+# camploc eval geo through ctest.
+if(CAMPLOC_BUILD_TOOLS)
+    add_test(NAME cli.eval_geo_help COMMAND camploc eval geo --help)
+    set_tests_properties(cli.eval_geo_help PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "--dataset.*strecha or kitti")
+    add_test(NAME cli.eval_geo_missing_datasets
+        COMMAND camploc eval geo --dataset strecha --datasets ${CMAKE_CURRENT_BINARY_DIR}/no-datasets)
+    set_tests_properties(cli.eval_geo_missing_datasets PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "fountain-P11: dataset folder not found")
+    add_test(NAME cli.eval_geo_bad_dataset COMMAND camploc eval geo --dataset mars)
+    set_tests_properties(cli.eval_geo_bad_dataset PROPERTIES LABELS cli WILL_FAIL TRUE)
+endif()

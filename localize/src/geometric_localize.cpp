@@ -392,9 +392,29 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
             linearMatchCell(im, 0, static_cast<int>(c), query.descriptors, o.ratio, locAccepted[c]);
         }
     }
+    // Cluster the cells in decreasing order of raw matches and stop once a
+    // cell's raw matches cannot beat the second best clustered count: a
+    // cell's clustered matches never exceed its raw matches, so the winner
+    // and the runner-up are the same as when clustering every cell.
+    std::vector<std::pair<int, int>> byRaw;  // (raw matches, cell index)
+    for (std::size_t c = 0; c < cellCount; ++c) {
+        byRaw.emplace_back(static_cast<int>(locAccepted[c].size()), static_cast<int>(c));
+    }
+    std::sort(byRaw.begin(), byRaw.end(), [](const auto& x, const auto& y) {
+        return x.first != y.first ? x.first > y.first : x.second < y.second;
+    });
     std::vector<Scored> cellScores(cellCount);
     int bestCell = -1, bestScore = 0, secondScore = 0;
-    for (std::size_t c = 0; c < cellCount; ++c) {
+    // The continuous stage ranks views of every clustered cell, so at least
+    // maxVerifyViews cells are clustered when it will run.
+    const int minScored = o.continuous ? o.maxVerifyViews : 0;
+    int scored = 0;
+    for (const auto& [raw, cell] : byRaw) {
+        if (raw <= secondScore && scored >= minScored) {
+            break;
+        }
+        ++scored;
+        const std::size_t c = static_cast<std::size_t>(cell);
         cellScores[c] = scoreMatches(views, im, query, locAccepted[c], o.cluster);
         const int s = cellScores[c].supported;
         if (s > bestScore) {
