@@ -1,14 +1,15 @@
+#include <camploc/localize/site.h>
+
+#include <fmt/format.h>
+#include <yaml-cpp/yaml.h>
+
 #include <algorithm>
 #include <deque>
 #include <set>
 #include <stdexcept>
 
-#include <fmt/format.h>
-#include <yaml-cpp/yaml.h>
-
 #include <camploc/core/files.h>
 #include <camploc/core/yaml.h>
-#include <camploc/localize/site.h>
 
 namespace camploc::localize {
 
@@ -16,7 +17,8 @@ bool Place::hasTag(std::string_view tag) const {
     return std::find(tags.begin(), tags.end(), tag) != tags.end();
 }
 
-SiteDescription::SiteDescription(std::string name, GeodeticOrigin origin, std::vector<Place> places,
+SiteDescription::SiteDescription(std::string name, GeodeticOrigin origin,
+                                 std::vector<Place> places,
                                  std::vector<std::pair<int, int>> edgesById)
     : name_(std::move(name)),
       origin_(origin),
@@ -66,8 +68,7 @@ SiteDescription::SiteDescription(std::string name, GeodeticOrigin origin, std::v
                 bad(fmt::format("place '{}': grid names must be unique and non-empty", p.name));
             }
             if (!(g.spacingM > 0.0) || g.rows < 1 || g.cols < 1 || g.headings < 1) {
-                bad(
-                    fmt::format("place '{}', grid '{}': spacing, rows, cols and headings must be "
+                bad(fmt::format("place '{}', grid '{}': spacing, rows, cols and headings must be "
                                 "positive",
                                 p.name, g.name));
             }
@@ -146,12 +147,9 @@ SurveyGrid readGrid(const YamlValue& v) {
     g.name = m.required("name").asNonEmptyString();
     g.originM = readPoint(m.required("origin_m"));
     g.spacingM = m.required("spacing_m").asDouble(0.01, 100.0);
-    if (auto r = m.optional("rows"))
-        g.rows = static_cast<int>(r->asInt(1, 100));
-    if (auto c = m.optional("cols"))
-        g.cols = static_cast<int>(c->asInt(1, 100));
-    if (auto h = m.optional("headings"))
-        g.headings = static_cast<int>(h->asInt(1, 360));
+    if (auto r = m.optional("rows")) g.rows = static_cast<int>(r->asInt(1, 100));
+    if (auto c = m.optional("cols")) g.cols = static_cast<int>(c->asInt(1, 100));
+    if (auto h = m.optional("headings")) g.headings = static_cast<int>(h->asInt(1, 360));
     m.finish();
     return g;
 }

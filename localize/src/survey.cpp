@@ -1,13 +1,14 @@
+#include <camploc/localize/survey.h>
+
+#include <fmt/format.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
-#include <fmt/format.h>
-
 #include <camploc/core/files.h>
-#include <camploc/localize/survey.h>
 
 namespace camploc::localize {
 
@@ -32,8 +33,8 @@ struct LineReader {
 
     [[noreturn]] void fail(const char* column, const std::string& expected,
                            const std::string& found) const {
-        throw std::runtime_error(
-            fmt::format("{}:{}: {}: expected {}, found '{}'", file, line, column, expected, found));
+        throw std::runtime_error(fmt::format("{}:{}: {}: expected {}, found '{}'", file, line,
+                                             column, expected, found));
     }
     double number(const char* column, const std::string& text, double min, double max) const {
         errno = 0;
@@ -87,9 +88,8 @@ SurveyManifest loadSurveyManifest(const std::filesystem::path& path) {
         const LineReader r{path.string(), lineNo};
         const std::vector<std::string> f = splitCsv(line);
         if (f.size() != 9) {
-            throw std::runtime_error(
-                fmt::format("{}:{}: expected 9 comma-separated fields, found {}", path.string(),
-                            lineNo, f.size()));
+            throw std::runtime_error(fmt::format("{}:{}: expected 9 comma-separated fields, found {}",
+                                                 path.string(), lineNo, f.size()));
         }
         SurveyImage img;
         if (f[0].empty()) {
@@ -156,7 +156,8 @@ std::string formatSurveyManifest(const std::vector<SurveyImage>& images) {
     return out;
 }
 
-void saveSurveyManifest(const std::vector<SurveyImage>& images, const std::filesystem::path& path) {
+void saveSurveyManifest(const std::vector<SurveyImage>& images,
+                        const std::filesystem::path& path) {
     if (Status s = writeFileAtomically(path, formatSurveyManifest(images)); !s) {
         throw std::runtime_error(s.error().message);
     }
