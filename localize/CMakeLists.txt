@@ -7,3 +7,4 @@ camploc_add_library(localize
 
 include(route.cmake)
 include(geodesy.cmake)
+include(geometric.cmake)

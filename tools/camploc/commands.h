@@ -15,5 +15,6 @@ void registerSiteCommands(CLI::App& app);
 void registerSimCommands(CLI::App& app);
 void registerCanCommands(CLI::App& app);
 void registerCameraCommands(CLI::App& app);  // record, cameras
+void registerGeoCommands(CLI::App& app);
 
 }  // namespace camploc::tools

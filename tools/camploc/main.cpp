@@ -29,6 +29,7 @@ int main(int argc, char** argv) {
     tools::registerSimCommands(app);
     tools::registerCanCommands(app);
     tools::registerCameraCommands(app);
+    tools::registerGeoCommands(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
