@@ -5,3 +5,4 @@ camploc_add_library(localize
     SOURCES src/site.cpp src/survey.cpp
     PUBLIC_DEPS camploc::core)
 
+include(topo.cmake)

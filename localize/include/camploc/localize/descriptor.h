@@ -1,0 +1,77 @@
+// Global appearance descriptors of chapter 4 (Tables 4.2 and 4.3) and one
+// beyond it.
+//
+// Names (parseDescriptorName):
+//   grey-hist-RxC[-bB][-hsv]     grey histogram on an R x C grid, B bins
+//   colour-hist-RxC[-bB][-hsv]   the three band histograms appended per cell
+//                                (R, G, B order; H, S, V with -hsv)
+//   hu-grey                      7 Hu moments of the grey image
+//   hu-rgb                       7 Hu moments of each of the R, G, B bands (21)
+//   eigenimages                  the grey image downscaled to 32 x 12, which the
+//                                map builder projects onto 20 eigenimages
+//   thumbnail                    (not in the dissertation) the grey image
+//                                downscaled to 32 x 16 with each 8 x 8 patch
+//                                normalised to zero mean and unit variance, as
+//                                in SeqSLAM; robust to illumination and season
+// Default bins: 256 on 1x1 and 2x2 grids, 128 on 3x3 and finer (Table 4.2).
+// Aliases: "colour-hist-1x1-64" = colour-hist-1x1-b64 (the polar test).
+//
+// Histograms are normalised so every cell's band sums to 1: the descriptor
+// does not depend on the image size. Hu moments are log-scaled,
+// -sign(h) * log10(|h|), because the raw values span ten orders of magnitude
+// and a Gaussian cannot model them.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include <camploc/core/result.h>
+
+namespace camploc::localize {
+
+enum class DescriptorKind { kHistogram, kHuMoments, kEigenimage, kThumbnail };
+
+struct DescriptorConfig {
+    DescriptorKind kind = DescriptorKind::kHistogram;
+    bool colour = true;  ///< histograms and Hu moments: three bands instead of grey
+    bool hsv = false;    ///< histograms: HSV bands instead of RGB
+    int gridRows = 1;    ///< histograms
+    int gridCols = 1;    ///< histograms
+    int bins = 256;      ///< histograms, per band, in [2, 256]
+    int widthPx = 32;    ///< eigenimage / thumbnail size
+    int heightPx = 12;
+    int patchPx = 8;  ///< thumbnail normalisation patch
+
+    /// Length of the raw descriptor (before PCA).
+    int size() const;
+    /// Canonical name, parseable by parseDescriptorName.
+    std::string name() const;
+    /// The PCA size the map builder uses by default: 25 for histograms and 20
+    /// for eigenimages (Table 4.3); 0 (no PCA) for Hu moments, which the
+    /// dissertation did not reduce, and for the thumbnail.
+    int defaultComponents() const {
+        switch (kind) {
+            case DescriptorKind::kHistogram:
+                return 25;
+            case DescriptorKind::kEigenimage:
+                return 20;
+            default:
+                return 0;
+        }
+    }
+};
+
+/// Parses a descriptor name (see above); the error names the bad part.
+Result<DescriptorConfig> parseDescriptorName(const std::string& name);
+/// The descriptors of Table 4.3 in the dissertation's order, plus
+/// colour-hist-1x1-64 and thumbnail.
+std::vector<std::string> standardDescriptorNames();
+
+/// Computes the raw descriptor of an 8-bit grey (CV_8UC1) or BGR (CV_8UC3)
+/// image. Colour descriptors of a grey image use the grey band three times.
+/// Errors: empty image, wrong depth, or a grid finer than the image.
+Result<std::vector<double>> computeDescriptor(const DescriptorConfig& config, const cv::Mat& image);
+
+}  // namespace camploc::localize

@@ -1,0 +1,139 @@
+// The topological stage's model (chapter 4): per descriptor channel a PCA
+// basis and one Gaussian mixture per place, plus the learned "lost"
+// thresholds; how it is trained from survey images, stored in a map file, and
+// run online by TopoLocalizer.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include <camploc/core/place_belief.h>
+#include <camploc/core/result.h>
+#include <camploc/localize/descriptor.h>
+#include <camploc/localize/gmm.h>
+#include <camploc/localize/hmm.h>
+#include <camploc/localize/map_file.h>
+#include <camploc/localize/pca.h>
+
+namespace camploc::localize {
+
+/// Called as work progresses: stage name, items done, items in total.
+using ProgressFn = std::function<void(std::string_view stage, std::size_t done, std::size_t total)>;
+
+/// One descriptor with its reduction and per-place densities. Several
+/// channels are fused by a weighted sum of their log-likelihoods (the
+/// "combination of weighted features" the dissertation suggests).
+struct TopoChannel {
+    DescriptorConfig descriptor;
+    double weight = 1.0;
+    std::optional<PcaBasis> pca;            ///< empty: the raw descriptor is modelled
+    std::vector<GaussianMixture> mixtures;  ///< one per place, by place index
+
+    /// Raw descriptor -> the vector the mixtures model.
+    Eigen::VectorXd reduce(const std::vector<double>& raw) const;
+};
+
+struct TopoTrainOptions {
+    /// Descriptor names (descriptor.h); several = fusion.
+    std::vector<std::string> descriptors{"colour-hist-1x1"};
+    std::vector<double> weights;  ///< per descriptor, default 1 each
+    /// PCA components: -1 = the descriptor's default (Table 4.3), 0 = none.
+    int pcaComponents = -1;
+    GmmOptions gmm;
+    int threads = 2;
+    /// Lost threshold per place: this quantile of its own training images'
+    /// log-likelihoods, minus lostMarginPerDim nats per modelled dimension.
+    double lostQuantile = 0.01;
+    double lostMarginPerDim = 2.0;
+};
+
+/// The trained model. Immutable after training or loading.
+class TopoModel {
+public:
+    TopoModel(std::size_t placeCount, std::vector<TopoChannel> channels,
+              std::vector<double> lostThresholds);
+
+    std::size_t placeCount() const { return placeCount_; }
+    const std::vector<TopoChannel>& channels() const { return channels_; }
+    const std::vector<double>& lostThresholds() const { return lostThresholds_; }
+
+    /// Fused per-place log-likelihoods of an image.
+    Result<std::vector<double>> logLikelihoods(const cv::Mat& image) const;
+    /// Same from raw descriptors already computed (one per channel).
+    std::vector<double> logLikelihoodsFromRaw(const std::vector<std::vector<double>>& raw) const;
+    /// True when no place explains the image: every place's log-likelihood
+    /// is below its learned threshold (a wall close-up, whiteout, a person in
+    /// front of the lens).
+    bool isOutlier(const std::vector<double>& logLikelihoods) const;
+
+    /// Map file sections: topo.descriptors, topo.pca, topo.mixtures, topo.lost.
+    Status writeSections(MapFileWriter& writer) const;
+    /// Reads and validates them (sizes consistent with each other and with
+    /// `expectedPlaces` when given); errors name the file and section.
+    static Result<TopoModel> readSections(const MapFileReader& reader,
+                                          std::optional<std::size_t> expectedPlaces = {});
+
+private:
+    std::size_t placeCount_;
+    std::vector<TopoChannel> channels_;
+    std::vector<double> lostThresholds_;
+};
+
+/// Loads image `index` of a training or test set (8-bit grey or BGR).
+using ImageLoader = std::function<Result<cv::Mat>(std::size_t index)>;
+
+/// Raw descriptors of `count` images for each descriptor: one matrix per
+/// descriptor, row i = image i. Runs on `threads` threads; the result does not
+/// depend on the thread count. The error names the failing image.
+Result<std::vector<Eigen::MatrixXd>> extractDescriptors(
+    const std::vector<DescriptorConfig>& configs, std::size_t count, const ImageLoader& load,
+    int threads, const ProgressFn& progress = {});
+
+/// Trains from raw descriptors (as extractDescriptors returns) and the place
+/// index of each row. Every place needs at least one image. `rows` selects
+/// the training rows (empty = all), so folds need no copies.
+Result<TopoModel> trainTopoModel(const std::vector<Eigen::MatrixXd>& raw,
+                                 const std::vector<int>& placeOfRow, std::size_t placeCount,
+                                 const TopoTrainOptions& options,
+                                 const std::vector<std::size_t>& rows = {},
+                                 const ProgressFn& progress = {});
+
+enum class ClassifierKind { kHmm, kMaximumLikelihood, kNaiveBayes };
+std::string_view toString(ClassifierKind kind);
+Result<ClassifierKind> parseClassifier(std::string_view name);
+
+struct LocalizerOptions {
+    ClassifierKind classifier = ClassifierKind::kHmm;
+    TransitionOptions transitions;
+    FilterOptions filter;
+    bool detectOutliers = true;  ///< use the model's lost thresholds
+};
+
+/// Stage 1 online: image (or log-likelihoods) in, PlaceBelief out.
+class TopoLocalizer {
+public:
+    /// `model` is borrowed and must outlive the localizer; `neighbours` is the
+    /// place graph (index-based adjacency).
+    TopoLocalizer(const TopoModel& model, const std::vector<std::vector<std::size_t>>& neighbours,
+                  const LocalizerOptions& options);
+    Result<PlaceBelief> localize(const cv::Mat& image);
+    Result<PlaceBelief> update(const std::vector<double>& logLikelihoods);
+    void reset();
+    const TransitionModel& transitions() const { return transitions_; }
+
+private:
+    const TopoModel* model_;
+    LocalizerOptions options_;
+    TransitionModel transitions_;
+    ForwardFilter forward_;
+    NaiveBayesFilter bayes_;
+};
+
+}  // namespace camploc::localize

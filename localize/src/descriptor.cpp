@@ -1,0 +1,292 @@
+#include <charconv>
+#include <cmath>
+
+#include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
+
+#include <camploc/localize/descriptor.h>
+
+namespace camploc::localize {
+namespace {
+
+bool parseInt(std::string_view s, int& out) {
+    const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+    return ec == std::errc() && ptr == s.data() + s.size();
+}
+
+std::vector<std::string_view> splitDash(std::string_view s) {
+    std::vector<std::string_view> parts;
+    std::size_t start = 0;
+    while (true) {
+        const std::size_t dash = s.find('-', start);
+        parts.push_back(s.substr(start, dash - start));
+        if (dash == std::string_view::npos) {
+            break;
+        }
+        start = dash + 1;
+    }
+    return parts;
+}
+
+/// Bands of the image in descriptor order: grey, or R, G, B (or H, S, V).
+std::vector<cv::Mat> bandsOf(const DescriptorConfig& c, const cv::Mat& image) {
+    std::vector<cv::Mat> bands;
+    if (!c.colour) {
+        cv::Mat grey;
+        if (image.channels() == 3) {
+            cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+        } else {
+            grey = image;
+        }
+        bands.push_back(grey);
+        return bands;
+    }
+    cv::Mat bgr;
+    if (image.channels() == 1) {
+        cv::cvtColor(image, bgr, cv::COLOR_GRAY2BGR);
+    } else {
+        bgr = image;
+    }
+    std::vector<cv::Mat> split;
+    if (c.hsv) {
+        cv::Mat hsv;
+        cv::cvtColor(bgr, hsv, cv::COLOR_BGR2HSV_FULL);  // hue over 0..255
+        cv::split(hsv, split);
+        return split;
+    }
+    cv::split(bgr, split);
+    return {split[2], split[1], split[0]};
+}
+
+void histogramDescriptor(const DescriptorConfig& c, const cv::Mat& image,
+                         std::vector<double>& out) {
+    const std::vector<cv::Mat> bands = bandsOf(c, image);
+    const int histSize[] = {c.bins};
+    const float range[] = {0.0f, 256.0f};
+    const float* ranges[] = {range};
+    const int channels[] = {0};
+    for (int r = 0; r < c.gridRows; ++r) {
+        const int y0 = r * image.rows / c.gridRows;
+        const int y1 = (r + 1) * image.rows / c.gridRows;
+        for (int col = 0; col < c.gridCols; ++col) {
+            const int x0 = col * image.cols / c.gridCols;
+            const int x1 = (col + 1) * image.cols / c.gridCols;
+            const cv::Rect cell(x0, y0, x1 - x0, y1 - y0);
+            const double pixels = static_cast<double>(cell.area());
+            for (const cv::Mat& band : bands) {
+                cv::Mat roi = band(cell);
+                cv::Mat hist;
+                cv::calcHist(&roi, 1, channels, cv::Mat(), hist, 1, histSize, ranges);
+                for (int b = 0; b < c.bins; ++b) {
+                    out.push_back(hist.at<float>(b) / pixels);
+                }
+            }
+        }
+    }
+}
+
+void huDescriptor(const DescriptorConfig& c, const cv::Mat& image, std::vector<double>& out) {
+    for (const cv::Mat& band : bandsOf(c, image)) {
+        const cv::Moments m = cv::moments(band, false);
+        double hu[7];
+        cv::HuMoments(m, hu);
+        for (double h : hu) {
+            // Log scale; a moment of exactly zero (a flat image) maps to 0.
+            out.push_back(h == 0.0 ? 0.0 : (h > 0 ? -1.0 : 1.0) * std::log10(std::abs(h)));
+        }
+    }
+}
+
+cv::Mat greyOf(const cv::Mat& image) {
+    cv::Mat grey;
+    if (image.channels() == 3) {
+        cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+    } else {
+        grey = image;
+    }
+    return grey;
+}
+
+void eigenimageInput(const DescriptorConfig& c, const cv::Mat& image, std::vector<double>& out) {
+    cv::Mat small;
+    cv::resize(greyOf(image), small, cv::Size(c.widthPx, c.heightPx), 0, 0, cv::INTER_AREA);
+    for (int y = 0; y < small.rows; ++y) {
+        for (int x = 0; x < small.cols; ++x) {
+            out.push_back(small.at<std::uint8_t>(y, x) / 255.0);
+        }
+    }
+}
+
+void thumbnailDescriptor(const DescriptorConfig& c, const cv::Mat& image,
+                         std::vector<double>& out) {
+    cv::Mat small;
+    cv::resize(greyOf(image), small, cv::Size(c.widthPx, c.heightPx), 0, 0, cv::INTER_AREA);
+    small.convertTo(small, CV_64F, 1.0 / 255.0);
+    for (int py = 0; py < c.heightPx; py += c.patchPx) {
+        for (int px = 0; px < c.widthPx; px += c.patchPx) {
+            const cv::Rect patch(px, py, std::min(c.patchPx, c.widthPx - px),
+                                 std::min(c.patchPx, c.heightPx - py));
+            cv::Scalar mean, stddev;
+            cv::meanStdDev(small(patch), mean, stddev);
+            const double scale = stddev[0] > 1e-6 ? 1.0 / stddev[0] : 0.0;
+            small(patch) = (small(patch) - mean[0]) * scale;
+        }
+    }
+    for (int y = 0; y < small.rows; ++y) {
+        for (int x = 0; x < small.cols; ++x) {
+            out.push_back(small.at<double>(y, x));
+        }
+    }
+}
+
+}  // namespace
+
+int DescriptorConfig::size() const {
+    const int bands = colour ? 3 : 1;
+    switch (kind) {
+        case DescriptorKind::kHistogram:
+            return gridRows * gridCols * bins * bands;
+        case DescriptorKind::kHuMoments:
+            return 7 * bands;
+        case DescriptorKind::kEigenimage:
+        case DescriptorKind::kThumbnail:
+            return widthPx * heightPx;
+    }
+    return 0;
+}
+
+std::string DescriptorConfig::name() const {
+    switch (kind) {
+        case DescriptorKind::kHistogram: {
+            std::string n =
+                fmt::format("{}-hist-{}x{}", colour ? "colour" : "grey", gridRows, gridCols);
+            const int defaultBins = (gridRows >= 3 || gridCols >= 3) ? 128 : 256;
+            if (bins != defaultBins) {
+                n += fmt::format("-b{}", bins);
+            }
+            if (hsv) {
+                n += "-hsv";
+            }
+            return n;
+        }
+        case DescriptorKind::kHuMoments:
+            return colour ? "hu-rgb" : "hu-grey";
+        case DescriptorKind::kEigenimage:
+            return "eigenimages";
+        case DescriptorKind::kThumbnail:
+            return "thumbnail";
+    }
+    return "?";
+}
+
+Result<DescriptorConfig> parseDescriptorName(const std::string& nameIn) {
+    std::string name = nameIn;
+    if (name == "colour-hist-1x1-64" || name == "color-hist-1x1-64") {
+        name = "colour-hist-1x1-b64";
+    }
+    DescriptorConfig c;
+    if (name == "hu-grey" || name == "hu-gray") {
+        c.kind = DescriptorKind::kHuMoments;
+        c.colour = false;
+        return c;
+    }
+    if (name == "hu-rgb") {
+        c.kind = DescriptorKind::kHuMoments;
+        c.colour = true;
+        return c;
+    }
+    if (name == "eigenimages") {
+        c.kind = DescriptorKind::kEigenimage;
+        c.colour = false;
+        c.widthPx = 32;
+        c.heightPx = 12;
+        return c;
+    }
+    if (name == "thumbnail") {
+        c.kind = DescriptorKind::kThumbnail;
+        c.colour = false;
+        c.widthPx = 32;
+        c.heightPx = 16;
+        c.patchPx = 8;
+        return c;
+    }
+    const std::vector<std::string_view> parts = splitDash(name);
+    const auto bad = [&](std::string_view why) {
+        return fail(ErrorCode::kInvalidArgument,
+                    fmt::format("descriptor '{}': {} (known: {})", nameIn, why,
+                                fmt::join(standardDescriptorNames(), ", ")));
+    };
+    if (parts.size() < 3 || parts[1] != "hist") {
+        return bad("unknown descriptor");
+    }
+    if (parts[0] == "grey" || parts[0] == "gray") {
+        c.colour = false;
+    } else if (parts[0] == "colour" || parts[0] == "color") {
+        c.colour = true;
+    } else {
+        return bad("expected grey or colour");
+    }
+    const std::size_t x = parts[2].find('x');
+    if (x == std::string_view::npos || !parseInt(parts[2].substr(0, x), c.gridRows) ||
+        !parseInt(parts[2].substr(x + 1), c.gridCols) || c.gridRows < 1 || c.gridCols < 1 ||
+        c.gridRows > 16 || c.gridCols > 16) {
+        return bad("expected a grid RxC with 1..16 rows and columns");
+    }
+    c.bins = (c.gridRows >= 3 || c.gridCols >= 3) ? 128 : 256;
+    for (std::size_t i = 3; i < parts.size(); ++i) {
+        if (parts[i] == "hsv") {
+            c.hsv = true;
+        } else if (!parts[i].empty() && parts[i][0] == 'b' &&
+                   parseInt(parts[i].substr(1), c.bins) && c.bins >= 2 && c.bins <= 256) {
+        } else {
+            return bad(fmt::format("unknown option '{}' (expected bN with N in 2..256, or hsv)",
+                                   parts[i]));
+        }
+    }
+    if (c.hsv && !c.colour) {
+        return bad("hsv needs a colour histogram");
+    }
+    return c;
+}
+
+std::vector<std::string> standardDescriptorNames() {
+    return {"grey-hist-1x1", "colour-hist-1x1",    "grey-hist-2x2", "colour-hist-2x2",
+            "grey-hist-3x3", "colour-hist-3x3",    "hu-grey",       "hu-rgb",
+            "eigenimages",   "colour-hist-1x1-64", "thumbnail"};
+}
+
+Result<std::vector<double>> computeDescriptor(const DescriptorConfig& c, const cv::Mat& image) {
+    if (image.empty()) {
+        return fail(ErrorCode::kInvalidArgument, "descriptor: empty image");
+    }
+    if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
+        return fail(ErrorCode::kInvalidArgument,
+                    fmt::format("descriptor: expected an 8-bit grey or BGR image, got type {}",
+                                image.type()));
+    }
+    if (c.kind == DescriptorKind::kHistogram &&
+        (image.rows < c.gridRows || image.cols < c.gridCols)) {
+        return fail(ErrorCode::kInvalidArgument,
+                    fmt::format("descriptor {}: image {}x{} is smaller than the grid", c.name(),
+                                image.cols, image.rows));
+    }
+    std::vector<double> out;
+    out.reserve(static_cast<std::size_t>(c.size()));
+    switch (c.kind) {
+        case DescriptorKind::kHistogram:
+            histogramDescriptor(c, image, out);
+            break;
+        case DescriptorKind::kHuMoments:
+            huDescriptor(c, image, out);
+            break;
+        case DescriptorKind::kEigenimage:
+            eigenimageInput(c, image, out);
+            break;
+        case DescriptorKind::kThumbnail:
+            thumbnailDescriptor(c, image, out);
+            break;
+    }
+    return out;
+}
+
+}  // namespace camploc::localize

@@ -1,0 +1,498 @@
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <mutex>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include <camploc/localize/topo_model.h>
+
+namespace camploc::localize {
+namespace {
+
+constexpr std::uint32_t kTopoSectionVersion = 1;
+
+/// Runs fn(i) for i in [0, count) on `threads` threads. Each index is handled
+/// by exactly one call, so writing results to slot i is deterministic.
+/// Hand-written rather than cv::parallel_for_ so an error stops the others
+/// early and progress is reported from one place.
+template <typename Fn>
+Status parallelFor(std::size_t count, int threads, const std::string& stage,
+                   const ProgressFn& progress, Fn fn) {
+    std::atomic<std::size_t> next{0};
+    std::atomic<std::size_t> done{0};
+    std::atomic<bool> failed{false};
+    std::mutex mutex;
+    Status firstError;
+    const auto worker = [&] {
+        while (!failed.load()) {
+            const std::size_t i = next.fetch_add(1);
+            if (i >= count) {
+                return;
+            }
+            Status s = fn(i);
+            if (!s) {
+                std::lock_guard lock(mutex);
+                if (!failed.exchange(true)) {
+                    firstError = s;
+                }
+                return;
+            }
+            const std::size_t d = done.fetch_add(1) + 1;
+            if (progress) {
+                std::lock_guard lock(mutex);
+                progress(stage, d, count);
+            }
+        }
+    };
+    const int n =
+        std::max(1, std::min<int>(threads, static_cast<int>(std::max<std::size_t>(count, 1))));
+    std::vector<std::thread> pool;
+    for (int t = 1; t < n; ++t) {
+        pool.emplace_back(worker);
+    }
+    worker();
+    for (std::thread& t : pool) {
+        t.join();
+    }
+    return firstError;
+}
+
+double quantile(std::vector<double> v, double q) {
+    if (v.empty()) {
+        return 0.0;
+    }
+    std::sort(v.begin(), v.end());
+    const double pos = q * static_cast<double>(v.size() - 1);
+    const auto lo = static_cast<std::size_t>(std::floor(pos));
+    const std::size_t hi = std::min(lo + 1, v.size() - 1);
+    return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+void writeDescriptor(ByteWriter& w, const DescriptorConfig& c) {
+    w.str(c.name());
+    w.u8(static_cast<std::uint8_t>(c.kind));
+    w.u8(c.colour ? 1 : 0);
+    w.u8(c.hsv ? 1 : 0);
+    w.i32(c.gridRows);
+    w.i32(c.gridCols);
+    w.i32(c.bins);
+    w.i32(c.widthPx);
+    w.i32(c.heightPx);
+    w.i32(c.patchPx);
+}
+
+DescriptorConfig readDescriptor(ByteReader& r) {
+    DescriptorConfig c;
+    const std::string name = r.str();
+    const std::uint8_t kind = r.u8();
+    c.colour = r.u8() != 0;
+    c.hsv = r.u8() != 0;
+    c.gridRows = r.i32();
+    c.gridCols = r.i32();
+    c.bins = r.i32();
+    c.widthPx = r.i32();
+    c.heightPx = r.i32();
+    c.patchPx = r.i32();
+    if (!r.ok()) {
+        return c;
+    }
+    if (kind > 3 || c.gridRows < 1 || c.gridCols < 1 || c.gridRows > 16 || c.gridCols > 16 ||
+        c.bins < 2 || c.bins > 256 || c.widthPx < 1 || c.heightPx < 1 || c.widthPx > 4096 ||
+        c.heightPx > 4096 || c.patchPx < 1) {
+        r.setError(fmt::format("descriptor '{}': parameters out of range", name));
+        return c;
+    }
+    c.kind = static_cast<DescriptorKind>(kind);
+    if (c.name() != name) {
+        r.setError(fmt::format("descriptor '{}': parameters describe '{}'", name, c.name()));
+    }
+    return c;
+}
+
+}  // namespace
+
+Eigen::VectorXd TopoChannel::reduce(const std::vector<double>& raw) const {
+    const Eigen::Map<const Eigen::VectorXd> x(raw.data(), static_cast<Eigen::Index>(raw.size()));
+    if (pca) {
+        return pca->project(x);
+    }
+    return x;
+}
+
+TopoModel::TopoModel(std::size_t placeCount, std::vector<TopoChannel> channels,
+                     std::vector<double> lostThresholds)
+    : placeCount_(placeCount),
+      channels_(std::move(channels)),
+      lostThresholds_(std::move(lostThresholds)) {}
+
+Result<std::vector<double>> TopoModel::logLikelihoods(const cv::Mat& image) const {
+    std::vector<std::vector<double>> raw;
+    raw.reserve(channels_.size());
+    for (const TopoChannel& c : channels_) {
+        Result<std::vector<double>> d = computeDescriptor(c.descriptor, image);
+        if (!d) {
+            return d.error();
+        }
+        raw.push_back(std::move(d).value());
+    }
+    return logLikelihoodsFromRaw(raw);
+}
+
+std::vector<double> TopoModel::logLikelihoodsFromRaw(
+    const std::vector<std::vector<double>>& raw) const {
+    std::vector<double> ll(placeCount_, 0.0);
+    for (std::size_t c = 0; c < channels_.size(); ++c) {
+        const TopoChannel& ch = channels_[c];
+        const Eigen::VectorXd x = ch.reduce(raw[c]);
+        for (std::size_t p = 0; p < placeCount_; ++p) {
+            ll[p] += ch.weight * ch.mixtures[p].logLikelihood(x);
+        }
+    }
+    return ll;
+}
+
+bool TopoModel::isOutlier(const std::vector<double>& ll) const {
+    if (lostThresholds_.size() != ll.size()) {
+        return false;
+    }
+    for (std::size_t p = 0; p < ll.size(); ++p) {
+        if (ll[p] >= lostThresholds_[p]) {
+            return false;
+        }
+    }
+    return true;
+}
+
+Status TopoModel::writeSections(MapFileWriter& writer) const {
+    ByteWriter desc, pca, mix, lost;
+    desc.u32(kTopoSectionVersion);
+    desc.u64(placeCount_);
+    desc.u64(channels_.size());
+    pca.u32(kTopoSectionVersion);
+    mix.u32(kTopoSectionVersion);
+    for (const TopoChannel& c : channels_) {
+        writeDescriptor(desc, c.descriptor);
+        desc.f64(c.weight);
+        pca.u8(c.pca ? 1 : 0);
+        if (c.pca) {
+            c.pca->write(pca);
+        }
+        mix.u64(c.mixtures.size());
+        for (const GaussianMixture& g : c.mixtures) {
+            g.write(mix);
+        }
+    }
+    lost.u32(kTopoSectionVersion);
+    lost.u64(lostThresholds_.size());
+    lost.f64s(lostThresholds_.data(), lostThresholds_.size());
+    for (auto [name, w] : {std::pair{"topo.descriptors", &desc}, std::pair{"topo.pca", &pca},
+                           std::pair{"topo.mixtures", &mix}, std::pair{"topo.lost", &lost}}) {
+        if (Status s = writer.addSection(name, w->take()); !s) {
+            return s;
+        }
+    }
+    return {};
+}
+
+Result<TopoModel> TopoModel::readSections(const MapFileReader& reader,
+                                          std::optional<std::size_t> expectedPlaces) {
+    std::string_view bytes[4];
+    const char* names[4] = {"topo.descriptors", "topo.pca", "topo.mixtures", "topo.lost"};
+    for (int i = 0; i < 4; ++i) {
+        Result<std::string_view> s = reader.section(names[i]);
+        if (!s) {
+            return s.error();
+        }
+        bytes[i] = *s;
+    }
+    const auto ctx = [&](int i) {
+        return fmt::format("{}: section '{}'", reader.name(), names[i]);
+    };
+    ByteReader desc(bytes[0], ctx(0)), pca(bytes[1], ctx(1)), mix(bytes[2], ctx(2)),
+        lost(bytes[3], ctx(3));
+    ByteReader* all[4] = {&desc, &pca, &mix, &lost};
+    for (ByteReader* r : all) {
+        const std::uint32_t v = r->u32();
+        if (r->ok() && v != kTopoSectionVersion) {
+            r->setError(fmt::format("version {}, expected {}", v, kTopoSectionVersion));
+        }
+    }
+    const std::size_t places = desc.count(100000, "place count");
+    const std::size_t channelCount = desc.count(64, "channel count");
+    if (desc.ok() && (places == 0 || channelCount == 0)) {
+        desc.setError("no places or no channels");
+    }
+    if (desc.ok() && expectedPlaces && places != *expectedPlaces) {
+        desc.setError(
+            fmt::format("{} places, but the site description has {}", places, *expectedPlaces));
+    }
+    std::vector<TopoChannel> channels;
+    for (std::size_t c = 0; c < channelCount && desc.ok() && pca.ok() && mix.ok(); ++c) {
+        TopoChannel ch;
+        ch.descriptor = readDescriptor(desc);
+        ch.weight = desc.f64();
+        if (desc.ok() && !(std::isfinite(ch.weight) && ch.weight > 0)) {
+            desc.setError(fmt::format("channel {}: weight must be > 0", c + 1));
+        }
+        if (pca.u8() != 0) {
+            ch.pca = PcaBasis::read(pca);
+            if (pca.ok() && ch.pca->inputSize() != ch.descriptor.size()) {
+                pca.setError(fmt::format("channel {}: PCA input size {} != descriptor size {}",
+                                         c + 1, ch.pca->inputSize(), ch.descriptor.size()));
+            }
+        }
+        const int modelled = ch.pca ? ch.pca->outputSize() : ch.descriptor.size();
+        const std::size_t mixtures = mix.count(100000, "mixture count");
+        if (mix.ok() && mixtures != places) {
+            mix.setError(
+                fmt::format("channel {}: {} mixtures for {} places", c + 1, mixtures, places));
+        }
+        for (std::size_t p = 0; p < mixtures && mix.ok(); ++p) {
+            ch.mixtures.push_back(GaussianMixture::read(mix));
+            if (mix.ok() && ch.mixtures.back().dimension() != modelled) {
+                mix.setError(fmt::format("channel {} place {}: mixture dimension {} != {}", c + 1,
+                                         p, ch.mixtures.back().dimension(), modelled));
+            }
+        }
+        channels.push_back(std::move(ch));
+    }
+    const std::size_t thresholds = lost.count(100000, "threshold count");
+    std::vector<double> thr(thresholds);
+    if (lost.ok() && thresholds != places) {
+        lost.setError(fmt::format("{} thresholds for {} places", thresholds, places));
+    }
+    if (lost.ok()) {
+        lost.f64s(thr.data(), thr.size());
+    }
+    for (ByteReader* r : all) {
+        if (r->ok() && !r->atEnd()) {
+            r->setError(fmt::format("{} unexpected trailing bytes", r->remaining()));
+        }
+        if (Status s = r->status(); !s) {
+            return s.error();
+        }
+    }
+    return TopoModel(places, std::move(channels), std::move(thr));
+}
+
+Result<std::vector<Eigen::MatrixXd>> extractDescriptors(
+    const std::vector<DescriptorConfig>& configs, std::size_t count, const ImageLoader& load,
+    int threads, const ProgressFn& progress) {
+    std::vector<Eigen::MatrixXd> out;
+    for (const DescriptorConfig& c : configs) {
+        out.emplace_back(static_cast<Eigen::Index>(count), c.size());
+    }
+    Status s = parallelFor(count, threads, "descriptors", progress, [&](std::size_t i) -> Status {
+        Result<cv::Mat> image = load(i);
+        if (!image) {
+            return image.error();
+        }
+        for (std::size_t c = 0; c < configs.size(); ++c) {
+            Result<std::vector<double>> d = computeDescriptor(configs[c], *image);
+            if (!d) {
+                return fail(d.error().code, fmt::format("image {}: {}", i, d.error().message));
+            }
+            out[c].row(static_cast<Eigen::Index>(i)) = Eigen::Map<const Eigen::RowVectorXd>(
+                d->data(), static_cast<Eigen::Index>(d->size()));
+        }
+        return {};
+    });
+    if (!s) {
+        return s.error();
+    }
+    return out;
+}
+
+Result<TopoModel> trainTopoModel(const std::vector<Eigen::MatrixXd>& raw,
+                                 const std::vector<int>& placeOfRow, std::size_t placeCount,
+                                 const TopoTrainOptions& o, const std::vector<std::size_t>& rowsIn,
+                                 const ProgressFn& progress) {
+    if (raw.size() != o.descriptors.size() || raw.empty()) {
+        return fail(ErrorCode::kInvalidArgument,
+                    "train: one descriptor matrix per descriptor needed");
+    }
+    if (!o.weights.empty() && o.weights.size() != o.descriptors.size()) {
+        return fail(ErrorCode::kInvalidArgument,
+                    fmt::format("train: {} weights for {} descriptors", o.weights.size(),
+                                o.descriptors.size()));
+    }
+    std::vector<std::size_t> rows = rowsIn;
+    if (rows.empty()) {
+        for (std::size_t i = 0; i < placeOfRow.size(); ++i) {
+            rows.push_back(i);
+        }
+    }
+    std::vector<std::vector<std::size_t>> rowsOfPlace(placeCount);
+    for (std::size_t r : rows) {
+        const int p = placeOfRow.at(r);
+        if (p < 0 || static_cast<std::size_t>(p) >= placeCount) {
+            return fail(ErrorCode::kInvalidArgument,
+                        fmt::format("train: row {} has place {}", r, p));
+        }
+        rowsOfPlace[static_cast<std::size_t>(p)].push_back(r);
+    }
+    for (std::size_t p = 0; p < placeCount; ++p) {
+        if (rowsOfPlace[p].empty()) {
+            return fail(ErrorCode::kInvalidArgument,
+                        fmt::format("train: place index {} has no training images", p));
+        }
+    }
+    std::vector<TopoChannel> channels;
+    std::vector<Eigen::MatrixXd> reduced;
+    for (std::size_t c = 0; c < o.descriptors.size(); ++c) {
+        Result<DescriptorConfig> cfg = parseDescriptorName(o.descriptors[c]);
+        if (!cfg) {
+            return cfg.error();
+        }
+        TopoChannel ch;
+        ch.descriptor = *cfg;
+        ch.weight = o.weights.empty() ? 1.0 : o.weights[c];
+        Eigen::MatrixXd x(static_cast<Eigen::Index>(rows.size()), raw[c].cols());
+        for (std::size_t i = 0; i < rows.size(); ++i) {
+            x.row(static_cast<Eigen::Index>(i)) = raw[c].row(static_cast<Eigen::Index>(rows[i]));
+        }
+        int k = o.pcaComponents < 0 ? cfg->defaultComponents() : o.pcaComponents;
+        if (cfg->kind == DescriptorKind::kEigenimage && k == 0) {
+            k = cfg->defaultComponents();  // eigenimages are the PCA projection
+        }
+        if (k > 0) {
+            Result<PcaBasis> basis = PcaBasis::fit(x, k);
+            if (!basis) {
+                return basis.error();
+            }
+            ch.pca = std::move(basis).value();
+            x = ((x.rowwise() - ch.pca->mean().transpose()) * ch.pca->components().transpose())
+                    .eval();
+        }
+        reduced.push_back(std::move(x));
+        channels.push_back(std::move(ch));
+    }
+    // Row index within `rows` for each place, then fit the mixtures in parallel.
+    std::vector<std::vector<std::size_t>> localRows(placeCount);
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        localRows[static_cast<std::size_t>(placeOfRow[rows[i]])].push_back(i);
+    }
+    std::vector<Eigen::VectorXd> pooled;
+    for (const Eigen::MatrixXd& x : reduced) {
+        pooled.push_back(((x.rowwise() - x.colwise().mean()).array().square().colwise().sum() /
+                          static_cast<double>(x.rows()))
+                             .transpose());
+    }
+    for (TopoChannel& ch : channels) {
+        ch.mixtures.resize(placeCount);
+    }
+    std::vector<double> thresholds(placeCount, 0.0);
+    Status s =
+        parallelFor(placeCount, o.threads, "mixtures", progress, [&](std::size_t p) -> Status {
+            std::vector<double> own(localRows[p].size(), 0.0);
+            for (std::size_t c = 0; c < channels.size(); ++c) {
+                Eigen::MatrixXd x(static_cast<Eigen::Index>(localRows[p].size()),
+                                  reduced[c].cols());
+                for (std::size_t i = 0; i < localRows[p].size(); ++i) {
+                    x.row(static_cast<Eigen::Index>(i)) =
+                        reduced[c].row(static_cast<Eigen::Index>(localRows[p][i]));
+                }
+                Result<GaussianMixture> g = GaussianMixture::fit(x, o.gmm, pooled[c]);
+                if (!g) {
+                    return fail(g.error().code,
+                                fmt::format("place index {}: {}", p, g.error().message));
+                }
+                for (Eigen::Index i = 0; i < x.rows(); ++i) {
+                    own[static_cast<std::size_t>(i)] +=
+                        channels[c].weight * g->logLikelihood(x.row(i).transpose());
+                }
+                channels[c].mixtures[p] = std::move(g).value();
+            }
+            double dims = 0.0;
+            for (std::size_t c = 0; c < channels.size(); ++c) {
+                dims += channels[c].weight * static_cast<double>(reduced[c].cols());
+            }
+            thresholds[p] = quantile(own, o.lostQuantile) - o.lostMarginPerDim * dims;
+            return {};
+        });
+    if (!s) {
+        return s.error();
+    }
+    return TopoModel(placeCount, std::move(channels), std::move(thresholds));
+}
+
+std::string_view toString(ClassifierKind kind) {
+    switch (kind) {
+        case ClassifierKind::kHmm:
+            return "hmm";
+        case ClassifierKind::kMaximumLikelihood:
+            return "ml";
+        case ClassifierKind::kNaiveBayes:
+            return "bayes";
+    }
+    return "?";
+}
+
+Result<ClassifierKind> parseClassifier(std::string_view name) {
+    if (name == "hmm") {
+        return ClassifierKind::kHmm;
+    }
+    if (name == "ml") {
+        return ClassifierKind::kMaximumLikelihood;
+    }
+    if (name == "bayes") {
+        return ClassifierKind::kNaiveBayes;
+    }
+    return fail(ErrorCode::kInvalidArgument,
+                fmt::format("classifier '{}': expected hmm, ml or bayes", name));
+}
+
+TopoLocalizer::TopoLocalizer(const TopoModel& model,
+                             const std::vector<std::vector<std::size_t>>& neighbours,
+                             const LocalizerOptions& options)
+    : model_(&model),
+      options_(options),
+      transitions_(neighbours, options.transitions),
+      forward_(transitions_, options.filter),
+      bayes_(model.placeCount()) {
+    if (neighbours.size() != model.placeCount()) {
+        throw std::invalid_argument(fmt::format("localizer: graph has {} places, model {}",
+                                                neighbours.size(), model.placeCount()));
+    }
+}
+
+void TopoLocalizer::reset() {
+    forward_.reset();
+    bayes_.reset();
+}
+
+Result<PlaceBelief> TopoLocalizer::localize(const cv::Mat& image) {
+    Result<std::vector<double>> ll = model_->logLikelihoods(image);
+    if (!ll) {
+        return ll.error();
+    }
+    return update(*ll);
+}
+
+Result<PlaceBelief> TopoLocalizer::update(const std::vector<double>& ll) {
+    const bool outlier = options_.detectOutliers && model_->isOutlier(ll);
+    switch (options_.classifier) {
+        case ClassifierKind::kHmm:
+            return forward_.update(Observation{&ll, outlier});
+        case ClassifierKind::kMaximumLikelihood: {
+            if (ll.size() != model_->placeCount()) {
+                return fail(ErrorCode::kInvalidArgument, "localizer: wrong log-likelihood count");
+            }
+            PlaceBelief b = classifyMaximumLikelihood(ll);
+            b.lost = outlier || b.confidence < options_.filter.minConfidence;
+            return b;
+        }
+        case ClassifierKind::kNaiveBayes: {
+            Result<PlaceBelief> b = bayes_.update(ll);
+            if (b) {
+                b->lost = outlier || b->confidence < options_.filter.minConfidence;
+            }
+            return b;
+        }
+    }
+    return fail(ErrorCode::kInternal, "localizer: unknown classifier");
+}
+
+}  // namespace camploc::localize

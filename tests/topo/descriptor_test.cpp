@@ -1,0 +1,165 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include <camploc/localize/descriptor.h>
+
+namespace camploc::localize {
+namespace {
+
+DescriptorConfig parse(const std::string& name) {
+    Result<DescriptorConfig> c = parseDescriptorName(name);
+    EXPECT_TRUE(c.ok()) << name << ": " << (c.ok() ? "" : c.error().message);
+    return c.ok() ? *c : DescriptorConfig{};
+}
+
+TEST(Descriptor, SizesMatchTables42And43) {
+    const std::pair<const char*, int> expected[] = {{"grey-hist-1x1", 256},
+                                                    {"colour-hist-1x1", 768},
+                                                    {"grey-hist-2x2", 1024},
+                                                    {"colour-hist-2x2", 3072},
+                                                    {"grey-hist-3x3", 1152},
+                                                    {"colour-hist-3x3", 3456},
+                                                    {"hu-grey", 7},
+                                                    {"hu-rgb", 21},
+                                                    {"colour-hist-1x1-64", 192}};
+    const cv::Mat image(240, 640, CV_8UC3, cv::Scalar(10, 80, 200));
+    for (const auto& [name, size] : expected) {
+        const DescriptorConfig c = parse(name);
+        EXPECT_EQ(c.size(), size) << name << ": expected size " << size;
+        Result<std::vector<double>> d = computeDescriptor(c, image);
+        ASSERT_TRUE(d.ok()) << name;
+        EXPECT_EQ(static_cast<int>(d->size()), size) << name << ": computed length";
+    }
+    // Eigenimages: 20 components after the map builder's PCA (Table 4.3).
+    EXPECT_EQ(parse("eigenimages").defaultComponents(), 20);
+    EXPECT_EQ(parse("grey-hist-3x3").defaultComponents(), 25);
+    EXPECT_EQ(parse("hu-rgb").defaultComponents(), 0) << "Hu moments are not reduced";
+}
+
+TEST(Descriptor, NamesRoundTripAndBadNamesAreErrors) {
+    for (const std::string& n : standardDescriptorNames()) {
+        const DescriptorConfig c = parse(n);
+        EXPECT_EQ(parse(c.name()).name(), c.name()) << n;
+    }
+    EXPECT_EQ(parse("colour-hist-2x3-b32-hsv").size(), 2 * 3 * 32 * 3);
+    for (const char* bad : {"hist", "grey-hist-0x1", "grey-hist-1x1-b1", "grey-hist-1x1-hsv",
+                            "blue-hist-1x1", "colour-hist-1x1-q"}) {
+        Result<DescriptorConfig> c = parseDescriptorName(bad);
+        EXPECT_FALSE(c.ok()) << bad << " should be refused";
+        if (!c.ok()) {
+            EXPECT_NE(c.error().message.find(bad), std::string::npos)
+                << "message should name the descriptor: " << c.error().message;
+        }
+    }
+}
+
+TEST(Descriptor, GreyHistogramKnownValues) {
+    const cv::Mat image(240, 640, CV_8UC1, cv::Scalar(100));
+    Result<std::vector<double>> d = computeDescriptor(parse("grey-hist-1x1"), image);
+    ASSERT_TRUE(d.ok());
+    EXPECT_DOUBLE_EQ((*d)[100], 1.0) << "all pixels are 100: bin 100 holds the whole mass";
+    double sum = 0;
+    for (double v : *d) {
+        sum += v;
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-12) << "histograms are normalised to 1";
+    // 3x3 with 128 bins: each cell's band has its mass in bin 100 / 2 = 50.
+    Result<std::vector<double>> g = computeDescriptor(parse("grey-hist-3x3"), image);
+    ASSERT_TRUE(g.ok());
+    for (int cell = 0; cell < 9; ++cell) {
+        EXPECT_DOUBLE_EQ((*g)[static_cast<std::size_t>(cell * 128 + 50)], 1.0) << "cell " << cell;
+    }
+}
+
+TEST(Descriptor, HistogramDoesNotDependOnImageSize) {
+    cv::Mat small(60, 160, CV_8UC3);
+    cv::randu(small, 0, 255);
+    cv::Mat big;
+    cv::resize(small, big, cv::Size(640, 240), 0, 0, cv::INTER_NEAREST);
+    const DescriptorConfig c = parse("colour-hist-2x2");
+    Result<std::vector<double>> a = computeDescriptor(c, small);
+    Result<std::vector<double>> b = computeDescriptor(c, big);
+    ASSERT_TRUE(a.ok() && b.ok());
+    for (std::size_t i = 0; i < a->size(); ++i) {
+        ASSERT_NEAR((*a)[i], (*b)[i], 1e-12) << "bin " << i << " differs between sizes";
+    }
+}
+
+TEST(Descriptor, ColourHistogramBandsAreRgbOrder) {
+    const cv::Mat image(30, 40, CV_8UC3, cv::Scalar(10, 20, 30));  // B, G, R
+    Result<std::vector<double>> d = computeDescriptor(parse("colour-hist-1x1"), image);
+    ASSERT_TRUE(d.ok());
+    EXPECT_DOUBLE_EQ((*d)[30], 1.0) << "red band first";
+    EXPECT_DOUBLE_EQ((*d)[256 + 20], 1.0) << "green band second";
+    EXPECT_DOUBLE_EQ((*d)[512 + 10], 1.0) << "blue band third";
+    Result<std::vector<double>> d64 = computeDescriptor(parse("colour-hist-1x1-64"), image);
+    ASSERT_TRUE(d64.ok());
+    EXPECT_DOUBLE_EQ((*d64)[30 / 4], 1.0) << "64 bins: 4 grey levels per bin";
+}
+
+cv::Mat shapeImage(double angleDeg, double scale) {
+    cv::Mat base(400, 400, CV_8UC1, cv::Scalar(0));
+    cv::ellipse(base, cv::Point(200, 200), cv::Size(60, 25), 0, 0, 360, cv::Scalar(200), -1);
+    cv::rectangle(base, cv::Rect(230, 170, 40, 20), cv::Scalar(120), -1);
+    cv::Mat out;
+    const cv::Mat m = cv::getRotationMatrix2D(cv::Point2f(200, 200), angleDeg, scale);
+    cv::warpAffine(base, out, m, base.size(), cv::INTER_LINEAR);
+    return out;
+}
+
+TEST(Descriptor, HuMomentsInvariantToRotationAndScale) {
+    const DescriptorConfig c = parse("hu-grey");
+    Result<std::vector<double>> ref = computeDescriptor(c, shapeImage(0, 1.0));
+    ASSERT_TRUE(ref.ok());
+    for (auto [angle, scale] : {std::pair{37.0, 1.0}, std::pair{90.0, 1.0}, std::pair{0.0, 1.6},
+                                std::pair{-120.0, 0.7}}) {
+        Result<std::vector<double>> d = computeDescriptor(c, shapeImage(angle, scale));
+        ASSERT_TRUE(d.ok());
+        // The first four (log10) moments are well conditioned; the higher ones
+        // are tiny differences of large terms and sensitive to resampling.
+        for (int i = 0; i < 4; ++i) {
+            EXPECT_NEAR((*d)[static_cast<std::size_t>(i)], (*ref)[static_cast<std::size_t>(i)],
+                        0.05)
+                << "log10 Hu moment " << i + 1 << " at angle " << angle << " scale " << scale;
+        }
+    }
+    // Known value: the first Hu moment of a uniform disc is 1 / (2 pi), so the
+    // descriptor's -sign(h) log10|h| is -log10(1 / (2 pi)) = 0.798 for intensity 1 (independent of
+    // the radius; grey-level moments scale as 1 / intensity).
+    cv::Mat disc(300, 300, CV_8UC1, cv::Scalar(0));
+    cv::circle(disc, cv::Point(150, 150), 100, cv::Scalar(1), -1);
+    Result<std::vector<double>> h = computeDescriptor(c, disc);
+    ASSERT_TRUE(h.ok());
+    EXPECT_NEAR((*h)[0], -std::log10(1.0 / (2.0 * M_PI)), 0.002) << "disc's first Hu moment";
+    EXPECT_EQ(computeDescriptor(parse("hu-rgb"), disc)->size(), 21u);
+}
+
+TEST(Descriptor, ThumbnailIsPatchNormalised) {
+    cv::Mat image(120, 160, CV_8UC1);
+    cv::randu(image, 0, 255);
+    const DescriptorConfig c = parse("thumbnail");
+    Result<std::vector<double>> a = computeDescriptor(c, image);
+    cv::Mat brighter;
+    image.convertTo(brighter, CV_8U, 0.5, 60);  // contrast and brightness change
+    Result<std::vector<double>> b = computeDescriptor(c, brighter);
+    ASSERT_TRUE(a.ok() && b.ok());
+    ASSERT_EQ(a->size(), 512u);
+    double maxDiff = 0;
+    for (std::size_t i = 0; i < a->size(); ++i) {
+        maxDiff = std::max(maxDiff, std::abs((*a)[i] - (*b)[i]));
+    }
+    // Not exact: the halved contrast is re-quantised to 8 bits before
+    // normalisation (measured 0.14).
+    EXPECT_LT(maxDiff, 0.25) << "patch normalisation should cancel an affine brightness change";
+}
+
+TEST(Descriptor, BadImagesAreErrors) {
+    EXPECT_FALSE(computeDescriptor(parse("grey-hist-1x1"), cv::Mat()).ok());
+    EXPECT_FALSE(computeDescriptor(parse("grey-hist-1x1"), cv::Mat(10, 10, CV_32FC1)).ok());
+    EXPECT_FALSE(computeDescriptor(parse("grey-hist-3x3"), cv::Mat(2, 2, CV_8UC1)).ok());
+}
+
+}  // namespace
+}  // namespace camploc::localize
