@@ -6,6 +6,8 @@ target_sources(camploc_localize PRIVATE
     ${CMAKE_CURRENT_LIST_DIR}/src/pca.cpp
     ${CMAKE_CURRENT_LIST_DIR}/src/gmm.cpp
     ${CMAKE_CURRENT_LIST_DIR}/src/hmm.cpp
-    ${CMAKE_CURRENT_LIST_DIR}/src/topo_model.cpp)
-target_link_libraries(camploc_localize PUBLIC opencv_core opencv_imgproc fmt::fmt
+    ${CMAKE_CURRENT_LIST_DIR}/src/topo_model.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/src/topo_map.cpp
+    ${CMAKE_CURRENT_LIST_DIR}/src/topo_eval.cpp)
+target_link_libraries(camploc_localize PUBLIC opencv_core opencv_imgproc opencv_imgcodecs fmt::fmt
     PRIVATE ZLIB::ZLIB Threads::Threads)

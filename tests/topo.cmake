@@ -1,5 +1,17 @@
 # Stage 1, topological localization (issue 6).
 camploc_add_test(topo_test
     SOURCES topo/descriptor_test.cpp topo/pca_gmm_test.cpp topo/hmm_test.cpp
-            topo/map_file_test.cpp
+            topo/map_file_test.cpp topo/map_build_test.cpp
     DEPS camploc::localize)
+if(CAMPLOC_BUILD_TOOLS)
+    add_test(NAME cli.map_build_help COMMAND camploc map build --help)
+    set_tests_properties(cli.map_build_help PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "--survey.*--site.*--out")
+    add_test(NAME cli.map_info_not_a_map
+        COMMAND camploc map info ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-unknown-key.yaml)
+    set_tests_properties(cli.map_info_not_a_map PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "bad-unknown-key.yaml: not a camploc map file")
+    add_test(NAME cli.eval_vpr_help COMMAND camploc eval vpr --help)
+    set_tests_properties(cli.eval_vpr_help PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "--dataset.*--place-size")
+endif()

@@ -47,8 +47,7 @@ void finishBelief(PlaceBelief& b) {
 
 // --- TransitionModel ---
 
-TransitionModel::TransitionModel(const std::vector<std::vector<std::size_t>>& neighbours,
-                                 const TransitionOptions& o) {
+TransitionModel::TransitionModel(const TransitionOptions& o) {
     if (!(o.variance > 0.0) || !(o.floorWeight > 0.0) || o.floorWeight >= 1.0) {
         throw std::invalid_argument("transition model: variance must be > 0, floor in (0, 1)");
     }
@@ -62,22 +61,54 @@ TransitionModel::TransitionModel(const std::vector<std::vector<std::size_t>>& ne
         shellWeights_.push_back(w);
     }
     shellWeights_.push_back(o.floorWeight);  // index floorDistance_: the floor
+}
+
+void TransitionModel::setRow(std::size_t i,
+                             const std::vector<std::pair<std::size_t, int>>& nearPlaces,
+                             double floorWeight) {
+    const std::size_t n = near_.size();
+    std::vector<std::size_t> count(static_cast<std::size_t>(floorDistance_), 0);
+    for (const auto& [v, d] : nearPlaces) {
+        ++count[static_cast<std::size_t>(d)];
+    }
+    const std::size_t farCount = n - nearPlaces.size();
+    double rowSum = 0.0;
+    for (int d = 0; d < floorDistance_; ++d) {
+        if (count[static_cast<std::size_t>(d)] > 0) {
+            rowSum += shellWeights_[static_cast<std::size_t>(d)];
+        }
+    }
+    if (farCount > 0) {
+        rowSum += floorWeight;
+    }
+    std::vector<Entry> entries;
+    for (const auto& [v, d] : nearPlaces) {
+        const auto ds = static_cast<std::size_t>(d);
+        entries.push_back({v, shellWeights_[ds] / static_cast<double>(count[ds]) / rowSum});
+    }
+    std::sort(entries.begin(), entries.end(),
+              [](const Entry& a, const Entry& b) { return a.to < b.to; });
+    near_[i] = std::move(entries);
+    far_[i] = farCount > 0 ? floorWeight / static_cast<double>(farCount) / rowSum : 0.0;
+}
+
+TransitionModel::TransitionModel(const std::vector<std::vector<std::size_t>>& neighbours,
+                                 const TransitionOptions& o)
+    : TransitionModel(o) {
     const std::size_t n = neighbours.size();
     near_.resize(n);
     far_.assign(n, 0.0);
     std::vector<int> dist(n, -1);
-    std::vector<std::size_t> touched;
+    std::vector<std::pair<std::size_t, int>> touched;
     for (std::size_t i = 0; i < n; ++i) {
         // Breadth-first search limited to the floor distance.
         touched.clear();
         std::deque<std::size_t> queue{i};
         dist[i] = 0;
-        touched.push_back(i);
-        std::vector<std::size_t> count(static_cast<std::size_t>(floorDistance_), 0);
+        touched.push_back({i, 0});
         while (!queue.empty()) {
             const std::size_t u = queue.front();
             queue.pop_front();
-            ++count[static_cast<std::size_t>(dist[u])];
             if (dist[u] + 1 >= floorDistance_) {
                 continue;
             }
@@ -88,34 +119,37 @@ TransitionModel::TransitionModel(const std::vector<std::vector<std::size_t>>& ne
                 }
                 if (dist[v] < 0) {
                     dist[v] = dist[u] + 1;
-                    touched.push_back(v);
+                    touched.push_back({v, dist[v]});
                     queue.push_back(v);
                 }
             }
         }
-        const std::size_t farCount = n - touched.size();
-        double rowSum = 0.0;
-        for (int d = 0; d < floorDistance_; ++d) {
-            if (count[static_cast<std::size_t>(d)] > 0) {
-                rowSum += shellWeights_[static_cast<std::size_t>(d)];
-            }
-        }
-        if (farCount > 0) {
-            rowSum += o.floorWeight;
-        }
-        std::vector<Entry> entries;
-        for (std::size_t v : touched) {
-            const auto d = static_cast<std::size_t>(dist[v]);
-            entries.push_back({v, shellWeights_[d] / static_cast<double>(count[d]) / rowSum});
-        }
-        std::sort(entries.begin(), entries.end(),
-                  [](const Entry& a, const Entry& b) { return a.to < b.to; });
-        near_[i] = std::move(entries);
-        far_[i] = farCount > 0 ? o.floorWeight / static_cast<double>(farCount) / rowSum : 0.0;
-        for (std::size_t v : touched) {
+        setRow(i, touched, o.floorWeight);
+        for (const auto& [v, d] : touched) {
             dist[v] = -1;
         }
     }
+}
+
+TransitionModel TransitionModel::alongRoute(std::size_t places, int step,
+                                            const TransitionOptions& o) {
+    TransitionModel t(o);
+    t.near_.resize(places);
+    t.far_.assign(places, 0.0);
+    std::vector<std::pair<std::size_t, int>> nearPlaces;
+    for (std::size_t i = 0; i < places; ++i) {
+        const long centre =
+            std::clamp(static_cast<long>(i) + step, 0L, static_cast<long>(places) - 1);
+        nearPlaces.clear();
+        for (long j = centre - t.floorDistance_ + 1; j < centre + t.floorDistance_; ++j) {
+            if (j >= 0 && j < static_cast<long>(places)) {
+                nearPlaces.push_back(
+                    {static_cast<std::size_t>(j), static_cast<int>(std::abs(j - centre))});
+            }
+        }
+        t.setRow(i, nearPlaces, o.floorWeight);
+    }
+    return t;
 }
 
 TransitionModel TransitionModel::fromSite(const SiteDescription& site,

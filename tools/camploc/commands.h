@@ -12,5 +12,20 @@ int& exitCode();
 
 void registerConfigCommands(CLI::App& app);
 void registerSiteCommands(CLI::App& app);
+/// Stage 1 (topological): camploc map build/info, camploc eval vpr/topo.
+void registerTopoCommands(CLI::App& app);
+
+/// The subcommand `name` of `app`, created (with `description`, requiring a
+/// subcommand) if no other area has created it yet, so several areas can add
+/// commands under "map" or "eval".
+inline CLI::App* sharedSubcommand(CLI::App& app, const std::string& name,
+                                  const std::string& description) {
+    const std::vector<CLI::App*> existing =
+        app.get_subcommands([&](CLI::App* sub) { return sub->get_name() == name; });
+    if (!existing.empty()) {
+        return existing.front();
+    }
+    return app.add_subcommand(name, description)->require_subcommand(1);
+}
 
 }  // namespace camploc::tools

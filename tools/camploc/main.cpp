@@ -26,6 +26,7 @@ int main(int argc, char** argv) {
     app.set_version_flag("-V,--version", std::string("camploc ") + daemon::kVersion);
     tools::registerConfigCommands(app);
     tools::registerSiteCommands(app);
+    tools::registerTopoCommands(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

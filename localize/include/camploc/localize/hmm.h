@@ -40,6 +40,14 @@ public:
     TransitionModel(const std::vector<std::vector<std::size_t>>& neighbours,
                     const TransitionOptions& options);
     static TransitionModel fromSite(const SiteDescription& site, const TransitionOptions& options);
+    /// Not in the dissertation: places 0..n-1 along a route traversed at a
+    /// known rate (a reference traversal, one place per frame or run). The
+    /// same Table 4.1 weights, but the distance of j from i is |j - (i + step)|
+    /// (clamped to the route's end): the Gaussian is centred on the place the
+    /// robot is expected to reach next instead of on the current one. step 0
+    /// is the dissertation's model on a chain.
+    static TransitionModel alongRoute(std::size_t places, int step,
+                                      const TransitionOptions& options);
 
     std::size_t size() const { return near_.size(); }
     /// Total weight for hop distance d (Table 4.1 before row normalisation).
@@ -56,6 +64,11 @@ public:
     void predict(const std::vector<double>& belief, std::vector<double>& prediction) const;
 
 private:
+    explicit TransitionModel(const TransitionOptions& options);
+    /// Fills row i from (place, distance < floorDistance_) pairs.
+    void setRow(std::size_t i, const std::vector<std::pair<std::size_t, int>>& nearPlaces,
+                double floorWeight);
+
     std::vector<double> shellWeights_;  ///< index d < floorDistance_
     int floorDistance_ = 4;
     std::vector<std::vector<Entry>> near_;

@@ -1,0 +1,139 @@
+// Evaluation of the topological stage: visual place recognition on a
+// reference and a query traversal (`camploc eval vpr`), and the
+// dissertation's ten-fold protocol on a survey (`camploc eval topo`).
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <camploc/core/result.h>
+#include <camploc/localize/site.h>
+#include <camploc/localize/survey.h>
+#include <camploc/localize/topo_model.h>
+
+namespace camploc::localize {
+
+// --- visual place recognition on two traversals ---
+
+struct VprInput {
+    std::string name;
+    std::vector<std::filesystem::path> reference;
+    std::vector<std::filesystem::path> query;
+    std::vector<int> exactMatch;                   ///< per query: the reference index
+    std::vector<std::vector<int>> toleranceMatch;  ///< per query: references counted correct
+    std::string toleranceLabel;                    ///< e.g. "+-2 frames"
+};
+
+/// Where the public datasets are: $CAMPLOC_DATASETS, else `fallback`
+/// (callers pass <repo>/../shared/datasets or ../shared/datasets). kNotFound
+/// names the folder looked for.
+Result<std::filesystem::path> findDatasets(const std::filesystem::path& fallback);
+/// Nordland summer (reference) vs winter (query), the first `frames` frames;
+/// same file name = same place, tolerance +-`tolerance` indices.
+Result<VprInput> loadNordland(const std::filesystem::path& datasets, int frames = 2000,
+                              int tolerance = 2);
+/// Corridor ref vs query with ground_truth.csv (its listed references are the
+/// tolerance set; the middle one is the exact match).
+Result<VprInput> loadCorridor(const std::filesystem::path& datasets);
+
+struct VprOptions {
+    TopoTrainOptions
+        train;  ///< descriptors, PCA, mixtures (floorFraction matters: few images per place)
+    int placeSize = 1;  ///< consecutive reference frames per place
+    /// 0: the dissertation's transition model on the chain of places; k > 0:
+    /// TransitionModel::alongRoute with step k (the query advances k places
+    /// per frame).
+    int routeStep = 0;
+    TransitionOptions transitions;
+    FilterOptions filter;
+};
+
+struct PrPoint {
+    double confidence;  ///< answers below this are withheld
+    double precision;
+    double recall;  ///< correct answers over all queries
+};
+
+struct VprMethodResult {
+    std::string method;  ///< "ml", "hmm-forward", "viterbi"
+    int correctExact = 0;
+    int correctTolerant = 0;
+    int queries = 0;
+    std::vector<PrPoint> pr;  ///< empty for viterbi (no confidence)
+    /// Highest recall with precision >= 0.99 (and 1.0), tolerant matching.
+    double recallAtPrecision99 = 0.0;
+    double recallAtPrecision100 = 0.0;
+    double recallExact() const { return queries ? static_cast<double>(correctExact) / queries : 0; }
+    double recallTolerant() const {
+        return queries ? static_cast<double>(correctTolerant) / queries : 0;
+    }
+};
+
+struct VprReport {
+    std::string dataset;
+    int places = 0;
+    std::vector<VprMethodResult> methods;
+};
+
+Result<VprReport> evaluateVpr(const VprInput& input, const VprOptions& options,
+                              const ProgressFn& progress = {});
+
+// --- the ten-fold protocol (section 4.2, Appendix A) ---
+
+/// A route: place ids in visiting order; `teleportBefore[k]` marks the visit
+/// the robot is carried to (Table 4.4's asterisk).
+struct Route {
+    std::string name;
+    std::vector<int> placeIds;
+    std::vector<bool> teleportBefore;
+};
+
+/// Route file (docs/topological.md): one route per line,
+///   name: id id id *id id ...
+/// '#' starts a comment; '*' marks the teleported visit. Errors name file:line.
+Result<std::vector<Route>> loadRoutes(const std::filesystem::path& path);
+
+struct TenfoldOptions {
+    TopoTrainOptions train;  ///< descriptors (one channel per evaluated descriptor set)
+    LocalizerOptions localizer;
+    int folds = 10;
+    int minImagesPerVisit = 3;  ///< each visit draws a random number of test images
+    int maxImagesPerVisit = 8;
+    unsigned seed = 1;
+};
+
+/// Appendix A columns for one route, descriptor and classifier.
+struct TenfoldRow {
+    std::string route;
+    std::string descriptor;
+    std::string classifier;
+    long totalImages = 0;  ///< over all folds
+    long correct = 0;
+    double bestFoldFraction = 0.0;
+    double worstFoldFraction = 0.0;
+    double localizeAvg = 0.0;  ///< images until the first correct answer
+    int localizeBest = 0;
+    int localizeWorst = 0;
+    /// Images after each teleport until correct again; negative = no teleport.
+    double kidnapAvg = -1.0;
+    int kidnapBest = -1;
+    int kidnapWorst = -1;
+    int neverLocalized = 0;  ///< folds that never answered correctly
+    double fraction() const { return totalImages ? static_cast<double>(correct) / totalImages : 0; }
+};
+
+/// Runs the protocol: each place's images split into `folds` random sets;
+/// fold f trains on the others and drives every route with test images of
+/// fold f, for every descriptor in options.train.descriptors separately and
+/// every classifier in `classifiers`.
+Result<std::vector<TenfoldRow>> evaluateTenfold(const SurveyManifest& survey,
+                                                const SiteDescription& site,
+                                                const std::vector<Route>& routes,
+                                                const std::vector<ClassifierKind>& classifiers,
+                                                const TenfoldOptions& options,
+                                                const ProgressFn& progress = {});
+
+}  // namespace camploc::localize

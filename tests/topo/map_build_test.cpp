@@ -1,0 +1,167 @@
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <camploc/localize/topo_eval.h>
+#include <camploc/localize/topo_map.h>
+
+namespace camploc::localize {
+namespace {
+
+using ::testing::HasSubstr;
+
+const char* kSite = R"(site:
+  name: tiny-camp
+  origin: {latitude_deg: 75.1, longitude_deg: -42.32, height_m: 2900}
+places:
+  - {id: 1, name: garage}
+  - {id: 2, name: fuel}
+  - {id: 5, name: dome}
+  - {id: 9, name: tents}
+edges:
+  - [1, 2]
+  - [2, 5]
+  - [5, 9]
+)";
+
+/// Writes a survey of 4 places x 24 images: each place has its own colour
+/// layout, with noise and a random shift.
+std::filesystem::path writeSurvey(const std::filesystem::path& dir) {
+    std::filesystem::create_directories(dir / "images");
+    std::mt19937 rng(2);
+    std::uniform_int_distribution<int> shift(-6, 6);
+    std::vector<SurveyImage> images;
+    const int ids[] = {1, 2, 5, 9};
+    for (int p = 0; p < 4; ++p) {
+        for (int i = 0; i < 24; ++i) {
+            cv::Mat m(60, 160, CV_8UC3, cv::Scalar(40 * p, 200 - 40 * p, 90));
+            cv::rectangle(m, cv::Rect(20 + 30 * p + shift(rng), 10, 30, 40),
+                          cv::Scalar(255 - 50 * p, 30 * p, 200), -1);
+            cv::Mat noise(m.size(), m.type());
+            cv::randn(noise, cv::Scalar::all(0), cv::Scalar::all(12));
+            m += noise;
+            const std::string name =
+                "images/p" + std::to_string(p) + "_" + std::to_string(i) + ".png";
+            cv::imwrite((dir / name).string(), m);
+            SurveyImage s;
+            s.image = name;
+            s.placeId = ids[p];
+            images.push_back(s);
+        }
+    }
+    saveSurveyManifest(images, dir / "manifest.csv");
+    std::ofstream(dir / "site.yaml") << kSite;
+    return dir;
+}
+
+TEST(MapBuild, BuildsWritesAndLoadsAMapThatLocalizes) {
+    const std::filesystem::path dir =
+        writeSurvey(std::filesystem::path(testing::TempDir()) / "topo_map_build");
+    const SiteDescription site = loadSiteDescription(dir / "site.yaml");
+    const SurveyManifest survey = loadSurveyManifest(dir / "manifest.csv");
+    TopoTrainOptions o;
+    o.descriptors = {"colour-hist-2x2"};
+    o.pcaComponents = 10;
+    std::size_t progressCalls = 0;
+    Result<TopoModel> model = buildTopoModel(
+        survey, site, o, [&](std::string_view, std::size_t, std::size_t) { ++progressCalls; });
+    ASSERT_TRUE(model.ok()) << model.error().message;
+    EXPECT_GT(progressCalls, survey.images.size()) << "progress is reported per image and place";
+    MapFileWriter w;
+    ASSERT_TRUE(addTopoSections(w, site, *model).ok());
+    ASSERT_TRUE(w.write(dir / "tiny.map").ok());
+    Result<MapFileReader> reader = MapFileReader::open(dir / "tiny.map");
+    ASSERT_TRUE(reader.ok()) << reader.error().message;
+    Result<TopoMap> map = readTopoMap(*reader);
+    ASSERT_TRUE(map.ok()) << map.error().message;
+    EXPECT_EQ(map->site->name(), "tiny-camp");
+    EXPECT_EQ(map->model->channels()[0].pca->outputSize(), 10);
+    // Drive the loaded map along fuel -> dome with the survey's images.
+    TopoLocalizer loc(*map->model, placeGraph(*map->site), LocalizerOptions{});
+    for (std::size_t i : {24u, 30u, 40u, 50u, 60u}) {
+        Result<cv::Mat> img = loadSurveyImage(survey, i);
+        ASSERT_TRUE(img.ok());
+        Result<PlaceBelief> b = loc.localize(*img);
+        ASSERT_TRUE(b.ok());
+        EXPECT_EQ(b->bestIndex, static_cast<int>(i / 24)) << "survey image " << i;
+        EXPECT_FALSE(b->lost);
+        EXPECT_GT(b->confidence, 0.9);
+    }
+    // A close-up of a grey wall is explained by no place: lost.
+    const cv::Mat wall(60, 160, CV_8UC3, cv::Scalar(128, 128, 128));
+    Result<PlaceBelief> lost = loc.localize(wall);
+    ASSERT_TRUE(lost.ok());
+    EXPECT_TRUE(lost->lost) << "a featureless wall must be reported lost";
+}
+
+TEST(MapBuild, SurveyErrorsNameTheImageAndPlace) {
+    const std::filesystem::path dir =
+        writeSurvey(std::filesystem::path(testing::TempDir()) / "topo_map_bad");
+    const SiteDescription site = loadSiteDescription(dir / "site.yaml");
+    SurveyManifest survey = loadSurveyManifest(dir / "manifest.csv");
+    survey.images[3].placeId = 77;
+    Result<std::vector<int>> idx = surveyPlaceIndices(survey, site);
+    ASSERT_FALSE(idx.ok());
+    EXPECT_THAT(idx.error().message, HasSubstr("place_id 77"));
+    EXPECT_THAT(idx.error().message, HasSubstr("p0_3.png"));
+    survey = loadSurveyManifest(dir / "manifest.csv");
+    survey.images.resize(24 * 3);  // no images of "tents"
+    idx = surveyPlaceIndices(survey, site);
+    ASSERT_FALSE(idx.ok());
+    EXPECT_THAT(idx.error().message, HasSubstr("tents"));
+    survey = loadSurveyManifest(dir / "manifest.csv");
+    survey.images[0].image = "images/missing.png";
+    Result<TopoModel> m = buildTopoModel(survey, site, TopoTrainOptions{});
+    ASSERT_FALSE(m.ok());
+    EXPECT_THAT(m.error().message, HasSubstr("missing.png"));
+}
+
+TEST(RouteTransitions, CentreOnTheNextPlace) {
+    const TransitionModel t = TransitionModel::alongRoute(10, 1, TransitionOptions{});
+    EXPECT_GT(t.probability(3, 4), t.probability(3, 3)) << "the next place is the most likely";
+    EXPECT_NEAR(t.probability(3, 3), t.probability(3, 5), 1e-12)
+        << "symmetric around the next place";
+    EXPECT_NEAR(t.probability(9, 9), t.probability(9, 9), 0.0);
+    double sum = 0;
+    for (std::size_t j = 0; j < 10; ++j) {
+        sum += t.probability(3, j);
+    }
+    EXPECT_NEAR(sum, 1.0, 1e-12);
+}
+
+std::filesystem::path datasetsFallback() {
+    return std::filesystem::path(CAMPLOC_SOURCE_DIR) / ".." / "shared" / "datasets";
+}
+
+TEST(CorridorRegression, RecallStaysAboveTheMeasuredFloor) {
+    Result<std::filesystem::path> root = findDatasets(datasetsFallback());
+    if (!root || !std::filesystem::is_directory(*root / "corridor")) {
+        GTEST_SKIP() << "datasets folder with corridor/ not found ("
+                     << (root ? (*root / "corridor").string() : root.error().message) << ")";
+    }
+    Result<VprInput> in = loadCorridor(*root);
+    ASSERT_TRUE(in.ok()) << in.error().message;
+    VprOptions o;
+    o.train.descriptors = {"thumbnail"};
+    o.train.gmm.components = 1;
+    o.train.gmm.floorFraction = 0.05;
+    o.routeStep = 1;
+    o.transitions.variance = 0.3;
+    o.filter.likelihoodScale = 1e-4;
+    Result<VprReport> r = evaluateVpr(*in, o);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    ASSERT_EQ(r->methods.size(), 3u);
+    // Measured (docs/topological.md): ML 26/111, forward 107/111, Viterbi 111/111
+    // within the ground-truth tolerance.
+    EXPECT_GE(r->methods[0].correctTolerant, 22) << "ML recall@1 floor";
+    EXPECT_GE(r->methods[1].correctTolerant, 100) << "forward filter recall@1 floor";
+    EXPECT_GE(r->methods[2].correctTolerant, 105) << "Viterbi recall@1 floor";
+}
+
+}  // namespace
+}  // namespace camploc::localize
