@@ -15,3 +15,9 @@ if(CAMPLOC_BUILD_TOOLS)
     set_tests_properties(cli.eval_vpr_help PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "--dataset.*--place-size")
 endif()
+if(CAMPLOC_BUILD_BENCHMARKS)
+    # Google Benchmark: per-frame cost of stage 1 (never run by ctest).
+    add_executable(topo_benchmark benchmarks/topo_benchmark.cpp)
+    target_link_libraries(topo_benchmark PRIVATE camploc::localize benchmark::benchmark)
+    camploc_target_defaults(topo_benchmark)
+endif()

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <charconv>
 #include <cstdlib>
 #include <fstream>
 #include <map>
@@ -271,6 +272,272 @@ Result<VprReport> evaluateVpr(const VprInput& in, const VprOptions& o, const Pro
     report.methods.push_back(score("hmm-forward", hmmBest, &hmmConf));
     report.methods.push_back(score("viterbi", *vit, nullptr));
     return report;
+}
+
+}  // namespace camploc::localize
+
+namespace camploc::localize {
+
+Result<std::vector<Route>> loadRoutes(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    if (!in) {
+        return fail(ErrorCode::kNotFound,
+                    fmt::format("{}: cannot open the route file", path.string()));
+    }
+    std::vector<Route> routes;
+    std::string line;
+    for (int lineNo = 1; std::getline(in, line); ++lineNo) {
+        if (const std::size_t hash = line.find('#'); hash != std::string::npos) {
+            line.resize(hash);
+        }
+        if (line.find_first_not_of(" \t\r") == std::string::npos) {
+            continue;
+        }
+        const std::size_t colon = line.find(':');
+        const auto bad = [&](const std::string& why) {
+            return fail(ErrorCode::kInvalidArgument,
+                        fmt::format("{}:{}: {}", path.string(), lineNo, why));
+        };
+        if (colon == std::string::npos) {
+            return bad("expected 'name: id id *id ...'");
+        }
+        Route r;
+        r.name = line.substr(0, colon);
+        r.name.erase(0, r.name.find_first_not_of(" \t"));
+        r.name.erase(r.name.find_last_not_of(" \t") + 1);
+        if (r.name.empty()) {
+            return bad("route without a name");
+        }
+        std::istringstream ids(line.substr(colon + 1));
+        for (std::string tok; ids >> tok;) {
+            const bool teleport = tok[0] == '*';
+            const std::string num = teleport ? tok.substr(1) : tok;
+            int id = 0;
+            const auto [ptr, ec] = std::from_chars(num.data(), num.data() + num.size(), id);
+            if (ec != std::errc() || ptr != num.data() + num.size() || num.empty()) {
+                return bad(fmt::format("'{}' is not a place id", tok));
+            }
+            if (teleport && r.placeIds.empty()) {
+                return bad("a route cannot start with a teleport");
+            }
+            r.placeIds.push_back(id);
+            r.teleportBefore.push_back(teleport);
+        }
+        if (r.placeIds.empty()) {
+            return bad(fmt::format("route '{}' visits no place", r.name));
+        }
+        routes.push_back(std::move(r));
+    }
+    if (routes.empty()) {
+        return fail(ErrorCode::kInvalidArgument, fmt::format("{}: no routes", path.string()));
+    }
+    return routes;
+}
+
+Result<std::vector<TenfoldRow>> evaluateTenfold(const SurveyManifest& survey,
+                                                const SiteDescription& site,
+                                                const std::vector<Route>& routes,
+                                                const std::vector<ClassifierKind>& classifiers,
+                                                const TenfoldOptions& o,
+                                                const ProgressFn& progress) {
+    if (o.folds < 2 || o.minImagesPerVisit < 1 || o.maxImagesPerVisit < o.minImagesPerVisit) {
+        return fail(ErrorCode::kInvalidArgument,
+                    "eval topo: folds must be >= 2 and 1 <= min <= max images per visit");
+    }
+    Result<std::vector<int>> placeOf = surveyPlaceIndices(survey, site);
+    if (!placeOf) {
+        return placeOf.error();
+    }
+    // Route place ids -> indices.
+    std::vector<std::vector<std::size_t>> routeIdx;
+    for (const Route& r : routes) {
+        std::vector<std::size_t> idx;
+        for (int id : r.placeIds) {
+            const std::optional<std::size_t> i = site.indexOfId(id);
+            if (!i) {
+                return fail(ErrorCode::kInvalidArgument,
+                            fmt::format("route '{}': place id {} is not in the site", r.name, id));
+            }
+            idx.push_back(*i);
+        }
+        routeIdx.push_back(idx);
+    }
+    std::vector<DescriptorConfig> cfgs;
+    for (const std::string& n : o.train.descriptors) {
+        Result<DescriptorConfig> c = parseDescriptorName(n);
+        if (!c) {
+            return c.error();
+        }
+        cfgs.push_back(*c);
+    }
+    Result<std::vector<Eigen::MatrixXd>> raw = extractDescriptors(
+        cfgs, survey.images.size(), [&](std::size_t i) { return loadSurveyImage(survey, i); },
+        o.train.threads, progress);
+    if (!raw) {
+        return raw.error();
+    }
+    // Folds: each place's images shuffled and dealt into o.folds sets.
+    const std::size_t places = site.placeCount();
+    std::vector<int> foldOf(survey.images.size(), 0);
+    std::vector<std::vector<std::vector<std::size_t>>> testImages(
+        static_cast<std::size_t>(o.folds), std::vector<std::vector<std::size_t>>(places));
+    {
+        std::mt19937 rng(o.seed);
+        std::vector<std::vector<std::size_t>> ofPlace(places);
+        for (std::size_t i = 0; i < placeOf->size(); ++i) {
+            ofPlace[static_cast<std::size_t>((*placeOf)[i])].push_back(i);
+        }
+        for (std::size_t p = 0; p < places; ++p) {
+            if (ofPlace[p].size() < static_cast<std::size_t>(o.folds)) {
+                return fail(ErrorCode::kInvalidArgument,
+                            fmt::format("eval topo: place {} has {} images, fewer than {} folds",
+                                        site.places()[p].name, ofPlace[p].size(), o.folds));
+            }
+            std::shuffle(ofPlace[p].begin(), ofPlace[p].end(), rng);
+            for (std::size_t k = 0; k < ofPlace[p].size(); ++k) {
+                const int f = static_cast<int>(k % static_cast<std::size_t>(o.folds));
+                foldOf[ofPlace[p][k]] = f;
+                testImages[static_cast<std::size_t>(f)][p].push_back(ofPlace[p][k]);
+            }
+        }
+    }
+    const std::vector<std::vector<std::size_t>> graph = placeGraph(site);
+    struct Acc {
+        long total = 0, correct = 0;
+        std::vector<double> foldFraction;
+        std::vector<int> localize, kidnap;
+        int never = 0;
+    };
+    // acc[descriptor][route][classifier]
+    std::vector<std::vector<std::vector<Acc>>> acc(
+        cfgs.size(),
+        std::vector<std::vector<Acc>>(routes.size(), std::vector<Acc>(classifiers.size())));
+    const std::size_t totalSteps = cfgs.size() * static_cast<std::size_t>(o.folds);
+    std::size_t step = 0;
+    for (std::size_t d = 0; d < cfgs.size(); ++d) {
+        TopoTrainOptions train = o.train;
+        train.descriptors = {o.train.descriptors[d]};
+        train.weights.clear();
+        const std::vector<Eigen::MatrixXd> rawD{(*raw)[d]};
+        for (int f = 0; f < o.folds; ++f) {
+            std::vector<std::size_t> trainRows;
+            for (std::size_t i = 0; i < foldOf.size(); ++i) {
+                if (foldOf[i] != f) {
+                    trainRows.push_back(i);
+                }
+            }
+            Result<TopoModel> model = trainTopoModel(rawD, *placeOf, places, train, trainRows);
+            if (!model) {
+                return fail(model.error().code,
+                            fmt::format("descriptor {} fold {}: {}", cfgs[d].name(), f + 1,
+                                        model.error().message));
+            }
+            for (std::size_t r = 0; r < routes.size(); ++r) {
+                // The same image sequence for every descriptor and classifier.
+                std::mt19937 rng(o.seed * 7919u + static_cast<unsigned>(f) * 104729u +
+                                 static_cast<unsigned>(r) * 1299709u);
+                std::uniform_int_distribution<int> count(o.minImagesPerVisit, o.maxImagesPerVisit);
+                std::vector<std::size_t> images;
+                std::vector<int> truth;
+                std::vector<std::size_t> teleportAt;
+                for (std::size_t v = 0; v < routeIdx[r].size(); ++v) {
+                    const std::size_t p = routeIdx[r][v];
+                    if (routes[r].teleportBefore[v]) {
+                        teleportAt.push_back(images.size());
+                    }
+                    const std::vector<std::size_t>& pool =
+                        testImages[static_cast<std::size_t>(f)][p];
+                    std::uniform_int_distribution<std::size_t> pick(0, pool.size() - 1);
+                    const int n = count(rng);
+                    for (int k = 0; k < n; ++k) {
+                        images.push_back(pool[pick(rng)]);
+                        truth.push_back(static_cast<int>(p));
+                    }
+                }
+                std::vector<std::vector<double>> lls;
+                for (std::size_t img : images) {
+                    const Eigen::RowVectorXd row = (*raw)[d].row(static_cast<Eigen::Index>(img));
+                    lls.push_back(model->logLikelihoodsFromRaw(
+                        {std::vector<double>(row.data(), row.data() + row.size())}));
+                }
+                for (std::size_t c = 0; c < classifiers.size(); ++c) {
+                    LocalizerOptions lo = o.localizer;
+                    lo.classifier = classifiers[c];
+                    TopoLocalizer loc(*model, graph, lo);
+                    long right = 0;
+                    int first = -1;
+                    std::vector<int> recovered(teleportAt.size(), -1);
+                    for (std::size_t k = 0; k < lls.size(); ++k) {
+                        Result<PlaceBelief> b = loc.update(lls[k]);
+                        if (!b) {
+                            return b.error();
+                        }
+                        const bool ok = b->bestIndex == truth[k];
+                        right += ok;
+                        if (ok && first < 0) {
+                            first = static_cast<int>(k) + 1;
+                        }
+                        for (std::size_t t = 0; t < teleportAt.size(); ++t) {
+                            if (ok && recovered[t] < 0 && k >= teleportAt[t]) {
+                                recovered[t] = static_cast<int>(k - teleportAt[t]) + 1;
+                            }
+                        }
+                    }
+                    Acc& a = acc[d][r][c];
+                    a.total += static_cast<long>(lls.size());
+                    a.correct += right;
+                    a.foldFraction.push_back(static_cast<double>(right) /
+                                             static_cast<double>(lls.size()));
+                    if (first > 0) {
+                        a.localize.push_back(first);
+                    } else {
+                        ++a.never;
+                    }
+                    for (int rec : recovered) {
+                        if (rec > 0) {
+                            a.kidnap.push_back(rec);
+                        }
+                    }
+                }
+            }
+            if (progress) {
+                progress("folds", ++step, totalSteps);
+            }
+        }
+    }
+    std::vector<TenfoldRow> rows;
+    for (std::size_t r = 0; r < routes.size(); ++r) {
+        for (std::size_t d = 0; d < cfgs.size(); ++d) {
+            for (std::size_t c = 0; c < classifiers.size(); ++c) {
+                const Acc& a = acc[d][r][c];
+                TenfoldRow row;
+                row.route = routes[r].name;
+                row.descriptor = cfgs[d].name();
+                row.classifier = std::string(toString(classifiers[c]));
+                row.totalImages = a.total;
+                row.correct = a.correct;
+                row.bestFoldFraction =
+                    *std::max_element(a.foldFraction.begin(), a.foldFraction.end());
+                row.worstFoldFraction =
+                    *std::min_element(a.foldFraction.begin(), a.foldFraction.end());
+                row.neverLocalized = a.never;
+                if (!a.localize.empty()) {
+                    row.localizeAvg = std::accumulate(a.localize.begin(), a.localize.end(), 0.0) /
+                                      static_cast<double>(a.localize.size());
+                    row.localizeBest = *std::min_element(a.localize.begin(), a.localize.end());
+                    row.localizeWorst = *std::max_element(a.localize.begin(), a.localize.end());
+                }
+                if (!a.kidnap.empty()) {
+                    row.kidnapAvg = std::accumulate(a.kidnap.begin(), a.kidnap.end(), 0.0) /
+                                    static_cast<double>(a.kidnap.size());
+                    row.kidnapBest = *std::min_element(a.kidnap.begin(), a.kidnap.end());
+                    row.kidnapWorst = *std::max_element(a.kidnap.begin(), a.kidnap.end());
+                }
+                rows.push_back(row);
+            }
+        }
+    }
+    return rows;
 }
 
 }  // namespace camploc::localize
