@@ -6,3 +6,4 @@ camploc_add_library(localize
     PUBLIC_DEPS camploc::core)
 
 include(topo.cmake)
+include(route.cmake)

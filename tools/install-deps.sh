@@ -16,8 +16,14 @@ packages=(
     libgtest-dev libgmock-dev libbenchmark-dev
     # reference tools the tests compare against
     geographiclib-tools can-utils v4l-utils
+    # systemd-analyze for the unit file checks
+    systemd
     # textures for the camp simulator (real photographs)
     opencv-doc
+    # fuzzing: clang with libFuzzer and the sanitizer runtimes
+    clang libclang-rt-14-dev
+    # the qemu bench (tests/bench): a real kernel with vcan and vivid
+    qemu-system-x86 busybox-static cpio kmod iproute2
 )
 
 missing=()

@@ -27,5 +27,6 @@ inline CLI::App* sharedSubcommand(CLI::App& app, const std::string& name,
     }
     return app.add_subcommand(name, description)->require_subcommand(1);
 }
+void registerSimCommands(CLI::App& app);
 
 }  // namespace camploc::tools
