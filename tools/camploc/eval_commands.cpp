@@ -5,9 +5,12 @@
 #include <thread>
 
 #include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <camploc/core/files.h>
 #include <camploc/localize/topo_eval.h>
+#include <camploc/localize/topo_map.h>
 
 #include "commands.h"
 #include "progress.h"
@@ -57,8 +60,11 @@ std::string vprCsv(const localize::VprReport& r, const VprArgs& a) {
 
 }  // namespace
 
+void registerEvalTopoCommand(CLI::App* eval);
+
 void registerEvalCommands(CLI::App& app) {
     CLI::App* eval = sharedSubcommand(app, "eval", "evaluations on datasets and surveys");
+    registerEvalTopoCommand(eval);
 
     auto a = std::make_shared<VprArgs>();
     CLI::App* vpr = eval->add_subcommand(
@@ -157,6 +163,188 @@ void registerEvalCommands(CLI::App& app) {
                 failWith(s.error());
             }
         }
+    });
+}
+
+}  // namespace camploc::tools
+
+namespace camploc::tools {
+namespace {
+
+struct TopoArgs {
+    std::string survey, site, routes, out;
+    std::vector<std::string> descriptors{"grey-hist-1x1",   "colour-hist-1x1", "grey-hist-2x2",
+                                         "colour-hist-2x2", "grey-hist-3x3",   "colour-hist-3x3",
+                                         "hu-grey",         "hu-rgb",          "eigenimages"};
+    std::vector<std::string> classifiers{"hmm", "ml", "bayes"};
+    int folds = 10;
+    int minImages = 3;
+    int maxImages = 8;
+    int components = 3;
+    unsigned seed = 1;
+    int threads = 0;
+};
+
+std::string fmtOpt(double v, int prec) {
+    return v < 0 ? "-" : fmt::format("{:.{}f}", v, prec);
+}
+
+/// A grouped bar chart of the fraction localized (one group per descriptor,
+/// one bar per classifier), drawn with OpenCV like Figures 4.14-4.27.
+cv::Mat barChart(const std::string& title, const std::vector<localize::TenfoldRow>& rows,
+                 const std::vector<std::string>& descriptors,
+                 const std::vector<std::string>& classifiers) {
+    const int w = 140 + 110 * static_cast<int>(descriptors.size()), h = 420;
+    cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+    const cv::Rect plot(60, 40, w - 80, h - 140);
+    const cv::Scalar colours[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {40, 39, 214}};
+    cv::putText(img, title, {60, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
+    for (int t = 0; t <= 10; t += 2) {
+        const int y = plot.y + plot.height - plot.height * t / 10;
+        cv::line(img, {plot.x, y}, {plot.x + plot.width, y}, {220, 220, 220}, 1);
+        cv::putText(img, fmt::format("{}%", t * 10), {5, y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                    {0, 0, 0}, 1, cv::LINE_AA);
+    }
+    const int group = plot.width / static_cast<int>(descriptors.size());
+    const int bar = (group - 20) / static_cast<int>(classifiers.size());
+    for (std::size_t d = 0; d < descriptors.size(); ++d) {
+        const int gx = plot.x + static_cast<int>(d) * group + 10;
+        for (std::size_t c = 0; c < classifiers.size(); ++c) {
+            for (const localize::TenfoldRow& r : rows) {
+                if (r.descriptor == descriptors[d] && r.classifier == classifiers[c]) {
+                    const int bh = static_cast<int>(r.fraction() * plot.height);
+                    cv::rectangle(img,
+                                  cv::Rect(gx + static_cast<int>(c) * bar,
+                                           plot.y + plot.height - bh, bar - 2, bh),
+                                  colours[c % 4], cv::FILLED);
+                }
+            }
+        }
+        cv::putText(img, descriptors[d],
+                    {gx, plot.y + plot.height + 18 + 14 * static_cast<int>(d % 2)},
+                    cv::FONT_HERSHEY_SIMPLEX, 0.35, {0, 0, 0}, 1, cv::LINE_AA);
+    }
+    for (std::size_t c = 0; c < classifiers.size(); ++c) {
+        const int x = 60 + 120 * static_cast<int>(c);
+        cv::rectangle(img, cv::Rect(x, h - 40, 14, 14), colours[c % 4], cv::FILLED);
+        cv::putText(img, classifiers[c], {x + 20, h - 28}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
+                    {0, 0, 0}, 1, cv::LINE_AA);
+    }
+    return img;
+}
+
+}  // namespace
+
+void registerEvalTopoCommand(CLI::App* eval) {
+    auto a = std::make_shared<TopoArgs>();
+    CLI::App* topo = eval->add_subcommand(
+        "topo", "the dissertation's ten-fold protocol on a survey (Appendix A tables, charts)");
+    topo->add_option("--survey", a->survey, "survey manifest (CSV)")->required();
+    topo->add_option("--site", a->site, "site description (YAML)")->required();
+    topo->add_option("--routes", a->routes, "route file (docs/topological.md)")->required();
+    topo->add_option("--out", a->out,
+                     "output prefix: writes <out>.md, <out>.csv, <out>-<route>.png")
+        ->required();
+    topo->add_option("--descriptor", a->descriptors, "descriptors evaluated (each separately)");
+    topo->add_option("--classifier", a->classifiers, "hmm, ml, bayes");
+    topo->add_option("--folds", a->folds, "folds")->check(CLI::Range(2, 100));
+    topo->add_option("--min-images", a->minImages, "fewest test images per visit")
+        ->check(CLI::Range(1, 1000));
+    topo->add_option("--max-images", a->maxImages, "most test images per visit")
+        ->check(CLI::Range(1, 1000));
+    topo->add_option("--components", a->components, "mixture components per place")
+        ->check(CLI::Range(1, 64));
+    topo->add_option("--seed", a->seed, "random seed of folds and image draws");
+    topo->add_option("--threads", a->threads, "worker threads (0 = all cores)");
+    topo->callback([a] {
+        const localize::SiteDescription site = localize::loadSiteDescription(a->site);
+        const localize::SurveyManifest survey = localize::loadSurveyManifest(a->survey);
+        Result<std::vector<localize::Route>> routes = localize::loadRoutes(a->routes);
+        if (!routes) {
+            failWith(routes.error());
+        }
+        std::vector<localize::ClassifierKind> classifiers;
+        for (const std::string& c : a->classifiers) {
+            Result<localize::ClassifierKind> k = localize::parseClassifier(c);
+            if (!k) {
+                failWith(k.error());
+            }
+            classifiers.push_back(*k);
+        }
+        localize::TenfoldOptions o;
+        o.train.descriptors = a->descriptors;
+        o.train.gmm.components = a->components;
+        o.train.threads = a->threads > 0 ? a->threads : defaultThreads();
+        o.folds = a->folds;
+        o.minImagesPerVisit = a->minImages;
+        o.maxImagesPerVisit = a->maxImages;
+        o.seed = a->seed;
+        fmt::print(stderr, "eval topo: {} images, {} places, {} routes, {} descriptors, {} folds\n",
+                   survey.images.size(), site.placeCount(), routes->size(), a->descriptors.size(),
+                   a->folds);
+        ProgressBar bar;
+        Result<std::vector<localize::TenfoldRow>> rows = localize::evaluateTenfold(
+            survey, site, *routes, classifiers, o,
+            [&](std::string_view s, std::size_t d, std::size_t t) { bar(s, d, t); });
+        bar.finish();
+        if (!rows) {
+            failWith(rows.error());
+        }
+        std::string csv =
+            "route,descriptor,classifier,total_images,correct,fraction,best_fold,worst_fold,"
+            "localize_avg,localize_best,localize_worst,kidnap_avg,kidnap_best,kidnap_worst,"
+            "never_localized_folds\n";
+        std::string md;
+        std::string currentRoute;
+        for (const localize::TenfoldRow& r : *rows) {
+            csv += fmt::format("{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.2f},{},{},{},{},{},{}\n",
+                               r.route, r.descriptor, r.classifier, r.totalImages, r.correct,
+                               r.fraction(), r.bestFoldFraction, r.worstFoldFraction, r.localizeAvg,
+                               r.localizeBest, r.localizeWorst, fmtOpt(r.kidnapAvg, 2),
+                               r.kidnapBest, r.kidnapWorst, r.neverLocalized);
+            if (r.route != currentRoute) {
+                currentRoute = r.route;
+                md += fmt::format(
+                    "\n### Route {}\n\n![{}]({}-{}.png)\n\n| descriptor | classifier | total "
+                    "images | "
+                    "correct | fraction | best fold | worst fold | localize avg | best | worst | "
+                    "kidnap avg | best | worst "
+                    "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+                    r.route, r.route, std::filesystem::path(a->out).filename().string(), r.route);
+            }
+            md += fmt::format(
+                "| {} | {} | {} | {} | {:.1f}% | {:.1f}% | {:.1f}% | {:.2f} | {} | {} | "
+                "{} | {} | {} |\n",
+                r.descriptor, r.classifier, r.totalImages, r.correct, 100 * r.fraction(),
+                100 * r.bestFoldFraction, 100 * r.worstFoldFraction, r.localizeAvg, r.localizeBest,
+                r.localizeWorst, fmtOpt(r.kidnapAvg, 2),
+                r.kidnapBest < 0 ? "-" : std::to_string(r.kidnapBest),
+                r.kidnapWorst < 0 ? "-" : std::to_string(r.kidnapWorst));
+        }
+        for (const localize::Route& route : *routes) {
+            std::vector<localize::TenfoldRow> mine;
+            for (const localize::TenfoldRow& r : *rows) {
+                if (r.route == route.name) {
+                    mine.push_back(r);
+                }
+            }
+            std::vector<std::string> descNames;
+            for (const std::string& n : a->descriptors) {
+                descNames.push_back(localize::parseDescriptorName(n)->name());
+            }
+            const std::string png = a->out + "-" + route.name + ".png";
+            if (!cv::imwrite(png, barChart("route " + route.name + ": fraction localized", mine,
+                                           descNames, a->classifiers))) {
+                throw std::runtime_error(png + ": cannot write the chart");
+            }
+        }
+        if (Status s = writeFileAtomically(a->out + ".csv", csv); !s) {
+            failWith(s.error());
+        }
+        if (Status s = writeFileAtomically(a->out + ".md", md); !s) {
+            failWith(s.error());
+        }
+        fmt::print("{}", md);
     });
 }
 
