@@ -134,6 +134,49 @@ TEST(RouteTransitions, CentreOnTheNextPlace) {
     EXPECT_NEAR(sum, 1.0, 1e-12);
 }
 
+TEST(Routes, ParsesTeleportsAndNamesBadLines) {
+    const std::filesystem::path dir = std::filesystem::path(testing::TempDir());
+    std::ofstream(dir / "good.routes") << "# comment\nlong: 1 2 5 # tail\n\nkidnap: 1 2 *9 5\n";
+    Result<std::vector<Route>> r = loadRoutes(dir / "good.routes");
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    ASSERT_EQ(r->size(), 2u);
+    EXPECT_EQ((*r)[0].placeIds, (std::vector<int>{1, 2, 5}));
+    EXPECT_EQ((*r)[1].teleportBefore, (std::vector<bool>{false, false, true, false}));
+    std::ofstream(dir / "bad.routes") << "a: 1 2\nb: 1 x2\n";
+    Result<std::vector<Route>> bad = loadRoutes(dir / "bad.routes");
+    ASSERT_FALSE(bad.ok());
+    EXPECT_THAT(bad.error().message, HasSubstr("bad.routes:2"));
+    EXPECT_THAT(bad.error().message, HasSubstr("x2"));
+}
+
+TEST(Tenfold, HmmLocalizesAndRecoversOnASeparableSurvey) {
+    const std::filesystem::path dir =
+        writeSurvey(std::filesystem::path(testing::TempDir()) / "topo_tenfold");
+    const SiteDescription site = loadSiteDescription(dir / "site.yaml");
+    const SurveyManifest survey = loadSurveyManifest(dir / "manifest.csv");
+    const std::vector<Route> routes{
+        {"walk", {1, 2, 5, 9, 5}, {false, false, false, false, false}},
+        {"kidnap", {1, 2, 1, 9, 5}, {false, false, false, true, false}}};
+    TenfoldOptions o;
+    o.train.descriptors = {"colour-hist-1x1", "hu-grey"};
+    o.train.pcaComponents = 8;
+    o.folds = 3;
+    Result<std::vector<TenfoldRow>> rows = evaluateTenfold(
+        survey, site, routes, {ClassifierKind::kHmm, ClassifierKind::kMaximumLikelihood}, o);
+    ASSERT_TRUE(rows.ok()) << rows.error().message;
+    ASSERT_EQ(rows->size(), 2u * 2u * 2u) << "route x descriptor x classifier";
+    const TenfoldRow& hmm = (*rows)[4];  // kidnap, colour-hist-1x1, hmm
+    EXPECT_EQ(hmm.route, "kidnap");
+    EXPECT_EQ(hmm.descriptor, "colour-hist-1x1");
+    EXPECT_EQ(hmm.classifier, "hmm");
+    EXPECT_GT(hmm.totalImages, 3 * 5 * 3 - 1) << "3 folds x 5 visits x >= 3 images";
+    EXPECT_GE(hmm.fraction(), 0.95) << "separable places must be localized";
+    EXPECT_LE(hmm.localizeAvg, 1.5);
+    EXPECT_GE(hmm.kidnapAvg, 1.0) << "a teleport route reports the kidnapped-robot time";
+    EXPECT_LE(hmm.kidnapAvg, 2.0);
+    EXPECT_LT((*rows)[0].kidnapAvg, 0.0) << "a route without a teleport has no kidnap time";
+}
+
 std::filesystem::path datasetsFallback() {
     return std::filesystem::path(CAMPLOC_SOURCE_DIR) / ".." / "shared" / "datasets";
 }
