@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <camploc/localize/hmm.h>
+#include <camploc/localize/site.h>
 
 namespace camploc::localize {
 namespace {
@@ -141,6 +142,24 @@ TEST(Transitions, DissertationSecondMapEqualsTable41) {
     ASSERT_GE(index.size(), 24u) << "places of the second map";
     const Graph g = graphFromEdges(index.size(), {edges.begin(), edges.end()});
     expectMatchesReference(g, "dissertation map 2");
+}
+
+TEST(Transitions, DissertationMap2SiteFileEqualsTable41) {
+    const SiteDescription site = loadSiteDescription(std::string(CAMPLOC_SOURCE_DIR) +
+                                                     "/config/sites/dissertation-map2.site.yaml");
+    ASSERT_EQ(site.placeCount(), 26u) << "the second map has 26 places";
+    Graph g(site.placeCount());
+    for (std::size_t i = 0; i < site.placeCount(); ++i) {
+        g[i] = site.neighbours(i);
+    }
+    expectMatchesReference(g, "dissertation-map2.site.yaml");
+    const TransitionModel fromSite = TransitionModel::fromSite(site, TransitionOptions{});
+    const TransitionModel fromGraph(g, TransitionOptions{});
+    for (std::size_t i = 0; i < g.size(); ++i) {
+        for (std::size_t j = 0; j < g.size(); ++j) {
+            ASSERT_DOUBLE_EQ(fromSite.probability(i, j), fromGraph.probability(i, j));
+        }
+    }
 }
 
 TEST(Transitions, SparsePredictionEqualsDenseProduct) {
