@@ -5,6 +5,7 @@ camploc_add_library(localize
     SOURCES src/site.cpp src/survey.cpp
     PUBLIC_DEPS camploc::core)
 
+include(topo.cmake)
 include(route.cmake)
 include(geodesy.cmake)
 include(geometric.cmake)

@@ -13,6 +13,7 @@ camploc_add_test(daemon_config_test
     DEPS camploc::daemon)
 
 # Each area adds its tests from its own tests/<area>.cmake, included here.
+include(topo.cmake)
 include(daemon_runtime.cmake)
 include(fuzz.cmake)
 include(route.cmake)

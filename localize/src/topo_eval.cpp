@@ -1,0 +1,543 @@
+#include <algorithm>
+#include <charconv>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <numeric>
+#include <set>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+
+#include <camploc/localize/topo_eval.h>
+#include <camploc/localize/topo_map.h>
+
+namespace camploc::localize {
+namespace {
+
+std::vector<std::filesystem::path> sortedFiles(const std::filesystem::path& dir,
+                                               const std::string& ext) {
+    std::vector<std::filesystem::path> files;
+    std::error_code ec;
+    for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+        if (e.is_regular_file() && e.path().extension() == ext) {
+            files.push_back(e.path());
+        }
+    }
+    std::sort(files.begin(), files.end());
+    return files;
+}
+
+Result<cv::Mat> readImage(const std::filesystem::path& p) {
+    cv::Mat m = cv::imread(p.string(), cv::IMREAD_COLOR);
+    if (m.empty()) {
+        return fail(ErrorCode::kNotFound, fmt::format("{}: cannot read the image", p.string()));
+    }
+    return m;
+}
+
+std::vector<PrPoint> precisionRecall(const std::vector<double>& confidence,
+                                     const std::vector<bool>& correct) {
+    std::vector<std::size_t> order(confidence.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](std::size_t a, std::size_t b) { return confidence[a] > confidence[b]; });
+    std::vector<PrPoint> pr;
+    int answered = 0, right = 0;
+    const double total = static_cast<double>(confidence.size());
+    for (std::size_t k = 0; k < order.size(); ++k) {
+        ++answered;
+        right += correct[order[k]] ? 1 : 0;
+        // One point per distinct confidence (ties are withheld together).
+        if (k + 1 == order.size() || confidence[order[k + 1]] < confidence[order[k]]) {
+            pr.push_back({confidence[order[k]], static_cast<double>(right) / answered,
+                          static_cast<double>(right) / total});
+        }
+    }
+    return pr;
+}
+
+double recallAtPrecision(const std::vector<PrPoint>& pr, double precision) {
+    double best = 0.0;
+    for (const PrPoint& p : pr) {
+        if (p.precision >= precision) {
+            best = std::max(best, p.recall);
+        }
+    }
+    return best;
+}
+
+}  // namespace
+
+Result<std::filesystem::path> findDatasets(const std::filesystem::path& fallback) {
+    if (const char* env = std::getenv("CAMPLOC_DATASETS"); env != nullptr && *env != '\0') {
+        if (std::filesystem::is_directory(env)) {
+            return std::filesystem::path(env);
+        }
+        return fail(ErrorCode::kNotFound, fmt::format("CAMPLOC_DATASETS={}: no such folder", env));
+    }
+    if (std::filesystem::is_directory(fallback)) {
+        return fallback;
+    }
+    return fail(
+        ErrorCode::kNotFound,
+        fmt::format("datasets folder {} not found (set CAMPLOC_DATASETS)", fallback.string()));
+}
+
+Result<VprInput> loadNordland(const std::filesystem::path& root, int frames, int tolerance) {
+    VprInput in;
+    in.name = "nordland summer (reference) vs winter (query)";
+    const auto summer = sortedFiles(root / "nordland" / "summer", ".png");
+    const auto winter = sortedFiles(root / "nordland" / "winter", ".png");
+    if (summer.empty() || winter.empty()) {
+        return fail(
+            ErrorCode::kNotFound,
+            fmt::format("{}: no nordland/summer or nordland/winter PNG files", root.string()));
+    }
+    const std::size_t n =
+        std::min({summer.size(), winter.size(), static_cast<std::size_t>(frames)});
+    for (std::size_t i = 0; i < n; ++i) {
+        if (summer[i].filename() != winter[i].filename()) {
+            return fail(ErrorCode::kCorrupt,
+                        fmt::format("nordland: frame {} is {} in summer, {} in winter", i,
+                                    summer[i].filename().string(), winter[i].filename().string()));
+        }
+        in.reference.push_back(summer[i]);
+        in.query.push_back(winter[i]);
+        in.exactMatch.push_back(static_cast<int>(i));
+        std::vector<int> tol;
+        for (int d = -tolerance; d <= tolerance; ++d) {
+            const int j = static_cast<int>(i) + d;
+            if (j >= 0 && j < static_cast<int>(n)) {
+                tol.push_back(j);
+            }
+        }
+        in.toleranceMatch.push_back(tol);
+    }
+    in.toleranceLabel = fmt::format("+-{} frames", tolerance);
+    return in;
+}
+
+Result<VprInput> loadCorridor(const std::filesystem::path& root) {
+    VprInput in;
+    in.name = "corridor ref vs query";
+    in.reference = sortedFiles(root / "corridor" / "ref", ".jpg");
+    in.query = sortedFiles(root / "corridor" / "query", ".jpg");
+    const std::filesystem::path gtPath = root / "corridor" / "ground_truth.csv";
+    std::ifstream gt(gtPath);
+    if (in.reference.empty() || in.query.empty() || !gt) {
+        return fail(ErrorCode::kNotFound,
+                    fmt::format("{}: corridor/ref, corridor/query or ground_truth.csv missing",
+                                root.string()));
+    }
+    std::string line;
+    std::getline(gt, line);  // header
+    int lineNo = 1;
+    in.exactMatch.assign(in.query.size(), -1);
+    in.toleranceMatch.assign(in.query.size(), {});
+    while (std::getline(gt, line)) {
+        ++lineNo;
+        if (line.empty()) {
+            continue;
+        }
+        const std::size_t comma = line.find(',');
+        std::istringstream refs(comma == std::string::npos ? "" : line.substr(comma + 1));
+        int q = -1;
+        try {
+            q = std::stoi(line.substr(0, comma));
+        } catch (const std::exception&) {
+            q = -1;
+        }
+        if (q < 0 || q >= static_cast<int>(in.query.size())) {
+            return fail(ErrorCode::kCorrupt,
+                        fmt::format("{}:{}: bad query index", gtPath.string(), lineNo));
+        }
+        std::vector<int> m;
+        for (int r; refs >> r;) {
+            m.push_back(r);
+        }
+        if (m.empty()) {
+            return fail(ErrorCode::kCorrupt,
+                        fmt::format("{}:{}: no reference indices", gtPath.string(), lineNo));
+        }
+        in.toleranceMatch[static_cast<std::size_t>(q)] = m;
+        in.exactMatch[static_cast<std::size_t>(q)] = m[m.size() / 2];
+    }
+    in.toleranceLabel = "ground_truth.csv";
+    return in;
+}
+
+Result<VprReport> evaluateVpr(const VprInput& in, const VprOptions& o, const ProgressFn& progress) {
+    if (o.placeSize < 1) {
+        return fail(ErrorCode::kInvalidArgument, "eval vpr: place size must be >= 1");
+    }
+    const std::size_t nRef = in.reference.size();
+    const std::size_t places =
+        (nRef + static_cast<std::size_t>(o.placeSize) - 1) / static_cast<std::size_t>(o.placeSize);
+    std::vector<DescriptorConfig> cfgs;
+    for (const std::string& n : o.train.descriptors) {
+        Result<DescriptorConfig> c = parseDescriptorName(n);
+        if (!c) {
+            return c.error();
+        }
+        cfgs.push_back(*c);
+    }
+    Result<std::vector<Eigen::MatrixXd>> refRaw = extractDescriptors(
+        cfgs, nRef, [&](std::size_t i) { return readImage(in.reference[i]); }, o.train.threads,
+        progress);
+    if (!refRaw) {
+        return refRaw.error();
+    }
+    Result<std::vector<Eigen::MatrixXd>> qRaw = extractDescriptors(
+        cfgs, in.query.size(), [&](std::size_t i) { return readImage(in.query[i]); },
+        o.train.threads, progress);
+    if (!qRaw) {
+        return qRaw.error();
+    }
+    std::vector<int> placeOf(nRef);
+    for (std::size_t i = 0; i < nRef; ++i) {
+        placeOf[i] = static_cast<int>(i / static_cast<std::size_t>(o.placeSize));
+    }
+    Result<TopoModel> model = trainTopoModel(*refRaw, placeOf, places, o.train, {}, progress);
+    if (!model) {
+        return model.error();
+    }
+    // Places along the route form a chain: place i is adjacent to i + 1.
+    std::vector<std::vector<std::size_t>> graph(places);
+    for (std::size_t p = 0; p + 1 < places; ++p) {
+        graph[p].push_back(p + 1);
+        graph[p + 1].push_back(p);
+    }
+    const TransitionModel transitions =
+        o.routeStep == 0 ? TransitionModel(graph, o.transitions)
+                         : TransitionModel::alongRoute(places, o.routeStep, o.transitions);
+    ForwardFilter filter(transitions, o.filter);
+    std::vector<std::vector<double>> lls;
+    const std::size_t nq = in.query.size();
+    std::vector<int> mlBest(nq), hmmBest(nq);
+    std::vector<double> mlConf(nq), hmmConf(nq);
+    for (std::size_t q = 0; q < nq; ++q) {
+        std::vector<std::vector<double>> raw;
+        for (const Eigen::MatrixXd& m : *qRaw) {
+            const Eigen::RowVectorXd r = m.row(static_cast<Eigen::Index>(q));
+            raw.emplace_back(r.data(), r.data() + r.size());
+        }
+        lls.push_back(model->logLikelihoodsFromRaw(raw));
+        const PlaceBelief ml = classifyMaximumLikelihood(lls.back());
+        mlBest[q] = ml.bestIndex;
+        mlConf[q] = ml.confidence;
+        Result<PlaceBelief> b = filter.update(Observation{&lls.back(), false});
+        if (!b) {
+            return b.error();
+        }
+        hmmBest[q] = b->bestIndex;
+        hmmConf[q] = b->confidence;
+        if (progress) {
+            progress("queries", q + 1, nq);
+        }
+    }
+    Result<std::vector<int>> vit = viterbiDecode(transitions, lls, o.filter.likelihoodScale);
+    if (!vit) {
+        return vit.error();
+    }
+    const auto inPlace = [&](int ref, int place) { return ref >= 0 && ref / o.placeSize == place; };
+    const auto score = [&](const std::string& name, const std::vector<int>& best,
+                           const std::vector<double>* conf) {
+        VprMethodResult r;
+        r.method = name;
+        r.queries = static_cast<int>(nq);
+        std::vector<bool> tolerant(nq);
+        for (std::size_t q = 0; q < nq; ++q) {
+            const bool exact = inPlace(in.exactMatch[q], best[q]);
+            bool tol = false;
+            for (int ref : in.toleranceMatch[q]) {
+                tol = tol || inPlace(ref, best[q]);
+            }
+            r.correctExact += exact;
+            r.correctTolerant += tol;
+            tolerant[q] = tol;
+        }
+        if (conf != nullptr) {
+            r.pr = precisionRecall(*conf, tolerant);
+            r.recallAtPrecision99 = recallAtPrecision(r.pr, 0.99);
+            r.recallAtPrecision100 = recallAtPrecision(r.pr, 1.0);
+        }
+        return r;
+    };
+    VprReport report;
+    report.dataset = in.name;
+    report.places = static_cast<int>(places);
+    report.methods.push_back(score("ml", mlBest, &mlConf));
+    report.methods.push_back(score("hmm-forward", hmmBest, &hmmConf));
+    report.methods.push_back(score("viterbi", *vit, nullptr));
+    return report;
+}
+
+}  // namespace camploc::localize
+
+namespace camploc::localize {
+
+Result<std::vector<Route>> loadRoutes(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    if (!in) {
+        return fail(ErrorCode::kNotFound,
+                    fmt::format("{}: cannot open the route file", path.string()));
+    }
+    std::vector<Route> routes;
+    std::string line;
+    for (int lineNo = 1; std::getline(in, line); ++lineNo) {
+        if (const std::size_t hash = line.find('#'); hash != std::string::npos) {
+            line.resize(hash);
+        }
+        if (line.find_first_not_of(" \t\r") == std::string::npos) {
+            continue;
+        }
+        const std::size_t colon = line.find(':');
+        const auto bad = [&](const std::string& why) {
+            return fail(ErrorCode::kInvalidArgument,
+                        fmt::format("{}:{}: {}", path.string(), lineNo, why));
+        };
+        if (colon == std::string::npos) {
+            return bad("expected 'name: id id *id ...'");
+        }
+        Route r;
+        r.name = line.substr(0, colon);
+        r.name.erase(0, r.name.find_first_not_of(" \t"));
+        r.name.erase(r.name.find_last_not_of(" \t") + 1);
+        if (r.name.empty()) {
+            return bad("route without a name");
+        }
+        std::istringstream ids(line.substr(colon + 1));
+        for (std::string tok; ids >> tok;) {
+            const bool teleport = tok[0] == '*';
+            const std::string num = teleport ? tok.substr(1) : tok;
+            int id = 0;
+            const auto [ptr, ec] = std::from_chars(num.data(), num.data() + num.size(), id);
+            if (ec != std::errc() || ptr != num.data() + num.size() || num.empty()) {
+                return bad(fmt::format("'{}' is not a place id", tok));
+            }
+            if (teleport && r.placeIds.empty()) {
+                return bad("a route cannot start with a teleport");
+            }
+            r.placeIds.push_back(id);
+            r.teleportBefore.push_back(teleport);
+        }
+        if (r.placeIds.empty()) {
+            return bad(fmt::format("route '{}' visits no place", r.name));
+        }
+        routes.push_back(std::move(r));
+    }
+    if (routes.empty()) {
+        return fail(ErrorCode::kInvalidArgument, fmt::format("{}: no routes", path.string()));
+    }
+    return routes;
+}
+
+Result<std::vector<TenfoldRow>> evaluateTenfold(const SurveyManifest& survey,
+                                                const SiteDescription& site,
+                                                const std::vector<Route>& routes,
+                                                const std::vector<ClassifierKind>& classifiers,
+                                                const TenfoldOptions& o,
+                                                const ProgressFn& progress) {
+    if (o.folds < 2 || o.minImagesPerVisit < 1 || o.maxImagesPerVisit < o.minImagesPerVisit) {
+        return fail(ErrorCode::kInvalidArgument,
+                    "eval topo: folds must be >= 2 and 1 <= min <= max images per visit");
+    }
+    Result<std::vector<int>> placeOf = surveyPlaceIndices(survey, site);
+    if (!placeOf) {
+        return placeOf.error();
+    }
+    // Route place ids -> indices.
+    std::vector<std::vector<std::size_t>> routeIdx;
+    for (const Route& r : routes) {
+        std::vector<std::size_t> idx;
+        for (int id : r.placeIds) {
+            const std::optional<std::size_t> i = site.indexOfId(id);
+            if (!i) {
+                return fail(ErrorCode::kInvalidArgument,
+                            fmt::format("route '{}': place id {} is not in the site", r.name, id));
+            }
+            idx.push_back(*i);
+        }
+        routeIdx.push_back(idx);
+    }
+    std::vector<DescriptorConfig> cfgs;
+    for (const std::string& n : o.train.descriptors) {
+        Result<DescriptorConfig> c = parseDescriptorName(n);
+        if (!c) {
+            return c.error();
+        }
+        cfgs.push_back(*c);
+    }
+    Result<std::vector<Eigen::MatrixXd>> raw = extractDescriptors(
+        cfgs, survey.images.size(), [&](std::size_t i) { return loadSurveyImage(survey, i); },
+        o.train.threads, progress);
+    if (!raw) {
+        return raw.error();
+    }
+    // Folds: each place's images shuffled and dealt into o.folds sets.
+    const std::size_t places = site.placeCount();
+    std::vector<int> foldOf(survey.images.size(), 0);
+    std::vector<std::vector<std::vector<std::size_t>>> testImages(
+        static_cast<std::size_t>(o.folds), std::vector<std::vector<std::size_t>>(places));
+    {
+        std::mt19937 rng(o.seed);
+        std::vector<std::vector<std::size_t>> ofPlace(places);
+        for (std::size_t i = 0; i < placeOf->size(); ++i) {
+            ofPlace[static_cast<std::size_t>((*placeOf)[i])].push_back(i);
+        }
+        for (std::size_t p = 0; p < places; ++p) {
+            if (ofPlace[p].size() < static_cast<std::size_t>(o.folds)) {
+                return fail(ErrorCode::kInvalidArgument,
+                            fmt::format("eval topo: place {} has {} images, fewer than {} folds",
+                                        site.places()[p].name, ofPlace[p].size(), o.folds));
+            }
+            std::shuffle(ofPlace[p].begin(), ofPlace[p].end(), rng);
+            for (std::size_t k = 0; k < ofPlace[p].size(); ++k) {
+                const int f = static_cast<int>(k % static_cast<std::size_t>(o.folds));
+                foldOf[ofPlace[p][k]] = f;
+                testImages[static_cast<std::size_t>(f)][p].push_back(ofPlace[p][k]);
+            }
+        }
+    }
+    const std::vector<std::vector<std::size_t>> graph = placeGraph(site);
+    struct Acc {
+        long total = 0, correct = 0;
+        std::vector<double> foldFraction;
+        std::vector<int> localize, kidnap;
+        int never = 0;
+    };
+    // acc[descriptor][route][classifier]
+    std::vector<std::vector<std::vector<Acc>>> acc(
+        cfgs.size(),
+        std::vector<std::vector<Acc>>(routes.size(), std::vector<Acc>(classifiers.size())));
+    const std::size_t totalSteps = cfgs.size() * static_cast<std::size_t>(o.folds);
+    std::size_t step = 0;
+    for (std::size_t d = 0; d < cfgs.size(); ++d) {
+        TopoTrainOptions train = o.train;
+        train.descriptors = {o.train.descriptors[d]};
+        train.weights.clear();
+        const std::vector<Eigen::MatrixXd> rawD{(*raw)[d]};
+        for (int f = 0; f < o.folds; ++f) {
+            std::vector<std::size_t> trainRows;
+            for (std::size_t i = 0; i < foldOf.size(); ++i) {
+                if (foldOf[i] != f) {
+                    trainRows.push_back(i);
+                }
+            }
+            Result<TopoModel> model = trainTopoModel(rawD, *placeOf, places, train, trainRows);
+            if (!model) {
+                return fail(model.error().code,
+                            fmt::format("descriptor {} fold {}: {}", cfgs[d].name(), f + 1,
+                                        model.error().message));
+            }
+            for (std::size_t r = 0; r < routes.size(); ++r) {
+                // The same image sequence for every descriptor and classifier.
+                std::mt19937 rng(o.seed * 7919u + static_cast<unsigned>(f) * 104729u +
+                                 static_cast<unsigned>(r) * 1299709u);
+                std::uniform_int_distribution<int> count(o.minImagesPerVisit, o.maxImagesPerVisit);
+                std::vector<std::size_t> images;
+                std::vector<int> truth;
+                std::vector<std::size_t> teleportAt;
+                for (std::size_t v = 0; v < routeIdx[r].size(); ++v) {
+                    const std::size_t p = routeIdx[r][v];
+                    if (routes[r].teleportBefore[v]) {
+                        teleportAt.push_back(images.size());
+                    }
+                    const std::vector<std::size_t>& pool =
+                        testImages[static_cast<std::size_t>(f)][p];
+                    std::uniform_int_distribution<std::size_t> pick(0, pool.size() - 1);
+                    const int n = count(rng);
+                    for (int k = 0; k < n; ++k) {
+                        images.push_back(pool[pick(rng)]);
+                        truth.push_back(static_cast<int>(p));
+                    }
+                }
+                std::vector<std::vector<double>> lls;
+                for (std::size_t img : images) {
+                    const Eigen::RowVectorXd row = (*raw)[d].row(static_cast<Eigen::Index>(img));
+                    lls.push_back(model->logLikelihoodsFromRaw(
+                        {std::vector<double>(row.data(), row.data() + row.size())}));
+                }
+                for (std::size_t c = 0; c < classifiers.size(); ++c) {
+                    LocalizerOptions lo = o.localizer;
+                    lo.classifier = classifiers[c];
+                    TopoLocalizer loc(*model, graph, lo);
+                    long right = 0;
+                    int first = -1;
+                    std::vector<int> recovered(teleportAt.size(), -1);
+                    for (std::size_t k = 0; k < lls.size(); ++k) {
+                        Result<PlaceBelief> b = loc.update(lls[k]);
+                        if (!b) {
+                            return b.error();
+                        }
+                        const bool ok = b->bestIndex == truth[k];
+                        right += ok;
+                        if (ok && first < 0) {
+                            first = static_cast<int>(k) + 1;
+                        }
+                        for (std::size_t t = 0; t < teleportAt.size(); ++t) {
+                            if (ok && recovered[t] < 0 && k >= teleportAt[t]) {
+                                recovered[t] = static_cast<int>(k - teleportAt[t]) + 1;
+                            }
+                        }
+                    }
+                    Acc& a = acc[d][r][c];
+                    a.total += static_cast<long>(lls.size());
+                    a.correct += right;
+                    a.foldFraction.push_back(static_cast<double>(right) /
+                                             static_cast<double>(lls.size()));
+                    if (first > 0) {
+                        a.localize.push_back(first);
+                    } else {
+                        ++a.never;
+                    }
+                    for (int rec : recovered) {
+                        if (rec > 0) {
+                            a.kidnap.push_back(rec);
+                        }
+                    }
+                }
+            }
+            if (progress) {
+                progress("folds", ++step, totalSteps);
+            }
+        }
+    }
+    std::vector<TenfoldRow> rows;
+    for (std::size_t r = 0; r < routes.size(); ++r) {
+        for (std::size_t d = 0; d < cfgs.size(); ++d) {
+            for (std::size_t c = 0; c < classifiers.size(); ++c) {
+                const Acc& a = acc[d][r][c];
+                TenfoldRow row;
+                row.route = routes[r].name;
+                row.descriptor = cfgs[d].name();
+                row.classifier = std::string(toString(classifiers[c]));
+                row.totalImages = a.total;
+                row.correct = a.correct;
+                row.bestFoldFraction =
+                    *std::max_element(a.foldFraction.begin(), a.foldFraction.end());
+                row.worstFoldFraction =
+                    *std::min_element(a.foldFraction.begin(), a.foldFraction.end());
+                row.neverLocalized = a.never;
+                if (!a.localize.empty()) {
+                    row.localizeAvg = std::accumulate(a.localize.begin(), a.localize.end(), 0.0) /
+                                      static_cast<double>(a.localize.size());
+                    row.localizeBest = *std::min_element(a.localize.begin(), a.localize.end());
+                    row.localizeWorst = *std::max_element(a.localize.begin(), a.localize.end());
+                }
+                if (!a.kidnap.empty()) {
+                    row.kidnapAvg = std::accumulate(a.kidnap.begin(), a.kidnap.end(), 0.0) /
+                                    static_cast<double>(a.kidnap.size());
+                    row.kidnapBest = *std::min_element(a.kidnap.begin(), a.kidnap.end());
+                    row.kidnapWorst = *std::max_element(a.kidnap.begin(), a.kidnap.end());
+                }
+                rows.push_back(row);
+            }
+        }
+    }
+    return rows;
+}
+
+}  // namespace camploc::localize
