@@ -180,12 +180,7 @@ void runGeoEval(const GeoEvalArgs& a) {
 }  // namespace
 
 void registerGeoCommands(CLI::App& app) {
-    CLI::App* eval = nullptr;
-    try {
-        eval = app.get_subcommand("eval");
-    } catch (const CLI::OptionNotFound&) {
-        eval = app.add_subcommand("eval", "evaluations of the localizer")->require_subcommand(1);
-    }
+    CLI::App* eval = sharedSubcommand(app, "eval", "evaluations on datasets and surveys");
     auto a = std::make_shared<GeoEvalArgs>();
     CLI::App* geo = eval->add_subcommand(
         "geo",
