@@ -32,7 +32,7 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
 
 step "configure and build the fuzz targets with clang + libFuzzer (build-fuzz/)"
 CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
-    -DCAMPLOC_FUZZ=ON -DCAMPLOC_SANITIZE=ON -DCAMPLOC_BUILD_TOOLS=OFF \
+    -DCAMPLOC_FUZZ=ON -DCAMPLOC_SANITIZE=ON \
     -DCAMPLOC_BUILD_BENCHMARKS=OFF >/dev/null
 cmake --build build-fuzz -j "$jobs" --target camploc_fuzzers
 
