@@ -53,8 +53,12 @@ UNIT
     # The host root may carry a container marker (/.dockerenv); systemd would
     # then think it runs in a container and ignore the kernel command line.
     rm -f /newroot/.dockerenv /newroot/run/.containerenv
-    # Fresh /tmp and /var/tmp: cleaning the host's over 9p at boot is slow.
-    mount -t tmpfs tmp /newroot/tmp
+    # /tmp stays the host's (through the overlay): the checkout under test may
+    # live there. Stop systemd-tmpfiles from emptying it at boot (an empty
+    # /etc/tmpfiles.d/tmp.conf overrides Debian's "D /tmp" rule); /var/tmp
+    # gets a fresh tmpfs.
+    mkdir -p /newroot/etc/tmpfiles.d
+    : >/newroot/etc/tmpfiles.d/tmp.conf
     mount -t tmpfs vartmp /newroot/var/tmp
     umount /proc /sys /dev 2>/dev/null
     exec switch_root /newroot /lib/systemd/systemd --unit=bench.target
@@ -68,7 +72,12 @@ fi
 mount -t proc proc /host/proc
 mount -t sysfs sys /host/sys
 mount -t devtmpfs dev /host/dev
-mount -t tmpfs tmp /host/tmp
+# A writable /tmp that still shows the host's: the checkout under test may
+# live in the host's /tmp, so a plain tmpfs there would hide it.
+mkdir -p /rwtmp
+mount -t tmpfs rwtmp /rwtmp
+mkdir -p /rwtmp/upper /rwtmp/work
+mount -t overlay tmpoverlay -o lowerdir=/host/tmp,upperdir=/rwtmp/upper,workdir=/rwtmp/work /host/tmp
 mount -t tmpfs run /host/run
 mkdir -p /host/run/bench
 mount -t 9p -o $ninep bench /host/run/bench
