@@ -1,10 +1,12 @@
 // camploc map ...: building and inspecting map files.
+#include <filesystem>
 #include <memory>
 #include <stdexcept>
 #include <thread>
 
 #include <fmt/format.h>
 
+#include <camploc/localize/geo_map.h>
 #include <camploc/localize/map_file.h>
 #include <camploc/localize/site.h>
 #include <camploc/localize/survey.h>
@@ -27,6 +29,14 @@ struct BuildArgs {
     bool full = false;
     double floorFraction = 1e-3;
     int threads = 0;
+    // Stage 2 (geometric) sections.
+    bool geometric = false;
+    std::string camera;  // default: camera.yaml next to the manifest
+    int geoMaxFeatures = 300;
+    int geoMaxViews = 12;
+    int geoMaxKeypoints = 1800;
+    double geoDownscale = 1.0;
+    bool geoSelectionRule = false;
 };
 
 [[noreturn]] void failWith(const Error& e) {
@@ -61,6 +71,32 @@ void registerTopoCommands(CLI::App& app) {
                      "variance floor as a fraction of the pooled variance")
         ->check(CLI::PositiveNumber);
     build->add_option("--threads", a->threads, "worker threads (0 = all cores)");
+    build->add_flag("--geometric", a->geometric,
+                    "also build the geometric stage: one geo.<place id> section per place with "
+                    "posed survey images");
+    build->add_option("--camera", a->camera,
+                      "camera intrinsics of the survey images (YAML, docs/formats.md; default: "
+                      "camera.yaml next to the manifest)");
+    build->add_option("--geo-max-features", a->geoMaxFeatures, "SIFT keypoints per reference view")
+        ->check(CLI::Range(10, 100000))
+        ->capture_default_str();
+    build
+        ->add_option("--geo-max-views", a->geoMaxViews,
+                     "reference views kept per place (farthest-point sampling; 0 = all)")
+        ->check(CLI::Range(0, 1000000))
+        ->capture_default_str();
+    build
+        ->add_option("--geo-max-keypoints", a->geoMaxKeypoints,
+                     "keypoints per place (shared among its views; 0 = no cap)")
+        ->check(CLI::Range(0, 100000000))
+        ->capture_default_str();
+    build
+        ->add_option("--geo-downscale", a->geoDownscale,
+                     "detect SIFT on images resized by this factor (0, 1]")
+        ->check(CLI::Range(0.01, 1.0))
+        ->capture_default_str();
+    build->add_flag("--geo-selection-rule", a->geoSelectionRule,
+                    "apply the dissertation's keypoint selection rule (20% / 80%)");
     build->callback([a] {
         const localize::SiteDescription site = localize::loadSiteDescription(a->site);
         const localize::SurveyManifest survey = localize::loadSurveyManifest(a->survey);
@@ -92,6 +128,49 @@ void registerTopoCommands(CLI::App& app) {
         if (Status s = localize::addTopoSections(writer, site, *model); !s) {
             failWith(s.error());
         }
+        std::string geoSummary;
+        if (a->geometric) {
+            const std::filesystem::path cameraPath = a->camera.empty()
+                                                         ? survey.folder / "camera.yaml"
+                                                         : std::filesystem::path(a->camera);
+            const localize::SurveyCamera camera = localize::loadSurveyCamera(cameraPath);
+            localize::FeatureOptions fo;
+            fo.maxFeatures = a->geoMaxFeatures;
+            fo.downscale = a->geoDownscale;
+            localize::ModelOptions mo;
+            mo.selectionRule = a->geoSelectionRule;
+            mo.maxViewsPerPlace = a->geoMaxViews;
+            mo.maxKeypointsPerPlace = a->geoMaxKeypoints;
+            fmt::print(stderr,
+                       "map build: geometric stage, camera {} (fx {:.1f} px), at most {} views "
+                       "and {} keypoints per place\n",
+                       cameraPath.string(), camera.intrinsics.fxPx, a->geoMaxViews,
+                       a->geoMaxKeypoints);
+            Result<std::vector<std::unique_ptr<localize::GeometricModel>>> geo =
+                localize::buildGeometricModels(
+                    survey, site, camera.intrinsics, fo, mo,
+                    [&](std::string_view s, std::size_t d, std::size_t t) { bar(s, d, t); });
+            bar.finish();
+            if (!geo) {
+                failWith(geo.error());
+            }
+            std::vector<const localize::GeometricModel*> byPlace;
+            int places = 0;
+            std::size_t views = 0, keypoints = 0;
+            for (const auto& m : *geo) {
+                byPlace.push_back(m.get());
+                if (m) {
+                    ++places;
+                    views += m->views().size();
+                    keypoints += m->locationDbKeypoints();
+                }
+            }
+            if (Status s = localize::addGeometricSections(writer, site, byPlace); !s) {
+                failWith(s.error());
+            }
+            geoSummary = fmt::format("; geometric: {} places, {} views, {} keypoints", places,
+                                     views, keypoints);
+        }
         if (Status s = writer.write(a->out); !s) {
             failWith(s.error());
         }
@@ -101,7 +180,7 @@ void registerTopoCommands(CLI::App& app) {
             fmt::print(", {} {} -> {}", c.descriptor.name(), c.descriptor.size(),
                        c.pca ? c.pca->outputSize() : c.descriptor.size());
         }
-        fmt::print("\n");
+        fmt::print("{}\n", geoSummary);
     });
 
     auto infoPath = std::make_shared<std::string>();
@@ -132,6 +211,33 @@ void registerTopoCommands(CLI::App& app) {
                        c.pca ? c.pca->outputSize() : c.descriptor.size(), comps);
         }
         fmt::print("\n");
+        Result<std::vector<std::unique_ptr<localize::GeometricModel>>> geo =
+            localize::readGeometricModels(*reader, *topo->site);
+        if (!geo) {
+            failWith(geo.error());
+        }
+        int places = 0;
+        for (std::size_t p = 0; p < geo->size(); ++p) {
+            const localize::GeometricModel* m = (*geo)[p].get();
+            if (m == nullptr) {
+                continue;
+            }
+            ++places;
+            const localize::Place& place = topo->site->places()[p];
+            std::size_t keypoints = 0;
+            for (const localize::ReferenceView& v : m->views()) {
+                keypoints += v.features.keypoints.size();
+            }
+            const std::string section = localize::geometricSectionName(place.id);
+            fmt::print(
+                "  geometric place {:>3} {:<20} {:>4} views {:>4} cells {:>7} keypoints "
+                "{:>9} bytes\n",
+                place.id, place.name, m->views().size(), m->cells().size(), keypoints,
+                reader->section(section)->size());
+        }
+        fmt::print("geometric stage: {}\n",
+                   places == 0 ? std::string("none (no geo.* sections)")
+                               : fmt::format("{} of {} places", places, geo->size()));
     });
 }
 

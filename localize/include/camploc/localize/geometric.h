@@ -130,6 +130,10 @@ struct ModelOptions {
     double locationMatchFraction = 0.20;
     double orientationMatchFraction = 0.80;
     double ratio = 0.8;  ///< ratio test used by the selection rule
+    /// Map building caps (buildGeometricModels in geo_map.h; not stored in the
+    /// model): reference views kept per place and keypoints per place. 0 = no cap.
+    int maxViewsPerPlace = 0;
+    int maxKeypointsPerPlace = 0;
 };
 
 /// How a heading bin maps to a yaw, for the 45-degree answer: yaw of bin k =
