@@ -41,6 +41,68 @@ LoopConfig readLoop(YamlMap m) {
     return c;
 }
 
+LocalizerConfig readLocalizer(YamlMap m) {
+    LocalizerConfig c;
+    if (auto v = m.optional("classifier")) {
+        c.classifier = v->asEnum<localize::ClassifierKind>(
+            {{"hmm", localize::ClassifierKind::kHmm},
+             {"ml", localize::ClassifierKind::kMaximumLikelihood},
+             {"bayes", localize::ClassifierKind::kNaiveBayes}});
+    }
+    if (auto v = m.optional("detect_outliers")) {
+        c.detectOutliers = v->asBool();
+    }
+    if (auto v = m.optional("stage2")) {
+        c.stage2 = v->asBool();
+    }
+    if (auto v = m.optional("stage2_budget_ms")) {
+        c.stage2BudgetMs = v->asDouble(1.0, 1000.0);
+    }
+    if (auto v = m.optional("stage2_worker")) {
+        c.stage2Worker = v->asBool();
+    }
+    if (auto v = m.optional("stage2_max_features")) {
+        c.stage2MaxFeatures = static_cast<int>(v->asInt(20, 20000));
+    }
+    if (auto v = m.optional("confident_above")) {
+        c.mode.confidentAbove = v->asDouble(0.0, 1.0);
+    }
+    if (auto v = m.optional("unconfident_below")) {
+        c.mode.unconfidentBelow = v->asDouble(0.0, 1.0);
+        if (c.mode.unconfidentBelow > c.mode.confidentAbove) {
+            v->failMessage("unconfident_below must not be above confident_above");
+        }
+    }
+    if (auto v = m.optional("ticks_to_confirm")) {
+        c.mode.ticksToConfirm = static_cast<int>(v->asInt(1, 1000));
+    }
+    if (auto v = m.optional("ticks_to_lose")) {
+        c.mode.ticksToLose = static_cast<int>(v->asInt(1, 1000));
+    }
+    m.finish();
+    return c;
+}
+
+RealtimeConfig readRealtime(YamlMap m) {
+    RealtimeConfig c;
+    if (auto v = m.optional("fifo_priority")) {
+        c.fifoPriority = static_cast<int>(v->asInt(0, 99));
+    }
+    if (auto v = m.optional("cpus")) {
+        if (!v->isSequence()) {
+            v->fail("a list of CPU numbers, e.g. [1]");
+        }
+        for (const YamlValue& cpu : v->items()) {
+            c.cpus.push_back(static_cast<int>(cpu.asInt(0, 1023)));
+        }
+    }
+    if (auto v = m.optional("lock_memory")) {
+        c.lockMemory = v->asBool();
+    }
+    m.finish();
+    return c;
+}
+
 }  // namespace
 
 DaemonConfig parseDaemonConfig(const std::string& yamlText, const std::string& name) {
@@ -57,6 +119,23 @@ DaemonConfig parseDaemonConfig(const std::string& yamlText, const std::string& n
     c.mapPath = map.asNonEmptyString();
     if (c.mapPath.is_relative()) {
         c.mapPath = std::filesystem::path(name).parent_path() / c.mapPath;
+    }
+    const std::filesystem::path base = std::filesystem::path(name).parent_path();
+    c.camera.driver = "v4l2";
+    if (auto v = root.optional("camera")) {
+        c.camera = hal::parseCameraConfig(v->asMap(), base);
+    }
+    if (auto v = root.optional("can")) {
+        c.can = hal::parseCanConfig(v->asMap());
+    }
+    if (auto v = root.optional("protocol")) {
+        c.protocol = can::parseProtocolConfig(v->asMap());
+    }
+    if (auto v = root.optional("localizer")) {
+        c.localizer = readLocalizer(v->asMap());
+    }
+    if (auto v = root.optional("realtime")) {
+        c.realtime = readRealtime(v->asMap());
     }
     root.finish();
     return c;

@@ -1,7 +1,7 @@
 // camploc config ...: configuration files; camploc site ...: site descriptions.
-#include <fmt/format.h>
-
 #include <memory>
+
+#include <fmt/format.h>
 
 #include <camploc/daemon/config.h>
 #include <camploc/localize/site.h>
@@ -17,8 +17,9 @@ void registerConfigCommands(CLI::App& app) {
     check->add_option("file", *path, "configuration file")->required();
     check->callback([path] {
         const daemon::DaemonConfig c = daemon::loadDaemonConfig(*path);
-        fmt::print("{}: valid (loop {} Hz, log level {}, map {})\n", *path, c.loop.rateHz,
-                   toString(c.log.defaultLevel), c.mapPath.string());
+        fmt::print("{}: valid (loop {} Hz, log level {}, map {}, camera {}, CAN {} {})\n", *path,
+                   c.loop.rateHz, toString(c.log.defaultLevel), c.mapPath.string(), c.camera.driver,
+                   hal::toString(c.can.transport), c.can.interface);
     });
 }
 
@@ -29,9 +30,10 @@ void registerSiteCommands(CLI::App& app) {
     show->add_option("file", *path, "site description (YAML)")->required();
     show->callback([path] {
         const localize::SiteDescription s = localize::loadSiteDescription(*path);
-        fmt::print("site {}: origin {:.6f} {:.6f} {:.1f} m, grid angle {} deg, {} places, {} edges\n",
-                   s.name(), s.origin().latitudeDeg, s.origin().longitudeDeg, s.origin().heightM,
-                   s.origin().gridAngleDeg, s.placeCount(), s.edges().size());
+        fmt::print(
+            "site {}: origin {:.6f} {:.6f} {:.1f} m, grid angle {} deg, {} places, {} edges\n",
+            s.name(), s.origin().latitudeDeg, s.origin().longitudeDeg, s.origin().heightM,
+            s.origin().gridAngleDeg, s.placeCount(), s.edges().size());
         for (std::size_t i = 0; i < s.placeCount(); ++i) {
             const localize::Place& p = s.places()[i];
             std::string tags;

@@ -1,6 +1,8 @@
-# camplocd configuration. Every key is checked at start-up: a misspelt or
-# unknown key, or a value out of range, stops the daemon with a message that
-# names this file, the line and the key.
+# camplocd configuration for a rover: a V4L2 camera and a SocketCAN bus.
+# Every key is checked at start-up: a misspelt or unknown key, or a value out
+# of range, stops the daemon with a message that names this file, the line
+# and the key. Relative paths are relative to this file's folder.
+# config/camplocd-replay.yaml replays a recording instead.
 
 log:
   # debug | info | notice | warning | error
@@ -13,6 +15,57 @@ loop:
   # Fixed loop rate in Hz, 1 to 30.
   rate_hz: 10
 
-# The site map built by `camploc map build`. A relative path is relative to
-# this file.
+# The site map built by `camploc map build`.
 map: /var/lib/camploc/site.map
+
+# The camera (docs/camera.md lists every key). Without this section:
+# V4L2 on /dev/video0.
+camera:
+  driver: v4l2                 # v4l2 | libcamera | recording | pattern
+  width_px: 640
+  height_px: 240
+  frame_rate_hz: 30
+  output: bgr8
+  # The intrinsics of the undistorted image; stage 2 needs them (when absent,
+  # those of the map's geometric survey are used).
+  intrinsics: {fx_px: 320, fy_px: 320, cx_px: 320, cy_px: 120}
+  v4l2:
+    device: /dev/video0        # or a /dev/v4l/by-id name, stable across reboots
+    pixel_format: auto
+    buffers: 4
+    reopen_initial_ms: 200     # after the camera is lost, retry after 200 ms ...
+    reopen_max_ms: 5000        # ... doubling up to 5 s
+
+# The CAN transport (hal/can_config.h). Without this section: SocketCAN on can0.
+can:
+  transport: socketcan         # socketcan | candump | memory
+  interface: can0
+  fd: false
+
+# Addresses and priorities on the bus (docs/can-protocol.md).
+protocol:
+  source_address: 128          # camploc (0x80)
+  controller_address: 39       # commands accepted only from 0x27; 255 accepts any
+  priority_pose: 2
+  priority_safety: 3
+  priority_health: 6
+
+localizer:
+  classifier: hmm              # hmm | ml | bayes (stage 1)
+  detect_outliers: true        # "no place explains the image" from the map's thresholds
+  stage2: true                 # geometric stage in places with a geometric model
+  stage2_budget_ms: 60         # one stage-2 run stops at this budget with its best answer
+  stage2_worker: true          # stage 2 on a worker thread: the loop never waits for it
+  stage2_max_features: 500     # SIFT keypoints of a query image
+  # The mode machine (daemon/mode_machine.h).
+  confident_above: 0.8         # best-place posterior that counts as confident
+  unconfident_below: 0.5       # below this counts towards "lost"
+  ticks_to_confirm: 2          # confident ticks to leave localizing / lost
+  ticks_to_lose: 5             # unconfident ticks to declare lost
+
+# Optional real-time settings; a refusal (EPERM without the limits) is logged
+# and the daemon carries on.
+realtime:
+  fifo_priority: 0             # 1..99: SCHED_FIFO for the loop thread; 0: leave it
+  cpus: []                     # CPU affinity, e.g. [1]; empty: leave it
+  lock_memory: false           # mlockall after the map is loaded
