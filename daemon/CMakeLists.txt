@@ -10,6 +10,7 @@ include(can_protocol.cmake)
 target_include_directories(camploc_daemon PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 include(runtime.cmake)
+include(pipeline.cmake)
 
 add_executable(camplocd src/camplocd_main.cpp)
 target_link_libraries(camplocd PRIVATE camploc::daemon CLI11::CLI11)

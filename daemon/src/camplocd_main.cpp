@@ -2,6 +2,7 @@
 #include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <memory>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -9,19 +10,62 @@
 #include <camploc/core/log.h>
 #include <camploc/core/yaml.h>
 #include <camploc/daemon/config.h>
+#include <camploc/daemon/daemon_runner.h>
+#include <camploc/daemon/pipeline.h>
+#include <camploc/daemon/realtime.h>
+#include <camploc/daemon/signals.h>
+#include <camploc/daemon/systemd_notifier.h>
 #include <camploc/daemon/version.h>
+#include <camploc/hal/camera.h>
+#include <camploc/hal/can_config.h>
+#include <camploc/hal/clock.h>
 #include <camploc/hal/journal_log_sink.h>
+
+namespace {
+
+// Exit codes, documented in --help and the README.
+constexpr int kExitOk = 0;
+constexpr int kExitInternal = 1;
+constexpr int kExitConfig = 2;
+constexpr int kExitMap = 3;
+constexpr int kExitCamera = 4;
+constexpr int kExitCan = 5;
+
+constexpr const char* kExitCodesHelp =
+    "Exit codes:\n"
+    "  0  stopped by SIGTERM/SIGINT, or the end of a lock-step recording, or --max-ticks\n"
+    "  1  internal error\n"
+    "  2  configuration error (the message names the file, line and key)\n"
+    "  3  the map cannot be loaded or is invalid\n"
+    "  4  the camera cannot be opened or started\n"
+    "  5  the CAN transport cannot be opened\n";
+
+void logReport(const camploc::Logger& log, const camploc::daemon::RealtimeReport& r) {
+    for (const std::string& a : r.applied) {
+        log.info("real-time: applied {}", a);
+    }
+    for (const std::string& a : r.refused) {
+        log.warning("real-time: refused {} (continuing without it)", a);
+    }
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     using namespace camploc;
     CLI::App app{
         "camplocd: camera-only localization daemon for a polar rover.\n"
-        "Reads its configuration, localizes the rover in the camp map from camera\n"
-        "frames and publishes the pose on the CAN bus."};
+        "Reads its configuration, loads the site map, localizes the rover from camera\n"
+        "frames and publishes the pose on the CAN bus. SIGTERM stops it cleanly, SIGHUP\n"
+        "reloads the configuration and the map. With a recording in lock-step mode it\n"
+        "localizes every frame as fast as it can and exits 0 at the end of the recording."};
+    app.footer(kExitCodesHelp);
     std::string configPath = "/etc/camploc/camplocd.yaml";
     bool checkOnly = false;
+    std::uint64_t maxTicks = 0;
     app.add_option("-c,--config", configPath, "configuration file")->capture_default_str();
     app.add_flag("--check-config", checkOnly, "validate the configuration and exit");
+    app.add_option("--max-ticks", maxTicks, "stop after this many loop ticks (0 = no limit)");
     app.set_version_flag("-V,--version", std::string("camplocd ") + daemon::kVersion);
     CLI11_PARSE(app, argc, argv);
 
@@ -31,16 +75,70 @@ int main(int argc, char** argv) {
         config = daemon::loadDaemonConfig(configPath);
     } catch (const ConfigError& e) {
         std::cerr << "camplocd: configuration error: " << e.what() << "\n";
-        return 2;
+        return kExitConfig;
     }
     const Logger log("daemon", config.log);
-    log.info("configuration {} is valid: loop {} Hz, map {}", configPath, config.loop.rateHz,
-             config.mapPath.string());
+    log.info("configuration {} is valid: loop {} Hz, map {}, camera {}, CAN {} {}", configPath,
+             config.loop.rateHz, config.mapPath.string(), config.camera.driver,
+             hal::toString(config.can.transport), config.can.interface);
     if (checkOnly) {
-        return EXIT_SUCCESS;
+        return kExitOk;
     }
-    // The localization loop is delivered by the daemon issue; until then the
-    // daemon validates its configuration and says plainly that it stops here.
-    log.error("the localization loop is not part of this build yet; only --check-config works");
-    return 3;
+    try {
+        // Block the signals before any thread starts, so all inherit the mask.
+        daemon::SignalEvents signals;
+        daemon::SystemdNotifier notifier;
+        logReport(log, daemon::applySchedulingSettings(config.realtime));
+
+        Result<std::shared_ptr<const daemon::SiteMap>> map = daemon::loadSiteMap(config.mapPath);
+        if (!map) {
+            log.error("map: {}", map.error().message);
+            return kExitMap;
+        }
+        log.info("map {}: site {}, {} places, {} with a geometric model", config.mapPath.string(),
+                 (*map)->site->name(), (*map)->site->placeCount(), (*map)->geometricPlaces());
+        logReport(log, daemon::applyMemoryLock(config.realtime));
+
+        // Lock-step replay runs on the recording's clock; everything else on
+        // CLOCK_MONOTONIC.
+        const bool lockStep = daemon::isLockStepReplay(config.camera);
+        std::unique_ptr<hal::Clock> clock;
+        if (lockStep) {
+            clock = std::make_unique<hal::SimulatedClock>(daemon::lockStepStartNs(config.camera));
+        } else {
+            clock = std::make_unique<hal::SystemClock>();
+        }
+
+        const hal::FrameSourceRegistry registry = hal::FrameSourceRegistry::withBuiltinDrivers();
+        Result<std::unique_ptr<hal::FrameSource>> camera = registry.create(config.camera, *clock);
+        if (!camera) {
+            log.error("camera: {}", camera.error().message);
+            return kExitCamera;
+        }
+        if (Status s = (*camera)->start(); !s) {
+            log.error("camera: {}", s.error().message);
+            return kExitCamera;
+        }
+        log.info("camera {} streaming {}x{}", (*camera)->streamInfo().source,
+                 (*camera)->streamInfo().widthPx, (*camera)->streamInfo().heightPx);
+
+        Result<std::unique_ptr<hal::CanBus>> bus = hal::openCanBus(config.can, *clock);
+        if (!bus) {
+            log.error("CAN: {}", bus.error().message);
+            (*camera)->stop();
+            return kExitCan;
+        }
+        log.info("CAN {} on {}", hal::toString(config.can.transport), (*bus)->name());
+
+        daemon::RunOptions options;
+        options.maxTicks = maxTicks;
+        options.lockStep = lockStep;
+        daemon::DaemonRunner runner(config, std::move(map).value(), **camera, **bus, *clock,
+                                    notifier, &signals, options);
+        (void)runner.run();
+        return kExitOk;
+    } catch (const std::exception& e) {
+        log.error("internal error: {}", e.what());
+        return kExitInternal;
+    }
 }

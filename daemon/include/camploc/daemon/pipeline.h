@@ -1,0 +1,204 @@
+// The localization pipeline of one loop tick.
+//
+// Each tick takes the newest frame, runs stage 1 (the topological belief),
+// runs stage 2 (the geometric pose) on the best place when stage 1 is
+// confident and that place has a geometric model, converts the pose to
+// geodetic coordinates and publishes the result on CAN; it also reads and
+// acknowledges the controller's commands and publishes the 1 Hz health frames.
+//
+// Stage 2 runs inline, or on a worker thread (LocalizerConfig::stage2Worker)
+// so that the loop never waits for it: a result that arrives in a later tick
+// is published with its frame's capture time, so its age on CAN is true,
+// never fresh. In lock-step replay stage 2 runs inline without a time budget,
+// so the output depends only on the recording, not on the machine's speed.
+// A tick without a new frame republishes the last estimate with its growing
+// age. All published times come from the injected clock (the recording's
+// clock in lock-step); latencies are measured on CLOCK_MONOTONIC.
+#pragma once
+
+#include <condition_variable>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <camploc/core/frame.h>
+#include <camploc/core/log.h>
+#include <camploc/core/result.h>
+#include <camploc/daemon/can_protocol.h>
+#include <camploc/daemon/can_publisher.h>
+#include <camploc/daemon/config.h>
+#include <camploc/daemon/latency.h>
+#include <camploc/daemon/mode_machine.h>
+#include <camploc/hal/can_bus.h>
+#include <camploc/hal/clock.h>
+#include <camploc/localize/geodesy.h>
+#include <camploc/localize/geometric.h>
+#include <camploc/localize/site.h>
+#include <camploc/localize/topo_map.h>
+
+namespace camploc::daemon {
+
+/// A loaded site map; immutable and shared (a reload builds a new one beside it).
+struct SiteMap {
+    std::filesystem::path path;
+    std::unique_ptr<localize::SiteDescription> site;
+    std::unique_ptr<localize::TopoModel> topo;
+    std::vector<std::vector<std::size_t>> graph;  ///< place adjacency by index
+    /// One entry per place index; null for a place without a geometric model.
+    std::vector<std::unique_ptr<localize::GeometricModel>> geometric;
+    std::unique_ptr<localize::SiteGeodesy> geodesy;
+
+    std::size_t geometricPlaces() const;
+};
+
+/// Assembles and validates a map from its parts (`geometric` empty = none, or
+/// one entry per place). Errors name `path`.
+Result<std::shared_ptr<const SiteMap>> makeSiteMap(
+    localize::TopoMap topo, std::vector<std::unique_ptr<localize::GeometricModel>> geometric,
+    const std::filesystem::path& path);
+/// Reads and validates a map file (site, topological model and, when the file
+/// has them, the geometric models).
+Result<std::shared_ptr<const SiteMap>> loadSiteMap(const std::filesystem::path& path);
+
+/// CLOCK_MONOTONIC now, for latency measurements (independent of the
+/// injected clock, which stands still during a lock-step tick).
+MonotonicNs steadyNowNs();
+
+struct PipelineOptions {
+    LocalizerConfig localizer;
+    can::ProtocolConfig protocol;
+    /// Lock-step replay: stage 2 inline and without a time budget.
+    bool lockStep = false;
+    /// Intrinsics of the query images; when absent those of the place's
+    /// geometric model, scaled to the image width.
+    std::optional<localize::CameraIntrinsics> queryIntrinsics;
+    LogConfig log;
+};
+
+struct PipelineStats {
+    LatencyHistogram stage1;            ///< stage 1 per frame
+    LatencyHistogram stage2;            ///< stage 2 per run (inline or on the worker)
+    LatencyHistogram tickToPublish;     ///< tick start to the pose frames sent
+    LatencyHistogram captureToPublish;  ///< frame capture to its pose frames sent
+    std::uint64_t ticks = 0;
+    std::uint64_t frames = 0;             ///< frames localized
+    std::uint64_t ticksWithoutFrame = 0;  ///< status republished with a growing age
+    std::uint64_t stage1Errors = 0;
+    std::uint64_t stage2Runs = 0;
+    std::uint64_t stage2Fixes = 0;
+    std::uint64_t stage2Refusals = 0;  ///< no geometric fix (too few matches, timeout)
+    std::uint64_t stage2Late = 0;      ///< fixes published in a later tick than their frame
+    std::uint64_t stage2Busy = 0;      ///< frames not given to stage 2: the worker was busy
+    std::uint64_t stage2Stale = 0;     ///< worker results dropped (belief moved, map swapped)
+    std::uint64_t sendFailures = 0;    ///< frames the bus did not take
+    std::uint64_t commandsAccepted = 0;
+    std::uint64_t commandsRejected = 0;
+    std::uint64_t resets = 0;          ///< reset-belief commands acted on
+    std::uint64_t mapSwaps = 0;        ///< maps swapped in by a reload
+    std::uint64_t cameraDrops = 0;     ///< last total reported by the camera
+    std::uint64_t deadlineMisses = 0;  ///< last total reported by the loop
+};
+
+/// What the loop hands to one tick besides the frame.
+struct TickInput {
+    std::optional<Frame> frame;  ///< the newest frame, if a new one came
+    can::CameraState camera = can::CameraState::kOk;
+    std::uint64_t cameraDropsTotal = 0;     ///< from FrameSourceStatus
+    std::uint64_t deadlineMissesTotal = 0;  ///< from the loop
+    MonotonicNs tickStartSteadyNs = 0;      ///< steadyNowNs() when the tick began; 0 = now
+};
+
+/// What the last tick decided (for tests, logs and the status line).
+struct TickOutcome {
+    LocalizerMode mode = LocalizerMode::kStarting;
+    std::optional<int> placeId;
+    double confidence = 0.0;
+    bool beliefLost = false;
+    std::optional<SitePose> pose;  ///< metric pose published this tick
+    MonotonicNs poseCaptureNs = 0;
+    bool poseLate = false;  ///< from a frame of an earlier tick
+};
+
+class Pipeline {
+public:
+    /// `bus` and `clock` are borrowed and must outlive the pipeline.
+    Pipeline(PipelineOptions options, std::shared_ptr<const SiteMap> map, hal::CanBus& bus,
+             hal::Clock& clock);
+    ~Pipeline();
+    Pipeline(const Pipeline&) = delete;
+    Pipeline& operator=(const Pipeline&) = delete;
+
+    /// One tick: commands, stages, pose frames, and the health frames when a
+    /// second has passed on the clock since the last ones.
+    void tick(TickInput input);
+    /// The last status and health frames with DaemonState stopping (shutdown).
+    /// Stops the worker first.
+    void finish();
+
+    /// Swaps in a new map at the next tick boundary (the belief restarts).
+    void swapMap(std::shared_ptr<const SiteMap> map);
+    /// A reload problem to report (heartbeat state degraded) until cleared.
+    void setReloadError(std::optional<std::string> message);
+    std::shared_ptr<const SiteMap> map() const { return map_; }
+
+    const PipelineStats& stats() const { return stats_; }
+    const TickOutcome& lastOutcome() const { return outcome_; }
+    LocalizerMode mode() const { return modes_.mode(); }
+    bool paused() const { return paused_; }
+    /// "tracking place 24 snow-patio 0.97, 10.0 frames/s, latency p99 12.3 ms, ...".
+    std::string statusLine() const;
+
+private:
+    struct Stage2Job;
+    struct Stage2Result;
+
+    void handleCommands();
+    void publish(const std::vector<hal::CanFrame>& frames);
+    void publishHealth(MonotonicNs nowNs, can::DaemonState state);
+    std::optional<Stage2Result> runStage2(const Stage2Job& job) const;
+    void workerLoop(std::stop_token stop);
+    void rebuildLocalizer();
+    localize::CameraIntrinsics intrinsicsFor(const localize::GeometricModel& model,
+                                             const cv::Mat& image) const;
+
+    PipelineOptions options_;
+    std::shared_ptr<const SiteMap> map_;
+    std::shared_ptr<const SiteMap> pendingMap_;
+    hal::CanBus& bus_;
+    hal::Clock& clock_;
+    Logger log_;
+    std::unique_ptr<localize::TopoLocalizer> localizer_;
+    ModeMachine modes_;
+    can::CanPublisher publisher_;
+    can::CommandReceiver commands_;
+    PipelineStats stats_;
+    TickOutcome outcome_;
+    can::PoseReport lastReport_;
+    std::optional<localize::GeodeticFix> lastFix_;
+    std::optional<std::string> reloadError_;
+    bool paused_ = false;
+    can::CameraState cameraState_ = can::CameraState::kStarting;
+    MonotonicNs startNs_ = 0;
+    MonotonicNs lastHealthNs_ = 0;
+    bool healthSent_ = false;
+    std::uint64_t framesAtLastHealth_ = 0;
+    std::uint64_t missesAtLastHealth_ = 0;
+    double frameRateHz_ = 0.0;
+    std::uint64_t generation_ =
+        0;  ///< bumps on reset and map swap: older stage-2 results are stale
+
+    // The stage-2 worker: one job at a time; the loop never blocks on it.
+    std::mutex mutex_;
+    std::condition_variable_any wake_;
+    std::unique_ptr<Stage2Job> job_;        ///< guarded by mutex_
+    std::unique_ptr<Stage2Result> result_;  ///< guarded by mutex_
+    bool workerBusy_ = false;               ///< guarded by mutex_
+    std::jthread worker_;
+};
+
+}  // namespace camploc::daemon

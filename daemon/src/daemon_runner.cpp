@@ -1,0 +1,253 @@
+#include <exception>
+
+#include <fmt/format.h>
+
+#include <camploc/daemon/daemon_runner.h>
+#include <camploc/daemon/fixed_rate_loop.h>
+#include <camploc/hal/recording.h>
+
+namespace camploc::daemon {
+
+namespace {
+
+PipelineOptions pipelineOptions(const DaemonConfig& c, const hal::FrameSource& camera,
+                                bool lockStep) {
+    PipelineOptions o;
+    o.localizer = c.localizer;
+    o.protocol = c.protocol;
+    o.lockStep = lockStep;
+    o.log = c.log;
+    if (c.camera.intrinsics) {
+        o.queryIntrinsics =
+            localize::CameraIntrinsics{c.camera.intrinsics->fxPx, c.camera.intrinsics->fyPx,
+                                       c.camera.intrinsics->cxPx, c.camera.intrinsics->cyPx};
+    } else if (const std::optional<hal::CameraIntrinsics> k = camera.streamInfo().intrinsics) {
+        // The stream's own intrinsics (a recording's header).
+        o.queryIntrinsics = localize::CameraIntrinsics{k->fxPx, k->fyPx, k->cxPx, k->cyPx};
+    }
+    return o;
+}
+
+}  // namespace
+
+bool isLockStepReplay(const hal::CameraConfig& camera) {
+    return camera.driver == "recording" && camera.recording.mode == hal::ReplayMode::kLockStep;
+}
+
+MonotonicNs lockStepStartNs(const hal::CameraConfig& camera) {
+    Result<hal::RecordingReader> rec = hal::RecordingReader::open(camera.recording.path);
+    if (rec && !rec->entries().empty()) {
+        return rec->entries().front().captureNs;
+    }
+    return 0;
+}
+
+DaemonRunner::DaemonRunner(DaemonConfig config, std::shared_ptr<const SiteMap> map,
+                           hal::FrameSource& camera, hal::CanBus& bus, hal::Clock& clock,
+                           SystemdNotifier& notifier, SignalEvents* signals, RunOptions options)
+    : config_(std::move(config)),
+      camera_(camera),
+      clock_(clock),
+      notifier_(notifier),
+      signals_(signals),
+      options_(options),
+      log_("daemon", config_.log),
+      pipeline_(pipelineOptions(config_, camera, options.lockStep), std::move(map), bus, clock) {}
+
+DaemonRunner::~DaemonRunner() = default;
+
+void DaemonRunner::requestStop() {
+    stop_.store(true);
+    if (FixedRateLoop* loop = loop_.load()) {
+        loop->stop();
+    }
+}
+
+void DaemonRunner::pollSignals() {
+    if (signals_ == nullptr) {
+        return;
+    }
+    while (std::optional<SignalEvent> e = signals_->poll()) {
+        if (*e == SignalEvent::kTerminate) {
+            log_.notice("termination signal: stopping");
+            requestStop();
+        } else {
+            reloadRequested_.store(true);
+        }
+    }
+}
+
+void DaemonRunner::startReload() {
+    if (reloadThread_.joinable()) {
+        log_.notice("reload requested while one is in progress; it will be ignored");
+        return;
+    }
+    log_.notice("reload: reading {} and its map", config_.sourceFile.string());
+    (void)notifier_.reloading();
+    {
+        std::lock_guard lock(reloadMutex_);
+        reloadDone_ = false;
+        reloadResult_.reset();
+    }
+    const std::filesystem::path file = config_.sourceFile;
+    reloadThread_ = std::jthread([this, file] {
+        Result<std::shared_ptr<const SiteMap>> r = fail(ErrorCode::kInternal, "reload did not run");
+        try {
+            const DaemonConfig next = loadDaemonConfig(file);
+            r = loadSiteMap(next.mapPath);
+        } catch (const ConfigError& e) {
+            r = fail(ErrorCode::kInvalidArgument, e.what());
+        } catch (const std::exception& e) {
+            r = fail(ErrorCode::kInternal, e.what());
+        }
+        std::lock_guard lock(reloadMutex_);
+        reloadResult_ = std::move(r);
+        reloadDone_ = true;
+    });
+}
+
+void DaemonRunner::finishReload() {
+    std::optional<Result<std::shared_ptr<const SiteMap>>> r;
+    {
+        std::lock_guard lock(reloadMutex_);
+        if (!reloadDone_) {
+            return;
+        }
+        r = std::move(reloadResult_);
+        reloadResult_.reset();
+        reloadDone_ = false;
+    }
+    reloadThread_.join();
+    if (r && r->ok()) {
+        const std::shared_ptr<const SiteMap>& m = r->value();
+        log_.notice("reload: map {} loaded ({} places, {} with a geometric model); swapped in",
+                    m->path.string(), m->site->placeCount(), m->geometricPlaces());
+        pipeline_.swapMap(m);
+        pipeline_.setReloadError(std::nullopt);
+        ++summary_.reloads;
+    } else {
+        const std::string message = r ? r->error().message : std::string("no result");
+        log_.error("reload failed, keeping the current map: {}", message);
+        pipeline_.setReloadError(message);
+        ++summary_.reloadFailures;
+    }
+    (void)notifier_.ready(pipeline_.statusLine());
+}
+
+can::CameraState DaemonRunner::cameraState() const {
+    const hal::FrameSourceStatus s = camera_.status();
+    switch (s.state) {
+        case hal::SourceState::kStreaming:
+        case hal::SourceState::kEnded:
+            break;
+        case hal::SourceState::kStopped:
+            return can::CameraState::kStarting;
+        case hal::SourceState::kLost:
+        case hal::SourceState::kReopening:
+            return can::CameraState::kAbsent;
+        case hal::SourceState::kFailed:
+            return can::CameraState::kError;
+    }
+    // Streaming, but nothing for a second: stalled.
+    if (!options_.lockStep && lastFrameSteadyNs_ != 0 &&
+        steadyNowNs() - lastFrameSteadyNs_ > kNsPerSecond) {
+        return can::CameraState::kStalled;
+    }
+    return can::CameraState::kOk;
+}
+
+bool DaemonRunner::tickOnce(MonotonicNs tickStartSteadyNs) {
+    pollSignals();
+    if (stop_.load()) {
+        return false;
+    }
+    if (reloadRequested_.exchange(false)) {
+        startReload();
+    }
+    finishReload();
+
+    TickInput in;
+    in.tickStartSteadyNs = tickStartSteadyNs;
+    // Lock-step: the source moves the clock to the frame and never skips one.
+    // Real time: the newest frame, without waiting.
+    const MonotonicNs timeoutNs = options_.lockStep ? kNsPerSecond : 0;
+    Result<Frame> frame = camera_.next(timeoutNs);
+    if (frame) {
+        in.frame = std::move(frame).value();
+        lastFrameSteadyNs_ = steadyNowNs();
+    } else if (camera_.status().state == hal::SourceState::kEnded) {
+        summary_.endOfRecording = true;
+        return false;
+    } else if (frame.error().code != ErrorCode::kUnavailable) {
+        log_.warning("camera: {}", frame.error().message);
+    }
+    const hal::FrameSourceStatus cs = camera_.status();
+    in.camera = cameraState();
+    in.cameraDropsTotal = cs.framesDropped;
+    FixedRateLoop* loop = loop_.load();
+    in.deadlineMissesTotal = loop != nullptr ? loop->stats().deadlineMisses : 0;
+    pipeline_.tick(std::move(in));
+    ++summary_.ticks;
+
+    const MonotonicNs now = steadyNowNs();
+    notifier_.feedWatchdog(now);
+    if (now - lastStatusSteadyNs_ >= kNsPerSecond) {
+        lastStatusSteadyNs_ = now;
+        (void)notifier_.status(pipeline_.statusLine());
+    }
+    if (now - lastLogSteadyNs_ >= 10 * kNsPerSecond) {
+        lastLogSteadyNs_ = now;
+        const TickOutcome& o = pipeline_.lastOutcome();
+        const PipelineStats& s = pipeline_.stats();
+        log_.logFields(LogLevel::kInfo,
+                       {{"CAMPLOC_MODE", std::string(toString(o.mode))},
+                        {"CAMPLOC_PLACE", o.placeId ? std::to_string(*o.placeId) : ""},
+                        {"CAMPLOC_LATENCY_P99_MS",
+                         fmt::format("{:.1f}", s.captureToPublish.quantileNs(0.99) / 1e6)}},
+                       "{}", pipeline_.statusLine());
+    }
+    return !(options_.maxTicks != 0 && summary_.ticks >= options_.maxTicks);
+}
+
+RunSummary DaemonRunner::run() {
+    (void)notifier_.ready(pipeline_.statusLine());
+    log_.notice(
+        "running: {} loop, map {}, camera {}",
+        options_.lockStep ? std::string("lock-step") : fmt::format("{} Hz", config_.loop.rateHz),
+        pipeline_.map()->path.string(), camera_.streamInfo().source);
+    if (options_.lockStep) {
+        while (tickOnce(steadyNowNs())) {
+        }
+    } else {
+        FixedRateLoop loop(clock_, config_.loop.rateHz);
+        loop_.store(&loop);
+        if (stop_.load()) {
+            loop.stop();
+        }
+        loop.run([&](MonotonicNs) {
+            if (!tickOnce(steadyNowNs())) {
+                loop.stop();
+            }
+        });
+        loop_.store(nullptr);
+    }
+    summary_.terminated = stop_.load();
+    if (reloadThread_.joinable()) {
+        reloadThread_.join();
+    }
+    (void)notifier_.stopping();
+    pipeline_.finish();
+    camera_.stop();
+    const PipelineStats& s = pipeline_.stats();
+    log_.notice(
+        "stopped after {} ticks ({}): {} frames, stage 1 {}, stage 2 {} ({} fixes, {} refusals, "
+        "{} late, {} busy), capture-to-publish {}, {} deadline misses, {} frame drops",
+        summary_.ticks,
+        summary_.endOfRecording ? "end of recording"
+                                : (summary_.terminated ? "stop requested" : "tick limit"),
+        s.frames, s.stage1.summary(), s.stage2.summary(), s.stage2Fixes, s.stage2Refusals,
+        s.stage2Late, s.stage2Busy, s.captureToPublish.summary(), s.deadlineMisses, s.cameraDrops);
+    return summary_;
+}
+
+}  // namespace camploc::daemon

@@ -1,0 +1,498 @@
+#include <algorithm>
+#include <cmath>
+#include <exception>
+
+#include <fmt/format.h>
+#include <time.h>
+
+#include <camploc/daemon/pipeline.h>
+#include <camploc/localize/map_file.h>
+
+namespace camploc::daemon {
+
+namespace {
+
+can::LocalizationMode toCan(LocalizerMode m) {
+    switch (m) {
+        case LocalizerMode::kStarting:
+            return can::LocalizationMode::kInitializing;
+        case LocalizerMode::kLocalizing:
+            return can::LocalizationMode::kLocalizing;
+        case LocalizerMode::kTracking:
+            return can::LocalizationMode::kTracking;
+        case LocalizerMode::kTopologicalOnly:
+            return can::LocalizationMode::kTopologicalOnly;
+        case LocalizerMode::kLost:
+            return can::LocalizationMode::kLost;
+        case LocalizerMode::kDegraded:
+            return can::LocalizationMode::kDegraded;
+    }
+    return can::LocalizationMode::kDegraded;
+}
+
+bool nearRestricted(const localize::SiteDescription& site, std::size_t index) {
+    if (site.places()[index].hasTag("restricted")) {
+        return true;
+    }
+    const std::vector<std::size_t>& n = site.neighbours(index);
+    return std::any_of(n.begin(), n.end(),
+                       [&](std::size_t i) { return site.places()[i].hasTag("restricted"); });
+}
+
+}  // namespace
+
+MonotonicNs steadyNowNs() {
+    timespec ts{};
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return static_cast<MonotonicNs>(ts.tv_sec) * kNsPerSecond + ts.tv_nsec;
+}
+
+std::size_t SiteMap::geometricPlaces() const {
+    return static_cast<std::size_t>(std::count_if(geometric.begin(), geometric.end(),
+                                                  [](const auto& g) { return g != nullptr; }));
+}
+
+Result<std::shared_ptr<const SiteMap>> makeSiteMap(
+    localize::TopoMap topo, std::vector<std::unique_ptr<localize::GeometricModel>> geometric,
+    const std::filesystem::path& path) {
+    if (!topo.site || !topo.model) {
+        return fail(ErrorCode::kInvalidArgument, fmt::format("{}: incomplete map", path.string()));
+    }
+    const std::size_t places = topo.site->placeCount();
+    if (topo.model->placeCount() != places) {
+        return fail(ErrorCode::kCorrupt,
+                    fmt::format("{}: topological model has {} places, the site {}", path.string(),
+                                topo.model->placeCount(), places));
+    }
+    if (geometric.empty()) {
+        geometric.resize(places);
+    }
+    if (geometric.size() != places) {
+        return fail(ErrorCode::kCorrupt, fmt::format("{}: {} geometric entries for {} places",
+                                                     path.string(), geometric.size(), places));
+    }
+    auto map = std::make_shared<SiteMap>();
+    map->path = path;
+    try {
+        map->geodesy = std::make_unique<localize::SiteGeodesy>(topo.site->origin());
+    } catch (const std::exception& e) {
+        return fail(ErrorCode::kCorrupt,
+                    fmt::format("{}: site origin: {}", path.string(), e.what()));
+    }
+    map->graph = localize::placeGraph(*topo.site);
+    map->site = std::move(topo.site);
+    map->topo = std::move(topo.model);
+    map->geometric = std::move(geometric);
+    return std::shared_ptr<const SiteMap>(std::move(map));
+}
+
+Result<std::shared_ptr<const SiteMap>> loadSiteMap(const std::filesystem::path& path) {
+    Result<localize::MapFileReader> reader = localize::MapFileReader::open(path);
+    if (!reader) {
+        return reader.error();
+    }
+    Result<localize::TopoMap> topo = localize::readTopoMap(*reader);
+    if (!topo) {
+        return topo.error();
+    }
+    return makeSiteMap(std::move(topo).value(), {}, path);
+}
+
+// ------------------------------------------------------------------ stage 2
+
+struct Pipeline::Stage2Job {
+    std::shared_ptr<const SiteMap> map;  ///< keeps the model alive while the worker runs
+    std::size_t placeIndex = 0;
+    Frame frame;
+    std::uint64_t generation = 0;
+    std::uint64_t tick = 0;
+};
+
+struct Pipeline::Stage2Result {
+    std::size_t placeIndex = 0;
+    MonotonicNs captureNs = 0;
+    std::uint64_t generation = 0;
+    std::uint64_t tick = 0;
+    std::int64_t durationNs = 0;
+    Result<localize::GeometricFix> fix = fail(ErrorCode::kUnavailable, "not run");
+};
+
+Pipeline::Pipeline(PipelineOptions options, std::shared_ptr<const SiteMap> map, hal::CanBus& bus,
+                   hal::Clock& clock)
+    : options_(std::move(options)),
+      map_(std::move(map)),
+      bus_(bus),
+      clock_(clock),
+      log_("daemon.pipeline", options_.log),
+      modes_(options_.localizer.mode),
+      publisher_(options_.protocol),
+      commands_(options_.protocol, options_.log.levelFor("can.commands")) {
+    startNs_ = clock_.nowNs();
+    rebuildLocalizer();
+    if (options_.localizer.stage2 && options_.localizer.stage2Worker && !options_.lockStep) {
+        worker_ = std::jthread([this](std::stop_token stop) { workerLoop(stop); });
+    }
+}
+
+Pipeline::~Pipeline() {
+    if (worker_.joinable()) {
+        worker_.request_stop();
+        wake_.notify_all();
+        worker_.join();
+    }
+}
+
+void Pipeline::rebuildLocalizer() {
+    localize::LocalizerOptions o;
+    o.classifier = options_.localizer.classifier;
+    o.detectOutliers = options_.localizer.detectOutliers;
+    localizer_ = std::make_unique<localize::TopoLocalizer>(*map_->topo, map_->graph, o);
+}
+
+localize::CameraIntrinsics Pipeline::intrinsicsFor(const localize::GeometricModel& model,
+                                                   const cv::Mat& image) const {
+    if (options_.queryIntrinsics && options_.queryIntrinsics->valid()) {
+        return *options_.queryIntrinsics;
+    }
+    // The survey's camera, scaled when the query image is of another width.
+    const localize::CameraIntrinsics& k = model.intrinsics();
+    const double modelWidth = 2.0 * k.cxPx + 1.0;
+    if (image.cols > 0 && std::abs(modelWidth - image.cols) > 2.0) {
+        return k.scaled(image.cols / modelWidth);
+    }
+    return k;
+}
+
+std::optional<Pipeline::Stage2Result> Pipeline::runStage2(const Stage2Job& job) const {
+    const localize::GeometricModel* model = job.map->geometric[job.placeIndex].get();
+    if (model == nullptr) {
+        return std::nullopt;
+    }
+    Stage2Result r;
+    r.placeIndex = job.placeIndex;
+    r.captureNs = job.frame.captureNs;
+    r.generation = job.generation;
+    r.tick = job.tick;
+    localize::FeatureOptions features;
+    features.maxFeatures = options_.localizer.stage2MaxFeatures;
+    localize::LocalizeOptions lo;
+    const MonotonicNs t0 = steadyNowNs();
+    if (!options_.lockStep) {
+        lo.deadlineNs =
+            t0 + static_cast<MonotonicNs>(options_.localizer.stage2BudgetMs * kNsPerMillisecond);
+        lo.now = [] { return steadyNowNs(); };
+    }
+    r.fix = localize::localizeGeometricImage(*model, job.frame.image, features,
+                                             intrinsicsFor(*model, job.frame.image), lo);
+    r.durationNs = steadyNowNs() - t0;
+    return r;
+}
+
+void Pipeline::workerLoop(std::stop_token stop) {
+    std::unique_lock lock(mutex_);
+    while (!stop.stop_requested()) {
+        wake_.wait(lock, stop, [this] { return job_ != nullptr; });
+        if (stop.stop_requested()) {
+            break;
+        }
+        std::unique_ptr<Stage2Job> job = std::move(job_);
+        lock.unlock();
+        std::optional<Stage2Result> r = runStage2(*job);
+        job.reset();  // drops the map reference outside the lock
+        lock.lock();
+        if (r) {
+            result_ = std::make_unique<Stage2Result>(std::move(*r));
+        }
+        workerBusy_ = false;
+    }
+}
+
+// --------------------------------------------------------------------- tick
+
+void Pipeline::swapMap(std::shared_ptr<const SiteMap> map) {
+    pendingMap_ = std::move(map);
+}
+
+void Pipeline::setReloadError(std::optional<std::string> message) {
+    reloadError_ = std::move(message);
+}
+
+void Pipeline::publish(const std::vector<hal::CanFrame>& frames) {
+    for (const hal::CanFrame& f : frames) {
+        if (Status s = bus_.send(f); !s) {
+            ++stats_.sendFailures;
+            log_.debug("CAN send failed: {}", s.error().message);
+        }
+    }
+}
+
+void Pipeline::handleCommands() {
+    // Bounded, so a flooded bus cannot hold the tick.
+    for (int i = 0; i < 64; ++i) {
+        Result<std::optional<hal::CanFrame>> rx = bus_.receive();
+        if (!rx) {
+            log_.debug("CAN receive: {}", rx.error().message);
+            continue;  // a malformed log line is counted by the bus; go on
+        }
+        if (!*rx) {
+            return;
+        }
+        std::optional<can::CommandOutcome> outcome = commands_.handle(**rx);
+        if (!outcome) {
+            continue;
+        }
+        publish({outcome->ackFrame});
+        if (!outcome->command) {
+            ++stats_.commandsRejected;
+            continue;
+        }
+        ++stats_.commandsAccepted;
+        switch (static_cast<can::CommandCode>(outcome->command->code)) {
+            case can::CommandCode::kResetBelief:
+                localizer_->reset();
+                modes_.reset();
+                ++generation_;
+                ++stats_.resets;
+                log_.notice("reset-belief command: global relocalization");
+                break;
+            case can::CommandCode::kPause:
+                paused_ = true;
+                log_.notice("pause command: localization paused");
+                break;
+            case can::CommandCode::kResume:
+                paused_ = false;
+                log_.notice("resume command: localization resumed");
+                break;
+            case can::CommandCode::kSetPriorPlace:
+            case can::CommandCode::kSelectSiteMap:
+                // Accepted by the protocol; this daemon holds one map and a
+                // uniform prior, so the command changes nothing.
+                log_.warning("command {} is not supported by this daemon; ignored",
+                             can::toString(static_cast<can::CommandCode>(outcome->command->code)));
+                break;
+        }
+    }
+}
+
+void Pipeline::tick(TickInput in) {
+    const MonotonicNs tickStart = in.tickStartSteadyNs != 0 ? in.tickStartSteadyNs : steadyNowNs();
+    ++stats_.ticks;
+    stats_.cameraDrops = in.cameraDropsTotal;
+    stats_.deadlineMisses = in.deadlineMissesTotal;
+    if (pendingMap_) {
+        map_ = std::move(pendingMap_);
+        pendingMap_.reset();
+        rebuildLocalizer();
+        modes_.reset();
+        ++generation_;
+        ++stats_.mapSwaps;
+        lastReport_ = {};
+        lastFix_.reset();
+    }
+    handleCommands();
+    const localize::SiteDescription& site = *map_->site;
+
+    // Stage 2 results that came back from the worker since the last tick.
+    std::optional<Stage2Result> done;
+    bool workerIdle = true;
+    if (worker_.joinable()) {
+        std::lock_guard lock(mutex_);
+        if (result_) {
+            done = std::move(*result_);
+            result_.reset();
+        }
+        workerIdle = !workerBusy_;
+    }
+
+    ModeInputs mi;
+    mi.cameraHealthy =
+        in.camera == can::CameraState::kOk || in.camera == can::CameraState::kStarting;
+    const bool haveFrame = in.frame.has_value() && !paused_;
+    MonotonicNs frameSteadyNs = 0;
+    std::optional<PlaceBelief> belief;
+    if (haveFrame) {
+        frameSteadyNs = steadyNowNs();
+        Result<PlaceBelief> b = localizer_->localize(in.frame->image);
+        stats_.stage1.record(steadyNowNs() - frameSteadyNs);
+        ++stats_.frames;
+        if (b) {
+            belief = std::move(b).value();
+        } else {
+            ++stats_.stage1Errors;
+            log_.warning("stage 1 failed on frame {}: {}", in.frame->sequence, b.error().message);
+        }
+    } else {
+        ++stats_.ticksWithoutFrame;
+    }
+
+    // Stage 2 on the best place when stage 1 is confident.
+    std::optional<Stage2Result> fresh;
+    if (belief && !belief->lost && belief->bestIndex >= 0 &&
+        belief->confidence >= options_.localizer.mode.confidentAbove && options_.localizer.stage2 &&
+        map_->geometric[static_cast<std::size_t>(belief->bestIndex)] != nullptr) {
+        Stage2Job job{map_, static_cast<std::size_t>(belief->bestIndex), *in.frame, generation_,
+                      stats_.ticks};
+        if (worker_.joinable()) {
+            if (workerIdle) {
+                std::lock_guard lock(mutex_);
+                job_ = std::make_unique<Stage2Job>(std::move(job));
+                workerBusy_ = true;
+                wake_.notify_one();
+            } else {
+                ++stats_.stage2Busy;
+            }
+        } else {
+            fresh = runStage2(job);
+        }
+    }
+    if (fresh) {
+        done = std::move(fresh);
+    }
+    std::optional<SitePose> pose;
+    MonotonicNs poseCaptureNs = 0;
+    std::optional<int> inliers;
+    bool late = false;
+    if (done) {
+        ++stats_.stage2Runs;
+        stats_.stage2.record(done->durationNs);
+        const bool current = done->generation == generation_ &&
+                             (!belief || belief->bestIndex == static_cast<int>(done->placeIndex));
+        if (!done->fix) {
+            ++stats_.stage2Refusals;
+            log_.debug("stage 2: {}", done->fix.error().message);
+        } else if (!current) {
+            ++stats_.stage2Stale;
+        } else {
+            ++stats_.stage2Fixes;
+            const localize::GeometricFix& f = *done->fix;
+            pose = f.pose ? *f.pose : f.binPose;
+            poseCaptureNs = done->captureNs;
+            int best = 0;
+            for (const localize::VerifiedView& v : f.verified) {
+                best = std::max(best, v.inliers);
+            }
+            inliers = best;
+            late = done->tick != stats_.ticks;
+            if (late) {
+                ++stats_.stage2Late;
+            }
+        }
+    }
+    if (belief) {
+        mi.haveBelief = true;
+        mi.confidence = belief->confidence;
+        mi.beliefLost = belief->lost;
+    }
+    mi.geometricFix = pose.has_value();
+    const LocalizerMode mode = modes_.update(mi);
+
+    const MonotonicNs nowNs = clock_.nowNs();
+    can::PoseReport report;
+    if (belief) {
+        report.captureNs = in.frame->captureNs;
+        if (belief->bestIndex >= 0 && !belief->lost) {
+            const auto index = static_cast<std::size_t>(belief->bestIndex);
+            report.placeId = site.places()[index].id;
+            report.nearRestricted = nearRestricted(site, index);
+        }
+        report.confidence = std::clamp(belief->confidence, 0.0, 1.0);
+    } else {
+        report = lastReport_;  // no new evidence: the last estimate, ageing
+        report.pose.reset();
+        report.fix.reset();
+        report.inlierCount.reset();
+    }
+    if (pose) {
+        report.pose = pose;
+        report.captureNs = poseCaptureNs;  // the pose's true age, never fresh
+        report.inlierCount = inliers;
+        Result<localize::GeodeticFix> g = map_->geodesy->toGeodetic(*pose);
+        if (g) {
+            report.fix = *g;
+            lastFix_ = *g;
+        }
+    }
+    report.mode = toCan(mode);
+    publish(publisher_.poseFrames(report, nowNs));
+    const MonotonicNs publishedSteady = steadyNowNs();
+    stats_.tickToPublish.record(publishedSteady - tickStart);
+    if (haveFrame) {
+        // Age of the frame when the tick received it, plus the time since.
+        const MonotonicNs ageAtReceipt = std::max<MonotonicNs>(0, nowNs - in.frame->captureNs);
+        stats_.captureToPublish.record(ageAtReceipt + (publishedSteady - frameSteadyNs));
+    }
+    lastReport_ = report;
+
+    outcome_ = TickOutcome{};
+    outcome_.mode = mode;
+    outcome_.placeId = report.placeId;
+    outcome_.confidence = report.confidence.value_or(0.0);
+    outcome_.beliefLost = belief ? belief->lost : outcome_.beliefLost;
+    outcome_.pose = pose;
+    outcome_.poseCaptureNs = poseCaptureNs;
+    outcome_.poseLate = late;
+
+    cameraState_ = in.camera;
+    if (!healthSent_ || nowNs - lastHealthNs_ >= kNsPerSecond) {
+        const double windowS = healthSent_ ? nsToSeconds(nowNs - lastHealthNs_) : 0.0;
+        frameRateHz_ = windowS > 0.0 ? (stats_.frames - framesAtLastHealth_) / windowS : 0.0;
+        can::DaemonState state = can::DaemonState::kRunning;
+        if (paused_) {
+            state = can::DaemonState::kPaused;
+        } else if (!mi.cameraHealthy || reloadError_) {
+            state = can::DaemonState::kDegraded;
+        }
+        publishHealth(nowNs, state);
+        lastHealthNs_ = nowNs;
+        healthSent_ = true;
+        framesAtLastHealth_ = stats_.frames;
+    }
+}
+
+void Pipeline::publishHealth(MonotonicNs nowNs, can::DaemonState state) {
+    can::HealthReport h;
+    h.state = state;
+    h.startNs = startNs_;
+    h.camera = cameraState_;
+    h.frameRateHz = std::min(frameRateHz_, 50.0);
+    h.deadlineMisses =
+        static_cast<int>(std::min<std::uint64_t>(stats_.deadlineMisses - missesAtLastHealth_, 250));
+    missesAtLastHealth_ = stats_.deadlineMisses;
+    h.bus = bus_.status();
+    h.lastFix = lastFix_;
+    publish(publisher_.healthFrames(h, nowNs));
+}
+
+void Pipeline::finish() {
+    if (worker_.joinable()) {
+        worker_.request_stop();
+        wake_.notify_all();
+        worker_.join();
+    }
+    const MonotonicNs nowNs = clock_.nowNs();
+    can::PoseReport report = lastReport_;
+    report.pose.reset();
+    report.fix.reset();
+    report.mode = toCan(modes_.mode());
+    publish(publisher_.poseFrames(report, nowNs));
+    publishHealth(nowNs, can::DaemonState::kStopping);
+}
+
+std::string Pipeline::statusLine() const {
+    std::string place = "no place";
+    if (outcome_.placeId) {
+        const std::optional<std::size_t> i = map_->site->indexOfId(*outcome_.placeId);
+        place =
+            fmt::format("place {} {} {:.2f}", *outcome_.placeId,
+                        i ? map_->site->places()[*i].name : std::string("?"), outcome_.confidence);
+    }
+    return fmt::format(
+        "{}{} {}, {:.1f} frames/s, tick p99 {:.1f} ms, capture-to-publish p99 {:.1f} ms, "
+        "deadline misses {}, frame drops {}{}",
+        paused_ ? "paused, " : "", toString(modes_.mode()), place, frameRateHz_,
+        stats_.tickToPublish.quantileNs(0.99) / 1e6, stats_.captureToPublish.quantileNs(0.99) / 1e6,
+        stats_.deadlineMisses, stats_.cameraDrops,
+        reloadError_ ? ", reload failed: " + *reloadError_ : std::string());
+}
+
+}  // namespace camploc::daemon
