@@ -89,7 +89,7 @@ endif()
 if(CAMPLOC_BUILD_TOOLS)
     add_test(NAME cli.can_bus_load COMMAND camploc can bus-load)
     set_tests_properties(cli.can_bus_load PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
-        "250 kbit/s: 53 frames/s, 6943 bit/s = 2.78 % nominal, 8480 bit/s = 3.39 % worst case")
+        "250 kbit/s: 73 frames/s, 9563 bit/s = 3.83 % nominal, 11680 bit/s = 4.67 % worst case")
 endif()
 
 # Speed of the CAN + geodesy work per tick; prints figures, not run by ctest.
@@ -98,4 +98,19 @@ if(CAMPLOC_BUILD_BENCHMARKS)
     target_link_libraries(can_benchmark PRIVATE camploc::daemon benchmark::benchmark
         benchmark::benchmark_main)
     camploc_target_defaults(can_benchmark)
+endif()
+
+# Guidance messages and goal commands (issue 9).
+camploc_add_test(can_guidance_test
+    SOURCES can/guidance_can_test.cpp
+    DEPS camploc::daemon)
+if(CAMPLOC_BUILD_TOOLS)
+    add_test(NAME cli.can_send_set_goal_tag
+        COMMAND camploc can send set-goal --tag fuel --counter 4 --log ${_can_cli}/goal.log)
+    set_tests_properties(cli.can_send_set_goal_tag PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "appended set-goal \\(counter 4\\) to .*: 0CEF8027#F4060101FFFFFF")
+    add_test(NAME cli.can_send_set_goal_bad_tag
+        COMMAND camploc can send set-goal --tag bakery --log ${_can_cli}/unused.log)
+    set_tests_properties(cli.can_send_set_goal_bad_tag PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "unknown goal tag 'bakery' \\(fuel, unload, garage")
 endif()

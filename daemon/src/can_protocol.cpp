@@ -90,6 +90,35 @@ constexpr SignalSpec kCmCode{"CommandCode", 8, 8, 1, 0, false, ""};
 constexpr SignalSpec kCmArgument{"Argument", 16, 16, 1, 0, false, ""};
 constexpr std::array kCommand = {kCounter, kCmCode, kCmArgument, kCrc};
 
+// 0xFF58 GuidanceStatus.
+constexpr SignalSpec kGsStatus{"Status", 4, 4, 1, 0, false, ""};
+constexpr SignalSpec kGsGoal{"GoalPlaceId", 8, 8, 1, 0, false, ""};
+constexpr SignalSpec kGsCurrent{"CurrentPlaceId", 16, 8, 1, 0, false, ""};
+constexpr SignalSpec kGsNext{"NextPlaceId", 24, 8, 1, 0, false, ""};
+constexpr SignalSpec kGsRestrictedPlace{"RestrictedPlaceId", 32, 8, 1, 0, false, ""};
+constexpr SignalSpec kGsUncertain{"Uncertain", 40, 2, 1, 0, false, ""};
+constexpr SignalSpec kGsRestricted{"Restricted", 42, 2, 1, 0, false, ""};
+constexpr SignalSpec kGsRemaining{"RemainingLength", 44, 12, 1, 0, false, "m"};
+constexpr std::array kGuidanceStatus = {
+    kCounter,           kGsStatus,    kGsGoal,       kGsCurrent,   kGsNext,
+    kGsRestrictedPlace, kGsUncertain, kGsRestricted, kGsRemaining, kCrc};
+
+// 0xFF59 GuidanceWaypoint.
+constexpr SignalSpec kGwSource{"BearingSource", 4, 2, 1, 0, false, ""};
+constexpr SignalSpec kGwBearingTrue{"BearingTrue", 8, 16, 0.0001, 0, false, "rad"};
+constexpr SignalSpec kGwBearingSite{"BearingSite", 24, 16, 0.0001, 0, false, "rad"};
+constexpr SignalSpec kGwDistance{"Distance", 40, 16, 0.1, 0, false, "m"};
+constexpr std::array kGuidanceWaypoint = {kCounter,       kGwSource,   kGwBearingTrue,
+                                          kGwBearingSite, kGwDistance, kCrc};
+
+// The set-goal tag codes (docs/can-protocol.md).
+constexpr std::array kGoalTags = {
+    GoalTagCode{1, "fuel"},    GoalTagCode{2, "unload"},    GoalTagCode{3, "garage"},
+    GoalTagCode{4, "parking"}, GoalTagCode{5, "main-dome"}, GoalTagCode{6, "shelter"},
+    GoalTagCode{7, "cargo"},   GoalTagCode{8, "stores"},    GoalTagCode{9, "science"},
+    GoalTagCode{10, "power"},  GoalTagCode{11, "comms"},    GoalTagCode{12, "runway"},
+};
+
 constexpr std::array kMessages = {
     MessageSpec{"PositionRapid", kPgnPositionRapid, false, 10, kPositionRapid},
     MessageSpec{"VesselHeading", kPgnVesselHeading, false, 10, kVesselHeading},
@@ -101,6 +130,8 @@ constexpr std::array kMessages = {
     MessageSpec{"CanDiagnostics", kPgnCanDiagnostics, true, 1, kCanDiagnostics},
     MessageSpec{"CommandAck", kPgnCommandAck, true, 0, kCommandAck},
     MessageSpec{"Command", kPgnCommand, true, 0, kCommand},
+    MessageSpec{"GuidanceStatus", kPgnGuidanceStatus, true, 10, kGuidanceStatus},
+    MessageSpec{"GuidanceWaypoint", kPgnGuidanceWaypoint, true, 10, kGuidanceWaypoint},
 };
 
 std::uint64_t loadLe(const hal::CanFrame& f) {
@@ -544,6 +575,28 @@ std::string_view toString(CommandCode code) {
             return "resume";
         case CommandCode::kSelectSiteMap:
             return "select-site-map";
+        case CommandCode::kSetGoal:
+            return "set-goal";
+        case CommandCode::kClearGoal:
+            return "clear-goal";
+    }
+    return "unknown";
+}
+
+std::string_view toString(RouteStatus status) {
+    switch (status) {
+        case RouteStatus::kNoGoal:
+            return "no-goal";
+        case RouteStatus::kOnRoute:
+            return "on-route";
+        case RouteStatus::kOffRoute:
+            return "off-route";
+        case RouteStatus::kGoalReached:
+            return "goal-reached";
+        case RouteStatus::kNoSafeRoute:
+            return "no-safe-route";
+        case RouteStatus::kLost:
+            return "lost";
     }
     return "unknown";
 }
@@ -562,6 +615,10 @@ std::string_view toString(AckResult result) {
             return "wrong-length";
         case AckResult::kInvalidArgument:
             return "invalid-argument";
+        case AckResult::kUnknownGoal:
+            return "unknown-goal";
+        case AckResult::kGoalUnreachable:
+            return "goal-unreachable";
     }
     return "unknown";
 }
@@ -695,6 +752,39 @@ Result<hal::CanFrame> encode(const Command& m, const ProtocolConfig& c) {
         .finish(true);
 }
 
+Result<hal::CanFrame> encode(const GuidanceStatus& m, const ProtocolConfig& c) {
+    if (m.remainingM && *m.remainingM < 0) {
+        return fail(ErrorCode::kInvalidArgument, "RemainingLength: negative");
+    }
+    const auto flag = [](const std::optional<bool>& b) {
+        return b ? std::optional<double>(*b ? 1.0 : 0.0) : std::nullopt;
+    };
+    return FrameBuilder(kPgnGuidanceStatus, c.prioritySafety, c.sourceAddress)
+        .counter(m.counter)
+        .set(kGsStatus, optEnum(m.status))
+        .set(kGsGoal, opt(m.goalPlaceId))
+        .set(kGsCurrent, opt(m.currentPlaceId))
+        .set(kGsNext, opt(m.nextPlaceId))
+        .set(kGsRestrictedPlace, opt(m.restrictedPlaceId))
+        .set(kGsUncertain, flag(m.uncertain))
+        .set(kGsRestricted, flag(m.restricted))
+        .set(kGsRemaining, m.remainingM, Range::kSaturate)
+        .finish(true);
+}
+
+Result<hal::CanFrame> encode(const GuidanceWaypoint& m, const ProtocolConfig& c) {
+    if (m.distanceM && *m.distanceM < 0) {
+        return fail(ErrorCode::kInvalidArgument, "Distance: negative");
+    }
+    return FrameBuilder(kPgnGuidanceWaypoint, c.prioritySafety, c.sourceAddress)
+        .counter(m.counter)
+        .set(kGwSource, optEnum(m.source))
+        .set(kGwBearingTrue, wrapPositive(m.bearingTrueRad, kGwBearingTrue.factor))
+        .set(kGwBearingSite, wrapPositive(m.bearingSiteRad, kGwBearingSite.factor))
+        .set(kGwDistance, m.distanceM, Range::kSaturate)
+        .finish(true);
+}
+
 // --- decoders ---
 
 Result<PositionRapid> decodePositionRapid(const hal::CanFrame& f) {
@@ -801,7 +891,7 @@ Result<CommandAck> decodeCommandAck(const hal::CanFrame& f) {
     }
     CommandAck m;
     m.counter = r->counter();
-    const std::optional<AckResult> result = r->getEnum<AckResult>(kAkResult, 5);
+    const std::optional<AckResult> result = r->getEnum<AckResult>(kAkResult, 7);
     if (!result) {
         return fail(ErrorCode::kCorrupt, "CommandAck: unknown result code");
     }
@@ -823,6 +913,98 @@ Result<Command> decodeCommand(const hal::CanFrame& f) {
     m.code = static_cast<std::uint8_t>(getRaw(f, kCmCode));
     m.argument = r->getInt<std::uint16_t>(kCmArgument);
     return m;
+}
+
+Result<GuidanceStatus> decodeGuidanceStatus(const hal::CanFrame& f) {
+    Result<FrameReader> r = FrameReader::open(f, kPgnGuidanceStatus);
+    if (!r) {
+        return r.error();
+    }
+    const auto flag = [&r](const SignalSpec& s) {
+        const std::optional<int> v = r->getInt<int>(s);
+        return v ? std::optional<bool>(*v == 1) : std::nullopt;
+    };
+    GuidanceStatus m;
+    m.counter = r->counter();
+    m.status = r->getEnum<RouteStatus>(kGsStatus, 5);
+    m.goalPlaceId = r->getInt<int>(kGsGoal);
+    m.currentPlaceId = r->getInt<int>(kGsCurrent);
+    m.nextPlaceId = r->getInt<int>(kGsNext);
+    m.restrictedPlaceId = r->getInt<int>(kGsRestrictedPlace);
+    m.uncertain = flag(kGsUncertain);
+    m.restricted = flag(kGsRestricted);
+    m.remainingM = r->get(kGsRemaining);
+    return m;
+}
+
+Result<GuidanceWaypoint> decodeGuidanceWaypoint(const hal::CanFrame& f) {
+    Result<FrameReader> r = FrameReader::open(f, kPgnGuidanceWaypoint);
+    if (!r) {
+        return r.error();
+    }
+    GuidanceWaypoint m;
+    m.counter = r->counter();
+    m.source = r->getEnum<BearingSource>(kGwSource, 1);
+    m.bearingTrueRad = r->get(kGwBearingTrue);
+    m.bearingSiteRad = r->get(kGwBearingSite);
+    m.distanceM = r->get(kGwDistance);
+    return m;
+}
+
+// --- goals ---
+
+std::span<const GoalTagCode> goalTagCodes() {
+    return kGoalTags;
+}
+
+std::optional<std::string_view> goalTagName(std::uint8_t code) {
+    for (const GoalTagCode& t : kGoalTags) {
+        if (t.code == code) {
+            return t.tag;
+        }
+    }
+    return std::nullopt;
+}
+
+std::optional<std::uint8_t> goalTagCode(std::string_view tag) {
+    for (const GoalTagCode& t : kGoalTags) {
+        if (t.tag == tag) {
+            return t.code;
+        }
+    }
+    return std::nullopt;
+}
+
+std::uint16_t encodeGoalArgument(const GoalArgument& goal) {
+    return static_cast<std::uint16_t>((static_cast<unsigned>(goal.kind) << 8) | goal.value);
+}
+
+Result<GoalArgument> decodeGoalArgument(std::uint16_t argument) {
+    const unsigned kind = argument >> 8;
+    const auto value = static_cast<std::uint8_t>(argument & 0xFF);
+    if (kind == 0) {
+        if (value > 250) {
+            return fail(ErrorCode::kInvalidArgument,
+                        fmt::format("set-goal: place id {} is outside [0, 250]", value));
+        }
+        return GoalArgument{GoalArgument::Kind::kPlace, value};
+    }
+    if (kind == 1) {
+        if (!goalTagName(value)) {
+            return fail(ErrorCode::kInvalidArgument,
+                        fmt::format("set-goal: unknown tag code {}", value));
+        }
+        return GoalArgument{GoalArgument::Kind::kTag, value};
+    }
+    return fail(ErrorCode::kInvalidArgument,
+                fmt::format("set-goal: argument 0x{:04X} is neither a place (0x00nn) nor a tag "
+                            "(0x01nn)",
+                            argument));
+}
+
+bool actedOn(AckResult result) {
+    return result == AckResult::kAccepted || result == AckResult::kUnknownGoal ||
+           result == AckResult::kGoalUnreachable;
 }
 
 // --- CommandReceiver ---
@@ -849,6 +1031,8 @@ CommandOutcome CommandReceiver::reject(AckResult result, std::optional<Command> 
             ++stats_.invalidArgument;
             break;
         case AckResult::kAccepted:
+        case AckResult::kUnknownGoal:
+        case AckResult::kGoalUnreachable:
             break;
     }
     log_.warning("rejected command: {} ({} rejected so far)", reason, stats_.rejected());
@@ -911,7 +1095,19 @@ std::optional<CommandOutcome> CommandReceiver::handle(const hal::CanFrame& frame
         case CommandCode::kResetBelief:
         case CommandCode::kPause:
         case CommandCode::kResume:
+        case CommandCode::kClearGoal:
             break;
+        case CommandCode::kSetGoal: {
+            if (!command->argument) {
+                return reject(AckResult::kInvalidArgument, *command,
+                              "set-goal needs a place (0x00nn) or tag (0x01nn) argument");
+            }
+            Result<GoalArgument> goal = decodeGoalArgument(*command->argument);
+            if (!goal) {
+                return reject(AckResult::kInvalidArgument, *command, goal.error().message);
+            }
+            break;
+        }
         case CommandCode::kSetPriorPlace:
         case CommandCode::kSelectSiteMap:
             if (!command->argument || *command->argument > 250) {
@@ -923,15 +1119,29 @@ std::optional<CommandOutcome> CommandReceiver::handle(const hal::CanFrame& frame
             return reject(AckResult::kUnknownCommand, *command,
                           fmt::format("unknown command code {}", command->code));
     }
-    ++stats_.accepted;
-    log_.info("accepted command {} (argument {})", toString(code),
-              command->argument ? std::to_string(*command->argument) : std::string("none"));
+    CheckResult check;
+    if (check_) {
+        check = check_(*command);
+        if (!actedOn(check.result)) {
+            return reject(check.result, *command, std::move(check.reason));
+        }
+    }
+    if (check.result == AckResult::kAccepted) {
+        ++stats_.accepted;
+        log_.info("accepted command {} (argument {})", toString(code),
+                  command->argument ? std::to_string(*command->argument) : std::string("none"));
+    } else {
+        ++stats_.goalWithoutRoute;
+        log_.warning("command {} acted on as {}: {}", toString(code), toString(check.result),
+                     check.reason);
+    }
     CommandOutcome out;
-    out.result = AckResult::kAccepted;
+    out.result = check.result;
+    out.reason = check.reason;
     out.command = *command;
     CommandAck ack;
     ack.counter = ackCounter_.next();
-    ack.result = AckResult::kAccepted;
+    ack.result = check.result;
     ack.commandCode = command->code;
     ack.commandCounter = command->counter;
     ack.argument = command->argument;

@@ -250,9 +250,10 @@ TEST(BusLoad, FrameBitsAndDefaultLoad) {
     EXPECT_EQ(std8.nominal, 111);
     EXPECT_EQ(std8.worstCase, 135) << "the textbook worst case of a standard 8-byte frame";
     const BusLoad at250 = defaultBusLoad(250'000);
-    EXPECT_DOUBLE_EQ(at250.framesPerSecond, 53.0) << "5 messages at 10 Hz, 3 at 1 Hz";
-    EXPECT_NEAR(at250.worstCaseShare, 53.0 * 160 / 250'000, 1e-12);
-    EXPECT_NEAR(defaultBusLoad(500'000).nominalShare, 53.0 * 131 / 500'000, 1e-12);
+    EXPECT_DOUBLE_EQ(at250.framesPerSecond, 73.0)
+        << "7 messages at 10 Hz (5 pose + 2 guidance), 3 at 1 Hz";
+    EXPECT_NEAR(at250.worstCaseShare, 73.0 * 160 / 250'000, 1e-12);
+    EXPECT_NEAR(defaultBusLoad(500'000).nominalShare, 73.0 * 131 / 500'000, 1e-12);
 }
 
 class Commands : public ::testing::Test {

@@ -126,6 +126,40 @@ int main(int argc, char** argv) {
                                                : std::nullopt},
                 c);
         }
+        add(frames, "ack unknown goal", CommandAck{3, AckResult::kUnknownGoal, 6, 4, 0x0102, 0}, c);
+        add(frames, "ack goal unreachable", CommandAck{4, AckResult::kGoalUnreachable, 6, 5, 11, 1},
+            c);
+        add(frames, "command set-goal tag fuel",
+            Command{1, static_cast<std::uint8_t>(CommandCode::kSetGoal),
+                    encodeGoalArgument({GoalArgument::Kind::kTag, *goalTagCode("fuel")})},
+            c);
+        add(frames, "command set-goal place 26",
+            Command{2, static_cast<std::uint8_t>(CommandCode::kSetGoal),
+                    encodeGoalArgument({GoalArgument::Kind::kPlace, 26})},
+            c);
+        add(frames, "command clear-goal",
+            Command{3, static_cast<std::uint8_t>(CommandCode::kClearGoal), std::nullopt}, c);
+        for (int status = 0; status <= 5; ++status) {
+            GuidanceStatus g;
+            g.counter = static_cast<std::uint8_t>(status + 4);
+            g.status = static_cast<RouteStatus>(status);
+            g.goalPlaceId = 26;
+            g.currentPlaceId = 13 + status;
+            g.nextPlaceId = 18;
+            g.restrictedPlaceId = status == 2 ? std::optional<int>(23) : std::nullopt;
+            g.uncertain = status == 1;
+            g.restricted = status == 2;
+            g.remainingM = 118.4 * status;
+            add(frames, fmt::format("guidance status {}", status), g, c);
+        }
+        add(frames, "guidance status extremes",
+            GuidanceStatus{15, RouteStatus::kOnRoute, 250, 0, 250, 250, false, true, 4093.0}, c);
+        add(frames, "guidance status NA", GuidanceStatus{}, c);
+        add(frames, "guidance waypoint",
+            GuidanceWaypoint{9, BearingSource::kPose, 2.3456, 5.4321, 57.3}, c);
+        add(frames, "guidance waypoint centroid, pole cap",
+            GuidanceWaypoint{10, BearingSource::kCentroid, {}, 6.2831, 6425.5}, c);
+        add(frames, "guidance waypoint NA", GuidanceWaypoint{}, c);
         std::string json = "{\n  \"frames\": [\n";
         for (std::size_t i = 0; i < frames.json.size(); ++i) {
             json += frames.json[i] + (i + 1 < frames.json.size() ? ",\n" : "\n");

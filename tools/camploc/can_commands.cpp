@@ -42,6 +42,7 @@ struct CanToolOptions {
     // send
     std::string command;
     int argument = -1;
+    std::string tag;   // set-goal --tag
     int counter = -1;  // -1: continue from the log, else 0
     bool corruptCrc = false;
     double ackTimeoutS = 1.0;
@@ -86,17 +87,29 @@ std::string valueName(std::string_view message, std::string_view signal, double 
     if (signal == "BusState" && v <= 3) {
         return std::string(toString(static_cast<hal::CanBusState>(v)));
     }
-    if (signal == "Result" && v <= 5) {
+    if (signal == "Result" && v <= 7) {
         return std::string(toString(static_cast<can::AckResult>(v)));
     }
-    if (signal == "CommandCode" && v >= 1 && v <= 5) {
+    if (signal == "CommandCode" && v >= 1 && v <= 7) {
         return std::string(toString(static_cast<can::CommandCode>(v)));
     }
     if (signal == "Reference" && message == "VesselHeading" && v <= 1) {
         return v == 0 ? "true" : "magnetic";
     }
+    if (signal == "Restricted" && message == "GuidanceStatus" && v <= 1) {
+        return v == 1 ? "in-or-about-to-enter-restricted" : "clear";
+    }
     if (signal == "Restricted" && v <= 1) {
         return v == 1 ? "in-or-next-to-restricted" : "clear";
+    }
+    if (signal == "Status" && message == "GuidanceStatus" && v <= 5) {
+        return std::string(toString(static_cast<can::RouteStatus>(v)));
+    }
+    if (signal == "Uncertain" && v <= 1) {
+        return v == 1 ? "split-belief" : "certain";
+    }
+    if (signal == "BearingSource" && v <= 1) {
+        return v == 0 ? "pose" : "place-centroid";
     }
     return {};
 }
@@ -282,17 +295,45 @@ void runSend(const CanToolOptions& o) {
     } else if (o.command == "select-site-map") {
         command.code = static_cast<std::uint8_t>(can::CommandCode::kSelectSiteMap);
         needsArg = true;
+    } else if (o.command == "set-goal") {
+        command.code = static_cast<std::uint8_t>(can::CommandCode::kSetGoal);
+    } else if (o.command == "clear-goal") {
+        command.code = static_cast<std::uint8_t>(can::CommandCode::kClearGoal);
     } else {
         throw CLI::ValidationError("unknown command '" + o.command +
                                    "' (reset-belief, set-prior-place, pause, resume, "
-                                   "select-site-map)");
+                                   "select-site-map, set-goal, clear-goal)");
     }
-    if (needsArg != (o.argument >= 0)) {
-        throw CLI::ValidationError(needsArg ? o.command + " needs an argument in [0, 250]"
-                                            : o.command + " takes no argument");
-    }
-    if (needsArg) {
-        command.argument = static_cast<std::uint16_t>(o.argument);
+    if (o.command == "set-goal") {
+        if ((o.argument >= 0) == !o.tag.empty()) {
+            throw CLI::ValidationError("set-goal needs a place id 0..250 or --tag NAME (not both)");
+        }
+        can::GoalArgument goal{can::GoalArgument::Kind::kPlace,
+                               static_cast<std::uint8_t>(std::max(o.argument, 0))};
+        if (!o.tag.empty()) {
+            const std::optional<std::uint8_t> code = can::goalTagCode(o.tag);
+            if (!code) {
+                std::string known;
+                for (const can::GoalTagCode& t : can::goalTagCodes()) {
+                    known += (known.empty() ? "" : ", ") + std::string(t.tag);
+                }
+                throw CLI::ValidationError("--tag: unknown goal tag '" + o.tag + "' (" + known +
+                                           ")");
+            }
+            goal = {can::GoalArgument::Kind::kTag, *code};
+        }
+        command.argument = can::encodeGoalArgument(goal);
+    } else {
+        if (!o.tag.empty()) {
+            throw CLI::ValidationError("--tag is for set-goal only");
+        }
+        if (needsArg != (o.argument >= 0)) {
+            throw CLI::ValidationError(needsArg ? o.command + " needs an argument in [0, 250]"
+                                                : o.command + " takes no argument");
+        }
+        if (needsArg) {
+            command.argument = static_cast<std::uint16_t>(o.argument);
+        }
     }
     if (o.counter >= 0) {
         command.counter = static_cast<std::uint8_t>(o.counter);
@@ -404,10 +445,17 @@ void registerCanCommands(CLI::App& app) {
     CLI::App* send = can->add_subcommand(
         "send", "send a vehicle-controller command to camploc (to an interface or a candump log)");
     send->add_option("command", opts->command,
-                     "reset-belief | set-prior-place | pause | resume | select-site-map")
+                     "reset-belief | set-prior-place | pause | resume | select-site-map | "
+                     "set-goal | clear-goal")
         ->required();
     send->add_option("argument", opts->argument, "place id or map slot, 0..250")
         ->check(CLI::Range(0, 250));
+    std::string tagList;
+    for (const can::GoalTagCode& t : can::goalTagCodes()) {
+        tagList += (tagList.empty() ? "" : ", ") + std::string(t.tag);
+    }
+    send->add_option("--tag", opts->tag,
+                     "set-goal: the goal is the nearest place with this tag (" + tagList + ")");
     send->add_option("-l,--log", opts->file, "append the frame to this candump log");
     send->add_option("-i,--interface", opts->interface, "send on this SocketCAN interface");
     send->add_option("--counter", opts->counter,

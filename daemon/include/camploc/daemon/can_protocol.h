@@ -15,8 +15,9 @@
 //   SitePosition, SiteHeading, LocalizationStatus, Heartbeat, CanDiagnostics,
 //   CommandAck. Commands from the vehicle controller use J1939 Proprietary A
 //   (PGN 0xEF00, addressed to camploc) with the same counter and CRC.
-// Reserved for the guidance issue: PGN 0xFF58 RouteStatus, 0xFF59
-// NextWaypoint (bearing/distance); nothing else may use 0xFF56..0xFF5F.
+// Guidance (return-to-camp routes): PGN 0xFF58 GuidanceStatus and 0xFF59
+// GuidanceWaypoint, same counter and CRC; 0xFF56, 0xFF57 and 0xFF5A..0xFF5F
+// are free for later messages.
 //
 // Unknown fields are sent as the J1939 "not available" value (all ones; the
 // largest positive value for the NMEA 2000 signed fields); decoders return
@@ -24,6 +25,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <span>
 #include <string>
@@ -48,9 +50,9 @@ inline constexpr std::uint32_t kPgnLocalizationStatus = 0xFF52;
 inline constexpr std::uint32_t kPgnHeartbeat = 0xFF53;
 inline constexpr std::uint32_t kPgnCanDiagnostics = 0xFF54;
 inline constexpr std::uint32_t kPgnCommandAck = 0xFF55;
-inline constexpr std::uint32_t kPgnReservedRouteStatus = 0xFF58;   ///< guidance issue
-inline constexpr std::uint32_t kPgnReservedNextWaypoint = 0xFF59;  ///< guidance issue
-inline constexpr std::uint32_t kPgnCommand = 0xEF00;               ///< Proprietary A, to camploc
+inline constexpr std::uint32_t kPgnGuidanceStatus = 0xFF58;
+inline constexpr std::uint32_t kPgnGuidanceWaypoint = 0xFF59;
+inline constexpr std::uint32_t kPgnCommand = 0xEF00;  ///< Proprietary A, to camploc
 
 struct J1939Id {
     std::uint8_t priority = 6;        ///< 0 (highest) .. 7
@@ -271,12 +273,56 @@ struct CanDiagnostics {
     std::optional<std::int64_t> errorPassiveCount;
 };
 
+/// Guidance status, as localize::GuidanceStatus (same values).
+enum class RouteStatus : std::uint8_t {
+    kNoGoal = 0,
+    kOnRoute = 1,
+    kOffRoute = 2,
+    kGoalReached = 3,
+    kNoSafeRoute = 4,
+    kLost = 5,
+};
+std::string_view toString(RouteStatus status);
+
+/// Where the waypoint bearings are measured from.
+enum class BearingSource : std::uint8_t {
+    kPose = 0,      ///< the metric pose
+    kCentroid = 1,  ///< the current place's centroid (no metric pose)
+};
+
+/// 0xFF58: the route state of one tick.
+struct GuidanceStatus {
+    std::uint8_t counter = 0;
+    std::optional<RouteStatus> status;
+    std::optional<int> goalPlaceId;        ///< 0..250
+    std::optional<int> currentPlaceId;     ///< the place planned from
+    std::optional<int> nextPlaceId;        ///< the next place on the route
+    std::optional<int> restrictedPlaceId;  ///< the place the alert is for
+    std::optional<bool> uncertain;         ///< planned from the most likely place of a split belief
+    std::optional<bool> restricted;        ///< in, or about to enter, a restricted place
+    std::optional<double> remainingM;      ///< along the route; 1 m, saturates at 4093 m
+};
+
+/// 0xFF59: the next waypoint of the route.
+struct GuidanceWaypoint {
+    std::uint8_t counter = 0;
+    std::optional<BearingSource> source;
+    /// Bearing to the waypoint clockwise from true north, [0, 2 pi);
+    /// not available inside the pole cap (no true north) and while lost.
+    std::optional<double> bearingTrueRad;
+    /// Bearing to the waypoint CCW from the site's +x, [0, 2 pi).
+    std::optional<double> bearingSiteRad;
+    std::optional<double> distanceM;  ///< 0.1 m, saturates at 6425.5 m
+};
+
 enum class CommandCode : std::uint8_t {
     kResetBelief = 1,    ///< global relocalization; argument not used (0xFFFF)
     kSetPriorPlace = 2,  ///< argument: place id 0..250
     kPause = 3,
     kResume = 4,
     kSelectSiteMap = 5,  ///< argument: map slot 0..250 from the configuration
+    kSetGoal = 6,        ///< argument: a goal place or tag, see encodeGoalArgument
+    kClearGoal = 7,      ///< argument not used (0xFFFF)
 };
 std::string_view toString(CommandCode code);
 
@@ -293,8 +339,41 @@ enum class AckResult : std::uint8_t {
     kUnknownCommand = 3,
     kWrongLength = 4,
     kInvalidArgument = 5,
+    /// Set goal: the goal is set, but the site has no such place or no place
+    /// with that tag; guidance reports "no safe route" until the next goal.
+    kUnknownGoal = 6,
+    /// Set goal: the goal is set, but it is restricted or cannot be reached
+    /// without crossing a restricted place; guidance reports "no safe route".
+    kGoalUnreachable = 7,
 };
 std::string_view toString(AckResult result);
+/// Whether the daemon acts on a command acknowledged with `result`: accepted,
+/// and the two set-goal results above (the goal is set, without a route).
+bool actedOn(AckResult result);
+
+// --- goals (set-goal argument) ---
+
+/// The goal tag code table (docs/can-protocol.md): code -> site tag.
+/// "restricted" is never a goal and has no code.
+struct GoalTagCode {
+    std::uint8_t code;
+    std::string_view tag;
+};
+std::span<const GoalTagCode> goalTagCodes();
+std::optional<std::string_view> goalTagName(std::uint8_t code);
+std::optional<std::uint8_t> goalTagCode(std::string_view tag);
+
+/// A set-goal argument: the high byte says what the low byte is
+/// (0: a place id 0..250, 1: a tag code from goalTagCodes()).
+struct GoalArgument {
+    enum class Kind : std::uint8_t { kPlace = 0, kTag = 1 };
+    Kind kind = Kind::kPlace;
+    std::uint8_t value = 0;
+};
+std::uint16_t encodeGoalArgument(const GoalArgument& goal);
+/// kInvalidArgument (naming the problem) for an unknown kind, a place id
+/// above 250 or a tag code not in the table.
+Result<GoalArgument> decodeGoalArgument(std::uint16_t argument);
 
 struct CommandAck {
     std::uint8_t counter = 0;
@@ -316,6 +395,8 @@ Result<hal::CanFrame> encode(const LocalizationStatus& m, const ProtocolConfig& 
 Result<hal::CanFrame> encode(const Heartbeat& m, const ProtocolConfig& c);
 Result<hal::CanFrame> encode(const CanDiagnostics& m, const ProtocolConfig& c);
 Result<hal::CanFrame> encode(const CommandAck& m, const ProtocolConfig& c);
+Result<hal::CanFrame> encode(const GuidanceStatus& m, const ProtocolConfig& c);
+Result<hal::CanFrame> encode(const GuidanceWaypoint& m, const ProtocolConfig& c);
 /// A command as the vehicle controller sends it (for `camploc can send` and tests):
 /// from c.controllerAddress to c.sourceAddress.
 Result<hal::CanFrame> encode(const Command& m, const ProtocolConfig& c);
@@ -330,6 +411,8 @@ Result<LocalizationStatus> decodeLocalizationStatus(const hal::CanFrame& f);
 Result<Heartbeat> decodeHeartbeat(const hal::CanFrame& f);
 Result<CanDiagnostics> decodeCanDiagnostics(const hal::CanFrame& f);
 Result<CommandAck> decodeCommandAck(const hal::CanFrame& f);
+Result<GuidanceStatus> decodeGuidanceStatus(const hal::CanFrame& f);
+Result<GuidanceWaypoint> decodeGuidanceWaypoint(const hal::CanFrame& f);
 Result<Command> decodeCommand(const hal::CanFrame& f);
 
 // --- commands from the vehicle controller ---
@@ -341,6 +424,8 @@ struct CommandStats {
     std::uint64_t unknownCommand = 0;
     std::uint64_t wrongLength = 0;
     std::uint64_t invalidArgument = 0;
+    /// Set-goal commands acted on with kUnknownGoal / kGoalUnreachable (not rejections).
+    std::uint64_t goalWithoutRoute = 0;
     std::uint64_t rejected() const {
         return badCrc + badCounter + unknownCommand + wrongLength + invalidArgument;
     }
@@ -348,9 +433,9 @@ struct CommandStats {
 
 struct CommandOutcome {
     AckResult result = AckResult::kAccepted;
-    std::optional<Command> command;  ///< set only when accepted: act on this
+    std::optional<Command> command;  ///< set only when actedOn(result): act on this
     hal::CanFrame ackFrame;          ///< the acknowledgement to send
-    std::string reason;              ///< why it was rejected (empty when accepted)
+    std::string reason;              ///< why it was rejected or has no route (empty when accepted)
 };
 
 /// Validates commands addressed to camploc. Counter rule: after the first
@@ -359,9 +444,23 @@ struct CommandOutcome {
 /// new reference, so a restarted controller is back in step with its next
 /// command. Rejections are counted and logged (category "can.commands"),
 /// never acted on; every command frame is acknowledged.
+///
+/// A command that passed these checks can be checked further by the part of
+/// the daemon that knows the site (setCommandCheck): e.g. a set-goal for a
+/// place the site does not have is acknowledged as kUnknownGoal.
 class CommandReceiver {
 public:
+    /// The result of a site-level check: kAccepted, or the ack result and why.
+    struct CheckResult {
+        AckResult result = AckResult::kAccepted;
+        std::string reason;
+    };
+    using CommandCheck = std::function<CheckResult(const Command&)>;
+
     explicit CommandReceiver(ProtocolConfig config, LogLevel logThreshold = LogLevel::kInfo);
+    /// Called for every command that passed the protocol checks, before it
+    /// is acknowledged. A result for which actedOn() is false rejects it.
+    void setCommandCheck(CommandCheck check) { check_ = std::move(check); }
     /// nullopt when the frame is not a command to us (other bus traffic).
     std::optional<CommandOutcome> handle(const hal::CanFrame& frame);
     const CommandStats& stats() const { return stats_; }
@@ -374,6 +473,7 @@ private:
     CommandStats stats_;
     std::optional<std::uint8_t> lastCounter_;
     RollingCounter ackCounter_;
+    CommandCheck check_;
 };
 
 }  // namespace camploc::daemon::can
