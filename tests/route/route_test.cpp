@@ -151,6 +151,77 @@ TEST(RoutePlanner, AgreesWithBruteForceOnRandomGraphs) {
     }
 }
 
+TEST(RoutePlanner, TagGoalsAndEdgeCostsAgreeWithBruteForce) {
+    // Random graphs with explicit edge costs (some far from the geometry),
+    // several places tagged "fuel" (some restricted), any start (restricted
+    // ones too): the cheapest route to any safe fuel place.
+    std::mt19937 rng(11);
+    int withRoute = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+        const int n = 3 + static_cast<int>(rng() % 7);
+        std::vector<Place> places(static_cast<std::size_t>(n));
+        for (int i = 0; i < n; ++i) {
+            places[i].id = 3 * i + 1;
+            places[i].name = "t" + std::to_string(i);
+            places[i].centroidM = Eigen::Vector2d(std::uniform_real_distribution<>(0, 80)(rng),
+                                                  std::uniform_real_distribution<>(0, 80)(rng));
+            if (rng() % 3 == 0)
+                places[i].tags.push_back("fuel");
+            if (rng() % 4 == 0)
+                places[i].tags.push_back("restricted");
+        }
+        std::vector<std::pair<int, int>> edges;
+        std::vector<EdgeDetail> details;
+        for (int a = 0; a < n; ++a) {
+            for (int b = a + 1; b < n; ++b) {
+                if (rng() % 2 == 0) {
+                    edges.emplace_back(3 * a + 1, 3 * b + 1);
+                    EdgeDetail d;
+                    if (rng() % 2 == 0)
+                        d.costM = std::uniform_real_distribution<>(0.5, 200)(rng);
+                    details.push_back(d);
+                }
+            }
+        }
+        const SiteDescription s("tags", GeodeticOrigin{}, places, edges, details);
+        const RoutePlanner p(s);
+        const auto from = static_cast<std::size_t>(rng() % static_cast<unsigned>(n));
+        double expected = std::numeric_limits<double>::infinity();
+        bool anyFuel = false, anySafeFuel = false;
+        for (std::size_t g = 0; g < s.placeCount(); ++g) {
+            if (!s.places()[g].hasTag("fuel"))
+                continue;
+            anyFuel = true;
+            if (p.restricted(g))
+                continue;
+            anySafeFuel = true;
+            expected = std::min(expected, g == from ? 0.0 : bruteForce(s, p, from, g));
+        }
+        RouteError e{};
+        const auto route = p.plan(from, RouteGoal::withTag("fuel"), &e);
+        if (std::isinf(expected)) {
+            ASSERT_FALSE(route.has_value()) << "trial " << trial;
+            const RouteError want = !anyFuel       ? RouteError::kUnknownGoal
+                                    : !anySafeFuel ? RouteError::kGoalRestricted
+                                                   : RouteError::kNoSafeRoute;
+            EXPECT_EQ(e, want) << "trial " << trial << ": " << toString(e);
+            continue;
+        }
+        ++withRoute;
+        ASSERT_TRUE(route.has_value()) << "trial " << trial << ": cost " << expected << " exists";
+        EXPECT_NEAR(route->costM, expected, 1e-9) << "trial " << trial;
+        EXPECT_TRUE(s.places()[route->places.back()].hasTag("fuel")) << "trial " << trial;
+        EXPECT_EQ(route->places.front(), from) << "trial " << trial;
+        double summed = 0.0;
+        for (std::size_t k = 1; k < route->places.size(); ++k) {
+            EXPECT_FALSE(p.restricted(route->places[k])) << "trial " << trial;
+            summed += p.edgeCostM(route->places[k - 1], route->places[k]);
+        }
+        EXPECT_NEAR(summed, route->costM, 1e-9) << "trial " << trial << ": cost is the edge sum";
+    }
+    EXPECT_GT(withRoute, 100) << "enough trials have a route to test anything";
+}
+
 TEST(Guidance, DrivesOnRouteToTheGoal) {
     const SiteDescription s = lineSite(true);
     const RoutePlanner p(s);
