@@ -114,3 +114,9 @@ if(CAMPLOC_BUILD_TOOLS)
     set_tests_properties(cli.can_send_set_goal_bad_tag PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "unknown goal tag 'bakery' \\(fuel, unload, garage")
 endif()
+if(CAMPLOC_BUILD_TOOLS)
+    add_test(NAME cli.can_decode_guidance COMMAND camploc can decode ${_can_cli}/sample.log)
+    set_tests_properties(cli.can_decode_guidance PROPERTIES FIXTURES_REQUIRED can_cli_log
+        LABELS cli PASS_REGULAR_EXPRESSION
+        "0CFF5880 GuidanceStatus from 0x80 crc ok: Counter=5 Status=1\\(on-route\\) GoalPlaceId=26 CurrentPlaceId=14 NextPlaceId=18 RestrictedPlaceId=n/a Uncertain=1\\(split-belief\\) Restricted=0\\(clear\\) RemainingLength=118 m")
+endif()
