@@ -8,7 +8,10 @@ if(CAMPLOC_FUZZ)
     set(CAMPLOC_FUZZ_RUNS 100000 CACHE STRING "executions per fuzz target in ctest")
     add_custom_target(camploc_fuzzers)
     function(camploc_add_fuzzer name)
-        cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+        cmake_parse_arguments(ARG "" "MAX_LEN" "SOURCES;DEPS" ${ARGN})
+        if(NOT ARG_MAX_LEN)
+            set(ARG_MAX_LEN 4096)
+        endif()
         add_executable(fuzz_${name} ${ARG_SOURCES})
         target_link_libraries(fuzz_${name} PRIVATE ${ARG_DEPS})
         camploc_target_defaults(fuzz_${name})
@@ -19,11 +22,28 @@ if(CAMPLOC_FUZZ)
         add_test(NAME fuzz.${name}
             COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1
                     ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/run-fuzzer.sh $<TARGET_FILE:fuzz_${name}>
-                    ${work} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${name} ${CAMPLOC_FUZZ_RUNS})
+                    ${work} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${name} ${CAMPLOC_FUZZ_RUNS}
+                    ${ARG_MAX_LEN})
         set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 900)
     endfunction()
 
     camploc_add_fuzzer(daemon_config SOURCES fuzz/daemon_config_fuzzer.cpp DEPS camploc::daemon)
     camploc_add_fuzzer(site SOURCES fuzz/site_fuzzer.cpp DEPS camploc::localize)
     camploc_add_fuzzer(recording_index SOURCES fuzz/recording_index_fuzzer.cpp DEPS camploc::hal)
+    # Map seeds are small real map files of a few KB; inputs may grow to 16 KB.
+    camploc_add_fuzzer(map_file SOURCES fuzz/map_file_fuzzer.cpp
+        DEPS camploc::localize ZLIB::ZLIB MAX_LEN 16384)
+    camploc_add_fuzzer(candump SOURCES fuzz/candump_fuzzer.cpp DEPS camploc::hal)
+    camploc_add_fuzzer(can_command SOURCES fuzz/can_command_fuzzer.cpp DEPS camploc::daemon)
+
+    # Writes the generated seeds of map_file, candump and can_command:
+    #   build-fuzz/tests/fuzz_make_seeds tests/fuzz/corpus
+    add_executable(fuzz_make_seeds fuzz/make_seeds.cpp)
+    target_link_libraries(fuzz_make_seeds PRIVATE camploc::daemon)
+    camploc_target_defaults(fuzz_make_seeds)
 endif()
+
+# The inputs the fuzz targets found, as unit tests in every build.
+camploc_add_test(fuzz_regression_test
+    SOURCES fuzz/fuzz_regression_test.cpp
+    DEPS camploc::daemon)

@@ -862,7 +862,11 @@ CommandOutcome CommandReceiver::reject(AckResult result, std::optional<Command> 
         ack.commandCode =
             echo->code <= 250 ? std::optional<std::uint8_t>(echo->code) : std::nullopt;
         ack.commandCounter = echo->counter;
-        ack.argument = echo->argument;
+        // A raw argument in the J1939 reserved range (above 0xFAFF) cannot be
+        // echoed: it would make the acknowledgement unencodable.
+        ack.argument = echo->argument && *echo->argument <= kAkArgument.maxValidRaw()
+                           ? echo->argument
+                           : std::nullopt;
     }
     ack.rejectedTotal = static_cast<std::int64_t>(stats_.rejected());
     if (Result<hal::CanFrame> frame = encode(ack, config_)) {

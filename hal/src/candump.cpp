@@ -1,6 +1,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cstring>
+#include <limits>
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -83,6 +84,13 @@ Result<CandumpRecord> parseCandumpLine(std::string_view line) {
         usEnd - usBegin != 6 || std::from_chars(usBegin, usEnd, micros).ptr != usEnd ||
         seconds < 0 || micros < 0) {
         return badLine(line, "timestamp must be (seconds.microseconds) with 6 digits after '.'");
+    }
+    // The timestamp must fit MonotonicNs (int64 nanoseconds, until 2262).
+    constexpr std::int64_t kMaxSeconds =
+        std::numeric_limits<std::int64_t>::max() / kNsPerSecond - 1;
+    if (seconds > kMaxSeconds) {
+        return badLine(line,
+                       fmt::format("timestamp above {} s does not fit nanoseconds", kMaxSeconds));
     }
     record.timestampNs = seconds * kNsPerSecond + micros * 1000;
 
@@ -182,7 +190,8 @@ Result<CandumpRecord> parseCandumpLine(std::string_view line) {
 
 // --- CandumpLogBus ---
 
-CandumpLogBus::CandumpLogBus(CandumpLogOptions options, const Clock& clock, UniqueFd out, UniqueFd in)
+CandumpLogBus::CandumpLogBus(CandumpLogOptions options, const Clock& clock, UniqueFd out,
+                             UniqueFd in)
     : options_(std::move(options)), clock_(clock), out_(std::move(out)), in_(std::move(in)) {}
 
 Result<std::unique_ptr<CandumpLogBus>> CandumpLogBus::open(const CandumpLogOptions& options,

@@ -95,14 +95,17 @@ DescriptorConfig readDescriptor(ByteReader& r) {
     c.widthPx = r.i32();
     c.heightPx = r.i32();
     c.patchPx = r.i32();
+    // On an error the caller still asks the result for its size(): return the
+    // defaults, never the out-of-range values just read (their product can
+    // overflow).
     if (!r.ok()) {
-        return c;
+        return DescriptorConfig{};
     }
     if (kind > 3 || c.gridRows < 1 || c.gridCols < 1 || c.gridRows > 16 || c.gridCols > 16 ||
         c.bins < 2 || c.bins > 256 || c.widthPx < 1 || c.heightPx < 1 || c.widthPx > 4096 ||
         c.heightPx > 4096 || c.patchPx < 1) {
         r.setError(fmt::format("descriptor '{}': parameters out of range", name));
-        return c;
+        return DescriptorConfig{};
     }
     c.kind = static_cast<DescriptorKind>(kind);
     if (c.name() != name) {
