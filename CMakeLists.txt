@@ -93,3 +93,6 @@ message(STATUS "  warnings as errors ${CAMPLOC_WERROR}")
 message(STATUS "  libcamera driver  ${CAMPLOC_HAVE_LIBCAMERA}")
 message(STATUS "  OpenCV            ${OpenCV_VERSION}")
 message(STATUS "  GeographicLib     ${GEOGRAPHICLIB_VERSION}")
+
+# --- Debian package (cpack -G DEB) ---
+include(CamplocPackaging)
