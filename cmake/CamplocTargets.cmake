@@ -1,6 +1,19 @@
 # Helpers shared by every camploc target. Flags are attached to targets, never
 # set globally, so each module states exactly what it builds with.
 
+# ThreadSanitizer cannot be combined with AddressSanitizer, so it is its own
+# build (tools/test-all.sh: build-tsan/, the tests labelled "thread").
+option(CAMPLOC_TSAN "Build with ThreadSanitizer (not together with CAMPLOC_SANITIZE)" OFF)
+if(CAMPLOC_TSAN AND CAMPLOC_SANITIZE)
+    message(FATAL_ERROR "CAMPLOC_TSAN and CAMPLOC_SANITIZE exclude each other: ThreadSanitizer "
+        "cannot run with AddressSanitizer; configure a separate build directory for each")
+endif()
+# Every test executable with a test labelled "thread"; the TSan build builds
+# only this target.
+if(NOT TARGET camploc_thread_tests)
+    add_custom_target(camploc_thread_tests)
+endif()
+
 # camploc_target_defaults(<target>)
 #   C++20, warnings on (errors when CAMPLOC_WERROR is set), and the sanitizer
 #   flags of the CAMPLOC_SANITIZE build.
@@ -14,6 +27,10 @@ function(camploc_target_defaults target)
         target_compile_options(${target} PRIVATE -fsanitize=address,undefined
             -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
         target_link_options(${target} PUBLIC -fsanitize=address,undefined)
+    endif()
+    if(CAMPLOC_TSAN)
+        target_compile_options(${target} PRIVATE -fsanitize=thread -fno-omit-frame-pointer)
+        target_link_options(${target} PUBLIC -fsanitize=thread)
     endif()
 endfunction()
 
@@ -45,4 +62,24 @@ function(camploc_add_test name)
     endif()
     gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}"
         DISCOVERY_TIMEOUT 60)
+    if("thread" IN_LIST ARG_LABELS)
+        add_dependencies(camploc_thread_tests ${name})
+    endif()
+endfunction()
+
+# camploc_add_thread_test(<name> EXECUTABLE <test executable> FILTER <gtest filter>
+#                         COUNT <number of test cases the filter selects>)
+#   Registers the test cases of an existing GoogleTest executable that run
+#   threads as one ctest test "thread.<name>" labelled "thread", for the
+#   ThreadSanitizer build, and adds the executable to camploc_thread_tests.
+#   The test passes only when exactly COUNT cases ran and passed and no
+#   ThreadSanitizer report was printed (so a renamed test cannot silently
+#   leave the filter empty).
+function(camploc_add_thread_test name)
+    cmake_parse_arguments(ARG "" "EXECUTABLE;FILTER;COUNT" "" ${ARGN})
+    add_test(NAME thread.${name} COMMAND ${ARG_EXECUTABLE} --gtest_filter=${ARG_FILTER})
+    set_tests_properties(thread.${name} PROPERTIES LABELS thread
+        PASS_REGULAR_EXPRESSION "\\[  PASSED  \\] ${ARG_COUNT} tests?\\."
+        FAIL_REGULAR_EXPRESSION "ThreadSanitizer|\\[  FAILED  \\]")
+    add_dependencies(camploc_thread_tests ${ARG_EXECUTABLE})
 endfunction()

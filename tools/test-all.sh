@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Builds camploc and runs the whole test suite: the normal build (warnings as
-# errors) with every ctest test; the unit tests again under AddressSanitizer +
-# UndefinedBehaviorSanitizer; the libFuzzer targets (clang) for a fixed number
+# errors) with every ctest test (among them, as root, the Debian package
+# installed and removed with dpkg); the unit tests again under AddressSanitizer +
+# UndefinedBehaviorSanitizer; the threading tests (label "thread") under
+# ThreadSanitizer; the libFuzzer targets (clang) for a fixed number
 # of executions each; and the qemu bench against real kernel drivers.
 # Exits non-zero on any failure.
 #
@@ -29,6 +31,15 @@ cmake --build build-asan -j "$jobs"
 step "ctest: unit tests under ASan+UBSan (build-asan/)"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
     ctest --test-dir build-asan --output-on-failure -j "$jobs" -L unit
+
+step "configure and build the threading tests with ThreadSanitizer (build-tsan/)"
+cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAMPLOC_TSAN=ON \
+    -DCAMPLOC_WERROR=ON -DCAMPLOC_BUILD_BENCHMARKS=OFF >/dev/null
+cmake --build build-tsan -j "$jobs" --target camploc_thread_tests
+
+step "ctest: threading tests under ThreadSanitizer (build-tsan/)"
+TSAN_OPTIONS="halt_on_error=1 second_deadlock_stack=1 suppressions=$PWD/tests/tsan.supp" \
+    ctest --test-dir build-tsan --output-on-failure -j "$jobs" -L thread
 
 step "configure and build the fuzz targets with clang + libFuzzer (build-fuzz/)"
 CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \

@@ -1,0 +1,19 @@
+# The test cases that run threads, as ctest tests labelled "thread" for the
+# ThreadSanitizer build (CAMPLOC_TSAN; tools/test-all.sh builds only
+# camploc_thread_tests there and runs `ctest -L thread`). In the other builds
+# these cases already run with the unit tests, so they are registered only
+# under TSan. Tests added with camploc_add_test(... LABELS unit thread) join
+# the TSan build by themselves.
+if(CAMPLOC_TSAN)
+    # The fixed-rate loop (clock_nanosleep deadlines) and signal handling
+    # (signals blocked in every thread, read from a signalfd).
+    camploc_add_thread_test(daemon_loop_signals EXECUTABLE daemon_runtime_test
+        FILTER "FixedRateLoop.*:SignalEvents.*" COUNT 4)
+    # Descriptor extraction on a pool of std::threads (parallelFor), the
+    # path of `camploc map build`.
+    camploc_add_thread_test(topo_parallel_extraction EXECUTABLE topo_test
+        FILTER "TopoModel.RoundTripThroughTheMapFileGivesTheSameLikelihoods" COUNT 1)
+    # One renderer shared by two threads.
+    camploc_add_thread_test(sim_render_two_threads EXECUTABLE sim_test
+        FILTER "SimRender.SameInputsGiveTheSameImageByteForByte" COUNT 1)
+endif()
