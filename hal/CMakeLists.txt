@@ -6,3 +6,4 @@ camploc_add_library(hal
     PRIVATE_DEPS opencv_imgcodecs PkgConfig::SYSTEMD ZLIB::ZLIB)
 include(can.cmake)
 include(camera.cmake)
+include(v4l2_output.cmake)

@@ -60,6 +60,14 @@ need qemu-system-x86_64
 need busybox
 need cpio
 need depmod
+# The scenarios run the binaries of this build (shared into the guest).
+for b in tools/camploc daemon/camplocd tests/camploc-bench-probe; do
+    if [[ ! -x "$build/$b" ]]; then
+        echo "bench: $build/$b is missing; build it first:" >&2
+        echo "  cmake --build $build --target camploc camplocd camploc-bench-probe" >&2
+        exit 2
+    fi
+done
 
 # --- 1. the kernel: Debian's linux-image package, unpacked into the cache ---
 mkdir -p "$cache"

@@ -1,8 +1,12 @@
 // camploc record: records from any camera driver into a recording folder;
-// camploc cameras: lists the camera drivers and the devices they can see.
+// camploc cameras: lists the camera drivers and the devices they can see;
+// camploc camera play: feeds a recording into a V4L2 output node.
+#include <algorithm>
 #include <cstdlib>
 #include <memory>
 #include <optional>
+#include <span>
+#include <vector>
 
 #include <fmt/format.h>
 #include <signal.h>
@@ -12,6 +16,7 @@
 #include <camploc/hal/camera.h>
 #include <camploc/hal/clock.h>
 #include <camploc/hal/recording.h>
+#include <camploc/hal/v4l2_output.h>
 
 #include "commands.h"
 
@@ -326,6 +331,10 @@ int runCameras(bool all) {
 
 }  // namespace
 
+namespace {
+void registerCameraPlay(CLI::App& app);  // camploc camera play, below
+}  // namespace
+
 void registerCameraCommands(CLI::App& app) {
     auto o = std::make_shared<RecordOptions>();
     CLI::App* record =
@@ -363,6 +372,229 @@ void registerCameraCommands(CLI::App& app) {
                                            "formats, sizes and frame rates");
     cameras->add_flag("--all", *all, "print every format line in full");
     cameras->callback([all] { exitCode() = runCameras(*all); });
+    registerCameraPlay(app);
 }
+
+}  // namespace camploc::tools
+
+// ------------------------------------------------------ camploc camera play ---
+
+namespace camploc::tools {
+
+namespace {
+
+struct PlayOptions {
+    std::string recording;
+    std::string device;
+    bool loop = false;
+    double durationS = 0.0;
+    int buffers = 4;
+    double preloadMb = 512.0;
+};
+
+/// One recording frame in the device's format, loaded when first needed
+/// (or all up front when they fit in --preload-mb).
+class PlayFrames {
+public:
+    PlayFrames(const hal::RecordingReader& reader, const hal::V4l2OutputWriter& writer)
+        : reader_(reader), writer_(writer), cache_(reader.entries().size()) {}
+
+    Result<std::span<const std::uint8_t>> get(std::size_t i) {
+        if (cache_[i].empty()) {
+            Result<Frame> f = reader_.loadFrame(i);
+            if (!f) {
+                return f.error();
+            }
+            cv::Mat bgr = f->image;
+            if (bgr.channels() == 1) {
+                cv::merge(std::vector<cv::Mat>{bgr, bgr, bgr}, bgr);
+            }
+            Result<std::vector<std::uint8_t>> bytes = writer_.toDeviceFormat(bgr);
+            if (!bytes) {
+                return fail(bytes.error().code,
+                            fmt::format("{}: frame {}: {}", reader_.folder().string(),
+                                        reader_.entries()[i].file, bytes.error().message));
+            }
+            if (!keep_) {
+                for (auto& c : cache_) {
+                    c.clear();
+                }
+            }
+            cache_[i] = std::move(*bytes);
+        }
+        return std::span<const std::uint8_t>(cache_[i]);
+    }
+    void keepAll(bool keep) { keep_ = keep; }
+
+private:
+    const hal::RecordingReader& reader_;
+    const hal::V4l2OutputWriter& writer_;
+    std::vector<std::vector<std::uint8_t>> cache_;
+    bool keep_ = false;
+};
+
+int runPlay(const PlayOptions& o) {
+    Result<hal::RecordingReader> reader = hal::RecordingReader::open(o.recording);
+    if (!reader) {
+        fmt::print(stderr, "camploc camera play: {}\n", reader.error().message);
+        return 1;
+    }
+    for (const std::string& w : reader->warnings()) {
+        fmt::print(stderr, "camploc camera play: warning: {}\n", w);
+    }
+    const std::vector<hal::RecordingEntry>& entries = reader->entries();
+    if (entries.empty()) {
+        fmt::print(stderr, "camploc camera play: {}: the recording has no frames\n", o.recording);
+        return 1;
+    }
+    const hal::RecordingHeader& h = reader->header();
+    hal::V4l2OutputConfig oc;
+    oc.device = o.device;
+    oc.widthPx = h.widthPx;
+    oc.heightPx = h.heightPx;
+    oc.bufferCount = o.buffers;
+    Result<hal::V4l2OutputWriter> opened = hal::V4l2OutputWriter::open(oc);
+    if (!opened) {
+        fmt::print(stderr, "camploc camera play: {}\n", opened.error().message);
+        return 1;
+    }
+    hal::V4l2OutputWriter& writer = *opened;
+    if (writer.widthPx() != h.widthPx || writer.heightPx() != h.heightPx) {
+        fmt::print(stderr,
+                   "camploc camera play: {} is {}x{} but {} only takes {}x{}; record or "
+                   "simulate at that size\n",
+                   o.recording, h.widthPx, h.heightPx, o.device, writer.widthPx(),
+                   writer.heightPx());
+        return 1;
+    }
+    // Pacing: frame i is due (capture_ns[i] - capture_ns[0]) after the start
+    // of a pass; the last frame is shown for one nominal frame interval.
+    const MonotonicNs firstNs = entries.front().captureNs;
+    MonotonicNs intervalNs = h.frameRateHz > 0 ? secondsToNs(1.0 / h.frameRateHz) : 0;
+    if (intervalNs <= 0) {
+        intervalNs = entries.size() > 1 ? (entries.back().captureNs - firstNs) /
+                                              static_cast<MonotonicNs>(entries.size() - 1)
+                                        : kNsPerSecond / 10;
+    }
+    const MonotonicNs passNs = entries.back().captureNs - firstNs + intervalNs;
+    PlayFrames frames(*reader, writer);
+    const double totalMb =
+        static_cast<double>(writer.sizeImage()) * static_cast<double>(entries.size()) / 1e6;
+    if (totalMb <= o.preloadMb) {
+        frames.keepAll(true);
+        fmt::print(stderr, "camploc camera play: loading {} frames ({:.0f} MB)\n", entries.size(),
+                   totalMb);
+        for (std::size_t i = 0; i < entries.size(); ++i) {
+            if (Result<std::span<const std::uint8_t>> f = frames.get(i); !f) {
+                fmt::print(stderr, "camploc camera play: {}\n", f.error().message);
+                return 1;
+            }
+        }
+    }
+    fmt::print(stderr, "camploc camera play: {} ({} frames, {:.1f} s{}) -> {} ({})\n", o.recording,
+               entries.size(), nsToSeconds(passNs), o.loop ? ", looped" : "", o.device,
+               writer.description());
+
+    hal::SystemClock clock;
+    StopSignals signals;
+    const MonotonicNs startNs = clock.nowNs();
+    const MonotonicNs endNs = o.durationS > 0 ? startNs + secondsToNs(o.durationS) : INT64_MAX;
+    MonotonicNs passStartNs = startNs;
+    std::size_t shown = entries.size();  // none yet
+    std::uint64_t framesShown = 0;
+    std::uint64_t framesSkipped = 0;
+    std::uint64_t passes = 1;
+    MonotonicNs lastProgressNs = startNs;
+    MonotonicNs lastQueuedNs = startNs;
+    const bool tty = ::isatty(2) != 0;
+    while (!signals.pending()) {
+        const MonotonicNs now = clock.nowNs();
+        if (now >= endNs) {
+            break;
+        }
+        if (now - passStartNs >= passNs) {
+            if (!o.loop) {
+                break;
+            }
+            passStartNs += passNs;
+            ++passes;
+            shown = entries.size();
+        }
+        // The newest frame that is due: the device's frame clock paces the
+        // writes, and every write shows the frame of this moment.
+        const MonotonicNs t = firstNs + (now - passStartNs);
+        const auto due = std::upper_bound(
+            entries.begin(), entries.end(), t,
+            [](MonotonicNs v, const hal::RecordingEntry& e) { return v < e.captureNs; });
+        const std::size_t k =
+            due == entries.begin() ? 0 : static_cast<std::size_t>(due - entries.begin()) - 1;
+        if (k != shown) {
+            const std::size_t expected = shown == entries.size() ? 0 : shown + 1;
+            framesSkipped += k > expected ? k - expected : 0;
+            ++framesShown;
+            shown = k;
+        }
+        Result<std::span<const std::uint8_t>> bytes = frames.get(k);
+        if (!bytes) {
+            fmt::print(stderr, "\ncamploc camera play: {}\n", bytes.error().message);
+            return 1;
+        }
+        if (Status s = writer.writeRaw(*bytes, 200); !s) {
+            if (s.error().code != ErrorCode::kUnavailable) {
+                fmt::print(stderr, "\ncamploc camera play: {}\n", s.error().message);
+                return 1;
+            }
+            if (clock.nowNs() - lastQueuedNs > 5 * kNsPerSecond) {
+                fmt::print(stderr, "\ncamploc camera play: {} took no frame for 5 s: {}\n",
+                           o.device, s.error().message);
+                return 1;
+            }
+            continue;
+        }
+        lastQueuedNs = clock.nowNs();
+        if (lastQueuedNs - lastProgressNs >= kNsPerSecond) {
+            lastProgressNs = lastQueuedNs;
+            fmt::print(stderr, "{}playing: pass {}, frame {}/{}, {} buffers queued, {} late{}",
+                       tty ? "\r" : "", passes, k + 1, entries.size(), writer.stats().buffersQueued,
+                       framesSkipped, tty ? "   " : "\n");
+        }
+    }
+    if (tty) {
+        fmt::print(stderr, "\n");
+    }
+    const hal::V4l2OutputStats st = writer.stats();
+    writer.stop();
+    fmt::print(
+        "played {} frames ({} passes, {} skipped as late) in {:.1f} s to {}: {} buffers queued, "
+        "{} shown by the device\n",
+        framesShown, passes, framesSkipped, nsToSeconds(clock.nowNs() - startNs), o.device,
+        st.buffersQueued, st.buffersReleased);
+    return 0;
+}
+
+void registerCameraPlay(CLI::App& app) {
+    CLI::App* camera = sharedSubcommand(app, "camera", "camera tools");
+    auto o = std::make_shared<PlayOptions>();
+    CLI::App* play = camera->add_subcommand(
+        "play",
+        "feed a recording into a V4L2 video output node (e.g. vivid's), paced by its "
+        "timestamps; the device's frame clock repeats each frame until the next is due");
+    play->add_option("recording", o->recording, "camploc recording folder")
+        ->required()
+        ->check(CLI::ExistingDirectory);
+    play->add_option("-d,--device", o->device, "V4L2 output node, e.g. /dev/video1")->required();
+    play->add_flag("--loop", o->loop, "start over at the end (until --duration or Ctrl-C)");
+    play->add_option("-t,--duration", o->durationS, "stop after this many seconds")
+        ->check(CLI::PositiveNumber);
+    play->add_option("--buffers", o->buffers, "output buffers (2..16)")
+        ->check(CLI::Range(2, 16))
+        ->capture_default_str();
+    play->add_option("--preload-mb", o->preloadMb,
+                     "convert every frame up front when they fit in this many MB")
+        ->capture_default_str();
+    play->callback([o] { exitCode() = runPlay(*o); });
+}
+
+}  // namespace
 
 }  // namespace camploc::tools

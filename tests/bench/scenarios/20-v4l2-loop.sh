@@ -1,0 +1,53 @@
+# Scenario 2b: recorded frames reach camploc's V4L2 capture driver through a
+# real kernel device. `camploc camera play` (the V4L2 output writer) feeds a
+# simulated 640x480 drive into vivid's output node, paced by its
+# timestamps; vivid loops the output to its capture node (HDMI in and out,
+# 640x480p60 timings, YUYV sRGB on both, loop_video=1, the output streaming
+# continuously); `camploc record` captures it with the V4L2 driver. Every
+# captured frame must match a played frame: mean absolute difference at most
+# 1.0 grey level against the played frame after our own YUYV encode+decode
+# (the loop copies the bytes) and at most 6 against the original BGR frame
+# (chroma subsampling); at least 80 % of the captured frames must match, at
+# least 3 distinct played frames must appear, in the played order.
+set -euo pipefail
+bench_vivid
+cap=$(bench_vivid_node vid-cap)
+out=$(bench_vivid_node vid-out)
+echo "vivid capture $cap, output $out"
+v4l2-ctl -d "$cap" --set-input 3
+v4l2-ctl -d "$out" --set-output 1
+v4l2-ctl -d "$cap" --set-dv-bt-timings index=0
+v4l2-ctl -d "$out" --set-dv-bt-timings index=0
+v4l2-ctl -d "$cap" --set-fmt-video width=640,height=480,pixelformat=YUYV,colorspace=srgb
+v4l2-ctl -d "$out" --set-fmt-video-out width=640,height=480,pixelformat=YUYV,colorspace=srgb
+v4l2-ctl -d "$cap" -c loop_video=1
+v4l2-ctl -d "$cap" --get-fmt-video | grep -E "Width/Height|Pixel Format"
+
+# A short simulated drive (40 m at 40 m/s, 10 Hz) at the size the loop carries.
+rm -rf /tmp/drive /tmp/loop-cap
+camploc sim drive "$CAMPLOC_ROOT/config/sites/sample-camp.scene.yaml" --out /tmp/drive \
+    --route main-dome,route-dome-garage --speed-mps 40 --dwell-s 0.3 --width 640 --height 480 \
+    --rate-hz 10 2>&1 | tail -n 2
+
+camploc camera play /tmp/drive --device "$out" --loop --duration 120 >/tmp/play.out 2>/tmp/play.err &
+play=$!
+for _ in $(seq 50); do
+    grep -q -- "->" /tmp/play.err 2>/dev/null && break
+    sleep 0.2
+done
+cat /tmp/play.err
+sleep 1
+camploc record --driver v4l2 --device "$cap" --width 640 --height 480 --pixel-format yuyv \
+    --frames 20 --out /tmp/loop-cap
+kill -TERM "$play"
+wait "$play"
+cat /tmp/play.out
+grep -q "played .* buffers queued" /tmp/play.out
+camploc-bench-probe check-recording /tmp/loop-cap --width 640 --height 480 --min-frames 20
+camploc-bench-probe compare /tmp/drive /tmp/loop-cap --max-roundtrip-mad 1.0 --max-mad 6 \
+    --min-matched 0.8 --min-distinct 3
+
+# Hook for the daemon (after it lands): run camplocd with a v4l2 camera on
+# "$cap" while `camploc camera play` feeds the drive, decode its CAN poses
+# and compare them with the drive's ground truth and its lock-step run.
+echo "vivid output-to-capture loop carries the played recording"
