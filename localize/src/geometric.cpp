@@ -69,8 +69,13 @@ Result<ImageFeatures> extractFeatures(const cv::Mat& image, const FeatureOptions
     out.heightPx = image.rows;
     // cv::SIFT::create is cheap relative to detection; creating it per call
     // keeps this function free of shared mutable state.
-    cv::Ptr<cv::SIFT> sift =
-        cv::SIFT::create(std::max(0, options.maxFeatures), 3, options.contrastThreshold);
+    if (options.octaveLayers < 1 || options.octaveLayers > 8) {
+        return fail(ErrorCode::kInvalidArgument,
+                    fmt::format("extractFeatures: octaveLayers must be in [1, 8], got {}",
+                                options.octaveLayers));
+    }
+    cv::Ptr<cv::SIFT> sift = cv::SIFT::create(std::max(0, options.maxFeatures),
+                                              options.octaveLayers, options.contrastThreshold);
     sift->detectAndCompute(grey, cv::noArray(), out.keypoints, out.descriptors);
     if (options.downscale < 1.0) {
         const float inv = static_cast<float>(1.0 / options.downscale);
@@ -90,19 +95,16 @@ Result<ImageFeatures> extractFeatures(const cv::Mat& image, const FeatureOptions
 
 namespace {
 
-struct BinKey {
-    int view, x, y, o, s;
-    bool operator==(const BinKey& b) const {
-        return view == b.view && x == b.x && y == b.y && o == b.o && s == b.s;
-    }
-};
-struct BinKeyHash {
-    std::size_t operator()(const BinKey& k) const {
-        std::size_t h = static_cast<std::size_t>(k.view) * 0x9E3779B97F4A7C15ull;
-        for (int v : {k.x, k.y, k.o, k.s}) {
-            h ^= static_cast<std::size_t>(v) + 0x9E3779B97F4A7C15ull + (h << 6) + (h >> 2);
-        }
-        return h;
+// One vote: a bin (reference view, x, y, orientation, scale) and the match.
+// Votes are collected in a flat vector and sorted, not hashed into a map of
+// vectors: the map's per-bin allocations were the larger cost of the
+// clustering step.
+struct Vote {
+    std::array<int, 5> key;  // view, x, y, orientation, scale
+    int queryIndex;
+    int match;
+    bool operator<(const Vote& o) const {
+        return key != o.key ? key < o.key : queryIndex < o.queryIndex;
     }
 };
 
@@ -122,8 +124,8 @@ std::vector<bool> clusterSupportedMatches(const std::vector<VoteMatch>& matches,
     }
     const int orientationBins =
         std::max(1, static_cast<int>(std::lround(360.0 / options.orientationBinDeg)));
-    std::unordered_map<BinKey, std::vector<int>, BinKeyHash> bins;
-    bins.reserve(matches.size() * 16);
+    std::vector<Vote> votes;
+    votes.reserve(matches.size() * 16);
     for (std::size_t i = 0; i < matches.size(); ++i) {
         const VoteMatch& m = matches[i];
         const double qSize = std::max(1e-3, static_cast<double>(m.query.size));
@@ -149,26 +151,29 @@ std::vector<bool> clusterSupportedMatches(const std::vector<VoteMatch>& matches,
                 for (int o : bo) {
                     const int ow = ((o % orientationBins) + orientationBins) % orientationBins;
                     for (int sc : bs) {
-                        bins[BinKey{m.referenceView, x, y, ow, sc}].push_back(static_cast<int>(i));
+                        votes.push_back(
+                            {{m.referenceView, x, y, ow, sc}, m.queryIndex, static_cast<int>(i)});
                     }
                 }
             }
         }
     }
-    for (const auto& [key, members] : bins) {
-        if (static_cast<int>(members.size()) < options.minClusterSize) {
-            continue;
+    // Runs of one bin, sorted by query keypoint: count distinct query
+    // keypoints; a bin with at least minClusterSize supports its matches.
+    std::sort(votes.begin(), votes.end());
+    for (std::size_t a = 0; a < votes.size();) {
+        std::size_t b = a;
+        int distinct = 0;
+        while (b < votes.size() && votes[b].key == votes[a].key) {
+            distinct += b == a || votes[b].queryIndex != votes[b - 1].queryIndex;
+            ++b;
         }
-        std::set<int> distinctQuery, distinctRef;
-        for (int i : members) {
-            distinctQuery.insert(matches[i].queryIndex);
+        if (distinct >= options.minClusterSize) {
+            for (std::size_t j = a; j < b; ++j) {
+                supported[votes[j].match] = true;
+            }
         }
-        if (static_cast<int>(distinctQuery.size()) < options.minClusterSize) {
-            continue;
-        }
-        for (int i : members) {
-            supported[i] = true;
-        }
+        a = b;
     }
     return supported;
 }
@@ -188,6 +193,35 @@ Result<RelativePose> estimateRelativePose(const std::vector<cv::Point2f>& firstP
                                           const std::vector<cv::Point2f>& secondPx,
                                           const CameraIntrinsics& second, double thresholdPx,
                                           int minInliers) {
+    RelativePoseOptions o;
+    o.thresholdPx = thresholdPx;
+    o.minInliers = minInliers;
+    return estimateRelativePose(firstPx, first, secondPx, second, o);
+}
+
+namespace {
+
+int cvMethod(RansacMethod m) {
+    switch (m) {
+        case RansacMethod::kUsacFast:
+            return cv::USAC_FAST;
+        case RansacMethod::kUsacAccurate:
+            return cv::USAC_ACCURATE;
+        case RansacMethod::kRansac:
+            break;
+    }
+    return cv::RANSAC;
+}
+
+}  // namespace
+
+Result<RelativePose> estimateRelativePose(const std::vector<cv::Point2f>& firstPx,
+                                          const CameraIntrinsics& first,
+                                          const std::vector<cv::Point2f>& secondPx,
+                                          const CameraIntrinsics& second,
+                                          const RelativePoseOptions& options) {
+    const double thresholdPx = options.thresholdPx;
+    const int minInliers = options.minInliers;
     if (firstPx.size() != secondPx.size()) {
         return fail(ErrorCode::kInvalidArgument, "estimateRelativePose: point counts differ");
     }
@@ -209,8 +243,10 @@ Result<RelativePose> estimateRelativePose(const std::vector<cv::Point2f>& firstP
     }
     const double thr = thresholdPx / (0.5 * (second.fxPx + second.fyPx));
     cv::Mat maskE;
-    cv::Mat e =
-        cv::findEssentialMat(p1, p2, 1.0, cv::Point2d(0, 0), cv::USAC_ACCURATE, 0.999, thr, maskE);
+    const int method = cvMethod(options.method);
+    const int iters = std::max(10, options.maxIterations);
+    cv::Mat e = cv::findEssentialMat(p1, p2, 1.0, cv::Point2d(0, 0), method, options.confidence,
+                                     thr, iters, maskE);
     if (e.empty() || e.rows < 3) {
         return fail(ErrorCode::kUnavailable, "essential matrix RANSAC found no model");
     }
@@ -222,7 +258,7 @@ Result<RelativePose> estimateRelativePose(const std::vector<cv::Point2f>& firstP
     const int eInliers = cv::countNonZero(maskE);
 
     cv::Mat maskH;
-    const cv::Mat h = cv::findHomography(p1, p2, cv::RANSAC, thr, maskH, 2000, 0.999);
+    const cv::Mat h = cv::findHomography(p1, p2, method, thr, maskH, iters, options.confidence);
     const int hInliers = h.empty() ? 0 : cv::countNonZero(maskH);
 
     RelativePose out;

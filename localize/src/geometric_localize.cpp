@@ -111,9 +111,15 @@ void indexedMatchCells(const Impl& im, const std::vector<ReferenceView>& views,
         bool haveSecond = false;
         float d2 = 0;
     };
-    std::unordered_map<int, State> states;
+    // Per-cell state in a flat array with a list of the cells touched by the
+    // current query keypoint (cheaper than a hash map per keypoint).
+    std::vector<State> states(im.cellHeadings.size());
+    std::vector<int> touched;
     for (int q = 0; q < knn.indices.rows; ++q) {
-        states.clear();
+        for (int c : touched) {
+            states[c] = State{};
+        }
+        touched.clear();
         const int* idx = knn.indices.ptr<int>(q);
         const float* dist = knn.dists.ptr<float>(q);
         float last = 0.0f;
@@ -137,6 +143,7 @@ void indexedMatchCells(const Impl& im, const std::vector<ReferenceView>& views,
                 s.entry = e;
                 s.d1 = dist[j];
                 s.heading = heading;
+                touched.push_back(c);
             } else if (!s.haveSecond) {
                 const bool singleHeading = im.cellHeadings[c].size() == 1;
                 if (singleHeading || heading != s.heading) {
@@ -145,7 +152,8 @@ void indexedMatchCells(const Impl& im, const std::vector<ReferenceView>& views,
                 }
             }
         }
-        for (const auto& [c, s] : states) {
+        for (int c : touched) {
+            const State& s = states[c];
             const float d2 = s.haveSecond ? s.d2 : last;
             if (s.d1 < r2 * d2) {
                 outPerCell[c].push_back({q, s.entry});
@@ -247,8 +255,14 @@ std::optional<Verified> verifyView(const GeometricModel& model, int v, const Ima
             refPts.push_back(view.features.keypoints[m[0].trainIdx].pt);
         }
     }
-    Result<RelativePose> rel = estimateRelativePose(
-        refPts, model.intrinsics(), qPts, queryIntrinsics, o.ransacThresholdPx, o.minInliers);
+    RelativePoseOptions ro;
+    ro.thresholdPx = o.ransacThresholdPx;
+    ro.minInliers = o.minInliers;
+    ro.method = o.ransac;
+    ro.maxIterations = o.ransacMaxIterations;
+    ro.confidence = o.ransacConfidence;
+    Result<RelativePose> rel =
+        estimateRelativePose(refPts, model.intrinsics(), qPts, queryIntrinsics, ro);
     if (!rel) {
         why = rel.error().message;
         return std::nullopt;
@@ -552,6 +566,22 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
             fix.verified.push_back(verified->summary);
         } else {
             lastWhy = fmt::format("view {}: {}", v, why);
+        }
+        // Early exit: enough verified views agree on the heading (each view
+        // agrees with itself, so agreeingViews = 1 stops at the first).
+        if (o.agreeingViews > 0 && static_cast<int>(ok.size()) >= o.agreeingViews) {
+            const double tol = degToRad(o.agreeYawDeg);
+            int best = 0;
+            for (const Verified& a : ok) {
+                int n = 0;
+                for (const Verified& b : ok) {
+                    n += std::abs(wrapAngleRad(a.summary.yawRad - b.summary.yawRad)) <= tol;
+                }
+                best = std::max(best, n);
+            }
+            if (best >= o.agreeingViews) {
+                break;
+            }
         }
     }
     if (ok.empty()) {

@@ -1,11 +1,18 @@
 // Speed of stage 2 (geometric localization) on a synthetic 20-cell x
 // 8-heading place of 640x240 frames (tests/geo/synthetic_place.h).
 //
-//   BM_Extract            SIFT extraction of one frame
+//   BM_Extract            SIFT extraction of one frame (features, downscale %,
+//                         octave layers)
 //   BM_Localize           matching + clustering + heading (+ continuous pose)
 //                         for pre-extracted features, indexed vs linear, with
-//                         1x / 4x / 16x reference views per (cell, heading)
+//                         1x / 4x / 16x reference views per (cell, heading);
+//                         continuous:0 is the search alone
+//   BM_RelativePose       the verification of one view (RANSAC method)
 //   BM_WholeStage         extraction + localization of one frame, one core
+//
+// Run on one core: taskset -c 1 ./build/tests/geo_benchmark (the program
+// calls cv::setNumThreads(1)); CPU time is the figure to read on a shared
+// machine.
 //
 // The 4x and 16x places add copies of each reference view whose keypoints
 // are jittered by 0.5 px and descriptors by noise of 2 (of 0..255), so they
@@ -17,6 +24,8 @@
 
 #include <benchmark/benchmark.h>
 #include <opencv2/core/utility.hpp>
+#include <opencv2/features2d.hpp>
+#include <opencv2/flann.hpp>
 
 #include <camploc/localize/geometric.h>
 
@@ -29,6 +38,15 @@ using namespace camploc::localize;
 
 constexpr int kCells = 20;
 constexpr int kHeadings = 8;
+
+// The features the real-time configuration extracts: SIFT on the half-size
+// image (cv::SIFT doubles it again internally), 300 features.
+FeatureOptions realTimeFeatures() {
+    FeatureOptions fo;
+    fo.maxFeatures = 300;
+    fo.downscale = 0.5;
+    return fo;
+}
 
 struct Bench {
     geotest::SyntheticPlace place{kCells, kHeadings, 640, 240};
@@ -63,6 +81,22 @@ struct Bench {
             truth.emplace_back(c, h);
             queryFeatures.push_back(extractFeatures(queries.back(), fo).value());
         }
+    }
+
+    std::unique_ptr<GeometricModel> realTime;
+    const GeometricModel& realTimeModel() {
+        if (!realTime) {
+            std::vector<ReferenceView> views = base;
+            for (std::size_t v = 0; v < views.size(); ++v) {
+                const int c = views[v].cell, h = views[v].headingBin;
+                views[v].features = extractFeatures(place.view(c, h, 0, 0, 0, 2.0, 1 + c * 8 + h),
+                                                    realTimeFeatures())
+                                        .value();
+            }
+            realTime = std::make_unique<GeometricModel>(std::move(views), k, ModelOptions{},
+                                                        HeadingBins{0.0, degToRad(45.0)});
+        }
+        return *realTime;
     }
 
     const GeometricModel& model(int multiplier) {
@@ -112,6 +146,7 @@ void BM_Extract(benchmark::State& state) {
     FeatureOptions fo;
     fo.maxFeatures = static_cast<int>(state.range(0));
     fo.downscale = state.range(1) / 100.0;
+    fo.octaveLayers = static_cast<int>(state.range(2));
     std::size_t i = 0, kps = 0;
     for (auto _ : state) {
         auto f = extractFeatures(b.queries[i++ % b.queries.size()], fo);
@@ -121,10 +156,13 @@ void BM_Extract(benchmark::State& state) {
     state.counters["keypoints"] = static_cast<double>(kps) / state.iterations();
 }
 BENCHMARK(BM_Extract)
-    ->Args({0, 100})
-    ->Args({500, 100})
-    ->Args({300, 100})
-    ->Args({300, 75})
+    ->ArgNames({"features", "downscale%", "layers"})
+    ->Args({0, 100, 3})
+    ->Args({500, 100, 3})
+    ->Args({300, 100, 3})
+    ->Args({300, 75, 3})
+    ->Args({300, 50, 3})
+    ->Args({300, 50, 2})
     ->Unit(benchmark::kMillisecond);
 
 void BM_Localize(benchmark::State& state) {
@@ -133,7 +171,8 @@ void BM_Localize(benchmark::State& state) {
     const bool indexed = state.range(0) != 0;
     const int multiplier = static_cast<int>(state.range(1));
     const GeometricModel& model = b.model(multiplier);
-    const LocalizeOptions o = options(indexed, multiplier);
+    LocalizeOptions o = options(indexed, multiplier);
+    o.continuous = state.range(2) != 0;
     std::size_t i = 0;
     for (auto _ : state) {
         auto fix = localizeGeometric(model, b.queryFeatures[i++ % b.queries.size()], b.k, o);
@@ -155,22 +194,116 @@ void BM_Localize(benchmark::State& state) {
     state.counters["correct"] = static_cast<double>(correct) / checked;
 }
 BENCHMARK(BM_Localize)
-    ->ArgNames({"indexed", "x"})
-    ->Args({1, 1})
-    ->Args({0, 1})
-    ->Args({1, 4})
-    ->Args({0, 4})
-    ->Args({1, 16})
-    ->Args({0, 16})
+    ->ArgNames({"indexed", "x", "continuous"})
+    ->Args({1, 1, 1})
+    ->Args({0, 1, 1})
+    ->Args({1, 1, 0})
+    ->Args({0, 1, 0})
+    ->Args({1, 4, 1})
+    ->Args({0, 4, 1})
+    ->Args({1, 4, 0})
+    ->Args({0, 4, 0})
+    ->Args({1, 16, 1})
+    ->Args({0, 16, 1})
+    ->Args({1, 16, 0})
+    ->Args({0, 16, 0})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(6);
 
-void BM_WholeStage(benchmark::State& state) {
+// The kNN query of the indexed search alone: a FLANN kd-tree index built
+// like the model's (4 trees) over every descriptor of the 1x place.
+void BM_IndexKnn(benchmark::State& state) {
     cv::setNumThreads(1);
     Bench& b = bench();
     const GeometricModel& model = b.model(1);
-    FeatureOptions fo = b.fo;
-    fo.downscale = state.range(0) / 100.0;
+    std::vector<cv::Mat> parts;
+    for (const ReferenceView& v : model.views()) {
+        parts.push_back(v.features.descriptors);
+    }
+    cv::Mat all;
+    cv::vconcat(parts, all);
+    const int k = static_cast<int>(state.range(0));
+    const int checks = static_cast<int>(state.range(1));
+    const int trees = static_cast<int>(state.range(2));
+    cv::flann::Index index(all, cv::flann::KDTreeIndexParams(trees), cvflann::FLANN_DIST_L2);
+    std::size_t i = 0;
+    for (auto _ : state) {
+        cv::Mat idx, dist;
+        index.knnSearch(b.queryFeatures[i++ % b.queries.size()].descriptors, idx, dist, k,
+                        cv::flann::SearchParams(checks));
+        benchmark::DoNotOptimize(idx);
+    }
+}
+BENCHMARK(BM_IndexKnn)
+    ->ArgNames({"k", "checks", "trees"})
+    ->Args({24, 64, 4})
+    ->Args({24, 32, 4})
+    ->Args({24, 16, 4})
+    ->Args({24, 32, 1})
+    ->Args({24, 16, 1})
+    ->Args({24, 16, 2})
+    ->Args({8, 32, 4})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(48);
+
+// One view's verification: the query's ratio-tested matches to its true
+// view, then estimateRelativePose with the given RANSAC method.
+void BM_RelativePose(benchmark::State& state) {
+    cv::setNumThreads(1);
+    Bench& b = bench();
+    const GeometricModel& model = b.model(1);
+    struct Pair {
+        std::vector<cv::Point2f> ref, query;
+    };
+    std::vector<Pair> pairs;
+    cv::BFMatcher matcher(cv::NORM_L2);
+    for (std::size_t q = 0; q < b.queries.size(); ++q) {
+        const int v = b.truth[q].first * kHeadings + b.truth[q].second;
+        const ImageFeatures& ref = model.views()[v].features;
+        std::vector<std::vector<cv::DMatch>> knn;
+        matcher.knnMatch(b.queryFeatures[q].descriptors, ref.descriptors, knn, 2);
+        Pair p;
+        for (const auto& m : knn) {
+            if (m.size() == 2 && m[0].distance < 0.8 * m[1].distance) {
+                p.query.push_back(b.queryFeatures[q].keypoints[m[0].queryIdx].pt);
+                p.ref.push_back(ref.keypoints[m[0].trainIdx].pt);
+            }
+        }
+        pairs.push_back(std::move(p));
+    }
+    RelativePoseOptions o;
+    o.method = static_cast<RansacMethod>(state.range(0));
+    o.maxIterations = static_cast<int>(state.range(1));
+    std::size_t i = 0, points = 0;
+    int ok = 0;
+    for (auto _ : state) {
+        const Pair& p = pairs[i++ % pairs.size()];
+        points += p.ref.size();
+        auto rel = estimateRelativePose(p.ref, b.k, p.query, b.k, o);
+        ok += rel ? 1 : 0;
+        benchmark::DoNotOptimize(rel);
+    }
+    state.counters["points"] = static_cast<double>(points) / state.iterations();
+    state.counters["verified"] = static_cast<double>(ok) / state.iterations();
+}
+BENCHMARK(BM_RelativePose)
+    ->ArgNames({"method", "iters"})  // 0 RANSAC, 1 USAC_FAST, 2 USAC_ACCURATE
+    ->Args({0, 1000})
+    ->Args({0, 200})
+    ->Args({1, 1000})
+    ->Args({2, 1000})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(48);
+
+// The whole stage for one frame. realtime:1 is the real-time configuration
+// (realTimeFeatures(), a model built from the same extraction); realtime:0
+// the full-size 300-feature extraction against the benchmark's model.
+void BM_WholeStage(benchmark::State& state) {
+    cv::setNumThreads(1);
+    Bench& b = bench();
+    const bool realTime = state.range(0) != 0;
+    const GeometricModel& model = realTime ? b.realTimeModel() : b.model(1);
+    const FeatureOptions fo = realTime ? realTimeFeatures() : b.fo;
     LocalizeOptions o = options(true, 1);
     o.continuous = state.range(1) != 0;
     std::size_t i = 0;
@@ -178,12 +311,19 @@ void BM_WholeStage(benchmark::State& state) {
         auto fix = localizeGeometricImage(model, b.queries[i++ % b.queries.size()], fo, b.k, o);
         benchmark::DoNotOptimize(fix);
     }
+    int correct = 0;
+    for (std::size_t q = 0; q < b.queries.size(); ++q) {
+        const auto fix = localizeGeometricImage(model, b.queries[q], fo, b.k, o);
+        correct += fix && fix->cell == b.truth[q].first && fix->headingBin == b.truth[q].second;
+    }
+    state.counters["correct"] = static_cast<double>(correct) / b.queries.size();
 }
 BENCHMARK(BM_WholeStage)
-    ->ArgNames({"downscale%", "continuous"})
-    ->Args({100, 1})
-    ->Args({100, 0})
-    ->Args({75, 1})
+    ->ArgNames({"realtime", "continuous"})
+    ->Args({1, 1})
+    ->Args({1, 0})
+    ->Args({0, 1})
+    ->Args({0, 0})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(24);
 

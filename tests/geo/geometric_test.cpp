@@ -1,6 +1,7 @@
 // Tests of stage 2, geometric localization (localize/geometric.h).
 #include <cmath>
 #include <numbers>
+#include <tuple>
 
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
@@ -147,48 +148,84 @@ TEST(GeoCluster, RealSiftOnRotatedImageClusters) {
 
 // --- relative pose ----------------------------------------------------------
 
-TEST(GeoRelativePose, SyntheticTwoViewSceneRotationWithinHalfDegree) {
-    const CameraIntrinsics k{500, 500, 320, 240};
-    cv::RNG rng(3);
-    // First camera at the origin; second turned 12 degrees left (CCW from
-    // above), pitched 2 degrees, moved 0.8 m right and 0.3 m forward.
-    const double yaw = degToRad(12.0), pitch = degToRad(2.0);
-    // Turning left: the new forward axis is (-sin, 0, cos) in first-camera
-    // coordinates, which is the third row of R.
-    cv::Matx33d ry(std::cos(yaw), 0, std::sin(yaw), 0, 1, 0, -std::sin(yaw), 0, std::cos(yaw));
-    cv::Matx33d rx(1, 0, 0, 0, std::cos(pitch), -std::sin(pitch), 0, std::sin(pitch),
-                   std::cos(pitch));
-    // rWorldToSecond: x2 = R (x1 - C)
-    const cv::Matx33d r = rx * ry;
-    const cv::Vec3d centre(0.8, 0.0, 0.3);
+// A synthetic two-view scene with a known answer: first camera at the
+// origin; second turned 12 degrees left (CCW from above), pitched 2 degrees,
+// moved 0.8 m right and 0.3 m forward; 0.3 px pixel noise.
+struct TwoViewScene {
+    CameraIntrinsics k{500, 500, 320, 240};
+    cv::Matx33d r;  ///< first-camera to second-camera rotation
+    cv::Vec3d centre{0.8, 0.0, 0.3};
     std::vector<cv::Point2f> p1, p2;
-    for (int i = 0; i < 200; ++i) {
-        const cv::Vec3d x(rng.uniform(-4.0, 4.0), rng.uniform(-2.0, 2.0), rng.uniform(4.0, 12.0));
-        const cv::Vec3d x2 = r * (x - centre);
-        if (x2[2] <= 0.5) {
-            continue;
+
+    TwoViewScene() {
+        cv::RNG rng(3);
+        const double yaw = degToRad(12.0), pitch = degToRad(2.0);
+        // Turning left: the new forward axis is (-sin, 0, cos) in first-camera
+        // coordinates, which is the third row of R.
+        cv::Matx33d ry(std::cos(yaw), 0, std::sin(yaw), 0, 1, 0, -std::sin(yaw), 0, std::cos(yaw));
+        cv::Matx33d rx(1, 0, 0, 0, std::cos(pitch), -std::sin(pitch), 0, std::sin(pitch),
+                       std::cos(pitch));
+        r = rx * ry;  // rWorldToSecond: x2 = R (x1 - C)
+        for (int i = 0; i < 200; ++i) {
+            const cv::Vec3d x(rng.uniform(-4.0, 4.0), rng.uniform(-2.0, 2.0),
+                              rng.uniform(4.0, 12.0));
+            const cv::Vec3d x2 = r * (x - centre);
+            if (x2[2] <= 0.5) {
+                continue;
+            }
+            const auto project = [&](const cv::Vec3d& v) {
+                return cv::Point2f(
+                    static_cast<float>(k.fxPx * v[0] / v[2] + k.cxPx + rng.gaussian(0.3)),
+                    static_cast<float>(k.fyPx * v[1] / v[2] + k.cyPx + rng.gaussian(0.3)));
+            };
+            p1.push_back(project(x));
+            p2.push_back(project(x2));
         }
-        const auto project = [&](const cv::Vec3d& v) {
-            return cv::Point2f(
-                static_cast<float>(k.fxPx * v[0] / v[2] + k.cxPx + rng.gaussian(0.3)),
-                static_cast<float>(k.fyPx * v[1] / v[2] + k.cyPx + rng.gaussian(0.3)));
-        };
-        p1.push_back(project(x));
-        p2.push_back(project(x2));
     }
-    const auto rel = estimateRelativePose(p1, k, p2, k, 1.5, 20);
-    ASSERT_TRUE(rel) << rel.error().message;
-    EXPECT_FALSE(rel->rotationOnly) << "0.85 m baseline must not look like a pure rotation";
-    const cv::Matx33d dr = rel->rotation * r.t();
-    const double angle = std::acos(std::clamp((cv::trace(dr) - 1.0) / 2.0, -1.0, 1.0));
-    EXPECT_LT(radToDeg(angle), 0.5) << "rotation error in degrees";
-    EXPECT_NEAR(radToDeg(yawChangeRad(rel->rotation)), 12.0, 0.5)
-        << "yaw change: CCW-positive 12 degrees expected";
-    // Unit translation direction: t = -R C.
-    const cv::Vec3d tTrue = -(r * centre) / cv::norm(centre);
-    EXPECT_GT(rel->translation.dot(tTrue), std::cos(degToRad(3.0)))
-        << "translation direction off by more than 3 degrees";
+
+    void expectRecovered(const Result<RelativePose>& rel) const {
+        ASSERT_TRUE(rel) << rel.error().message;
+        EXPECT_FALSE(rel->rotationOnly) << "0.85 m baseline must not look like a pure rotation";
+        const cv::Matx33d dr = rel->rotation * r.t();
+        const double angle = std::acos(std::clamp((cv::trace(dr) - 1.0) / 2.0, -1.0, 1.0));
+        EXPECT_LT(radToDeg(angle), 0.5) << "rotation error in degrees";
+        EXPECT_NEAR(radToDeg(yawChangeRad(rel->rotation)), 12.0, 0.5)
+            << "yaw change: CCW-positive 12 degrees expected";
+        // Unit translation direction: t = -R C.
+        const cv::Vec3d tTrue = -(r * centre) / cv::norm(centre);
+        EXPECT_GT(rel->translation.dot(tTrue), std::cos(degToRad(3.0)))
+            << "translation direction off by more than 3 degrees";
+    }
+};
+
+TEST(GeoRelativePose, SyntheticTwoViewSceneRotationWithinHalfDegree) {
+    const TwoViewScene scene;
+    scene.expectRecovered(estimateRelativePose(scene.p1, scene.k, scene.p2, scene.k, 1.5, 20));
 }
+
+// The USAC estimators (the default is USAC_FAST) keep the half-degree
+// rotation accuracy, also with a fifth of the matches replaced by outliers.
+// (Plain RANSAC, without local optimisation, measured 0.7-0.9 degrees here.)
+class GeoRelativePoseMethod : public ::testing::TestWithParam<std::tuple<RansacMethod, int>> {};
+
+TEST_P(GeoRelativePoseMethod, RotationWithinHalfDegreeWithOutliers) {
+    TwoViewScene scene;
+    cv::RNG rng(17);
+    for (std::size_t i = 0; i < scene.p2.size(); i += 5) {
+        scene.p2[i] = cv::Point2f(rng.uniform(0.f, 640.f), rng.uniform(0.f, 480.f));
+    }
+    RelativePoseOptions o;
+    o.thresholdPx = 1.5;
+    o.minInliers = 20;
+    o.method = std::get<0>(GetParam());
+    o.maxIterations = std::get<1>(GetParam());
+    scene.expectRecovered(estimateRelativePose(scene.p1, scene.k, scene.p2, scene.k, o));
+}
+
+INSTANTIATE_TEST_SUITE_P(Estimators, GeoRelativePoseMethod,
+                         ::testing::Values(std::make_tuple(RansacMethod::kUsacFast, 1000),
+                                           std::make_tuple(RansacMethod::kUsacFast, 200),
+                                           std::make_tuple(RansacMethod::kUsacAccurate, 1000)));
 
 TEST(GeoRelativePose, PureRotationIsRecognised) {
     const CameraIntrinsics k{400, 400, 320, 240};
@@ -355,6 +392,49 @@ TEST(GeoLocalize, ContinuousHeadingFromRelativeRotation) {
     EXPECT_NEAR(radToDeg(fix->pose->yawRad), 96.0, 1.0) << "reference yaw 90 + turn 6 degrees";
     EXPECT_EQ(fix->positionSource, PositionSource::kReference);
     EXPECT_GT(fix->pose->covariance(2, 2), 0.0) << "yaw variance must be positive";
+}
+
+TEST(GeoLocalize, EarlyExitVerifiesTwoAgreeingViewsAndKeepsTheHeading) {
+    // Four reference views at one position, each the reference image turned
+    // in place by a known yaw (a real camera rotation, warped with K R K^-1),
+    // each its own cell; the query is turned 6 degrees. Every view implies
+    // the same query yaw (96 degrees).
+    PlaceFixture fx(1, 1, 1);
+    const cv::Mat base = fx.place.view(0, 0, 0, 0, 0, 0, 1);
+    const cv::Matx33d kk = fx.k.matrix();
+    auto turned = [&](double yawDeg) {
+        const double y = degToRad(yawDeg);
+        const cv::Matx33d r(std::cos(y), 0, std::sin(y), 0, 1, 0, -std::sin(y), 0, std::cos(y));
+        cv::Mat out;
+        cv::warpPerspective(base, out, cv::Mat(kk * r * kk.inv()), base.size(), cv::INTER_LINEAR,
+                            cv::BORDER_REFLECT);
+        return out;
+    };
+    std::vector<ReferenceView> views;
+    const double turns[] = {0.0, 2.0, -2.0, 3.0};
+    for (int i = 0; i < 4; ++i) {
+        ReferenceView v;
+        v.cell = i;
+        v.pose.yawRad = degToRad(90.0 + turns[i]);
+        v.features = extractFeatures(turned(turns[i]), FeatureOptions{}).value();
+        views.push_back(std::move(v));
+    }
+    const GeometricModel model(std::move(views), fx.k, ModelOptions{});
+    const cv::Mat query = turned(6.0);
+    LocalizeOptions early;
+    early.agreeingViews = 2;
+    LocalizeOptions all = early;
+    all.agreeingViews = 0;
+    const auto a = localizeGeometricImage(model, query, FeatureOptions{}, fx.k, early);
+    const auto b = localizeGeometricImage(model, query, FeatureOptions{}, fx.k, all);
+    ASSERT_TRUE(a && b);
+    ASSERT_TRUE(a->pose && b->pose) << a->note << " / " << b->note;
+    EXPECT_EQ(a->verified.size(), 2u) << "early exit: two agreeing views suffice";
+    EXPECT_EQ(b->verified.size(), 4u) << "no early exit: all maxVerifyViews views verified";
+    EXPECT_LT(std::abs(radToDeg(a->pose->yawRad) - 96.0), 0.5)
+        << "early-exit heading: 96 degrees expected, got " << radToDeg(a->pose->yawRad);
+    EXPECT_LT(std::abs(radToDeg(b->pose->yawRad) - 96.0), 0.5)
+        << "all-views heading: 96 degrees expected, got " << radToDeg(b->pose->yawRad);
 }
 
 TEST(GeoLocalize, TimeBudgetStopsWithBestAnswerSoFar) {

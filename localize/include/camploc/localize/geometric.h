@@ -62,6 +62,9 @@ struct FeatureOptions {
     double contrastThreshold = 0.04;  ///< cv::SIFT contrastThreshold
     double preSmoothSigmaPx = 0.0;    ///< Gaussian blur before detection (noise remedy); 0 = off
     double downscale = 1.0;           ///< detect on an image resized by this (<= 1)
+    /// cv::SIFT nOctaveLayers (Lowe: 3). cv::SIFT always doubles the image
+    /// first, so downscale 0.5 detects on a base of the frame's own size.
+    int octaveLayers = 3;
 };
 
 /// Keypoints (in the caller's image pixels) and their SIFT descriptors
@@ -189,18 +192,40 @@ Result<GeometricModel> deserializeGeometricModel(const std::string& bytes);
 
 enum class SearchMode { kIndexed, kLinear };
 
+/// The robust estimator of the verification step (cv::findEssentialMat and
+/// cv::findHomography). kUsacFast is the default: measured (geo_benchmark
+/// BM_RelativePose) it is the fastest of the three, and plain kRansac, which
+/// has no local optimisation, misses the half-degree rotation accuracy on the
+/// synthetic two-view test (0.7-0.9 degrees).
+enum class RansacMethod { kRansac, kUsacFast, kUsacAccurate };
+
+struct RelativePoseOptions {
+    double thresholdPx = 2.0;  ///< inlier threshold in the second image's pixels
+    int minInliers = 12;
+    RansacMethod method = RansacMethod::kUsacFast;
+    int maxIterations = 1000;
+    double confidence = 0.999;
+};
+
 struct LocalizeOptions {
     SearchMode search = SearchMode::kIndexed;
     double ratio = 0.8;  ///< nearest clearly closer than the second
     ClusterOptions cluster;
     int indexNeighbours = 24;      ///< k of the one kNN query (indexed mode)
-    int indexChecks = 64;          ///< FLANN leaves visited per query
+    int indexChecks = 32;          ///< FLANN leaves visited per query (geo_benchmark BM_IndexKnn)
     int minQueryKeypoints = 20;    ///< fewer: refusal
     int minClusteredMatches = 10;  ///< winning cell needs this many: else refusal
     bool continuous = true;        ///< verify views and estimate a continuous pose
     int maxVerifyViews = 4;        ///< best views verified geometrically
     int minInliers = 12;           ///< a view's RANSAC inliers to count
     double ransacThresholdPx = 2.0;
+    RansacMethod ransac = RansacMethod::kUsacFast;
+    int ransacMaxIterations = 1000;
+    double ransacConfidence = 0.999;
+    /// Early exit: stop verifying once this many verified views agree on the
+    /// heading within agreeYawDeg (0: always verify maxVerifyViews).
+    int agreeingViews = 2;
+    double agreeYawDeg = 2.0;
     /// Weight of the "near the verified references" prior relative to the
     /// bearing constraints (resolves the position along a line of references).
     double interpolationPriorWeight = 0.005;
@@ -268,6 +293,12 @@ struct RelativePose {
     int inliers = 0;
     bool rotationOnly = false;
 };
+Result<RelativePose> estimateRelativePose(const std::vector<cv::Point2f>& firstPx,
+                                          const CameraIntrinsics& first,
+                                          const std::vector<cv::Point2f>& secondPx,
+                                          const CameraIntrinsics& second,
+                                          const RelativePoseOptions& options);
+/// The same with the default estimator settings.
 Result<RelativePose> estimateRelativePose(const std::vector<cv::Point2f>& firstPx,
                                           const CameraIntrinsics& first,
                                           const std::vector<cv::Point2f>& secondPx,
