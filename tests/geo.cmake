@@ -10,7 +10,7 @@ camploc_add_test(geo_dataset_test
 # Speed (Google Benchmark; never run by ctest).
 if(CAMPLOC_BUILD_BENCHMARKS)
     add_executable(geo_benchmark benchmarks/geo_benchmark.cpp)
-    target_link_libraries(geo_benchmark PRIVATE camploc::localize opencv_imgproc
+    target_link_libraries(geo_benchmark PRIVATE camploc::localize opencv_imgproc opencv_flann
         benchmark::benchmark)
     camploc_target_defaults(geo_benchmark)
 endif()
@@ -26,3 +26,7 @@ if(CAMPLOC_BUILD_TOOLS)
     add_test(NAME cli.eval_geo_bad_dataset COMMAND camploc eval geo --dataset mars)
     set_tests_properties(cli.eval_geo_bad_dataset PROPERTIES LABELS cli WILL_FAIL TRUE)
 endif()
+# The grid evaluation helpers (folds, noise, survey grid loader).
+camploc_add_test(geo_grid_eval_test
+    SOURCES geo/grid_eval_test.cpp
+    DEPS camploc::localize)

@@ -3,6 +3,10 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <numbers>
+#include <random>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -11,7 +15,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <camploc/core/yaml.h>
 #include <camploc/localize/geometric_eval.h>
+#include <camploc/localize/survey.h>
 
 namespace camploc::localize {
 
@@ -272,6 +278,215 @@ EvalSummary summarize(const std::vector<EvalSample>& samples) {
         pos.push_back(e.positionErrorM);
         yaw.push_back(e.headingErrorDeg);
     }
+    s.medianPositionErrorM = percentile(pos, 0.5);
+    s.p90PositionErrorM = percentile(pos, 0.9);
+    s.medianHeadingErrorDeg = percentile(yaw, 0.5);
+    s.p90HeadingErrorDeg = percentile(yaw, 0.9);
+    s.medianStageMs = percentile(ms, 0.5);
+    return s;
+}
+
+// ---------------------------------------------------------------------------
+// Grid evaluation
+
+GridDataset loadSurveyGrid(const std::filesystem::path& surveyFolder, const std::string& grid) {
+    const SurveyManifest manifest = loadSurveyManifest(surveyFolder / "manifest.csv");
+    GridDataset d;
+    d.name = grid;
+    std::set<std::string> names;
+    int headings = 0;
+    for (const SurveyImage& img : manifest.images) {
+        if (!img.gridLabel) {
+            continue;
+        }
+        names.insert(img.gridLabel->grid);
+        if (img.gridLabel->grid != grid) {
+            continue;
+        }
+        if (!img.pose) {
+            throw std::runtime_error(fmt::format("{}: grid image {} has no pose",
+                                                 (surveyFolder / "manifest.csv").string(),
+                                                 img.image.string()));
+        }
+        d.images.push_back({manifest.imagePath(img), *img.pose});
+        d.cells.push_back(img.gridLabel->cell);
+        d.headingBins.push_back(img.gridLabel->headingBin);
+        headings = std::max(headings, img.gridLabel->headingBin + 1);
+    }
+    if (d.images.empty()) {
+        std::string list;
+        for (const std::string& n : names) {
+            list += (list.empty() ? "" : ", ") + n;
+        }
+        throw std::runtime_error(fmt::format("{}: no images of grid '{}' (grids present: {})",
+                                             (surveyFolder / "manifest.csv").string(), grid,
+                                             list.empty() ? "none" : list));
+    }
+    // Bin k's yaw: binZero + k * width, with binZero the circular mean of the
+    // labelled poses' offsets (the survey's grids start at east).
+    d.bins.binWidthRad = 2.0 * std::numbers::pi / headings;
+    double s = 0, c = 0;
+    for (std::size_t i = 0; i < d.images.size(); ++i) {
+        const double off = d.images[i].pose.yawRad - d.headingBins[i] * d.bins.binWidthRad;
+        s += std::sin(off);
+        c += std::cos(off);
+    }
+    d.bins.binZeroYawRad = std::atan2(s, c);
+
+    const std::filesystem::path camPath = surveyFolder / "camera.yaml";
+    YamlMap top = loadYamlFile(camPath);
+    YamlMap cam = top.required("camera").asMap();
+    cam.ignore("model");
+    cam.ignore("width_px");
+    cam.ignore("height_px");
+    cam.ignore("height_m");
+    cam.ignore("pitch_deg");
+    d.intrinsics.fxPx = cam.required("fx_px").asDouble(1e-3, 1e6);
+    d.intrinsics.fyPx = cam.required("fy_px").asDouble(1e-3, 1e6);
+    d.intrinsics.cxPx = cam.required("cx_px").asDouble(-1e6, 1e6);
+    d.intrinsics.cyPx = cam.required("cy_px").asDouble(-1e6, 1e6);
+    cam.finish();
+    return d;
+}
+
+std::vector<std::pair<std::vector<int>, std::vector<int>>> stratifiedFolds(
+    const std::vector<int>& cells, const std::vector<int>& headingBins, int k, std::uint64_t seed) {
+    if (k < 2 || cells.size() != headingBins.size()) {
+        throw std::runtime_error(
+            fmt::format("stratifiedFolds: need k >= 2 and one heading per cell label (k = {})", k));
+    }
+    std::map<std::pair<int, int>, std::vector<int>> groups;
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+        groups[{cells[i], headingBins[i]}].push_back(static_cast<int>(i));
+    }
+    std::mt19937_64 rng(seed);
+    std::vector<int> fold(cells.size(), 0);
+    // The deal continues across the groups of a cell, so a cell with fewer
+    // than k images per heading still spreads over all folds.
+    std::map<int, int> next;
+    for (auto& [key, members] : groups) {
+        std::shuffle(members.begin(), members.end(), rng);
+        int& n = next[key.first];
+        for (int i : members) {
+            fold[i] = n++ % k;
+        }
+    }
+    std::vector<std::pair<std::vector<int>, std::vector<int>>> out(k);
+    for (std::size_t i = 0; i < cells.size(); ++i) {
+        for (int f = 0; f < k; ++f) {
+            (f == fold[i] ? out[f].second : out[f].first).push_back(static_cast<int>(i));
+        }
+    }
+    return out;
+}
+
+cv::Mat addGaussianNoise(const cv::Mat& image, double variance, std::uint64_t seed) {
+    cv::Mat f;
+    image.convertTo(f, CV_32F, 1.0 / 255.0);
+    cv::Mat noise(f.size(), f.type());
+    cv::RNG rng(seed);
+    rng.fill(noise, cv::RNG::NORMAL, 0.0, std::sqrt(variance));
+    f += noise;
+    cv::Mat out;
+    f.convertTo(out, CV_8U, 255.0);  // saturating: clips to [0, 255]
+    return out;
+}
+
+std::vector<GridSample> evaluateGrid(const GridDataset& data, const GridEvalOptions& grid,
+                                     const FeatureOptions& features, const LocalizeOptions& options,
+                                     const EvalProgress& progress) {
+    const int n = static_cast<int>(data.images.size());
+    const auto folds = stratifiedFolds(data.cells, data.headingBins, grid.folds, grid.seed);
+    std::vector<ImageFeatures> feats(n);
+    const int total = 2 * n;
+    int done = 0;
+    for (int i = 0; i < n; ++i) {
+        cv::Mat img = cv::imread(data.images[i].image.string(), cv::IMREAD_GRAYSCALE);
+        if (img.empty()) {
+            throw std::runtime_error(
+                fmt::format("{}: cannot read image", data.images[i].image.string()));
+        }
+        if (grid.noiseVariance > 0) {
+            img = addGaussianNoise(img, grid.noiseVariance, grid.seed * 1000003u + i);
+        }
+        Result<ImageFeatures> f = extractFeatures(img, features);
+        if (!f) {
+            throw std::runtime_error(
+                fmt::format("{}: {}", data.images[i].image.string(), f.error().message));
+        }
+        feats[i] = std::move(f.value());
+        if (progress) {
+            progress(++done, total);
+        }
+    }
+    std::vector<GridSample> out;
+    for (std::size_t fi = 0; fi < folds.size(); ++fi) {
+        const auto& [refs, queries] = folds[fi];
+        std::vector<ReferenceView> views;
+        for (int r : refs) {
+            ReferenceView v;
+            v.pose = data.images[r].pose;
+            v.cell = data.cells[r];
+            v.headingBin = data.headingBins[r];
+            v.features = feats[r];
+            views.push_back(std::move(v));
+        }
+        const GeometricModel model(std::move(views), data.intrinsics, grid.model, data.bins);
+        for (int q : queries) {
+            GridSample s;
+            s.image = q;
+            s.fold = static_cast<int>(fi);
+            s.cell = data.cells[q];
+            s.headingBin = data.headingBins[q];
+            s.truth = data.images[q].pose;
+            const auto t0 = std::chrono::steady_clock::now();
+            const Result<GeometricFix> fix =
+                localizeGeometric(model, feats[q], data.intrinsics, options);
+            s.stageMs =
+                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
+                    .count();
+            if (!fix) {
+                s.refusal = fix.error().message;
+            } else {
+                s.fix = true;
+                s.estimatedCell = fix->cell;
+                s.estimatedHeadingBin = fix->headingBin.value_or(-1);
+                s.continuous = fix->pose.has_value();
+                s.estimate = fix->pose ? *fix->pose : fix->binPose;
+                s.positionErrorM = std::hypot(s.estimate.xEastM - s.truth.xEastM,
+                                              s.estimate.yNorthM - s.truth.yNorthM);
+                s.headingErrorDeg =
+                    std::abs(radToDeg(wrapAngleRad(s.estimate.yawRad - s.truth.yawRad)));
+            }
+            out.push_back(std::move(s));
+            if (progress) {
+                progress(++done, total);
+            }
+        }
+    }
+    return out;
+}
+
+GridSummary summarizeGrid(const std::vector<GridSample>& samples) {
+    GridSummary s;
+    std::vector<double> pos, yaw, ms;
+    int loc = 0, ori = 0;
+    for (const GridSample& e : samples) {
+        ++s.queries;
+        ms.push_back(e.stageMs);
+        if (!e.fix) {
+            continue;
+        }
+        ++s.fixes;
+        s.continuous += e.continuous;
+        loc += e.estimatedCell == e.cell;
+        ori += e.estimatedHeadingBin == e.headingBin;
+        pos.push_back(e.positionErrorM);
+        yaw.push_back(e.headingErrorDeg);
+    }
+    const double q = std::max(1, s.queries);
+    s.locationAccuracy = loc / q;
+    s.orientationAccuracy = ori / q;
     s.medianPositionErrorM = percentile(pos, 0.5);
     s.p90PositionErrorM = percentile(pos, 0.9);
     s.medianHeadingErrorDeg = percentile(yaw, 0.5);

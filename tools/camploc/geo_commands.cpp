@@ -1,11 +1,16 @@
-// camploc eval geo: stage 2 (geometric localization) on posed public datasets.
-// A thin front end over localize/geometric_eval.h; the plot is drawn here
-// because it is presentation only.
+// camploc eval geo: stage 2 (geometric localization) on posed public datasets
+// and on the simulator's survey grids (ten-fold, section 5.2). A thin front
+// end over localize/geometric_eval.h; the plots are drawn here because they
+// are presentation only.
+#include <chrono>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
+#include <map>
 #include <memory>
+#include <sstream>
 
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
@@ -31,6 +36,21 @@ struct GeoEvalArgs {
     bool noContinuous = false;
     int verifyViews = 4;
     double priorWeight = 0.005;
+    double featureDownscale = 1.0;
+    int indexNeighbours = 24;
+    int indexChecks = 32;
+    double smoothSigmaPx = 0.0;
+    // Grid mode
+    std::string survey;
+    std::string grid;
+    int folds = 10;
+    std::uint64_t seed = 1;
+    double noiseVariance = 0.0;
+    bool selectionRule = false;
+    std::string label;
+    std::string summaryCsv;
+    std::string summaryPlot;
+    bool maxFeaturesGiven = false;
 };
 
 std::filesystem::path datasetsRoot(const std::string& given) {
@@ -122,12 +142,16 @@ void runGeoEval(const GeoEvalArgs& a) {
     }
     localize::FeatureOptions fo;
     fo.maxFeatures = a.maxFeatures;
+    fo.downscale = a.featureDownscale;
+    fo.preSmoothSigmaPx = a.smoothSigmaPx;
     localize::LocalizeOptions lo;
     lo.search =
         a.search == "linear" ? localize::SearchMode::kLinear : localize::SearchMode::kIndexed;
     lo.continuous = !a.noContinuous;
     lo.maxVerifyViews = a.verifyViews;
     lo.interpolationPriorWeight = a.priorWeight;
+    lo.indexNeighbours = a.indexNeighbours;
+    lo.indexChecks = a.indexChecks;
     std::cerr << fmt::format(
         "eval geo: {} ({} images, {} folds), SIFT max {} features, {} search\n", data.name,
         data.images.size(), folds.size(), fo.maxFeatures, a.search);
@@ -177,6 +201,199 @@ void runGeoEval(const GeoEvalArgs& a) {
     }
 }
 
+constexpr const char* kSummaryHeader =
+    "grid,condition,images,images_per_cell_heading,folds,max_features,fixes,continuous,"
+    "location_accuracy,orientation_accuracy,position_error_median_m,position_error_p90_m,"
+    "heading_error_median_deg,heading_error_p90_deg,stage_ms_median,wall_s";
+
+// Grouped bars of location and orientation accuracy, one group per row of the
+// summary CSV (like the dissertation's Figures 5.19 and 5.20).
+void drawSummaryPlot(const std::string& csvPath, const std::string& path) {
+    std::ifstream in(csvPath);
+    std::string line;
+    std::getline(in, line);
+    if (line != kSummaryHeader) {
+        throw std::runtime_error(fmt::format("{}: not a grid summary CSV (header)", csvPath));
+    }
+    struct Row {
+        std::string name;
+        double loc, ori;
+    };
+    std::vector<Row> rows;
+    while (std::getline(in, line)) {
+        std::vector<std::string> f;
+        std::stringstream ss(line);
+        std::string item;
+        while (std::getline(ss, item, ',')) {
+            f.push_back(item);
+        }
+        if (f.size() < 10) {
+            throw std::runtime_error(fmt::format("{}: short line '{}'", csvPath, line));
+        }
+        rows.push_back({f[0] + " " + f[1], std::stod(f[8]), std::stod(f[9])});
+    }
+    const int barW = 26, groupW = 2 * barW + 30, left = 70, top = 50, plotH = 400;
+    const int width = std::max(500, left + 20 + groupW * static_cast<int>(rows.size()));
+    const int height = top + plotH + 170;
+    cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
+    const double lo = 0.5;  // y axis from 50% to 100%
+    auto yPx = [&](double v) {
+        return top + static_cast<int>((1.0 - std::clamp((v - lo) / (1.0 - lo), 0.0, 1.0)) * plotH);
+    };
+    for (int t = 0; t <= 5; ++t) {
+        const double v = lo + t * 0.1;
+        cv::line(img, {left, yPx(v)}, {width - 10, yPx(v)}, cv::Scalar(220, 220, 220), 1);
+        cv::putText(img, fmt::format("{:.0f}%", 100 * v), {10, yPx(v) + 5},
+                    cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    }
+    for (double target : {0.95, 0.90}) {
+        cv::line(img, {left, yPx(target)}, {width - 10, yPx(target)}, cv::Scalar(0, 0, 200), 1,
+                 cv::LINE_AA);
+    }
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        const int x = left + 15 + static_cast<int>(i) * groupW;
+        cv::rectangle(img, {x, yPx(rows[i].loc)}, {x + barW, yPx(lo)}, cv::Scalar(180, 110, 30),
+                      cv::FILLED);
+        cv::rectangle(img, {x + barW + 2, yPx(rows[i].ori)}, {x + 2 * barW + 2, yPx(lo)},
+                      cv::Scalar(40, 160, 240), cv::FILLED);
+        // Rotated labels: draw horizontally on a strip and rotate it.
+        cv::Mat strip(24, 160, CV_8UC3, cv::Scalar(255, 255, 255));
+        cv::putText(strip, rows[i].name, {2, 17}, cv::FONT_HERSHEY_SIMPLEX, 0.42,
+                    cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+        cv::Mat rotated;
+        cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
+        const int lx = x + barW - 12, ly = top + plotH + 6;
+        if (lx + rotated.cols <= img.cols && ly + rotated.rows <= img.rows) {
+            rotated.copyTo(img(cv::Rect(lx, ly, rotated.cols, rotated.rows)));
+        }
+    }
+    cv::putText(img, "grid ten-fold: location (blue) and orientation (orange) accuracy", {10, 22},
+                cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::putText(img, "red lines: 95% / 90% (issue targets with noise)", {10, 40},
+                cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+    if (!cv::imwrite(path, img)) {
+        throw std::runtime_error(fmt::format("{}: cannot write the plot", path));
+    }
+}
+
+void runGridEval(const GeoEvalArgs& a) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const localize::GridDataset data = localize::loadSurveyGrid(a.survey, a.grid);
+    localize::FeatureOptions fo;
+    fo.maxFeatures = a.maxFeaturesGiven ? a.maxFeatures : 500;
+    fo.downscale = a.featureDownscale;
+    fo.preSmoothSigmaPx = a.smoothSigmaPx;
+    localize::LocalizeOptions lo;
+    lo.search =
+        a.search == "linear" ? localize::SearchMode::kLinear : localize::SearchMode::kIndexed;
+    lo.continuous = !a.noContinuous;
+    lo.maxVerifyViews = a.verifyViews;
+    lo.interpolationPriorWeight = a.priorWeight;
+    lo.indexNeighbours = a.indexNeighbours;
+    lo.indexChecks = a.indexChecks;
+    localize::GridEvalOptions go;
+    go.folds = a.folds;
+    go.seed = a.seed;
+    go.noiseVariance = a.noiseVariance;
+    go.model.selectionRule = a.selectionRule;
+    std::map<std::pair<int, int>, int> perCellHeading;
+    for (std::size_t i = 0; i < data.images.size(); ++i) {
+        ++perCellHeading[{data.cells[i], data.headingBins[i]}];
+    }
+    int minPer = std::numeric_limits<int>::max();
+    for (const auto& [k, n] : perCellHeading) {
+        minPer = std::min(minPer, n);
+    }
+    std::cerr << fmt::format(
+        "eval geo: grid {} ({} images, {} cell-headings, >= {} each), {} folds, noise variance "
+        "{}, smoothing {} px, SIFT max {} features, {} search\n",
+        data.name, data.images.size(), perCellHeading.size(), minPer, go.folds, go.noiseVariance,
+        fo.preSmoothSigmaPx, fo.maxFeatures, a.search);
+    const auto samples = localize::evaluateGrid(data, go, fo, lo, [](int done, int total) {
+        std::cerr << fmt::format("\r  {}/{} steps (extraction, then localization)", done, total)
+                  << std::flush;
+    });
+    std::cerr << "\n";
+    std::string csv =
+        "image,fold,cell,heading_bin,truth_x_m,truth_y_m,truth_yaw_deg,fix,est_cell,"
+        "est_heading_bin,continuous,est_x_m,est_y_m,est_yaw_deg,position_error_m,"
+        "heading_error_deg,stage_ms,refusal\n";
+    for (const auto& s : samples) {
+        csv += fmt::format(
+            "{},{},{},{},{:.4f},{:.4f},{:.3f},{},{},{},{},{:.4f},{:.4f},{:.3f},{:.4f},{:.3f},{:.2f}"
+            ","
+            "{}\n",
+            data.images[s.image].image.filename().string(), s.fold, s.cell, s.headingBin,
+            s.truth.xEastM, s.truth.yNorthM, radToDeg(s.truth.yawRad), s.fix ? 1 : 0,
+            s.estimatedCell, s.estimatedHeadingBin, s.continuous ? 1 : 0, s.estimate.xEastM,
+            s.estimate.yNorthM, radToDeg(s.estimate.yawRad), s.positionErrorM, s.headingErrorDeg,
+            s.stageMs, s.refusal);
+    }
+    const localize::GridSummary sum = localize::summarizeGrid(samples);
+    const double wallS =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::string condition = a.label.empty() ? "-" : a.label;
+    fmt::print(
+        "summary: grid {} ({}), {} queries, {} fixes, {} continuous; location accuracy {:.4f}, "
+        "orientation accuracy {:.4f}; position error median {:.3f} m, p90 {:.3f} m; heading "
+        "error median {:.2f} deg, p90 {:.2f} deg; stage median {:.1f} ms; wall {:.0f} s\n",
+        data.name, condition, sum.queries, sum.fixes, sum.continuous, sum.locationAccuracy,
+        sum.orientationAccuracy, sum.medianPositionErrorM, sum.p90PositionErrorM,
+        sum.medianHeadingErrorDeg, sum.p90HeadingErrorDeg, sum.medianStageMs, wallS);
+    if (!a.csv.empty()) {
+        if (const Status st = writeFileAtomically(a.csv, csv); !st) {
+            throw std::runtime_error(st.error().message);
+        }
+    }
+    if (!a.summaryCsv.empty()) {
+        std::string text;
+        if (std::filesystem::exists(a.summaryCsv)) {
+            std::ifstream in(a.summaryCsv);
+            std::stringstream ss;
+            ss << in.rdbuf();
+            text = ss.str();
+            if (text.rfind(kSummaryHeader, 0) != 0) {
+                throw std::runtime_error(
+                    fmt::format("{}: exists but is not a grid summary CSV", a.summaryCsv));
+            }
+        } else {
+            text = std::string(kSummaryHeader) + "\n";
+        }
+        text += fmt::format(
+            "{},{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},"
+            "{:.1f},{:.0f}\n",
+            data.name, condition, sum.queries, minPer, go.folds, fo.maxFeatures, sum.fixes,
+            sum.continuous, sum.locationAccuracy, sum.orientationAccuracy, sum.medianPositionErrorM,
+            sum.p90PositionErrorM, sum.medianHeadingErrorDeg, sum.p90HeadingErrorDeg,
+            sum.medianStageMs, wallS);
+        if (const Status st = writeFileAtomically(a.summaryCsv, text); !st) {
+            throw std::runtime_error(st.error().message);
+        }
+        if (!a.summaryPlot.empty()) {
+            drawSummaryPlot(a.summaryCsv, a.summaryPlot);
+        }
+    }
+    if (!a.plot.empty()) {
+        localize::PosedDataset pd;
+        pd.name = data.name;
+        pd.images = data.images;
+        std::vector<localize::EvalSample> es;
+        for (const auto& s : samples) {
+            localize::EvalSample e;
+            e.image = s.image;
+            e.truth = s.truth;
+            e.estimate = s.estimate;
+            e.fix = s.fix;
+            es.push_back(e);
+        }
+        drawPlot(pd, es,
+                 fmt::format("{} {}: loc {:.1f}%, ori {:.1f}%, pos err median {:.3f} m", data.name,
+                             condition, 100 * sum.locationAccuracy, 100 * sum.orientationAccuracy,
+                             sum.medianPositionErrorM),
+                 a.plot);
+    }
+}
+
 }  // namespace
 
 void registerGeoCommands(CLI::App& app) {
@@ -184,17 +401,53 @@ void registerGeoCommands(CLI::App& app) {
     auto a = std::make_shared<GeoEvalArgs>();
     CLI::App* geo = eval->add_subcommand(
         "geo",
-        "stage 2 (geometric) on posed public datasets: Strecha fountain-P11 leave-one-out, "
-        "KITTI sequence 1 even frames as references, odd frames localized");
-    geo->add_option("--dataset", a->dataset, "strecha or kitti")
-        ->required()
-        ->check(CLI::IsMember({"strecha", "kitti"}));
+        "stage 2 (geometric) on posed public datasets (Strecha fountain-P11 leave-one-out, "
+        "KITTI sequence 1 even frames as references, odd frames localized) or ten-fold on a "
+        "survey grid of `camploc sim survey` (--survey DIR --grid NAME)");
+    auto* dataset = geo->add_option("--dataset", a->dataset, "strecha or kitti")
+                        ->check(CLI::IsMember({"strecha", "kitti"}));
+    auto* grid = geo->add_option("--grid", a->grid,
+                                 "survey grid name (e.g. garage-1ft): ten-fold grid evaluation");
+    dataset->excludes(grid);
+    geo->add_option("--survey", a->survey,
+                    "survey folder (manifest.csv, camera.yaml) holding the grid")
+        ->check(CLI::ExistingDirectory);
+    geo->add_option("--folds", a->folds, "grid mode: number of folds")
+        ->capture_default_str()
+        ->check(CLI::Range(2, 100));
+    geo->add_option("--seed", a->seed, "grid mode: fold and noise seed")->capture_default_str();
+    geo->add_option("--noise-variance", a->noiseVariance,
+                    "grid mode: Gaussian noise variance on [0,1] intensities added to every "
+                    "image (the dissertation's 0.003)")
+        ->check(CLI::Range(0.0, 1.0));
+    geo->add_flag("--selection-rule", a->selectionRule,
+                  "grid mode: the dissertation's keypoint selection rule (20% / 80%)");
+    geo->add_option("--label", a->label, "grid mode: condition name for the summary row");
+    geo->add_option("--summary-csv", a->summaryCsv,
+                    "grid mode: append a summary row to this CSV (created with a header)");
+    geo->add_option("--summary-plot", a->summaryPlot,
+                    "grid mode: redraw a bar plot of every row of --summary-csv");
+    geo->add_option("--smooth-sigma-px", a->smoothSigmaPx,
+                    "Gaussian smoothing before SIFT detection (noise remedy), pixels")
+        ->check(CLI::Range(0.0, 10.0));
+    geo->add_option("--feature-downscale", a->featureDownscale,
+                    "SIFT on the image resized by this (keypoints mapped back)")
+        ->check(CLI::Range(0.1, 1.0));
     geo->add_option("--datasets", a->datasetsDir,
                     "datasets folder (default $CAMPLOC_DATASETS, else ../shared/datasets)");
     geo->add_option("--downscale", a->downscale, "Strecha image resize factor (0.25: 768x512)")
         ->check(CLI::Range(0.05, 1.0));
-    geo->add_option("--max-features", a->maxFeatures, "SIFT features per image (0: unlimited)")
+    geo->add_option("--max-features", a->maxFeatures,
+                    "SIFT features per image (0: unlimited; default 1500 for datasets, 500 for "
+                    "grids)")
         ->check(CLI::Range(0, 100000));
+    geo->add_option("--index-neighbours", a->indexNeighbours,
+                    "indexed search: k of the one kNN query per keypoint")
+        ->capture_default_str()
+        ->check(CLI::Range(2, 4096));
+    geo->add_option("--index-checks", a->indexChecks, "indexed search: FLANN leaves visited")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 100000));
     geo->add_option("--search", a->search, "indexed (FLANN) or linear")
         ->check(CLI::IsMember({"indexed", "linear"}));
     geo->add_option("--csv", a->csv, "write per-image results as CSV");
@@ -205,7 +458,20 @@ void registerGeoCommands(CLI::App& app) {
                     "weight of the near-the-references prior in the position solve")
         ->check(CLI::Range(0.0, 10.0));
     geo->add_flag("--no-continuous", a->noContinuous, "bin (nearest reference) answer only");
-    geo->callback([a] { runGeoEval(*a); });
+    geo->callback([a, geo] {
+        if (a->grid.empty() && a->dataset.empty()) {
+            throw CLI::ValidationError("eval geo: give --dataset or --grid (with --survey)");
+        }
+        if (!a->grid.empty()) {
+            if (a->survey.empty()) {
+                throw CLI::ValidationError("eval geo: --grid needs --survey DIR");
+            }
+            a->maxFeaturesGiven = geo->count("--max-features") > 0;
+            runGridEval(*a);
+        } else {
+            runGeoEval(*a);
+        }
+    });
 }
 
 }  // namespace camploc::tools

@@ -8,6 +8,7 @@
 // std::runtime_error naming the file on bad input.
 #pragma once
 
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <optional>
@@ -91,5 +92,84 @@ std::vector<std::pair<std::vector<int>, std::vector<int>>> leaveOneOutFolds(int 
 std::vector<std::pair<std::vector<int>, std::vector<int>>> alternateFolds(int n);
 
 EvalSummary summarize(const std::vector<EvalSample>& samples);
+
+// ---------------------------------------------------------------------------
+// Grid evaluation (dissertation section 5.2, Table B.1)
+
+/// The images of one geometric survey grid of a survey folder (manifest.csv
+/// and camera.yaml as written by `camploc sim survey`), with their cell and
+/// heading-bin labels.
+struct GridDataset {
+    std::string name;
+    std::vector<PosedImage> images;  ///< pose = the rendered (jittered) pose
+    std::vector<int> cells;          ///< per image: row-major cell index
+    std::vector<int> headingBins;    ///< per image: heading bin
+    CameraIntrinsics intrinsics;
+    HeadingBins bins;  ///< bin k's yaw, from the labelled poses
+};
+
+/// Reads grid `grid` from `surveyFolder`/manifest.csv and the intrinsics from
+/// `surveyFolder`/camera.yaml. Throws std::runtime_error naming the file (and
+/// the grid names present when `grid` is not).
+GridDataset loadSurveyGrid(const std::filesystem::path& surveyFolder, const std::string& grid);
+
+/// k folds stratified like the dissertation's ten-fold procedure: the images
+/// of each (cell, heading bin) are shuffled (seeded) and dealt round robin, so
+/// every fold holds images of every cell (and of every heading when there
+/// are at least k images per cell and heading). Fold i's queries are its
+/// images, its references all other images.
+std::vector<std::pair<std::vector<int>, std::vector<int>>> stratifiedFolds(
+    const std::vector<int>& cells, const std::vector<int>& headingBins, int k, std::uint64_t seed);
+
+/// Adds zero-mean Gaussian noise of `variance` on [0, 1] intensities (the
+/// dissertation's 0.003 is a standard deviation of 14 grey levels) to an
+/// 8-bit image, clipped; deterministic for a seed.
+cv::Mat addGaussianNoise(const cv::Mat& image, double variance, std::uint64_t seed);
+
+struct GridEvalOptions {
+    int folds = 10;
+    std::uint64_t seed = 1;
+    double noiseVariance = 0.0;  ///< added to every image (references and queries)
+    ModelOptions model;          ///< e.g. the selection rule
+};
+
+struct GridSample {
+    int image = 0;
+    int fold = 0;
+    int cell = 0;        ///< truth
+    int headingBin = 0;  ///< truth
+    SitePose truth;
+    bool fix = false;
+    int estimatedCell = -1;
+    int estimatedHeadingBin = -1;  ///< -1: no heading answer
+    bool continuous = false;
+    SitePose estimate;  ///< continuous pose if any, else the bin answer
+    double positionErrorM = 0;
+    double headingErrorDeg = 0;
+    double stageMs = 0;  ///< localizeGeometric wall time (single thread)
+    std::string refusal;
+};
+
+struct GridSummary {
+    int queries = 0;
+    int fixes = 0;
+    int continuous = 0;
+    double locationAccuracy = 0;      ///< cell right, over all queries (a refusal is wrong)
+    double orientationAccuracy = 0;   ///< heading bin right, over all queries
+    double medianPositionErrorM = 0;  ///< over fixes (continuous pose, else bin answer)
+    double p90PositionErrorM = 0;
+    double medianHeadingErrorDeg = 0;
+    double p90HeadingErrorDeg = 0;
+    double medianStageMs = 0;
+};
+
+/// Extracts features of every image once (after the noise, if any), then per
+/// fold builds a grid model from the other folds and localizes the fold's
+/// images.
+std::vector<GridSample> evaluateGrid(const GridDataset& data, const GridEvalOptions& grid,
+                                     const FeatureOptions& features, const LocalizeOptions& options,
+                                     const EvalProgress& progress = {});
+
+GridSummary summarizeGrid(const std::vector<GridSample>& samples);
 
 }  // namespace camploc::localize
