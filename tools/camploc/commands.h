@@ -31,5 +31,6 @@ void registerSimCommands(CLI::App& app);
 void registerCanCommands(CLI::App& app);
 void registerCameraCommands(CLI::App& app);  // record, cameras
 void registerGeoCommands(CLI::App& app);
+void registerReplayCommands(CLI::App& app);  // replay report
 
 }  // namespace camploc::tools

@@ -1,0 +1,169 @@
+// The replay report's matching and statistics on synthetic inputs with known
+// answers.
+#include <cmath>
+#include <numbers>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <camploc/replay/report.h>
+
+namespace camploc::replay {
+namespace {
+
+using ::testing::HasSubstr;
+
+constexpr MonotonicNs kFrameNs = 200 * kNsPerMillisecond;  // 5 Hz
+constexpr MonotonicNs kStartNs = 1'000'000'000;
+
+/// A drive along +x at 0.3 m per frame in place 1 for 10 frames, then a
+/// teleport to (100, 50) in place 2 for 10 frames.
+std::vector<TruthFrame> drive() {
+    std::vector<TruthFrame> t;
+    for (int i = 0; i < 20; ++i) {
+        TruthFrame f;
+        f.sequence = static_cast<std::uint64_t>(i);
+        f.captureNs = kStartNs + i * kFrameNs;
+        if (i < 10) {
+            f.pose.xEastM = 0.3 * i;
+            f.placeId = 1;
+        } else {
+            f.pose.xEastM = 100.0 + 0.3 * (i - 10);
+            f.pose.yNorthM = 50.0;
+            f.placeId = 2;
+        }
+        f.pose.yawRad = 0.0;
+        t.push_back(f);
+    }
+    return t;
+}
+
+/// The estimate of frame i: sent `ageMs` after its capture.
+Estimate estimateOf(const TruthFrame& f, double ageMs, int placeId, double dxM, double dyawDeg) {
+    Estimate e;
+    e.sendNs = f.captureNs + static_cast<MonotonicNs>(ageMs * 1e6);
+    e.ageS = ageMs / 1000.0;
+    e.placeId = placeId;
+    e.mode = 2;
+    e.xEastM = f.pose.xEastM + dxM;
+    e.yNorthM = f.pose.yNorthM;
+    e.yawRad = f.pose.yawRad + dyawDeg * std::numbers::pi / 180.0;
+    return e;
+}
+
+TEST(ReplayStats, PercentileInterpolatesLikeNumpy) {
+    EXPECT_DOUBLE_EQ(percentile({1, 2, 3, 4}, 50), 2.5);
+    EXPECT_DOUBLE_EQ(percentile({4, 1, 3, 2}, 90), 3.7);
+    EXPECT_DOUBLE_EQ(percentile({7}, 90), 7.0);
+    EXPECT_DOUBLE_EQ(percentile({}, 50), 0.0);
+    EXPECT_DOUBLE_EQ(percentile({0, 10}, 0), 0.0);
+    EXPECT_DOUBLE_EQ(percentile({0, 10}, 100), 10.0);
+}
+
+TEST(ReplayStats, FindsTheTeleport) {
+    EXPECT_EQ(findKidnappings(drive(), 5.0), (std::vector<std::size_t>{10}));
+    EXPECT_TRUE(findKidnappings(drive(), 500.0).empty());
+}
+
+TEST(ReplayMatch, MatchesByCaptureTimeNotSendTime) {
+    const std::vector<TruthFrame> t = drive();
+    std::vector<Estimate> e;
+    // Frame 3's estimate sent late (350 ms: after frame 4 was captured) must
+    // still go to frame 3; frame 4 gets its own.
+    e.push_back(estimateOf(t[3], 350, 1, 0, 0));
+    e.push_back(estimateOf(t[4], 20, 1, 0, 0));
+    // A status tick without a new frame: same capture as frame 4, sent later.
+    Estimate stale = estimateOf(t[4], 120, 7, 0, 0);
+    e.push_back(stale);
+    // An estimate whose capture is between frames, beyond the tolerance.
+    Estimate off = estimateOf(t[6], 30, 1, 0, 0);
+    off.ageS = 0.030 - 0.090;  // capture 90 ms after frame 6: 110 ms before frame 7
+    e.push_back(off);
+    // Without an age it cannot be matched.
+    Estimate noAge = estimateOf(t[8], 30, 1, 0, 0);
+    noAge.ageS.reset();
+    e.push_back(noAge);
+
+    std::size_t unmatched = 0;
+    const auto m = matchEstimates(t, e, 50 * kNsPerMillisecond, &unmatched);
+    ASSERT_EQ(m.size(), t.size());
+    ASSERT_TRUE(m[3].has_value());
+    EXPECT_EQ(m[3]->sendNs, t[3].captureNs + 350 * kNsPerMillisecond);
+    ASSERT_TRUE(m[4].has_value());
+    EXPECT_EQ(m[4]->placeId, 1) << "expected the first estimate sent for frame 4";
+    EXPECT_FALSE(m[6].has_value()) << "90 ms off with a 50 ms tolerance: expected no match";
+    EXPECT_FALSE(m[7].has_value());
+    EXPECT_FALSE(m[8].has_value()) << "no EstimateAge: expected no match";
+    EXPECT_EQ(unmatched, 2u) << "the off-time and the age-less estimates";
+}
+
+TEST(ReplayReport, KnownAnswers) {
+    const std::vector<TruthFrame> t = drive();
+    std::vector<Estimate> e;
+    for (int i = 0; i < 20; ++i) {
+        if (i == 15) {
+            continue;  // a frame without an estimate: counts as wrong place
+        }
+        // Position error i/10 m (0.0 .. 1.9), heading error i degrees; the
+        // first 3 frames after the teleport still name place 1.
+        const int place = (i >= 10 && i < 13) ? 1 : t[i].placeId;
+        e.push_back(estimateOf(t[i], 10.0 + i, place, i / 10.0, static_cast<double>(i)));
+    }
+    std::vector<HeartbeatSample> hb{{kStartNs, 4.8, 0},
+                                    {kStartNs + kNsPerSecond, 5.0, 2},
+                                    {kStartNs + 2 * kNsPerSecond, 5.2, 1}};
+    const ReplayReport r = computeReport(t, e, hb, ReportOptions{});
+    EXPECT_EQ(r.frames, 20u);
+    EXPECT_EQ(r.matched, 19u);
+    EXPECT_EQ(r.inPlace, 20u);
+    EXPECT_EQ(r.placeCorrect, 16u) << "20 frames - 3 wrong after the teleport - 1 missing";
+    EXPECT_DOUBLE_EQ(r.placeCorrectFraction(), 0.8);
+    std::vector<double> errs;
+    std::vector<double> heads;
+    for (int i = 0; i < 20; ++i) {
+        if (i != 15) {
+            errs.push_back(i / 10.0);
+            heads.push_back(i);
+        }
+    }
+    EXPECT_NEAR(r.positionErrorM.median, percentile(errs, 50), 1e-9);
+    EXPECT_NEAR(r.positionErrorM.median, 0.9, 1e-9);
+    EXPECT_NEAR(r.positionErrorM.p90, 1.72, 1e-9);  // 19 values: position 16.2 -> 1.7 + 0.2*0.1
+    EXPECT_NEAR(r.headingErrorDeg.median, 9.0, 1e-6);
+    EXPECT_NEAR(r.headingErrorDeg.p90, 17.2, 1e-6);
+    ASSERT_EQ(r.kidnappings.size(), 1u);
+    EXPECT_EQ(r.kidnappings[0].frame, 10u);
+    EXPECT_EQ(r.kidnappings[0].toPlaceId, 2);
+    EXPECT_EQ(r.kidnappings[0].framesToRelocalize, std::optional<int>(4))
+        << "frames 10, 11, 12 wrong, 13 right: expected 4";
+    ASSERT_TRUE(r.frameRateHz.has_value());
+    EXPECT_DOUBLE_EQ(*r.frameRateHz, 5.0);
+    EXPECT_EQ(r.deadlineMissesMax, std::optional<int>(2));
+    EXPECT_NEAR(r.latencyMs.median, 19.0, 1e-6) << "ages 10..29 ms without 25";
+    EXPECT_EQ(r.unmatchedEstimates, 0u);
+
+    const std::string text = formatReportText(r);
+    EXPECT_THAT(text, HasSubstr("correct place              80.0 %"));
+    EXPECT_THAT(text, HasSubstr("frame 10 to place 2: 4 frames"));
+    EXPECT_THAT(formatReportMarkdown(r), HasSubstr("| correct place | 80.0 % (16 of 20) |"));
+    const std::string csv = formatReportCsv(r);
+    EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21) << "header + one row per frame";
+    EXPECT_THAT(csv, HasSubstr("\n15,4000000000,101.500,50.000,0.00,2,,,,,,,,,\n"))
+        << "the frame without an estimate has empty estimate fields";
+}
+
+TEST(ReplayReport, NeverRelocalizedIsReported) {
+    const std::vector<TruthFrame> t = drive();
+    std::vector<Estimate> e;
+    for (int i = 0; i < 20; ++i) {
+        e.push_back(estimateOf(t[i], 10.0, 1, 0, 0));  // always place 1
+    }
+    const ReplayReport r = computeReport(t, e, {}, ReportOptions{});
+    ASSERT_EQ(r.kidnappings.size(), 1u);
+    EXPECT_FALSE(r.kidnappings[0].framesToRelocalize.has_value());
+    EXPECT_THAT(formatReportText(r), HasSubstr("not relocalized"));
+    EXPECT_THAT(formatReportText(r), HasSubstr("throughput                 not in the log"));
+}
+
+}  // namespace
+}  // namespace camploc::replay

@@ -1,0 +1,359 @@
+// camploc replay report: what camplocd published for a recorded drive,
+// against the drive's ground truth (tools/replay/report.h does the
+// computation; this file decodes the inputs and draws the map, which is
+// presentation only).
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <camploc/core/files.h>
+#include <camploc/daemon/can_protocol.h>
+#include <camploc/hal/candump.h>
+#include <camploc/hal/recording.h>
+#include <camploc/localize/map_file.h>
+#include <camploc/localize/site.h>
+#include <camploc/replay/report.h>
+
+#include "commands.h"
+
+namespace camploc::tools {
+
+namespace {
+
+namespace can = daemon::can;
+
+struct ReplayReportArgs {
+    std::string canLog;
+    std::string recording;
+    std::string map;
+    std::string site;
+    std::string markdown;
+    std::string csv;
+    std::string png;
+    double toleranceMs = 0;
+    double kidnapJumpM = 5.0;
+};
+
+struct DecodedLog {
+    std::vector<replay::Estimate> estimates;
+    std::vector<replay::HeartbeatSample> heartbeats;
+    std::size_t lines = 0;
+    std::size_t badLines = 0;
+    std::size_t badCrc = 0;
+};
+
+/// Reads a candump log: LocalizationStatus, SitePosition and SiteHeading of
+/// one timestamp form one estimate; heartbeats are kept for the rate.
+DecodedLog decodeLog(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    if (!in) {
+        throw std::runtime_error(fmt::format("{}: cannot open the CAN log", path.string()));
+    }
+    DecodedLog out;
+    struct Partial {
+        replay::Estimate e;
+        bool status = false;
+    };
+    std::map<MonotonicNs, Partial> byTime;
+    std::string line;
+    while (std::getline(in, line)) {
+        ++out.lines;
+        if (line.empty()) {
+            continue;
+        }
+        Result<hal::CandumpRecord> rec = hal::parseCandumpLine(line);
+        if (!rec) {
+            if (out.badLines++ == 0) {
+                fmt::print(stderr, "{}:{}: {} (skipped)\n", path.string(), out.lines,
+                           rec.error().message);
+            }
+            continue;
+        }
+        const hal::CanFrame& f = rec->frame;
+        if (f.error || !f.extended) {
+            continue;
+        }
+        const std::uint32_t pgn = can::parseJ1939Id(f.id).pgn;
+        const MonotonicNs t = rec->timestampNs;
+        if (pgn == can::kPgnLocalizationStatus) {
+            Result<can::LocalizationStatus> m = can::decodeLocalizationStatus(f);
+            if (!m) {
+                ++out.badCrc;
+                continue;
+            }
+            Partial& p = byTime[t];
+            p.status = true;
+            p.e.sendNs = t;
+            p.e.ageS = m->estimateAgeS;
+            if (m->mode) {
+                p.e.mode = static_cast<int>(*m->mode);
+            }
+            p.e.placeId = m->placeId;
+            p.e.confidence = m->confidence;
+        } else if (pgn == can::kPgnSitePosition) {
+            Result<can::SitePosition> m = can::decodeSitePosition(f);
+            if (!m) {
+                ++out.badCrc;
+                continue;
+            }
+            Partial& p = byTime[t];
+            p.e.xEastM = m->xEastM;
+            p.e.yNorthM = m->yNorthM;
+        } else if (pgn == can::kPgnSiteHeading) {
+            Result<can::SiteHeading> m = can::decodeSiteHeading(f);
+            if (!m) {
+                ++out.badCrc;
+                continue;
+            }
+            byTime[t].e.yawRad = m->yawRad;
+        } else if (pgn == can::kPgnHeartbeat) {
+            Result<can::Heartbeat> m = can::decodeHeartbeat(f);
+            if (!m) {
+                ++out.badCrc;
+                continue;
+            }
+            out.heartbeats.push_back({t, m->frameRateHz, m->deadlineMisses});
+        }
+    }
+    for (auto& [t, p] : byTime) {
+        if (p.status) {
+            out.estimates.push_back(p.e);
+        }
+    }
+    return out;
+}
+
+std::vector<replay::TruthFrame> readTruth(const std::filesystem::path& folder) {
+    Result<hal::RecordingReader> rec = hal::RecordingReader::open(folder);
+    if (!rec) {
+        throw std::runtime_error(rec.error().message);
+    }
+    for (const std::string& w : rec->warnings()) {
+        fmt::print(stderr, "warning: {}\n", w);
+    }
+    std::vector<replay::TruthFrame> out;
+    for (const hal::RecordingEntry& e : rec->entries()) {
+        if (!e.truth) {
+            continue;
+        }
+        out.push_back({e.sequence, e.captureNs, e.truth->pose, e.truth->placeId});
+    }
+    if (out.empty()) {
+        throw std::runtime_error(
+            fmt::format("{}: the recording has no ground truth to compare with", folder.string()));
+    }
+    return out;
+}
+
+localize::SiteDescription readSite(const ReplayReportArgs& a) {
+    if (!a.site.empty()) {
+        return localize::loadSiteDescription(a.site);
+    }
+    Result<localize::MapFileReader> reader = localize::MapFileReader::open(a.map);
+    if (!reader) {
+        throw std::runtime_error(reader.error().message);
+    }
+    Result<std::string_view> text = reader->section("site");
+    if (!text) {
+        throw std::runtime_error(text.error().message);
+    }
+    return localize::parseSiteDescription(std::string(*text), a.map + ": section 'site'");
+}
+
+/// The camp map: places (restricted ones shaded), edges between centroids,
+/// the true trajectory (green, broken at kidnappings) and the estimates (red).
+void drawMap(const localize::SiteDescription& site, const replay::ReplayReport& r,
+             const std::string& title, const std::string& path) {
+    auto centre = [](const localize::Place& p) -> std::optional<Eigen::Vector2d> {
+        if (p.centroidM) {
+            return *p.centroidM;
+        }
+        if (p.extentM.empty()) {
+            return std::nullopt;
+        }
+        Eigen::Vector2d c = Eigen::Vector2d::Zero();
+        for (const Eigen::Vector2d& v : p.extentM) {
+            c += v;
+        }
+        return c / static_cast<double>(p.extentM.size());
+    };
+    double minX = 1e300, maxX = -1e300, minY = 1e300, maxY = -1e300;
+    auto grow = [&](double x, double y) {
+        minX = std::min(minX, x);
+        maxX = std::max(maxX, x);
+        minY = std::min(minY, y);
+        maxY = std::max(maxY, y);
+    };
+    for (const localize::Place& p : site.places()) {
+        for (const Eigen::Vector2d& v : p.extentM) {
+            grow(v.x(), v.y());
+        }
+        if (auto c = centre(p)) {
+            grow(c->x(), c->y());
+        }
+    }
+    for (const replay::MatchedFrame& m : r.perFrame) {
+        grow(m.truth.pose.xEastM, m.truth.pose.yNorthM);
+    }
+    const int sizePx = 1000, marginPx = 50, headerPx = 60;
+    const double span = std::max({maxX - minX, maxY - minY, 1.0});
+    const double scale = (sizePx - 2 * marginPx) / span;
+    auto px = [&](double x, double y) {
+        return cv::Point(
+            static_cast<int>(std::lround(marginPx + (x - minX) * scale)),
+            static_cast<int>(std::lround(headerPx + sizePx - marginPx - (y - minY) * scale)));
+    };
+    cv::Mat img(sizePx + headerPx, sizePx, CV_8UC3, cv::Scalar(255, 255, 255));
+    for (const localize::Place& p : site.places()) {
+        if (p.extentM.size() < 3) {
+            continue;
+        }
+        std::vector<cv::Point> poly;
+        for (const Eigen::Vector2d& v : p.extentM) {
+            poly.push_back(px(v.x(), v.y()));
+        }
+        if (p.hasTag("restricted")) {
+            cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(200, 200, 245),
+                         cv::LINE_AA);
+        }
+        cv::polylines(img, poly, true, cv::Scalar(180, 180, 180), 1, cv::LINE_AA);
+    }
+    for (const auto& [a, b] : site.edges()) {
+        const auto ca = centre(site.places()[*site.indexOfId(a)]);
+        const auto cb = centre(site.places()[*site.indexOfId(b)]);
+        if (ca && cb) {
+            cv::line(img, px(ca->x(), ca->y()), px(cb->x(), cb->y()), cv::Scalar(215, 190, 150), 1,
+                     cv::LINE_AA);
+        }
+    }
+    for (const localize::Place& p : site.places()) {
+        if (auto c = centre(p)) {
+            cv::circle(img, px(c->x(), c->y()), 3, cv::Scalar(160, 120, 60), cv::FILLED);
+            cv::putText(img, fmt::format("{} {}", p.id, p.name),
+                        px(c->x(), c->y()) + cv::Point(5, -5), cv::FONT_HERSHEY_SIMPLEX, 0.33,
+                        cv::Scalar(110, 110, 110), 1, cv::LINE_AA);
+        }
+    }
+    // True trajectory, broken at kidnappings.
+    std::vector<bool> jump(r.perFrame.size(), false);
+    for (const replay::Kidnapping& k : r.kidnappings) {
+        jump[k.frame] = true;
+        const auto& t = r.perFrame[k.frame].truth.pose;
+        cv::drawMarker(img, px(t.xEastM, t.yNorthM), cv::Scalar(0, 120, 255), cv::MARKER_STAR, 18,
+                       2);
+    }
+    for (std::size_t i = 1; i < r.perFrame.size(); ++i) {
+        if (jump[i]) {
+            continue;
+        }
+        const auto& a = r.perFrame[i - 1].truth.pose;
+        const auto& b = r.perFrame[i].truth.pose;
+        cv::line(img, px(a.xEastM, a.yNorthM), px(b.xEastM, b.yNorthM), cv::Scalar(0, 150, 0), 2,
+                 cv::LINE_AA);
+    }
+    for (const replay::MatchedFrame& m : r.perFrame) {
+        if (m.estimate && m.estimate->hasPosition()) {
+            const cv::Scalar colour =
+                m.placeCorrect ? cv::Scalar(0, 0, 220) : cv::Scalar(200, 0, 200);
+            cv::circle(img, px(*m.estimate->xEastM, *m.estimate->yNorthM), 2, colour, cv::FILLED,
+                       cv::LINE_AA);
+        }
+    }
+    cv::putText(img, title, cv::Point(10, 22), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0),
+                1, cv::LINE_AA);
+    cv::putText(img,
+                "green: true trajectory, red: estimated positions (magenta: wrong place), "
+                "orange star: kidnapping, shaded: restricted",
+                cv::Point(10, 45), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(60, 60, 60), 1,
+                cv::LINE_AA);
+    cv::putText(img, fmt::format("scale: 10 m = {:.0f} px", 10 * scale),
+                cv::Point(10, sizePx + headerPx - 12), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+                cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+    if (!cv::imwrite(path, img)) {
+        throw std::runtime_error(fmt::format("{}: cannot write the map plot", path));
+    }
+}
+
+void writeText(const std::string& path, const std::string& text) {
+    if (Status s = writeFileAtomically(path, text); !s) {
+        throw std::runtime_error(s.error().message);
+    }
+}
+
+void runReport(const ReplayReportArgs& a) {
+    if (a.map.empty() == a.site.empty()) {
+        throw std::runtime_error("replay report: give exactly one of --map and --site");
+    }
+    const localize::SiteDescription site = readSite(a);
+    const DecodedLog log = decodeLog(a.canLog);
+    const std::vector<replay::TruthFrame> truth = readTruth(a.recording);
+    if (log.estimates.empty()) {
+        throw std::runtime_error(
+            fmt::format("{}: no LocalizationStatus frames in {} lines; is this camplocd's CAN log?",
+                        a.canLog, log.lines));
+    }
+    replay::ReportOptions o;
+    o.toleranceNs = static_cast<MonotonicNs>(a.toleranceMs * 1e6);
+    o.kidnapJumpM = a.kidnapJumpM;
+    const replay::ReplayReport r = replay::computeReport(truth, log.estimates, log.heartbeats, o);
+    fmt::print("replay report: {} against {} (site {})\n", a.canLog, a.recording, site.name());
+    if (log.badLines || log.badCrc) {
+        fmt::print("CAN log: {} malformed lines, {} frames failing their CRC (skipped)\n",
+                   log.badLines, log.badCrc);
+    }
+    fmt::print("{}", replay::formatReportText(r));
+    if (!a.markdown.empty()) {
+        writeText(a.markdown, replay::formatReportMarkdown(r));
+    }
+    if (!a.csv.empty()) {
+        writeText(a.csv, replay::formatReportCsv(r));
+    }
+    if (!a.png.empty()) {
+        drawMap(site, r,
+                fmt::format("{}: {:.1f} % correct place, position error median {:.2f} m",
+                            site.name(), 100.0 * r.placeCorrectFraction(), r.positionErrorM.median),
+                a.png);
+    }
+}
+
+}  // namespace
+
+void registerReplayCommands(CLI::App& app) {
+    CLI::App* replayCmd = sharedSubcommand(app, "replay", "results of a replayed drive");
+    auto a = std::make_shared<ReplayReportArgs>();
+    CLI::App* report = replayCmd->add_subcommand(
+        "report",
+        "compare camplocd's CAN output for a recorded drive with its ground truth: correct "
+        "place, position and heading errors, relocalization after kidnappings, throughput, "
+        "latency; text, Markdown, CSV and a PNG of the camp map");
+    report->add_option("--can", a->canLog, "candump log written by camplocd")
+        ->required()
+        ->check(CLI::ExistingFile);
+    report->add_option("--recording", a->recording, "the drive's recording folder (ground truth)")
+        ->required()
+        ->check(CLI::ExistingDirectory);
+    report->add_option("--map", a->map, "map file (its site section is used)");
+    report->add_option("--site", a->site, "site description (YAML), instead of --map");
+    report->add_option("--markdown", a->markdown, "write the summary as a Markdown table");
+    report->add_option("--csv", a->csv, "write one CSV row per recorded frame");
+    report->add_option("--png", a->png, "write the camp map with true and estimated trajectories");
+    report
+        ->add_option("--tolerance-ms", a->toleranceMs,
+                     "largest capture-time difference for a match (0: half the frame interval)")
+        ->check(CLI::NonNegativeNumber);
+    report
+        ->add_option("--kidnap-jump-m", a->kidnapJumpM,
+                     "a ground-truth jump longer than this between frames is a kidnapping")
+        ->check(CLI::PositiveNumber);
+    report->callback([a] { runReport(*a); });
+}
+
+}  // namespace camploc::tools

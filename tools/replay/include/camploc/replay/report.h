@@ -1,0 +1,143 @@
+// The replay report: what camplocd published on CAN for a recorded drive,
+// compared with the drive's ground truth.
+//
+// Pure computation on plain records; `camploc replay report` decodes the
+// candump log and reads the recording into them.
+//
+// Matching: the daemon stamps each candump line with its (in lock-step
+// replay: simulated) clock, and LocalizationStatus carries EstimateAge, the
+// send time minus the capture time of the frame the estimate came from. So
+// an estimate's capture time is its send time minus its age, and it belongs
+// to the recorded frame with the nearest capture time, if that is within the
+// tolerance. SitePosition and SiteHeading sent with the same timestamp as a
+// LocalizationStatus belong to the same estimate.
+//
+// Kidnappings: the simulator teleports the rover; the ground truth then jumps
+// farther between two consecutive frames than the rover can drive, which is
+// how they are found here (a jump of more than kidnapJumpM).
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <camploc/core/pose.h>
+#include <camploc/core/time.h>
+
+namespace camploc::replay {
+
+/// One estimate as decoded from CAN.
+struct Estimate {
+    MonotonicNs sendNs = 0;
+    std::optional<double> ageS;  ///< EstimateAge; capture = send - age
+    std::optional<int> mode;     ///< LocalizationMode, raw
+    std::optional<int> placeId;
+    std::optional<double> confidence;
+    std::optional<double> xEastM;  ///< SitePosition (both or neither)
+    std::optional<double> yNorthM;
+    std::optional<double> yawRad;  ///< SiteHeading
+
+    bool hasPosition() const { return xEastM && yNorthM; }
+    std::optional<MonotonicNs> captureNs() const;
+};
+
+/// One recorded frame's ground truth.
+struct TruthFrame {
+    std::uint64_t sequence = 0;
+    MonotonicNs captureNs = 0;
+    SitePose pose;
+    int placeId = -1;  ///< -1 outside every place
+};
+
+struct HeartbeatSample {
+    MonotonicNs sendNs = 0;
+    std::optional<double> frameRateHz;
+    std::optional<int> deadlineMisses;
+};
+
+struct ReportOptions {
+    /// An estimate matches a frame when its capture time is within this of
+    /// the frame's; default: set from the recording (half the smallest frame
+    /// interval) when 0.
+    MonotonicNs toleranceNs = 0;
+    double kidnapJumpM = 5.0;
+};
+
+/// A recorded frame with the estimate matched to it (the first one sent for
+/// that capture), if any.
+struct MatchedFrame {
+    TruthFrame truth;
+    std::optional<Estimate> estimate;
+    bool placeCorrect = false;
+    std::optional<double> positionErrorM;
+    std::optional<double> headingErrorDeg;  ///< absolute, [0, 180]
+};
+
+struct Kidnapping {
+    std::size_t frame = 0;  ///< index of the first frame after the teleport
+    int toPlaceId = -1;
+    /// Frames from the teleport (inclusive) to the first with the correct
+    /// place (inclusive): 1 = right on the first frame. Empty: not before the
+    /// next kidnapping or the end of the drive.
+    std::optional<int> framesToRelocalize;
+};
+
+struct Distribution {
+    std::size_t count = 0;
+    double median = 0;
+    double p90 = 0;
+    double p99 = 0;
+    double max = 0;
+};
+
+struct ReplayReport {
+    std::size_t frames = 0;        ///< recorded frames with ground truth
+    std::size_t matched = 0;       ///< with an estimate
+    std::size_t inPlace = 0;       ///< frames whose truth is inside a place
+    std::size_t placeCorrect = 0;  ///< of inPlace
+    std::size_t withPosition = 0;  ///< matched frames with a metric pose
+    std::size_t estimates = 0;     ///< LocalizationStatus messages
+    std::size_t unmatchedEstimates = 0;
+    Distribution positionErrorM;
+    Distribution headingErrorDeg;
+    Distribution latencyMs;             ///< EstimateAge of the matched estimates
+    std::optional<double> frameRateHz;  ///< median heartbeat frame rate
+    std::optional<int> deadlineMissesMax;
+    std::vector<Kidnapping> kidnappings;
+    std::vector<MatchedFrame> perFrame;
+
+    double placeCorrectFraction() const {
+        return inPlace ? static_cast<double>(placeCorrect) / static_cast<double>(inPlace) : 0.0;
+    }
+};
+
+/// Linear-interpolation percentile (as numpy's default) of unsorted values,
+/// q in [0, 100]; 0 for an empty input.
+double percentile(std::vector<double> values, double q);
+Distribution distribution(const std::vector<double>& values);
+
+/// Frame indices where the ground truth jumps by more than jumpM from the
+/// previous frame.
+std::vector<std::size_t> findKidnappings(const std::vector<TruthFrame>& truth, double jumpM);
+
+/// For each truth frame, the first-sent estimate whose capture time is the
+/// nearest to the frame's among the estimates within toleranceNs. Returns one
+/// entry per truth frame; `unmatched` counts estimates that matched no frame.
+std::vector<std::optional<Estimate>> matchEstimates(const std::vector<TruthFrame>& truth,
+                                                    const std::vector<Estimate>& estimates,
+                                                    MonotonicNs toleranceNs,
+                                                    std::size_t* unmatched = nullptr);
+
+ReplayReport computeReport(const std::vector<TruthFrame>& truth,
+                           const std::vector<Estimate>& estimates,
+                           const std::vector<HeartbeatSample>& heartbeats,
+                           const ReportOptions& options);
+
+/// The summary as text lines (what the command prints), Markdown table and
+/// per-frame CSV.
+std::string formatReportText(const ReplayReport& report);
+std::string formatReportMarkdown(const ReplayReport& report);
+std::string formatReportCsv(const ReplayReport& report);
+
+}  // namespace camploc::replay

@@ -1,0 +1,294 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include <camploc/replay/report.h>
+
+namespace camploc::replay {
+
+std::optional<MonotonicNs> Estimate::captureNs() const {
+    if (!ageS) {
+        return std::nullopt;
+    }
+    return sendNs - static_cast<MonotonicNs>(std::llround(*ageS * 1e9));
+}
+
+double percentile(std::vector<double> values, double q) {
+    if (values.empty()) {
+        return 0.0;
+    }
+    std::sort(values.begin(), values.end());
+    const double pos = std::clamp(q, 0.0, 100.0) / 100.0 * static_cast<double>(values.size() - 1);
+    const auto lo = static_cast<std::size_t>(std::floor(pos));
+    const std::size_t hi = std::min(lo + 1, values.size() - 1);
+    const double f = pos - static_cast<double>(lo);
+    return values[lo] + f * (values[hi] - values[lo]);
+}
+
+Distribution distribution(const std::vector<double>& values) {
+    Distribution d;
+    d.count = values.size();
+    if (values.empty()) {
+        return d;
+    }
+    d.median = percentile(values, 50);
+    d.p90 = percentile(values, 90);
+    d.p99 = percentile(values, 99);
+    d.max = *std::max_element(values.begin(), values.end());
+    return d;
+}
+
+std::vector<std::size_t> findKidnappings(const std::vector<TruthFrame>& truth, double jumpM) {
+    std::vector<std::size_t> out;
+    for (std::size_t i = 1; i < truth.size(); ++i) {
+        const double d = std::hypot(truth[i].pose.xEastM - truth[i - 1].pose.xEastM,
+                                    truth[i].pose.yNorthM - truth[i - 1].pose.yNorthM);
+        if (d > jumpM) {
+            out.push_back(i);
+        }
+    }
+    return out;
+}
+
+std::vector<std::optional<Estimate>> matchEstimates(const std::vector<TruthFrame>& truth,
+                                                    const std::vector<Estimate>& estimates,
+                                                    MonotonicNs toleranceNs,
+                                                    std::size_t* unmatched) {
+    std::vector<std::optional<Estimate>> out(truth.size());
+    std::vector<MonotonicNs> bestDelta(truth.size(), std::numeric_limits<MonotonicNs>::max());
+    // Truth frames sorted by capture time, for a binary search.
+    std::vector<std::size_t> order(truth.size());
+    for (std::size_t i = 0; i < order.size(); ++i) {
+        order[i] = i;
+    }
+    std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+        return truth[a].captureNs < truth[b].captureNs;
+    });
+    std::vector<const Estimate*> bySend;
+    for (const Estimate& e : estimates) {
+        bySend.push_back(&e);
+    }
+    std::stable_sort(bySend.begin(), bySend.end(),
+                     [](const Estimate* a, const Estimate* b) { return a->sendNs < b->sendNs; });
+    std::size_t missed = 0;
+    for (const Estimate* e : bySend) {
+        const std::optional<MonotonicNs> c = e->captureNs();
+        if (!c || order.empty()) {
+            ++missed;
+            continue;
+        }
+        auto it =
+            std::lower_bound(order.begin(), order.end(), *c,
+                             [&](std::size_t i, MonotonicNs t) { return truth[i].captureNs < t; });
+        std::size_t best = truth.size();
+        MonotonicNs bestD = std::numeric_limits<MonotonicNs>::max();
+        for (auto cand : {it, it == order.begin() ? order.end() : it - 1}) {
+            if (cand == order.end()) {
+                continue;
+            }
+            const MonotonicNs d = std::llabs(truth[*cand].captureNs - *c);
+            if (d < bestD) {
+                bestD = d;
+                best = *cand;
+            }
+        }
+        if (best == truth.size() || bestD > toleranceNs) {
+            ++missed;
+            continue;
+        }
+        // Nearest capture wins; among equally near ones the first sent.
+        if (bestD < bestDelta[best]) {
+            bestDelta[best] = bestD;
+            out[best] = *e;
+        }
+    }
+    if (unmatched != nullptr) {
+        *unmatched = missed;
+    }
+    return out;
+}
+
+ReplayReport computeReport(const std::vector<TruthFrame>& truth,
+                           const std::vector<Estimate>& estimates,
+                           const std::vector<HeartbeatSample>& heartbeats,
+                           const ReportOptions& options) {
+    ReplayReport r;
+    r.frames = truth.size();
+    r.estimates = estimates.size();
+    MonotonicNs tol = options.toleranceNs;
+    if (tol <= 0) {
+        MonotonicNs minGap = std::numeric_limits<MonotonicNs>::max();
+        for (std::size_t i = 1; i < truth.size(); ++i) {
+            const MonotonicNs g = truth[i].captureNs - truth[i - 1].captureNs;
+            if (g > 0) {
+                minGap = std::min(minGap, g);
+            }
+        }
+        tol = minGap == std::numeric_limits<MonotonicNs>::max() ? kNsPerSecond / 2 : minGap / 2;
+    }
+    const std::vector<std::optional<Estimate>> matched =
+        matchEstimates(truth, estimates, tol, &r.unmatchedEstimates);
+    std::vector<double> pos, head, lat;
+    r.perFrame.resize(truth.size());
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+        MatchedFrame& m = r.perFrame[i];
+        m.truth = truth[i];
+        m.estimate = matched[i];
+        if (truth[i].placeId >= 0) {
+            ++r.inPlace;
+        }
+        if (!m.estimate) {
+            continue;
+        }
+        ++r.matched;
+        const Estimate& e = *m.estimate;
+        m.placeCorrect = truth[i].placeId >= 0 && e.placeId && *e.placeId == truth[i].placeId;
+        r.placeCorrect += m.placeCorrect ? 1 : 0;
+        if (e.hasPosition()) {
+            ++r.withPosition;
+            m.positionErrorM =
+                std::hypot(*e.xEastM - truth[i].pose.xEastM, *e.yNorthM - truth[i].pose.yNorthM);
+            pos.push_back(*m.positionErrorM);
+            if (e.yawRad) {
+                m.headingErrorDeg = std::abs(wrapAngleRad(*e.yawRad - truth[i].pose.yawRad)) *
+                                    180.0 / std::numbers::pi;
+                head.push_back(*m.headingErrorDeg);
+            }
+        }
+        if (e.ageS) {
+            lat.push_back(*e.ageS * 1000.0);
+        }
+    }
+    r.positionErrorM = distribution(pos);
+    r.headingErrorDeg = distribution(head);
+    r.latencyMs = distribution(lat);
+    const std::vector<std::size_t> kidnaps = findKidnappings(truth, options.kidnapJumpM);
+    for (std::size_t k = 0; k < kidnaps.size(); ++k) {
+        Kidnapping kn;
+        kn.frame = kidnaps[k];
+        kn.toPlaceId = truth[kn.frame].placeId;
+        const std::size_t end = k + 1 < kidnaps.size() ? kidnaps[k + 1] : truth.size();
+        for (std::size_t i = kn.frame; i < end; ++i) {
+            if (r.perFrame[i].placeCorrect) {
+                kn.framesToRelocalize = static_cast<int>(i - kn.frame + 1);
+                break;
+            }
+        }
+        r.kidnappings.push_back(kn);
+    }
+    std::vector<double> rates;
+    for (const HeartbeatSample& h : heartbeats) {
+        if (h.frameRateHz) {
+            rates.push_back(*h.frameRateHz);
+        }
+        if (h.deadlineMisses) {
+            r.deadlineMissesMax = std::max(r.deadlineMissesMax.value_or(0), *h.deadlineMisses);
+        }
+    }
+    if (!rates.empty()) {
+        r.frameRateHz = percentile(rates, 50);
+    }
+    return r;
+}
+
+namespace {
+
+std::string kidnapText(const ReplayReport& r) {
+    if (r.kidnappings.empty()) {
+        return "none in this drive";
+    }
+    std::string s;
+    for (const Kidnapping& k : r.kidnappings) {
+        s += s.empty() ? "" : ", ";
+        s += fmt::format("frame {} to place {}: {}", k.frame, k.toPlaceId,
+                         k.framesToRelocalize ? fmt::format("{} frames", *k.framesToRelocalize)
+                                              : std::string("not relocalized"));
+    }
+    return s;
+}
+
+}  // namespace
+
+std::string formatReportText(const ReplayReport& r) {
+    std::string s;
+    s += fmt::format("frames with ground truth   {}\n", r.frames);
+    s += fmt::format("frames with an estimate    {} ({} estimates, {} unmatched)\n", r.matched,
+                     r.estimates, r.unmatchedEstimates);
+    s += fmt::format("correct place              {:.1f} % ({} of {} frames inside a place)\n",
+                     100.0 * r.placeCorrectFraction(), r.placeCorrect, r.inPlace);
+    s += fmt::format("frames with a metric pose  {}\n", r.withPosition);
+    s += fmt::format("position error             median {:.3f} m, p90 {:.3f} m\n",
+                     r.positionErrorM.median, r.positionErrorM.p90);
+    s += fmt::format("heading error              median {:.2f} deg, p90 {:.2f} deg\n",
+                     r.headingErrorDeg.median, r.headingErrorDeg.p90);
+    s += fmt::format("relocalization after kidnapping: {}\n", kidnapText(r));
+    s += fmt::format("throughput                 {}\n",
+                     r.frameRateHz
+                         ? fmt::format("{:.1f} frames/s (heartbeat median)", *r.frameRateHz)
+                         : std::string("not in the log"));
+    s += fmt::format("capture-to-publish latency {}\n",
+                     r.latencyMs.count
+                         ? fmt::format("median {:.1f} ms, p99 {:.1f} ms, max {:.1f} ms",
+                                       r.latencyMs.median, r.latencyMs.p99, r.latencyMs.max)
+                         : std::string("not in the log"));
+    if (r.deadlineMissesMax) {
+        s += fmt::format("deadline misses            at most {} per second (heartbeat)\n",
+                         *r.deadlineMissesMax);
+    }
+    return s;
+}
+
+std::string formatReportMarkdown(const ReplayReport& r) {
+    std::string s = "| measure | value |\n|---|---|\n";
+    s += fmt::format("| frames with ground truth | {} |\n", r.frames);
+    s += fmt::format("| frames with an estimate | {} |\n", r.matched);
+    s += fmt::format("| correct place | {:.1f} % ({} of {}) |\n", 100.0 * r.placeCorrectFraction(),
+                     r.placeCorrect, r.inPlace);
+    s += fmt::format("| frames with a metric pose | {} |\n", r.withPosition);
+    s += fmt::format("| position error median / p90 | {:.3f} m / {:.3f} m |\n",
+                     r.positionErrorM.median, r.positionErrorM.p90);
+    s += fmt::format("| heading error median / p90 | {:.2f} deg / {:.2f} deg |\n",
+                     r.headingErrorDeg.median, r.headingErrorDeg.p90);
+    s += fmt::format("| relocalization after kidnapping | {} |\n", kidnapText(r));
+    s += fmt::format("| throughput | {} |\n", r.frameRateHz
+                                                  ? fmt::format("{:.1f} frames/s", *r.frameRateHz)
+                                                  : std::string("not in the log"));
+    s += fmt::format("| capture-to-publish latency median / p99 | {} |\n",
+                     r.latencyMs.count
+                         ? fmt::format("{:.1f} ms / {:.1f} ms", r.latencyMs.median, r.latencyMs.p99)
+                         : std::string("not in the log"));
+    return s;
+}
+
+std::string formatReportCsv(const ReplayReport& r) {
+    std::string s =
+        "sequence,capture_ns,truth_x_m,truth_y_m,truth_yaw_deg,truth_place,est_place,mode,"
+        "est_x_m,est_y_m,est_yaw_deg,place_correct,position_error_m,heading_error_deg,age_ms\n";
+    auto opt = [](const auto& v, const char* f) {
+        return v ? fmt::format(fmt::runtime(f), *v) : std::string();
+    };
+    for (const MatchedFrame& m : r.perFrame) {
+        const std::optional<Estimate>& e = m.estimate;
+        std::optional<double> yawDeg, ageMs;
+        if (e && e->yawRad) {
+            yawDeg = *e->yawRad * 180.0 / std::numbers::pi;
+        }
+        if (e && e->ageS) {
+            ageMs = *e->ageS * 1000.0;
+        }
+        s += fmt::format("{},{},{:.3f},{:.3f},{:.2f},{},{},{},{},{},{},{},{},{},{}\n",
+                         m.truth.sequence, m.truth.captureNs, m.truth.pose.xEastM,
+                         m.truth.pose.yNorthM, m.truth.pose.yawRad * 180.0 / std::numbers::pi,
+                         m.truth.placeId, e ? opt(e->placeId, "{}") : "",
+                         e ? opt(e->mode, "{}") : "", e ? opt(e->xEastM, "{:.3f}") : "",
+                         e ? opt(e->yNorthM, "{:.3f}") : "", opt(yawDeg, "{:.2f}"),
+                         e ? (m.placeCorrect ? "1" : "0") : "", opt(m.positionErrorM, "{:.3f}"),
+                         opt(m.headingErrorDeg, "{:.2f}"), opt(ageMs, "{:.1f}"));
+    }
+    return s;
+}
+
+}  // namespace camploc::replay
