@@ -32,5 +32,6 @@ void registerCanCommands(CLI::App& app);
 void registerCameraCommands(CLI::App& app);  // record, cameras
 void registerGeoCommands(CLI::App& app);
 void registerRouteCommands(CLI::App& app);
+void registerReplayCommands(CLI::App& app);  // replay report
 
 }  // namespace camploc::tools

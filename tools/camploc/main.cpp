@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
     tools::registerCameraCommands(app);
     tools::registerGeoCommands(app);
     tools::registerRouteCommands(app);
+    tools::registerReplayCommands(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
