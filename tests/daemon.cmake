@@ -1,0 +1,35 @@
+# The running daemon (issue 8): the wired pipeline on a simulated drive, and
+# camplocd as a process (signals, reloads, systemd notification). The data is
+# made once per build tree by the camp simulator (tests/daemon/daemon_fixture.h).
+if(CAMPLOC_BUILD_TOOLS)
+    set(_daemon_fixture ${CMAKE_CURRENT_BINARY_DIR}/daemon-fixture)
+    camploc_add_test(daemon_pipeline_test
+        SOURCES daemon/pipeline_test.cpp
+        DEPS camploc::daemon camploc::sim opencv_imgcodecs
+        LABELS unit thread)
+    target_compile_definitions(daemon_pipeline_test PRIVATE
+        CAMPLOC_DAEMON_FIXTURE_DIR="${_daemon_fixture}")
+    camploc_add_test(daemon_process_test
+        SOURCES daemon/daemon_process_test.cpp
+        DEPS camploc::daemon camploc::sim opencv_imgcodecs
+        LABELS unit thread)
+    target_compile_definitions(daemon_process_test PRIVATE
+        CAMPLOC_DAEMON_FIXTURE_DIR="${_daemon_fixture}"
+        CAMPLOCD_PATH="$<TARGET_FILE:camplocd>")
+    add_dependencies(daemon_process_test camplocd)
+
+    # camplocd's command line.
+    add_test(NAME cli.camplocd_help COMMAND camplocd --help)
+    set_tests_properties(cli.camplocd_help PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "--max-ticks.*Exit codes:.*3  the map")
+    add_test(NAME cli.camplocd_check_replay_config
+        COMMAND camplocd --check-config -c ${PROJECT_SOURCE_DIR}/config/camplocd-replay.yaml)
+    set_tests_properties(cli.camplocd_check_replay_config PROPERTIES LABELS cli)
+    add_test(NAME cli.camplocd_missing_map
+        COMMAND camplocd -c ${CMAKE_CURRENT_SOURCE_DIR}/data/camplocd-missing-map.yaml)
+    set_tests_properties(cli.camplocd_missing_map PROPERTIES LABELS cli WILL_FAIL TRUE)
+    add_test(NAME cli.camplocd_missing_map_message
+        COMMAND camplocd -c ${CMAKE_CURRENT_SOURCE_DIR}/data/camplocd-missing-map.yaml)
+    set_tests_properties(cli.camplocd_missing_map_message PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "map: .*no-such.map")
+endif()

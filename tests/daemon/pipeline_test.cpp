@@ -1,0 +1,343 @@
+// The wired pipeline on a simulated drive: the real recording driver in
+// lock-step, the real candump log and memory CAN transports, the real map
+// and stage-2 models; the CAN output is decoded and compared with the
+// recording's ground truth.
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <camploc/daemon/can_protocol.h>
+#include <camploc/daemon/daemon_runner.h>
+#include <camploc/daemon/pipeline.h>
+#include <camploc/hal/camera.h>
+#include <camploc/hal/can_config.h>
+#include <camploc/hal/candump.h>
+#include <camploc/hal/memory_bus.h>
+#include <camploc/hal/recording.h>
+
+#include "daemon_fixture.h"
+
+namespace camploc::daemon {
+namespace {
+
+using testing::fixture;
+
+std::string readAll(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+hal::CameraConfig replayCamera() {
+    hal::CameraConfig c;
+    c.driver = "recording";
+    c.recording.path = fixture().drive;
+    c.recording.mode = hal::ReplayMode::kLockStep;
+    return c;
+}
+
+/// One tick's decoded pose frames.
+struct DecodedTick {
+    std::optional<can::LocalizationStatus> status;
+    std::optional<can::SitePosition> position;
+    std::optional<can::SiteHeading> heading;
+};
+
+struct DecodedLog {
+    std::vector<DecodedTick> ticks;  ///< one per LocalizationStatus, in order
+    std::vector<can::Heartbeat> heartbeats;
+    int undecodable = 0;
+};
+
+DecodedLog decodeLog(const std::string& text) {
+    DecodedLog out;
+    DecodedTick cur;
+    std::istringstream in(text);
+    std::string line;
+    while (std::getline(in, line)) {
+        Result<hal::CandumpRecord> r = hal::parseCandumpLine(line);
+        if (!r) {
+            ++out.undecodable;
+            continue;
+        }
+        const hal::CanFrame& f = r->frame;
+        const std::uint32_t pgn = can::parseJ1939Id(f.id).pgn;
+        if (pgn == can::kPgnSitePosition) {
+            Result<can::SitePosition> m = can::decodeSitePosition(f);
+            m ? void(cur.position = *m) : void(++out.undecodable);
+        } else if (pgn == can::kPgnSiteHeading) {
+            Result<can::SiteHeading> m = can::decodeSiteHeading(f);
+            m ? void(cur.heading = *m) : void(++out.undecodable);
+        } else if (pgn == can::kPgnLocalizationStatus) {
+            Result<can::LocalizationStatus> m = can::decodeLocalizationStatus(f);
+            if (!m) {
+                ++out.undecodable;
+                continue;
+            }
+            cur.status = *m;
+            out.ticks.push_back(cur);
+            cur = {};
+        } else if (pgn == can::kPgnHeartbeat) {
+            Result<can::Heartbeat> m = can::decodeHeartbeat(f);
+            m ? void(out.heartbeats.push_back(*m)) : void(++out.undecodable);
+        }
+    }
+    return out;
+}
+
+struct LockStepRun {
+    std::string log;
+    PipelineStats stats;
+    RunSummary summary;
+};
+
+LockStepRun runLockStep(std::shared_ptr<const SiteMap> map, const std::string& name) {
+    ::unsetenv("NOTIFY_SOCKET");
+    const std::filesystem::path logPath = fixture().dir / (name + ".log");
+    std::filesystem::remove(logPath);
+    DaemonConfig config;
+    config.camera = replayCamera();
+    hal::SimulatedClock clock(lockStepStartNs(config.camera));
+    config.can.transport = hal::CanTransport::kCandumpLog;
+    config.can.logOutput = logPath;
+    config.localizer.stage2Worker = false;
+    const hal::FrameSourceRegistry registry = hal::FrameSourceRegistry::withBuiltinDrivers();
+    Result<std::unique_ptr<hal::FrameSource>> camera = registry.create(config.camera, clock);
+    EXPECT_TRUE(camera.ok()) << camera.error().message;
+    EXPECT_TRUE((*camera)->start().ok());
+    Result<std::unique_ptr<hal::CanBus>> bus = hal::openCanBus(config.can, clock);
+    EXPECT_TRUE(bus.ok()) << bus.error().message;
+    SystemdNotifier notifier;
+    RunOptions options;
+    options.lockStep = true;
+    DaemonRunner runner(config, std::move(map), **camera, **bus, clock, notifier, nullptr, options);
+    LockStepRun r;
+    r.summary = runner.run();
+    r.stats = runner.stats();
+    bus->reset();
+    r.log = readAll(logPath);
+    return r;
+}
+
+double headingErrorDeg(double aRad, double bRad) {
+    return std::abs(radToDeg(wrapAngleRad(aRad - bRad)));
+}
+
+double quantile(std::vector<double> v, double q) {
+    if (v.empty()) {
+        return 0.0;
+    }
+    std::sort(v.begin(), v.end());
+    return v[static_cast<std::size_t>(q * (v.size() - 1))];
+}
+
+TEST(DaemonPipeline, LockStepDriveMatchesGroundTruthAndIsDeterministic) {
+    const std::shared_ptr<const SiteMap> map = testing::fixtureMapWithGeometry();
+    ASSERT_EQ(map->geometricPlaces(), 1u) << "the snow-patio grid gives one stage-2 model";
+    const LockStepRun first = runLockStep(map, "lockstep-1");
+    const LockStepRun second = runLockStep(map, "lockstep-2");
+    ASSERT_FALSE(first.log.empty());
+    EXPECT_TRUE(first.summary.endOfRecording) << "the run ends at the end of the recording";
+    EXPECT_EQ(first.log, second.log) << "two lock-step runs must write byte-identical CAN logs";
+
+    Result<hal::RecordingReader> rec = hal::RecordingReader::open(fixture().drive);
+    ASSERT_TRUE(rec.ok());
+    const std::vector<hal::RecordingEntry>& truth = rec->entries();
+    const DecodedLog decoded = decodeLog(first.log);
+    EXPECT_EQ(decoded.undecodable, 0) << "every frame of the log decodes with a valid CRC";
+    // One status per frame, plus the final one at shutdown.
+    ASSERT_EQ(decoded.ticks.size(), truth.size() + 1);
+    ASSERT_FALSE(decoded.heartbeats.empty());
+    EXPECT_EQ(decoded.heartbeats.back().state, can::DaemonState::kStopping)
+        << "the last heartbeat says the daemon stopped";
+
+    int inWindow = 0, correct = 0, poses = 0;
+    std::vector<double> posErr, yawErr;
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+        const DecodedTick& t = decoded.ticks[i];
+        ASSERT_TRUE(t.status && t.status->estimateAgeS) << "tick " << i;
+        const GroundTruth& g = *truth[i].truth;
+        const double timeS = nsToSeconds(truth[i].captureNs - truth[0].captureNs);
+        if (timeS >= testing::kWhiteoutStartS && timeS < testing::kWhiteoutEndS + 3.0) {
+            continue;  // the whiteout and the few frames it takes to recover
+        }
+        ++inWindow;
+        if (t.status->placeId && *t.status->placeId == g.placeId) {
+            ++correct;
+        }
+        if (t.position && t.position->xEastM && t.heading && t.heading->yawRad) {
+            ++poses;
+            posErr.push_back(std::hypot(*t.position->xEastM - g.pose.xEastM,
+                                        *t.position->yNorthM - g.pose.yNorthM));
+            yawErr.push_back(headingErrorDeg(*t.heading->yawRad, g.pose.yawRad));
+        }
+    }
+    const double fraction = static_cast<double>(correct) / std::max(1, inWindow);
+    const double p50 = quantile(posErr, 0.5), p90 = quantile(posErr, 0.9);
+    const double y50 = quantile(yawErr, 0.5), y90 = quantile(yawErr, 0.9);
+    fmt::print(
+        "lock-step drive: {} frames, place correct {}/{} ({:.3f}) outside the whiteout; {} "
+        "metric poses, position error p50 {:.2f} m p90 {:.2f} m, heading error p50 {:.1f} deg "
+        "p90 {:.1f} deg; stage 2 runs {} fixes {} refusals {}\n",
+        truth.size(), correct, inWindow, fraction, poses, p50, p90, y50, y90,
+        first.stats.stage2Runs, first.stats.stage2Fixes, first.stats.stage2Refusals);
+    // Floor a little below the value measured on this fixture (the printed
+    // line): 73/234 = 0.312. Stage 1 names main-dome on every frame of this
+    // drive (with hmm, ml and bayes alike), the sample camp's known weakness
+    // (docs/topological.md: near chance on simulated places), so stage 2,
+    // which needs a confident snow-patio, never runs here; the patio-only
+    // test below exercises it on the same drive.
+    EXPECT_GE(fraction, 0.28) << "fraction of frames with the correct place";
+}
+
+TEST(DaemonPipeline, LockStepStage2OnThePatioGivesPosesWithinMeasuredBounds) {
+    Result<std::shared_ptr<const SiteMap>> map = loadSiteMap(fixture().patioMap);
+    ASSERT_TRUE(map.ok()) << map.error().message;
+    ASSERT_EQ((*map)->geometricPlaces(), 1u);
+    const LockStepRun run = runLockStep(*map, "lockstep-patio");
+    Result<hal::RecordingReader> rec = hal::RecordingReader::open(fixture().drive);
+    ASSERT_TRUE(rec.ok());
+    const std::vector<hal::RecordingEntry>& truth = rec->entries();
+    const DecodedLog decoded = decodeLog(run.log);
+    ASSERT_EQ(decoded.ticks.size(), truth.size() + 1);
+    const int patioId = 24;
+    int patioFrames = 0, poses = 0;
+    std::vector<double> posErr, yawErr;
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+        const DecodedTick& t = decoded.ticks[i];
+        if (truth[i].truth->placeId != patioId) {
+            continue;
+        }
+        ++patioFrames;
+        if (t.position && t.position->xEastM && t.heading && t.heading->yawRad) {
+            ++poses;
+            const SitePose& g = truth[i].truth->pose;
+            posErr.push_back(
+                std::hypot(*t.position->xEastM - g.xEastM, *t.position->yNorthM - g.yNorthM));
+            yawErr.push_back(headingErrorDeg(*t.heading->yawRad, g.yawRad));
+        }
+    }
+    const double p50 = quantile(posErr, 0.5), p90 = quantile(posErr, 0.9);
+    const double y50 = quantile(yawErr, 0.5), y90 = quantile(yawErr, 0.9);
+    fmt::print(
+        "patio map: {} patio frames, {} metric poses; position error p50 {:.2f} m p90 {:.2f} m, "
+        "heading error p50 {:.1f} deg p90 {:.1f} deg; stage 2 runs {} fixes {} refusals {} "
+        "({})\n",
+        patioFrames, poses, p50, p90, y50, y90, run.stats.stage2Runs, run.stats.stage2Fixes,
+        run.stats.stage2Refusals, run.stats.stage2.summary());
+    EXPECT_GT(run.stats.stage2Runs, 0u) << "stage 2 runs where stage 1 is sure of the place";
+    EXPECT_GT(poses, 0) << "stage 2 gives metric poses on the snow-patio grid";
+    // Bounds a little beyond the values measured on this fixture (printed
+    // line): 21 poses of 72 patio frames, position error p50 0.19 m p90
+    // 1.11 m, heading error p50 0.4 deg p90 1.6 deg.
+    EXPECT_GE(poses, 18) << "metric poses on the patio frames";
+    EXPECT_LE(p50, 0.3) << "median position error, metres";
+    EXPECT_LE(p90, 1.5) << "90th percentile of the position error, metres";
+    EXPECT_LE(y90, 2.5) << "90th percentile of the heading error, degrees";
+}
+
+TEST(DaemonPipeline, ModeMachineDegradesOnCameraLossRecoversAndObeysResetCommand) {
+    constexpr double kCameraLostFromS = 10.0;
+    Result<localize::MapFileReader> reader = localize::MapFileReader::open(fixture().map);
+    ASSERT_TRUE(reader.ok());
+    Result<std::shared_ptr<const SiteMap>> map = loadSiteMap(fixture().map);
+    ASSERT_TRUE(map.ok()) << map.error().message;
+    hal::SimulatedClock clock(lockStepStartNs(replayCamera()));
+    const hal::FrameSourceRegistry registry = hal::FrameSourceRegistry::withBuiltinDrivers();
+    Result<std::unique_ptr<hal::FrameSource>> camera = registry.create(replayCamera(), clock);
+    ASSERT_TRUE(camera.ok());
+    ASSERT_TRUE((*camera)->start().ok());
+    hal::MemoryBus bus("mem0", 4096);
+    PipelineOptions o;
+    o.lockStep = true;
+    Pipeline pipeline(o, *map, bus, clock);
+
+    std::vector<LocalizerMode> modes;
+    std::vector<double> times;
+    MonotonicNs firstNs = -1;
+    std::optional<std::size_t> resetAt;
+    bool sawLocalizingAfterReset = false;
+    std::optional<can::CommandAck> ack;
+    for (;;) {
+        Result<Frame> f = (*camera)->next(kNsPerSecond);
+        if (!f) {
+            ASSERT_EQ((*camera)->status().state, hal::SourceState::kEnded) << f.error().message;
+            break;
+        }
+        if (firstNs < 0) {
+            firstNs = f->captureNs;
+        }
+        const double t = nsToSeconds(f->captureNs - firstNs);
+        // After the whiteout and the recovery, the controller asks for a
+        // global relocalization.
+        if (!resetAt && t >= testing::kWhiteoutEndS + 6.0) {
+            can::Command cmd;
+            cmd.code = static_cast<std::uint8_t>(can::CommandCode::kResetBelief);
+            Result<hal::CanFrame> frame = can::encode(cmd, o.protocol);
+            ASSERT_TRUE(frame.ok());
+            bus.inject(*frame);
+            resetAt = modes.size();
+        }
+        TickInput in;
+        if (t >= kCameraLostFromS && t < kCameraLostFromS + 2.0) {
+            in.camera = can::CameraState::kAbsent;  // no frames while the camera is away
+        } else {
+            in.frame = std::move(f).value();
+        }
+        pipeline.tick(std::move(in));
+        modes.push_back(pipeline.mode());
+        times.push_back(t);
+        if (resetAt && modes.size() == *resetAt + 1) {
+            sawLocalizingAfterReset = pipeline.mode() == LocalizerMode::kLocalizing;
+        }
+        for (const hal::CanFrame& sent : bus.drainTransmitted()) {
+            if (can::parseJ1939Id(sent.id).pgn == can::kPgnCommandAck) {
+                Result<can::CommandAck> a = can::decodeCommandAck(sent);
+                ASSERT_TRUE(a.ok());
+                ack = *a;
+            }
+        }
+    }
+    const auto settled = [](LocalizerMode m) {
+        return m == LocalizerMode::kTracking || m == LocalizerMode::kTopologicalOnly;
+    };
+    const auto anyIn = [&](double from, double to, auto pred) {
+        for (std::size_t i = 0; i < modes.size(); ++i) {
+            if (times[i] >= from && times[i] < to && pred(modes[i])) {
+                return true;
+            }
+        }
+        return false;
+    };
+    std::string trace;
+    for (std::size_t i = 0; i < modes.size(); ++i) {
+        trace += fmt::format("{:.1f}:{} ", times[i], toString(modes[i]));
+    }
+    EXPECT_EQ(modes.front(), LocalizerMode::kLocalizing) << trace;
+    EXPECT_TRUE(anyIn(0.0, testing::kWhiteoutStartS, settled))
+        << "settles before the whiteout: " << trace;
+    // The whiteout does not make this fixture's stage 1 unconfident (it names
+    // main-dome throughout), so "lost" is not reached here; the camera going
+    // away is: degraded, then localizing and settled again once it is back.
+    EXPECT_TRUE(anyIn(kCameraLostFromS, kCameraLostFromS + 2.0,
+                      [](LocalizerMode m) { return m == LocalizerMode::kDegraded; }))
+        << "degraded while the camera is absent: " << trace;
+    EXPECT_TRUE(anyIn(kCameraLostFromS + 2.0, kCameraLostFromS + 5.0, settled))
+        << "recovers when the camera is back: " << trace;
+    ASSERT_TRUE(resetAt.has_value()) << "the drive is long enough for the reset command";
+    EXPECT_TRUE(sawLocalizingAfterReset) << "the reset command restarts localization: " << trace;
+    ASSERT_TRUE(ack.has_value()) << "the command is acknowledged";
+    EXPECT_EQ(ack->result, can::AckResult::kAccepted);
+    EXPECT_EQ(pipeline.stats().resets, 1u);
+    EXPECT_TRUE(settled(modes.back())) << "settles again after the reset: " << trace;
+}
+
+}  // namespace
+}  // namespace camploc::daemon
