@@ -202,6 +202,8 @@ TEST(DaemonPipeline, LockStepStage2OnThePatioGivesPosesWithinMeasuredBounds) {
     ASSERT_TRUE(map.ok()) << map.error().message;
     ASSERT_EQ((*map)->geometricPlaces(), 1u);
     const LockStepRun run = runLockStep(*map, "lockstep-patio");
+    const LockStepRun again = runLockStep(*map, "lockstep-patio-2");
+    EXPECT_EQ(run.log, again.log) << "lock-step runs with stage 2 write byte-identical CAN logs";
     Result<hal::RecordingReader> rec = hal::RecordingReader::open(fixture().drive);
     ASSERT_TRUE(rec.ok());
     const std::vector<hal::RecordingEntry>& truth = rec->entries();
