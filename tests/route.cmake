@@ -17,7 +17,7 @@ if(CAMPLOC_BUILD_TOOLS)
     add_test(NAME cli.route_cut_off COMMAND camploc route ${_route_scene}
         --goal science-trench --from main-dome)
     set_tests_properties(cli.route_cut_off PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
-        "no route in site sample-camp from main-dome \\(13\\) to place 22: no safe route")
+        "no route in site sample-camp from main-dome \\(13\\) to science-trench \\(22\\): no safe route")
     add_test(NAME cli.route_bad_goal COMMAND camploc route ${_route_scene} --goal bakery)
     set_tests_properties(cli.route_bad_goal PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
         "sample-camp.scene.yaml: --goal 'bakery' is neither a place \\(name or id\\) nor a tag")

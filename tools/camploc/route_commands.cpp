@@ -271,8 +271,11 @@ void runRoute(const RouteArgs& a) {
     localize::RouteError error = localize::RouteError::kNoSafeRoute;
     const std::optional<localize::Route> route = planner.plan(from, goal, &error);
     if (!route) {
+        const std::optional<std::size_t> goalPlace =
+            goal.placeId ? site.indexOfId(*goal.placeId) : std::nullopt;
         fmt::print("no route in site {} from {} to {}: {}\n", site.name(), placeLabel(site, from),
-                   goal.describe(), localize::toString(error));
+                   goalPlace ? placeLabel(site, *goalPlace) : goal.describe(),
+                   localize::toString(error));
         exitCode() = 1;
         return;
     }
@@ -317,7 +320,8 @@ void runRoute(const RouteArgs& a) {
             yawDeg = yawDeg < 0 ? yawDeg + 360.0 : yawDeg;
             fmt::print("  {:>3}  {:>9.1f} {:>9.1f}  {:>8.1f}  {:>12}  {:>13.1f}  {}\n", k + 1,
                        legs[k].toM.x(), legs[k].toM.y(), d.norm(),
-                       trueDeg ? fmt::format("{:.1f}", *trueDeg) : std::string("n/a (pole)"),
+                       trueDeg ? fmt::format("{:.2f}", *trueDeg >= 359.995 ? 0.0 : *trueDeg)
+                               : std::string("n/a (pole)"),
                        yawDeg, placeLabel(site, legs[k].intoPlace));
         }
         fmt::print("driven length {:.1f} m\n", total);
