@@ -129,6 +129,25 @@ for s in "${scenarios[@]}"; do
     fi
 done
 
+# Scenarios may have a host-side preparation, scenarios/<name>.prepare (a bash
+# script run here before the boot, with the build's tools on PATH), for work
+# that is slow under TCG, e.g. rendering a simulated drive. It writes into
+# $BENCH_PREP, which the guest sees as $BENCH_SHARE/prep/<name>.
+for s in "${scenarios[@]}"; do
+    prep="$here/scenarios/$s.prepare"
+    [[ -f "$prep" ]] || continue
+    mkdir -p "$run/prep/$s"
+    log "preparing $s on the host"
+    t0=$(date +%s)
+    if ! BENCH_PREP="$run/prep/$s" CAMPLOC_ROOT="$root" \
+        PATH="$build/tools:$build/daemon:$build/tests:$PATH" bash "$prep" >"$run/prep/$s.log" 2>&1; then
+        cat "$run/prep/$s.log" >&2
+        echo "bench: preparing $s failed" >&2
+        exit 1
+    fi
+    log "prepared $s in $(($(date +%s) - t0))s"
+done
+
 qemu_failed=0
 boot() {  # boot MODE SCENARIO...
     local mode=$1
@@ -139,6 +158,7 @@ boot() {  # boot MODE SCENARIO...
         echo "BENCH_MODDIR='$kdir'"
         echo "BENCH_KVER='$kver'"
         echo "BENCH_SCENARIOS='$*'"
+        echo "BENCH_SCENARIO_TIMEOUT='${CAMPLOC_BENCH_SCENARIO_TIMEOUT:-300}'"
     } >"$run/env"
     cp "$here/guest-main.sh" "$run/guest-main.sh"
     local extra=""

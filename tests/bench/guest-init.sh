@@ -65,7 +65,11 @@ UNIT
 fi
 
 mkdir -p /host
-if ! mount -t 9p -o $ninep,ro host /host; then
+# cache=loose: the host root is read-only for the guest and does not change
+# during a run, so the guest may cache it; without it every page fault of a
+# binary or library is a 9p round trip under TCG (a large binary took over a
+# minute to start).
+if ! mount -t 9p -o $ninep,ro,cache=loose host /host; then
     echo "bench-guest: cannot mount the host root" >/dev/console
     poweroff -f
 fi

@@ -5,7 +5,7 @@
 set -u
 share=${BENCH_SHARE:-/run/bench}
 . "$share/env"
-export CAMPLOC_ROOT CAMPLOC_BUILD BENCH_MODDIR BENCH_KVER BENCH_SHARE=$share
+export CAMPLOC_ROOT CAMPLOC_BUILD BENCH_MODDIR BENCH_KVER BENCH_SCENARIO_TIMEOUT BENCH_SHARE=$share
 export HOME=/tmp PATH=/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin
 # modprobe the unpacked kernel's modules (this root's /lib/modules is the host's).
 bench_modprobe() { modprobe -d "$BENCH_MODDIR" -S "$BENCH_KVER" "$@"; }
@@ -41,7 +41,7 @@ bench_vcan0() {
 export -f bench_vivid bench_vivid_node bench_vcan0
 for s in $BENCH_SCENARIOS; do
     t0=$(date +%s)
-    timeout 300 bash -c ". '$CAMPLOC_ROOT/tests/bench/scenarios/$s.sh'" \
+    timeout "${BENCH_SCENARIO_TIMEOUT:-300}" bash -c ". '$CAMPLOC_ROOT/tests/bench/scenarios/$s.sh'" \
         >"$share/results/$s.log" 2>&1
     rc=$?
     t1=$(date +%s)

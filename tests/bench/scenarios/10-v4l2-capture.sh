@@ -12,10 +12,10 @@ set -euo pipefail
 bench_vivid
 cap=$(bench_vivid_node vid-cap)
 echo "vivid capture node: $cap"
-v4l2-ctl -d "$cap" --list-formats-ext | grep -E "^\s*\[|Size: Discrete (640x480|320x180)" | head -n 40
-camploc cameras | tee /tmp/cameras.txt
+v4l2-ctl -d "$cap" --list-formats
+camploc cameras --all | tee /tmp/cameras.txt
 grep -q "v4l2: $cap .*vivid" /tmp/cameras.txt
-grep -q "YUYV" /tmp/cameras.txt
+grep -q "^    YUYV (YUYV 4:2:2): .*640x480" /tmp/cameras.txt
 
 rm -rf /tmp/rec-yuyv /tmp/rec-rgb
 camploc record --driver v4l2 --device "$cap" --width 640 --height 480 --pixel-format yuyv \

@@ -23,17 +23,17 @@ v4l2-ctl -d "$out" --set-fmt-video-out width=640,height=480,pixelformat=YUYV,col
 v4l2-ctl -d "$cap" -c loop_video=1
 v4l2-ctl -d "$cap" --get-fmt-video | grep -E "Width/Height|Pixel Format"
 
-# A short simulated drive (40 m at 40 m/s, 10 Hz) at the size the loop carries.
-rm -rf /tmp/drive /tmp/loop-cap
-camploc sim drive "$CAMPLOC_ROOT/config/sites/sample-camp.scene.yaml" --out /tmp/drive \
-    --route main-dome,route-dome-garage --speed-mps 40 --dwell-s 0.3 --width 640 --height 480 \
-    --rate-hz 10 2>&1 | tail -n 2
+# The simulated drive was rendered on the host (20-v4l2-loop.prepare):
+# rendering is slow under TCG.
+drive="$BENCH_SHARE/prep/20-v4l2-loop/drive"
+grep -E "^(source|width_px|height_px|frame_rate_hz):" "$drive/recording.yaml"
+rm -rf /tmp/loop-cap
 
-camploc camera play /tmp/drive --device "$out" --loop --duration 120 >/tmp/play.out 2>/tmp/play.err &
+camploc camera play "$drive" --device "$out" --loop --duration 600 >/tmp/play.out 2>/tmp/play.err &
 play=$!
-for _ in $(seq 50); do
+for _ in $(seq 240); do
     grep -q -- "->" /tmp/play.err 2>/dev/null && break
-    sleep 0.2
+    sleep 0.5
 done
 cat /tmp/play.err
 sleep 1
@@ -44,7 +44,7 @@ wait "$play"
 cat /tmp/play.out
 grep -q "played .* buffers queued" /tmp/play.out
 camploc-bench-probe check-recording /tmp/loop-cap --width 640 --height 480 --min-frames 20
-camploc-bench-probe compare /tmp/drive /tmp/loop-cap --max-roundtrip-mad 1.0 --max-mad 6 \
+camploc-bench-probe compare "$drive" /tmp/loop-cap --max-roundtrip-mad 1.0 --max-mad 6 \
     --min-matched 0.8 --min-distinct 3
 
 # Hook for the daemon (after it lands): run camplocd with a v4l2 camera on
