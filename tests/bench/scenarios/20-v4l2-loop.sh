@@ -43,6 +43,11 @@ kill -TERM "$play"
 wait "$play"
 cat /tmp/play.out
 grep -q "played .* buffers queued" /tmp/play.out
+# Both sides' full formats (colorspace, Y'CbCr encoding, quantization), and
+# the capture kept with the results (bench.sh keeps them when a scenario fails).
+v4l2-ctl -d "$cap" --get-fmt-video
+v4l2-ctl -d "$out" --get-fmt-video-out
+cp -r /tmp/loop-cap "$BENCH_SHARE/results/20-v4l2-loop-capture"
 camploc-bench-probe check-recording /tmp/loop-cap --width 640 --height 480 --min-frames 20
 camploc-bench-probe compare "$drive" /tmp/loop-cap --max-roundtrip-mad 1.0 --max-mad 6 \
     --min-matched 0.8 --min-distinct 3
