@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include <camploc/daemon/pipeline.h>
+#include <camploc/localize/geo_map.h>
 #include <camploc/localize/map_file.h>
 
 namespace camploc::daemon {
@@ -95,7 +96,12 @@ Result<std::shared_ptr<const SiteMap>> loadSiteMap(const std::filesystem::path& 
     if (!topo) {
         return topo.error();
     }
-    return makeSiteMap(std::move(topo).value(), {}, path);
+    Result<std::vector<std::unique_ptr<localize::GeometricModel>>> geometric =
+        localize::readGeometricModels(*reader, *topo->site);
+    if (!geometric) {
+        return geometric.error();
+    }
+    return makeSiteMap(std::move(topo).value(), std::move(geometric).value(), path);
 }
 
 // ------------------------------------------------------------------ stage 2
