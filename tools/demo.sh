@@ -1,32 +1,138 @@
 #!/usr/bin/env bash
-# The main job on its built-in default. It builds camploc and runs the most
-# complete pipeline this version has, and says exactly what it ran.
+# The main job: build camploc, simulate the sample camp, build its map, drive
+# through it with a kidnapping, localize the drive with camplocd in lock-step
+# replay (CAN written to a candump log, or to a SocketCAN interface with
+# --can IF), and report how well it did against the ground truth.
+#
+#   tools/demo.sh              everything, outputs in out/demo/
+#   tools/demo.sh --can vcan0  publish on vcan0 instead of the log (needs the
+#                              interface up; the report then reads a candump
+#                              of it taken with can-utils)
+#
+# Deterministic: fixed seeds everywhere, so the numbers in docs/demo.md are
+# what this prints. It regenerates docs/demo.md and docs/demo-map.png.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+can_if=""
+while [[ $# -gt 0 ]]; do
+    case "$1" in
+        --can) can_if="$2"; shift 2 ;;
+        -h|--help) sed -n '2,13p' "$0"; exit 0 ;;
+        *) echo "demo.sh: unknown option '$1' (try --help)" >&2; exit 2 ;;
+    esac
+done
+
 jobs=${JOBS:-$(nproc)}
+start_s=$(date +%s)
+step() { echo; echo "== [$(( $(date +%s) - start_s )) s] $*"; }
+
+step "build camplocd and camploc"
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build build -j "$jobs" --target camplocd camploc
+camploc=build/tools/camploc
+camplocd=build/daemon/camplocd
+"$camplocd" --version
 
-echo "== camplocd --version"
-build/daemon/camplocd --version
-echo "== camplocd --check-config -c config/camplocd.yaml"
-build/daemon/camplocd --check-config -c config/camplocd.yaml
-
-# The camp simulator: a small survey of the sample camp (three places, the
-# open-snow one with its geometric grid at one image per cell and heading)
-# and a short drive with a whiteout window, written to out/demo/ (git-ignored).
 scene=config/sites/sample-camp.scene.yaml
-rm -rf out/demo
-mkdir -p out/demo
-echo "== camploc sim survey $scene -> out/demo/survey"
-build/tools/camploc sim survey "$scene" -o out/demo/survey --images-per-place 10 --grid-images 1 \
-    --places main-dome,fuel-station,snow-patio -j "$jobs" --seed 1
-echo "== camploc sim drive $scene --route-name short -> out/demo/drive"
-build/tools/camploc sim drive "$scene" -o out/demo/drive --route-name short --rate-hz 5 \
-    --whiteout 20:26 --seed 1
-echo
-echo "demo: validated the daemon configuration; rendered a sample survey"
-echo "  ($(($(wc -l < out/demo/survey/manifest.csv) - 1)) images, manifest out/demo/survey/manifest.csv,"
-echo "  site description out/demo/survey/site.yaml) and a drive recording"
-echo "  ($(($(wc -l < out/demo/drive/index.tsv) - 1)) frames with ground truth, out/demo/drive/)."
-echo "The localizer and the CAN output are not part of this version yet."
+out=out/demo
+rm -rf "$out"
+mkdir -p "$out"
+
+# The survey: every place of the sample camp (the topological stage needs
+# them all), 20 random posed images each, in the drive's weather (overcast,
+# --clean); the geometric grids are left out (the drive does not enter the
+# garage bays or the patio grid).
+step "camploc sim survey $scene -> $out/survey"
+"$camploc" sim survey "$scene" -o "$out/survey" --images-per-place 20 --no-grids --clean \
+    -j "$jobs" --seed 1
+
+# The map: the topological stage (colour histogram, 3 mixture components)
+# and the geometric stage (SIFT reference views, capped per place).
+step "camploc map build --geometric -> $out/site.map"
+"$camploc" map build --survey "$out/survey/manifest.csv" --site "$out/survey/site.yaml" \
+    --out "$out/site.map" --geometric --geo-max-views 12 --geo-max-keypoints 1800
+"$camploc" map info "$out/site.map"
+
+# The drive: the sample camp's `kidnap` route (main dome, down to the garage
+# apron, then teleported to the tent city and back to the dome), 5 frames/s.
+step "camploc sim drive --route-name kidnap -> $out/drive"
+"$camploc" sim drive "$scene" -o "$out/drive" --route-name kidnap --rate-hz 5 --seed 1
+
+# camplocd in lock-step replay: every frame of the recording is processed on
+# the recording's clock; CAN frames go to the candump log (the paths are in
+# config/camplocd-replay.yaml). With --can IF they go to that SocketCAN
+# interface instead, and candump records the log from the interface.
+log="$out/camploc-can.log"
+config=config/camplocd-replay.yaml
+if [[ -n "$can_if" ]]; then
+    # The same configuration with the bus instead of the log; paths
+    # rewritten for a file that lives in $out/.
+    config="$out/camplocd-can.yaml"
+    sed -e "s|\.\./out/demo/|./|" \
+        -e "s|transport: candump|transport: socketcan|" \
+        -e "s|interface: can0|interface: $can_if|" \
+        -e "/^  log:/,/^    output:/d" config/camplocd-replay.yaml > "$config"
+    candump -L "$can_if" > "$log" &
+    candump_pid=$!
+    trap 'kill "$candump_pid" 2>/dev/null || true' EXIT
+fi
+step "camplocd -c $config (lock-step replay of $out/drive)"
+t0=$(date +%s.%N)
+"$camplocd" -c "$config"
+t1=$(date +%s.%N)
+frames=$(($(wc -l < "$out/drive/index.tsv") - 1))
+rate=$(awk -v a="$t0" -v b="$t1" -v n="$frames" 'BEGIN { printf "%.1f s wall clock: %.1f", b - a, n / (b - a) }')
+echo "camplocd: $frames frames in $rate frames/s (both stages, lock-step)"
+echo "camplocd: $frames frames in $rate frames/s (both stages, lock-step)" > "$out/throughput.txt"
+if [[ -n "$can_if" ]]; then
+    sleep 0.5
+    kill "$candump_pid" 2>/dev/null || true
+    trap - EXIT
+fi
+echo "$(wc -l < "$log") CAN frames in $log"
+
+step "camploc can decode $log (first estimate)"
+"$camploc" can decode "$log" --count 12
+
+step "camploc replay report"
+"$camploc" replay report --can "$log" --recording "$out/drive" --map "$out/site.map" \
+    --markdown "$out/summary.md" --csv "$out/frames.csv" --png "$out/map.png" \
+    | tee "$out/summary.txt"
+
+# docs/demo.md: the summary and the map, as this run made them.
+cp "$out/map.png" docs/demo-map.png
+{
+    echo "# The demo"
+    echo
+    echo "What \`tools/demo.sh\` does and what it measured; regenerated by every run"
+    echo "(\`tools/demo.sh\` rewrites this file and \`demo-map.png\`)."
+    echo
+    echo "1. \`camploc sim survey --clean\` renders the sample camp (all 26 places,"
+    echo "   20 posed images each, seed 1, overcast like the drive)."
+    echo "2. \`camploc map build --geometric\` builds the map: topological stage"
+    echo "   (colour histogram 1x1, PCA, 3 mixture components per place) and"
+    echo "   geometric stage (at most 12 SIFT reference views and 1800 keypoints per"
+    echo "   place)."
+    echo "3. \`camploc sim drive --route-name kidnap --rate-hz 5\` records a drive:"
+    echo "   main dome, route to the garage, garage apron, then a kidnapping"
+    echo "   (teleport) to the tent city, and back to the main dome."
+    echo "4. \`camplocd -c config/camplocd-replay.yaml\` localizes every frame in"
+    echo "   lock-step replay and writes its CAN output to a candump log."
+    echo "5. \`camploc replay report\` decodes the log and compares it with the"
+    echo "   drive's ground truth."
+    echo
+    cat "$out/summary.md"
+    echo
+    echo "Lock-step replay speed on the machine that ran it:$(cut -d: -f2- "$out/throughput.txt")."
+    echo "In lock-step replay the daemon's clock is the recording's: it stands still"
+    echo "while a frame is processed, so EstimateAge (capture to publish) is 0 and the"
+    echo "heartbeat's frame rate is the recording's; the wall-clock rate above is the"
+    echo "machine's speed. This run took $(( $(date +%s) - start_s )) s up to the report,"
+    echo "build included, on $(nproc) cores at a load average of $(cut -d' ' -f1 /proc/loadavg)."
+    echo
+    echo "![camp map with the true (green) and estimated (red) trajectories](demo-map.png)"
+} > docs/demo.md
+
+step "done in $(( $(date +%s) - start_s )) s"
+echo "outputs: $out/ (survey, site.map, drive, camploc-can.log, summary.md, frames.csv, map.png)"

@@ -162,7 +162,7 @@ TEST(ReplayReport, NeverRelocalizedIsReported) {
     ASSERT_EQ(r.kidnappings.size(), 1u);
     EXPECT_FALSE(r.kidnappings[0].framesToRelocalize.has_value());
     EXPECT_THAT(formatReportText(r), HasSubstr("not relocalized"));
-    EXPECT_THAT(formatReportText(r), HasSubstr("throughput                 not in the log"));
+    EXPECT_THAT(formatReportText(r), HasSubstr("frame rate (heartbeat)     not in the log"));
 }
 
 }  // namespace

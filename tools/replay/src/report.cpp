@@ -225,10 +225,12 @@ std::string formatReportText(const ReplayReport& r) {
     s += fmt::format("heading error              median {:.2f} deg, p90 {:.2f} deg\n",
                      r.headingErrorDeg.median, r.headingErrorDeg.p90);
     s += fmt::format("relocalization after kidnapping: {}\n", kidnapText(r));
-    s += fmt::format("throughput                 {}\n",
-                     r.frameRateHz
-                         ? fmt::format("{:.1f} frames/s (heartbeat median)", *r.frameRateHz)
-                         : std::string("not in the log"));
+    // The heartbeat rate is on the daemon's clock: in lock-step replay the
+    // recording's rate, not the machine's speed (tools/demo.sh times that).
+    s += fmt::format("frame rate (heartbeat)     {}\n",
+                     r.frameRateHz ? fmt::format("{:.1f} frames/s on the daemon's clock (median)",
+                                                 *r.frameRateHz)
+                                   : std::string("not in the log"));
     s += fmt::format("capture-to-publish latency {}\n",
                      r.latencyMs.count
                          ? fmt::format("median {:.1f} ms, p99 {:.1f} ms, max {:.1f} ms",
@@ -253,9 +255,9 @@ std::string formatReportMarkdown(const ReplayReport& r) {
     s += fmt::format("| heading error median / p90 | {:.2f} deg / {:.2f} deg |\n",
                      r.headingErrorDeg.median, r.headingErrorDeg.p90);
     s += fmt::format("| relocalization after kidnapping | {} |\n", kidnapText(r));
-    s += fmt::format("| throughput | {} |\n", r.frameRateHz
-                                                  ? fmt::format("{:.1f} frames/s", *r.frameRateHz)
-                                                  : std::string("not in the log"));
+    s += fmt::format("| frame rate (heartbeat, daemon's clock) | {} |\n",
+                     r.frameRateHz ? fmt::format("{:.1f} frames/s", *r.frameRateHz)
+                                   : std::string("not in the log"));
     s += fmt::format("| capture-to-publish latency median / p99 | {} |\n",
                      r.latencyMs.count
                          ? fmt::format("{:.1f} ms / {:.1f} ms", r.latencyMs.median, r.latencyMs.p99)
