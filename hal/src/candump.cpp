@@ -2,6 +2,7 @@
 #include <charconv>
 #include <cstring>
 #include <limits>
+#include <system_error>
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -80,9 +81,14 @@ Result<CandumpRecord> parseCandumpLine(std::string_view line) {
     const char* secEnd = line.data() + dot;
     const char* usBegin = line.data() + dot + 1;
     const char* usEnd = line.data() + close;
-    if (std::from_chars(secBegin, secEnd, seconds).ptr != secEnd || secBegin == secEnd ||
-        usEnd - usBegin != 6 || std::from_chars(usBegin, usEnd, micros).ptr != usEnd ||
-        seconds < 0 || micros < 0) {
+    // from_chars reports a number too large for int64 in ec (leaving the value
+    // at 0), with ptr still at the end of the digits.
+    const std::from_chars_result sec = std::from_chars(secBegin, secEnd, seconds);
+    if (sec.ec == std::errc::result_out_of_range) {
+        return badLine(line, "timestamp seconds do not fit a 64-bit integer");
+    }
+    if (sec.ec != std::errc{} || sec.ptr != secEnd || secBegin == secEnd || usEnd - usBegin != 6 ||
+        std::from_chars(usBegin, usEnd, micros).ptr != usEnd || seconds < 0 || micros < 0) {
         return badLine(line, "timestamp must be (seconds.microseconds) with 6 digits after '.'");
     }
     // The timestamp must fit MonotonicNs (int64 nanoseconds, until 2262).

@@ -14,12 +14,17 @@ namespace {
 using camploc::hal::parseCandumpLine;
 
 // fuzz_candump: a timestamp of more than 9223372035 seconds overflowed the
-// nanosecond conversion (signed overflow, undefined behaviour).
+// nanosecond conversion (signed overflow, undefined behaviour); writing the
+// test showed that seconds beyond int64 itself were read as 0 and accepted.
 TEST(FuzzRegression, CandumpTimestampTooLargeForNanosecondsIsAnError) {
-    const auto huge = parseCandumpLine("(17000000017000000000.123456) can0 123#DEADBEEF");
+    const auto huge = parseCandumpLine("(1700000001700000000.123456) can0 123#DEADBEEF");
     ASSERT_FALSE(huge.ok()) << "a timestamp beyond int64 nanoseconds must be rejected";
     EXPECT_NE(huge.error().message.find("does not fit nanoseconds"), std::string::npos)
         << huge.error().message;
+    const auto beyond = parseCandumpLine("(17000000017000000000.123456) can0 123#DEADBEEF");
+    ASSERT_FALSE(beyond.ok()) << "seconds beyond int64 must be rejected, not read as 0";
+    EXPECT_NE(beyond.error().message.find("do not fit a 64-bit integer"), std::string::npos)
+        << beyond.error().message;
     const auto largest = parseCandumpLine("(9223372035.999999) can0 123#DEADBEEF");
     ASSERT_TRUE(largest.ok()) << "the largest representable second must still parse";
     EXPECT_EQ(largest->timestampNs, 9223372035999999000) << "nanoseconds of the largest second";
