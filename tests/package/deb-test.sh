@@ -54,15 +54,19 @@ for lib in libopencv-core libyaml-cpp libsystemd0 libgeographiclib libfmt; do
 done
 [ "$(dpkg-deb -f "$deb" Version)" = "$version" ] ||
     fail "package version $(dpkg-deb -f "$deb" Version), expected $version"
-dpkg-deb --ctrl-tarfile "$deb" | tar -xO ./conffiles | grep -qx /etc/camploc/camplocd.yaml ||
+# Listings go to files first: grep -q on a pipe would stop reading early and
+# the writer would die of SIGPIPE (a failure under pipefail).
+dpkg-deb --ctrl-tarfile "$deb" | tar -xO ./conffiles >"$work/conffiles"
+grep -qx /etc/camploc/camplocd.yaml "$work/conffiles" ||
     fail "conffiles does not list /etc/camploc/camplocd.yaml"
+dpkg-deb -c "$deb" >"$work/contents"
 
 files=(/usr/bin/camplocd /usr/bin/camploc /usr/lib/systemd/system/camplocd.service
     /usr/lib/sysusers.d/camploc.conf /etc/camploc/camplocd.yaml
     /usr/share/camploc/camploc.dbc /usr/share/camploc/sites/sample-camp.scene.yaml
     /usr/share/camploc/sites/sample-camp.routes /usr/share/doc/camploc/README.md)
 for f in "${files[@]}"; do
-    dpkg-deb -c "$deb" | grep -q " \.$f\$" || fail "the package does not contain $f"
+    grep -q " \.$f\$" "$work/contents" || fail "the package does not contain $f"
 done
 
 echo "== dpkg -i"
