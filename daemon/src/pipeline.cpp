@@ -135,6 +135,8 @@ Pipeline::Pipeline(PipelineOptions options, std::shared_ptr<const SiteMap> map, 
       commands_(options_.protocol, options_.log.levelFor("can.commands")) {
     startNs_ = clock_.nowNs();
     rebuildLocalizer();
+    rebuildGuidance({});
+    commands_.setCommandCheck([this](const can::Command& c) { return guidance_->check(c); });
     if (options_.localizer.stage2 && options_.localizer.stage2Worker && !options_.lockStep) {
         worker_ = std::jthread([this](std::stop_token stop) { workerLoop(stop); });
     }
@@ -153,6 +155,15 @@ void Pipeline::rebuildLocalizer() {
     o.classifier = options_.localizer.classifier;
     o.detectOutliers = options_.localizer.detectOutliers;
     localizer_ = std::make_unique<localize::TopoLocalizer>(*map_->topo, map_->graph, o);
+}
+
+void Pipeline::rebuildGuidance(std::optional<localize::RouteGoal> goal) {
+    // The goal survives a map swap; when the new site has no such place or
+    // tag, guidance reports "no safe route" for it until a new goal comes.
+    guidance_ = std::make_unique<GuidancePublisher>(*map_->site, options_.protocol);
+    if (goal) {
+        guidance_->setGoal(std::move(goal));
+    }
 }
 
 localize::CameraIntrinsics Pipeline::intrinsicsFor(const localize::GeometricModel& model,
@@ -276,6 +287,13 @@ void Pipeline::handleCommands() {
                 log_.warning("command {} is not supported by this daemon; ignored",
                              can::toString(static_cast<can::CommandCode>(outcome->command->code)));
                 break;
+            case can::CommandCode::kSetGoal:
+            case can::CommandCode::kClearGoal:
+                guidance_->apply(*outcome->command);
+                log_.notice("command {}: guidance goal {}",
+                            can::toString(static_cast<can::CommandCode>(outcome->command->code)),
+                            guidance_->goal() ? "set" : "cleared");
+                break;
         }
     }
 }
@@ -286,9 +304,12 @@ void Pipeline::tick(TickInput in) {
     stats_.cameraDrops = in.cameraDropsTotal;
     stats_.deadlineMisses = in.deadlineMissesTotal;
     if (pendingMap_) {
+        std::optional<localize::RouteGoal> goal = guidance_->goal();
+        guidance_.reset();  // it borrows the old map's site
         map_ = std::move(pendingMap_);
         pendingMap_.reset();
         rebuildLocalizer();
+        rebuildGuidance(std::move(goal));
         modes_.reset();
         ++generation_;
         ++stats_.mapSwaps;
@@ -420,6 +441,17 @@ void Pipeline::tick(TickInput in) {
     }
     report.mode = toCan(mode);
     publish(publisher_.poseFrames(report, nowNs));
+    if (guidance_->goal()) {
+        localize::GuidanceInput gi;
+        gi.lost = !belief || belief->lost || belief->bestIndex < 0 ||
+                  mode == LocalizerMode::kLost || mode == LocalizerMode::kDegraded;
+        if (!gi.lost) {
+            gi.placeIndex = static_cast<std::size_t>(belief->bestIndex);
+            gi.confidence = belief->confidence;
+            gi.pose = pose;
+        }
+        publish(guidance_->tick(gi, nowNs));
+    }
     const MonotonicNs publishedSteady = steadyNowNs();
     stats_.tickToPublish.record(publishedSteady - tickStart);
     if (haveFrame) {

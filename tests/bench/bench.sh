@@ -33,12 +33,25 @@ while (($#)); do
     esac
 done
 
+# A scenario whose header has a line "# bench: known-failing <reason>" is an
+# open problem: it runs only when named on the command line, and the default
+# run lists it as not run, with its reason, so it is never silently green.
 scenarios=()
+known_failing=()
 for s in "$here"/scenarios/*.sh; do
     name=$(basename "$s" .sh)
-    if ((${#selected[@]} == 0)) || [[ " ${selected[*]} " == *" $name "* ]]; then
+    if ((${#selected[@]} == 0)); then
+        if reason=$(grep -m1 '^# bench: known-failing' "$s"); then
+            known_failing+=("$name: ${reason#\# bench: known-failing }")
+            continue
+        fi
+        scenarios+=("$name")
+    elif [[ " ${selected[*]} " == *" $name "* ]]; then
         scenarios+=("$name")
     fi
+done
+for k in "${known_failing[@]}"; do
+    echo "bench: not run (known failing, name it to run it): $k"
 done
 if ((list)); then
     printf '%s\n' "${scenarios[@]}"

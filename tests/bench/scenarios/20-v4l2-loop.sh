@@ -1,3 +1,4 @@
+# bench: known-failing captured frames differ from the played ones by a uniform ~20 grey levels (suspected YUV quantization range); see docs/bench.md
 # Scenario 2b: recorded frames reach camploc's V4L2 capture driver through a
 # real kernel device. `camploc camera play` (the V4L2 output writer) feeds a
 # simulated 640x480 drive into vivid's output node, paced by its

@@ -32,6 +32,7 @@
 #include <camploc/daemon/can_protocol.h>
 #include <camploc/daemon/can_publisher.h>
 #include <camploc/daemon/config.h>
+#include <camploc/daemon/guidance_publisher.h>
 #include <camploc/daemon/latency.h>
 #include <camploc/daemon/mode_machine.h>
 #include <camploc/hal/can_bus.h>
@@ -163,6 +164,7 @@ private:
     std::optional<Stage2Result> runStage2(const Stage2Job& job) const;
     void workerLoop(std::stop_token stop);
     void rebuildLocalizer();
+    void rebuildGuidance(std::optional<localize::RouteGoal> goal);
     localize::CameraIntrinsics intrinsicsFor(const localize::GeometricModel& model,
                                              const cv::Mat& image) const;
 
@@ -176,6 +178,9 @@ private:
     ModeMachine modes_;
     can::CanPublisher publisher_;
     can::CommandReceiver commands_;
+    /// Return-to-camp guidance for the current map; its frames go out while a
+    /// goal is set (set-goal / clear-goal commands).
+    std::unique_ptr<GuidancePublisher> guidance_;
     PipelineStats stats_;
     TickOutcome outcome_;
     can::PoseReport lastReport_;
