@@ -1,5 +1,7 @@
 // Survey and drive outputs round-trip through the foundation's readers.
 #include <cmath>
+#include <map>
+#include <numbers>
 #include <set>
 
 #include <gtest/gtest.h>
@@ -91,6 +93,74 @@ TEST(SimSurvey, OutputDoesNotDependOnTheNumberOfThreads) {
         const cv::Mat ib = cv::imread(b.imagePath(b.images[i]).string(), cv::IMREAD_UNCHANGED);
         EXPECT_EQ(imageHash(ia), imageHash(ib)) << a.images[i].image << " differs with 2 jobs";
     }
+}
+
+TEST(SimSurvey, DriveSamplingPosesImagesAlongTheTracksUnderAFewWeathers) {
+    SurveyOptions o;
+    o.places = {"main-dome", "garage-west-bay", "fuel-station"};
+    o.imagesPerPlace = 60;
+    o.gridImages = false;
+    o.sampling = PlaceSampling::kDrive;
+    o.drives = 3;
+    o.driveHeadingSpreadDeg = 10;
+    o.driveLateralSpreadM = 1.0;
+    const Scene& scene = sampleCamp();
+    const std::vector<SurveyTask> tasks = planSurvey(scene, o);
+    ASSERT_EQ(tasks.size(), 180u) << "60 images in each of 3 places";
+    std::map<int, std::set<std::string>> weathers;  // place id -> weathers seen
+    for (const SurveyTask& t : tasks) {
+        const localize::SurveyImage& img = t.image;
+        ASSERT_TRUE(img.pose.has_value()) << img.image;
+        const Eigen::Vector2d p(img.pose->xEastM, img.pose->yNorthM);
+        EXPECT_EQ(scene.placeIdAt(p), img.placeId) << img.image << " should lie inside its place";
+        const ScenePlace* place = scene.placeById(img.placeId);
+        ASSERT_NE(place, nullptr);
+        const Eigen::Vector2d c = *place->place.centroidM;
+        // On some track from the centroid towards a neighbour's centroid:
+        // within 1 m across it and heading along it (either way) within 10 deg.
+        bool onTrack = false;
+        for (const auto& [a, b] : scene.edgesById) {
+            if (a != img.placeId && b != img.placeId) {
+                continue;
+            }
+            const Eigen::Vector2d n = *scene.placeById(a == img.placeId ? b : a)->place.centroidM;
+            const Eigen::Vector2d dir = (n - c).normalized();
+            const Eigen::Vector2d rel = p - c;
+            const double across = std::abs(rel.x() * dir.y() - rel.y() * dir.x());
+            const double along = rel.dot(dir);
+            const double trackYaw = std::atan2(dir.y(), dir.x());
+            const double dYaw =
+                std::min(std::abs(wrapAngleRad(img.pose->yawRad - trackYaw)),
+                         std::abs(wrapAngleRad(img.pose->yawRad - trackYaw - std::numbers::pi)));
+            onTrack = onTrack || (across <= 1.0 + 1e-3 && along >= -1.0 - 1e-3 &&
+                                  radToDeg(dYaw) <= 10.0 + 1e-3);
+        }
+        EXPECT_TRUE(onTrack) << img.image << " at (" << p.x() << ", " << p.y() << ") yaw "
+                             << radToDeg(img.pose->yawRad) << " deg is on none of its tracks";
+        // The weather without the per-image sensor effects.
+        Conditions w = t.conditions;
+        w.noiseVariance = 0;
+        w.motionBlurPx = 0;
+        w.motionBlurAngleDeg = 0;
+        weathers[img.placeId].insert(formatConditions(w));
+    }
+    for (const auto& [id, seen] : weathers) {
+        EXPECT_LE(seen.size(), 3u) << "place " << id << ": at most one weather per drive";
+    }
+    EXPECT_EQ(weathers[13], weathers[26]) << "outdoor places share the drives' weathers";
+    // Planning is deterministic.
+    const std::vector<SurveyTask> again = planSurvey(scene, o);
+    ASSERT_EQ(again.size(), tasks.size());
+    for (std::size_t i = 0; i < tasks.size(); ++i) {
+        EXPECT_EQ(again[i].image.conditions, tasks[i].image.conditions);
+        EXPECT_EQ(again[i].seed, tasks[i].seed);
+    }
+}
+
+TEST(SimSurvey, RandomSamplingIsStillTheDefault) {
+    SurveyOptions o;
+    EXPECT_EQ(o.sampling, PlaceSampling::kRandom)
+        << "other surveys rely on random poses being the default";
 }
 
 TEST(SimSurvey, UnknownPlaceIsRefused) {

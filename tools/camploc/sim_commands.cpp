@@ -88,6 +88,7 @@ void registerSurvey(CLI::App* sim) {
         sim::SurveyOptions options;
         CameraArgs camera;
         bool noGrids = false, noPlaces = false, clean = false;
+        std::string sampling = "random";
     };
     auto a = std::make_shared<Args>();
     CLI::App* cmd = sim->add_subcommand(
@@ -102,6 +103,23 @@ void registerSurvey(CLI::App* sim) {
                     "images per grid cell and heading")
         ->capture_default_str()
         ->check(CLI::Range(0, 1000));
+    cmd->add_option("--sampling", a->sampling,
+                    "place images: random (random pose and conditions per image) or drive "
+                    "(along the tracks between place centroids, a few drives each under one "
+                    "weather)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"random", "drive"}));
+    cmd->add_option("--drives", a->options.drives, "drive sampling: drives (weathers)")
+        ->capture_default_str()
+        ->check(CLI::Range(1, 1000));
+    cmd->add_option("--heading-spread-deg", a->options.driveHeadingSpreadDeg,
+                    "drive sampling: headings vary uniformly within +- this about the track")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 180.0));
+    cmd->add_option("--lateral-spread-m", a->options.driveLateralSpreadM,
+                    "drive sampling: positions vary uniformly within +- this across the track")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 100.0));
     cmd->add_option("--places", a->places, "comma-separated place names (default: all)");
     cmd->add_flag("--no-grids", a->noGrids, "skip the geometric grids");
     cmd->add_flag("--no-places", a->noPlaces, "skip the random place images");
@@ -147,6 +165,8 @@ void registerSurvey(CLI::App* sim) {
         o.gridImages = !a->noGrids;
         o.placeImages = !a->noPlaces;
         o.imageExtension = a->format;
+        o.sampling =
+            a->sampling == "drive" ? sim::PlaceSampling::kDrive : sim::PlaceSampling::kRandom;
         o.indoorMix.noiseFraction = o.outdoorMix.noiseFraction;
         o.indoorMix.blurFraction = o.outdoorMix.blurFraction;
         o.indoorMix.exposureSpreadEv = o.outdoorMix.exposureSpreadEv;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <exception>
 #include <mutex>
+#include <numbers>
 #include <random>
 #include <set>
 #include <stdexcept>
@@ -28,6 +29,105 @@ double quantize(double v, double step) {
     return std::round(v / step) * step;
 }
 
+SurveyTask placeTask(const localize::Place& place, int i, const SurveyOptions& options,
+                     const Eigen::Vector2d& p, double yawDeg, const Conditions& conditions,
+                     std::mt19937_64& rng) {
+    SurveyTask t;
+    t.image.image = fmt::format("images/{}/{:05d}.{}", place.name, i, options.imageExtension);
+    t.image.placeId = place.id;
+    SitePose pose;
+    pose.xEastM = quantize(p.x(), 0.001);
+    pose.yNorthM = quantize(p.y(), 0.001);
+    pose.yawRad = wrapAngleRad(degToRad(yawDeg));
+    t.image.pose = pose;
+    t.conditions = conditions;
+    t.image.conditions = formatConditions(t.conditions);
+    t.seed = rng();
+    return t;
+}
+
+/// The weather of each drive: one draw from the mix per drive, the same for
+/// every place (one drive passes through all of them).
+std::vector<Conditions> driveWeather(const ConditionMix& mix, const SurveyOptions& options,
+                                     std::uint64_t stream) {
+    std::vector<Conditions> out;
+    for (int d = 0; d < options.drives; ++d) {
+        std::mt19937_64 rng(deriveSeed(options.seed, stream + static_cast<std::uint64_t>(d)));
+        Conditions c = randomConditions(mix, rng);
+        // Sensor noise and motion blur are drawn per image.
+        c.noiseVariance = 0.0;
+        c.motionBlurPx = 0.0;
+        c.motionBlurAngleDeg = 0.0;
+        out.push_back(c);
+    }
+    return out;
+}
+
+/// Drive sampling (survey.h): each image on one of the place's tracks (from
+/// its centroid towards a neighbour's centroid, the part inside the place),
+/// offset across the track, heading along it either way, under the weather
+/// of drive i % drives with per-image sensor noise and blur from the mix.
+void planDrivePlaceImages(const Scene& scene, const ScenePlace& sp, const SurveyOptions& options,
+                          const std::vector<Conditions>& weather, const ConditionMix& mix,
+                          std::mt19937_64& rng, std::vector<SurveyTask>& tasks) {
+    const localize::Place& place = sp.place;
+    if (!place.centroidM) {
+        throw std::runtime_error(
+            fmt::format("place '{}': drive sampling needs the place's centroid", place.name));
+    }
+    const Eigen::Vector2d centre = *place.centroidM;
+    std::vector<Eigen::Vector2d> ends;
+    for (const auto& [a, b] : scene.edgesById) {
+        const int other = a == place.id ? b : (b == place.id ? a : -1);
+        const ScenePlace* n = other < 0 ? nullptr : scene.placeById(other);
+        if (n != nullptr && n->place.centroidM) {
+            ends.push_back(*n->place.centroidM);
+        }
+    }
+    for (int i = 0; i < options.imagesPerPlace; ++i) {
+        // Every number drawn in a fixed order, so the stream stays aligned.
+        Eigen::Vector2d p;
+        double trackYawDeg = 0.0;
+        int tries = 0;
+        do {
+            if (++tries > 5000) {
+                throw std::runtime_error(fmt::format(
+                    "place '{}': no free camera position on its tracks (clear of structures by "
+                    "{} m)",
+                    place.name, options.clearanceM));
+            }
+            const double uEdge = unit(rng), uAlong = unit(rng), uAcross = unit(rng);
+            const double uDir = unit(rng);
+            Eigen::Vector2d dir(1.0, 0.0);
+            double length = 0.0;
+            if (!ends.empty()) {
+                const std::size_t e =
+                    std::min(ends.size() - 1,
+                             static_cast<std::size_t>(uEdge * static_cast<double>(ends.size())));
+                dir = ends[e] - centre;
+                length = dir.norm();
+                dir /= std::max(length, 1e-9);
+            } else {
+                dir = {std::cos(2 * std::numbers::pi * uEdge),
+                       std::sin(2 * std::numbers::pi * uEdge)};
+            }
+            const Eigen::Vector2d across(-dir.y(), dir.x());
+            p = centre + dir * (uAlong * length) +
+                across * ((2 * uAcross - 1) * options.driveLateralSpreadM);
+            trackYawDeg = radToDeg(std::atan2(dir.y(), dir.x())) + (uDir < 0.5 ? 0.0 : 180.0);
+        } while (!polygonContains(place.extentM, p) || scene.placeIdAt(p) != place.id ||
+                 scene.blocked(p, options.clearanceM));
+        const double yawDeg =
+            quantize(trackYawDeg + (2 * unit(rng) - 1) * options.driveHeadingSpreadDeg, 0.01);
+        const Conditions sensor = randomConditions(mix, rng);
+        Conditions c = weather[static_cast<std::size_t>(i % options.drives)];
+        c.noiseVariance = sensor.noiseVariance;
+        c.motionBlurPx = sensor.motionBlurPx;
+        c.motionBlurAngleDeg = sensor.motionBlurAngleDeg;
+        tasks.push_back(placeTask(place, i, options, p, yawDeg, c, rng));
+    }
+}
+
 }  // namespace
 
 std::vector<SurveyTask> planSurvey(const Scene& scene, const SurveyOptions& options) {
@@ -42,6 +142,16 @@ std::vector<SurveyTask> planSurvey(const Scene& scene, const SurveyOptions& opti
                 fmt::format("scene '{}' has no place named '{}'", scene.name, name));
         }
     }
+    if (options.sampling == PlaceSampling::kDrive &&
+        !(options.drives >= 1 && options.driveHeadingSpreadDeg >= 0 &&
+          options.driveHeadingSpreadDeg <= 180 && options.driveLateralSpreadM >= 0)) {
+        throw std::invalid_argument(
+            "drive sampling: drives must be >= 1, heading spread in [0, 180] deg and lateral "
+            "spread >= 0 m");
+    }
+    const std::vector<Conditions> outdoorWeather =
+        driveWeather(options.outdoorMix, options, 500000);
+    const std::vector<Conditions> indoorWeather = driveWeather(options.indoorMix, options, 600000);
     std::vector<SurveyTask> tasks;
     for (std::size_t pi = 0; pi < scene.places.size(); ++pi) {
         const ScenePlace& sp = scene.places[pi];
@@ -53,7 +163,10 @@ std::vector<SurveyTask> planSurvey(const Scene& scene, const SurveyOptions& opti
         // Each place has its own stream, so surveying a subset of places
         // gives the same images for those places.
         std::mt19937_64 rng(deriveSeed(options.seed, 1000 + static_cast<std::uint64_t>(place.id)));
-        if (options.placeImages) {
+        if (options.placeImages && options.sampling == PlaceSampling::kDrive) {
+            const std::vector<Conditions>& weather = sp.indoor ? indoorWeather : outdoorWeather;
+            planDrivePlaceImages(scene, sp, options, weather, mix, rng, tasks);
+        } else if (options.placeImages) {
             double minX = 1e300, minY = 1e300, maxX = -1e300, maxY = -1e300;
             for (const Eigen::Vector2d& c : place.extentM) {
                 minX = std::min(minX, c.x());
@@ -75,19 +188,8 @@ std::vector<SurveyTask> planSurvey(const Scene& scene, const SurveyOptions& opti
                 } while (!polygonContains(place.extentM, p) || scene.placeIdAt(p) != place.id ||
                          scene.blocked(p, options.clearanceM));
                 const double yawDeg = quantize(-180.0 + 360.0 * unit(rng), 0.01);
-                SurveyTask t;
-                t.image.image =
-                    fmt::format("images/{}/{:05d}.{}", place.name, i, options.imageExtension);
-                t.image.placeId = place.id;
-                SitePose pose;
-                pose.xEastM = quantize(p.x(), 0.001);
-                pose.yNorthM = quantize(p.y(), 0.001);
-                pose.yawRad = wrapAngleRad(degToRad(yawDeg));
-                t.image.pose = pose;
-                t.conditions = randomConditions(mix, rng);
-                t.image.conditions = formatConditions(t.conditions);
-                t.seed = rng();
-                tasks.push_back(std::move(t));
+                tasks.push_back(
+                    placeTask(place, i, options, p, yawDeg, randomConditions(mix, rng), rng));
             }
         }
         if (options.gridImages) {

@@ -1,7 +1,16 @@
 // Survey generation: the images a map is built from.
 //
-// Per place, N images at random positions (inside the place's extent, clear
-// of structures) and headings under varied conditions; for every survey grid
+// Per place, N images sampled in one of two ways:
+//  - random (the default): random positions inside the place's extent, clear
+//    of structures, random headings, each image under its own conditions;
+//  - drive: as a rover driving the place graph would see the place (the
+//    dissertation's survey: images captured while driving through each
+//    place): positions on the straight tracks between the place's centroid
+//    and its neighbours' centroids (the tracks `sim drive` follows), headings
+//    along the track either way within a spread, and a few drives each under
+//    one weather drawn from the mix (shared by every place, as one drive
+//    passes through all of them).
+// For every survey grid
 // of a place, the dissertation's lattice: each cell x each heading bin x M
 // images with small pose jitter. Output folder:
 //   site.yaml      site description (localize::saveSiteDescription)
@@ -23,8 +32,15 @@
 
 namespace camploc::sim {
 
+/// How the place images of a survey are posed (see above).
+enum class PlaceSampling { kRandom, kDrive };
+
 struct SurveyOptions {
     int imagesPerPlace = 300;
+    PlaceSampling sampling = PlaceSampling::kRandom;
+    int drives = 2;                     ///< drive sampling: passes, each under one weather
+    double driveHeadingSpreadDeg = 10;  ///< drive sampling: uniform +- about the track heading
+    double driveLateralSpreadM = 1.0;   ///< drive sampling: uniform +- across the track
     int imagesPerGridCellHeading = 20;
     double gridJitterM = 0.01;      ///< uniform +- jitter of grid positions
     double gridJitterYawDeg = 1.0;  ///< uniform +- jitter of grid headings
