@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 
@@ -58,8 +59,52 @@ std::vector<cv::Mat> bandsOf(const DescriptorConfig& c, const cv::Mat& image) {
     return {split[2], split[1], split[0]};
 }
 
-void histogramDescriptor(const DescriptorConfig& c, const cv::Mat& image,
+/// The image area-averaged to at most 160 pixels wide (sensor noise averages
+/// out instead of smearing every histogram peak) and scaled so its 95th grey
+/// percentile becomes 230 (gain clamped to [1/4, 4]; a black image is left
+/// alone).
+cv::Mat exposureNormalised(const cv::Mat& full) {
+    cv::Mat image = full;
+    if (full.cols > 160) {
+        const double f = 160.0 / full.cols;
+        cv::resize(full, image,
+                   cv::Size(160, std::max(1, static_cast<int>(std::lround(full.rows * f)))), 0, 0,
+                   cv::INTER_AREA);
+    }
+    cv::Mat grey;
+    if (image.channels() == 3) {
+        cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
+    } else {
+        grey = image;
+    }
+    const int histSize[] = {256};
+    const float range[] = {0.0f, 256.0f};
+    const float* ranges[] = {range};
+    const int channels[] = {0};
+    cv::Mat hist;
+    cv::calcHist(&grey, 1, channels, cv::Mat(), hist, 1, histSize, ranges);
+    const double target = 0.95 * static_cast<double>(grey.total());
+    double cumulative = 0.0;
+    int p95 = 255;
+    for (int v = 0; v < 256; ++v) {
+        cumulative += hist.at<float>(v);
+        if (cumulative >= target) {
+            p95 = v;
+            break;
+        }
+    }
+    if (p95 <= 0) {
+        return image;
+    }
+    const double gain = std::clamp(230.0 / p95, 0.25, 4.0);
+    cv::Mat out;
+    image.convertTo(out, CV_8U, gain);  // saturating
+    return out;
+}
+
+void histogramDescriptor(const DescriptorConfig& c, const cv::Mat& imageIn,
                          std::vector<double>& out) {
+    const cv::Mat image = c.normalise ? exposureNormalised(imageIn) : imageIn;
     const std::vector<cv::Mat> bands = bandsOf(c, image);
     const int histSize[] = {c.bins};
     const float range[] = {0.0f, 256.0f};
@@ -167,6 +212,9 @@ std::string DescriptorConfig::name() const {
             if (hsv) {
                 n += "-hsv";
             }
+            if (normalise) {
+                n += "-norm";
+            }
             return n;
         }
         case DescriptorKind::kHuMoments:
@@ -236,11 +284,13 @@ Result<DescriptorConfig> parseDescriptorName(const std::string& nameIn) {
     for (std::size_t i = 3; i < parts.size(); ++i) {
         if (parts[i] == "hsv") {
             c.hsv = true;
+        } else if (parts[i] == "norm") {
+            c.normalise = true;
         } else if (!parts[i].empty() && parts[i][0] == 'b' &&
                    parseInt(parts[i].substr(1), c.bins) && c.bins >= 2 && c.bins <= 256) {
         } else {
-            return bad(fmt::format("unknown option '{}' (expected bN with N in 2..256, or hsv)",
-                                   parts[i]));
+            return bad(fmt::format(
+                "unknown option '{}' (expected bN with N in 2..256, hsv or norm)", parts[i]));
         }
     }
     if (c.hsv && !c.colour) {

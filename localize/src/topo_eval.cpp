@@ -1,7 +1,9 @@
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <set>
@@ -277,6 +279,76 @@ Result<VprReport> evaluateVpr(const VprInput& in, const VprOptions& o, const Pro
 }  // namespace camploc::localize
 
 namespace camploc::localize {
+namespace {
+
+/// Ten equal-width confidence bins; `ece` = sum over bins of
+/// (share of answers) x |accuracy - mean confidence|.
+std::vector<ReliabilityBin> reliabilityTable(const std::vector<double>& confidence,
+                                             const std::vector<bool>& right, double& ece) {
+    std::vector<ReliabilityBin> bins(10);
+    std::vector<double> sumConf(10, 0.0);
+    std::vector<long> hits(10, 0);
+    for (std::size_t b = 0; b < bins.size(); ++b) {
+        bins[b].lower = static_cast<double>(b) / 10.0;
+        bins[b].upper = static_cast<double>(b + 1) / 10.0;
+    }
+    for (std::size_t i = 0; i < confidence.size(); ++i) {
+        const auto b = static_cast<std::size_t>(std::clamp(confidence[i] * 10.0, 0.0, 9.0));
+        ++bins[b].count;
+        sumConf[b] += confidence[i];
+        hits[b] += right[i] ? 1 : 0;
+    }
+    ece = 0.0;
+    for (std::size_t b = 0; b < bins.size(); ++b) {
+        if (bins[b].count == 0) {
+            continue;
+        }
+        const double n = static_cast<double>(bins[b].count);
+        bins[b].meanConfidence = sumConf[b] / n;
+        bins[b].accuracy = static_cast<double>(hits[b]) / n;
+        ece += n / static_cast<double>(confidence.size()) *
+               std::abs(bins[b].accuracy - bins[b].meanConfidence);
+    }
+    return bins;
+}
+
+/// The temperature T (log-likelihoods x T before the softmax) that minimises
+/// the expected calibration error of the best place's posterior over `rows`,
+/// on a logarithmic grid from 1e-6 to 10 (20 steps a decade): one parameter,
+/// so a grid is exact enough and cannot diverge. (Minimising the negative log
+/// posterior instead was tried: a few confidently wrong images dominate it and
+/// it leaves the answers underconfident.)
+double fitTemperature(const std::vector<std::vector<double>>& ll, const std::vector<int>& truth,
+                      const std::vector<std::size_t>& rows) {
+    double best = 1.0, bestEce = std::numeric_limits<double>::infinity();
+    std::vector<double> scaled, confidence(rows.size());
+    std::vector<bool> right(rows.size());
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+        const std::vector<double>& v = ll[rows[k]];
+        right[k] =
+            static_cast<int>(std::max_element(v.begin(), v.end()) - v.begin()) == truth[rows[k]];
+    }
+    for (int step = -120; step <= 20; ++step) {
+        const double t = std::pow(10.0, step / 20.0);
+        for (std::size_t k = 0; k < rows.size(); ++k) {
+            scaled.assign(ll[rows[k]].begin(), ll[rows[k]].end());
+            for (double& v : scaled) {
+                v *= t;
+            }
+            confidence[k] =
+                std::exp(*std::max_element(scaled.begin(), scaled.end()) - logSumExp(scaled));
+        }
+        double ece = 0.0;
+        (void)reliabilityTable(confidence, right, ece);
+        if (ece < bestEce) {
+            bestEce = ece;
+            best = t;
+        }
+    }
+    return best;
+}
+
+}  // namespace
 
 Result<std::vector<Route>> loadRoutes(const std::filesystem::path& path) {
     std::ifstream in(path);
@@ -334,12 +406,10 @@ Result<std::vector<Route>> loadRoutes(const std::filesystem::path& path) {
     return routes;
 }
 
-Result<std::vector<TenfoldRow>> evaluateTenfold(const SurveyManifest& survey,
-                                                const SiteDescription& site,
-                                                const std::vector<Route>& routes,
-                                                const std::vector<ClassifierKind>& classifiers,
-                                                const TenfoldOptions& o,
-                                                const ProgressFn& progress) {
+Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDescription& site,
+                                      const std::vector<Route>& routes,
+                                      const std::vector<ClassifierKind>& classifiers,
+                                      const TenfoldOptions& o, const ProgressFn& progress) {
     if (o.folds < 2 || o.minImagesPerVisit < 1 || o.maxImagesPerVisit < o.minImagesPerVisit) {
         return fail(ErrorCode::kInvalidArgument,
                     "eval topo: folds must be >= 2 and 1 <= min <= max images per visit");
@@ -407,11 +477,14 @@ Result<std::vector<TenfoldRow>> evaluateTenfold(const SurveyManifest& survey,
         std::vector<double> foldFraction;
         std::vector<int> localize, kidnap;
         int never = 0;
+        std::vector<double> confidence, temperedConfidence, temperature;
+        std::vector<bool> right;
     };
     // acc[descriptor][route][classifier]
     std::vector<std::vector<std::vector<Acc>>> acc(
         cfgs.size(),
         std::vector<std::vector<Acc>>(routes.size(), std::vector<Acc>(classifiers.size())));
+    std::vector<TenfoldCheck> checks(cfgs.size());
     const std::size_t totalSteps = cfgs.size() * static_cast<std::size_t>(o.folds);
     std::size_t step = 0;
     for (std::size_t d = 0; d < cfgs.size(); ++d) {
@@ -419,6 +492,10 @@ Result<std::vector<TenfoldRow>> evaluateTenfold(const SurveyManifest& survey,
         train.descriptors = {o.train.descriptors[d]};
         train.weights.clear();
         const std::vector<Eigen::MatrixXd> rawD{(*raw)[d]};
+        // Pass 1: the fold models, the pairing check, and every image's
+        // log-likelihoods under the model of the fold that tests it.
+        std::vector<TopoModel> models;
+        std::vector<std::vector<double>> heldOut(foldOf.size());
         for (int f = 0; f < o.folds; ++f) {
             std::vector<std::size_t> trainRows;
             for (std::size_t i = 0; i < foldOf.size(); ++i) {
@@ -432,6 +509,39 @@ Result<std::vector<TenfoldRow>> evaluateTenfold(const SurveyManifest& survey,
                             fmt::format("descriptor {} fold {}: {}", cfgs[d].name(), f + 1,
                                         model.error().message));
             }
+            TenfoldCheck& check = checks[d];
+            check.descriptor = cfgs[d].name();
+            for (std::size_t i = 0; i < foldOf.size(); ++i) {
+                const Eigen::RowVectorXd row = (*raw)[d].row(static_cast<Eigen::Index>(i));
+                std::vector<double> ll = model->logLikelihoodsFromRaw(
+                    {std::vector<double>(row.data(), row.data() + row.size())});
+                const bool ok = classifyMaximumLikelihood(ll).bestIndex == (*placeOf)[i];
+                if (foldOf[i] == f) {
+                    ++check.testImages;
+                    check.testCorrect += ok;
+                    heldOut[i] = std::move(ll);
+                } else {
+                    ++check.trainImages;
+                    check.trainCorrect += ok;
+                }
+            }
+            models.push_back(std::move(model).value());
+            if (progress) {
+                progress("folds", ++step, totalSteps);
+            }
+        }
+        // Pass 2: the routes.
+        for (int f = 0; f < o.folds; ++f) {
+            const TopoModel* model = &models[static_cast<std::size_t>(f)];
+            // Temperature of fold f: fitted on the held-out log-likelihoods
+            // of the other folds' images only (never on fold f's labels).
+            std::vector<std::size_t> calibrationRows;
+            for (std::size_t i = 0; i < foldOf.size(); ++i) {
+                if (foldOf[i] != f) {
+                    calibrationRows.push_back(i);
+                }
+            }
+            const double temperature = fitTemperature(heldOut, *placeOf, calibrationRows);
             for (std::size_t r = 0; r < routes.size(); ++r) {
                 // The same image sequence for every descriptor and classifier.
                 std::mt19937 rng(o.seed * 7919u + static_cast<unsigned>(f) * 104729u +
@@ -454,11 +564,11 @@ Result<std::vector<TenfoldRow>> evaluateTenfold(const SurveyManifest& survey,
                         truth.push_back(static_cast<int>(p));
                     }
                 }
+                // Test images of fold f: their log-likelihoods under model f
+                // were computed in pass 1.
                 std::vector<std::vector<double>> lls;
                 for (std::size_t img : images) {
-                    const Eigen::RowVectorXd row = (*raw)[d].row(static_cast<Eigen::Index>(img));
-                    lls.push_back(model->logLikelihoodsFromRaw(
-                        {std::vector<double>(row.data(), row.data() + row.size())}));
+                    lls.push_back(heldOut[img]);
                 }
                 for (std::size_t c = 0; c < classifiers.size(); ++c) {
                     LocalizerOptions lo = o.localizer;
@@ -474,6 +584,17 @@ Result<std::vector<TenfoldRow>> evaluateTenfold(const SurveyManifest& survey,
                         }
                         const bool ok = b->bestIndex == truth[k];
                         right += ok;
+                        Acc& cal = acc[d][r][c];
+                        cal.confidence.push_back(b->confidence);
+                        cal.right.push_back(ok);
+                        if (classifiers[c] == ClassifierKind::kMaximumLikelihood) {
+                            std::vector<double> scaled = lls[k];
+                            for (double& v : scaled) {
+                                v *= temperature;
+                            }
+                            cal.temperedConfidence.push_back(
+                                classifyMaximumLikelihood(scaled).confidence);
+                        }
                         if (ok && first < 0) {
                             first = static_cast<int>(k) + 1;
                         }
@@ -484,6 +605,7 @@ Result<std::vector<TenfoldRow>> evaluateTenfold(const SurveyManifest& survey,
                         }
                     }
                     Acc& a = acc[d][r][c];
+                    a.temperature.push_back(temperature);
                     a.total += static_cast<long>(lls.size());
                     a.correct += right;
                     a.foldFraction.push_back(static_cast<double>(right) /
@@ -500,12 +622,11 @@ Result<std::vector<TenfoldRow>> evaluateTenfold(const SurveyManifest& survey,
                     }
                 }
             }
-            if (progress) {
-                progress("folds", ++step, totalSteps);
-            }
         }
     }
-    std::vector<TenfoldRow> rows;
+    TenfoldReport report;
+    report.checks = std::move(checks);
+    std::vector<TenfoldRow>& rows = report.rows;
     for (std::size_t r = 0; r < routes.size(); ++r) {
         for (std::size_t d = 0; d < cfgs.size(); ++d) {
             for (std::size_t c = 0; c < classifiers.size(); ++c) {
@@ -527,6 +648,13 @@ Result<std::vector<TenfoldRow>> evaluateTenfold(const SurveyManifest& survey,
                     row.localizeBest = *std::min_element(a.localize.begin(), a.localize.end());
                     row.localizeWorst = *std::max_element(a.localize.begin(), a.localize.end());
                 }
+                row.reliability = reliabilityTable(a.confidence, a.right, row.ece);
+                if (!a.temperedConfidence.empty()) {
+                    (void)reliabilityTable(a.temperedConfidence, a.right, row.eceTempered);
+                    row.temperature =
+                        std::accumulate(a.temperature.begin(), a.temperature.end(), 0.0) /
+                        static_cast<double>(a.temperature.size());
+                }
                 if (!a.kidnap.empty()) {
                     row.kidnapAvg = std::accumulate(a.kidnap.begin(), a.kidnap.end(), 0.0) /
                                     static_cast<double>(a.kidnap.size());
@@ -537,7 +665,7 @@ Result<std::vector<TenfoldRow>> evaluateTenfold(const SurveyManifest& survey,
             }
         }
     }
-    return rows;
+    return report;
 }
 
 }  // namespace camploc::localize

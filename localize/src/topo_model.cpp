@@ -11,7 +11,10 @@
 namespace camploc::localize {
 namespace {
 
-constexpr std::uint32_t kTopoSectionVersion = 1;
+// Version 2 added the descriptors' exposure-normalisation flag; version 1
+// files (without it) are still read.
+constexpr std::uint32_t kTopoSectionVersion = 2;
+constexpr std::uint32_t kOldestTopoSectionVersion = 1;
 
 /// Runs fn(i) for i in [0, count) on `threads` threads. Each index is handled
 /// by exactly one call, so writing results to slot i is deterministic.
@@ -75,6 +78,7 @@ void writeDescriptor(ByteWriter& w, const DescriptorConfig& c) {
     w.u8(static_cast<std::uint8_t>(c.kind));
     w.u8(c.colour ? 1 : 0);
     w.u8(c.hsv ? 1 : 0);
+    w.u8(c.normalise ? 1 : 0);
     w.i32(c.gridRows);
     w.i32(c.gridCols);
     w.i32(c.bins);
@@ -83,12 +87,13 @@ void writeDescriptor(ByteWriter& w, const DescriptorConfig& c) {
     w.i32(c.patchPx);
 }
 
-DescriptorConfig readDescriptor(ByteReader& r) {
+DescriptorConfig readDescriptor(ByteReader& r, std::uint32_t version) {
     DescriptorConfig c;
     const std::string name = r.str();
     const std::uint8_t kind = r.u8();
     c.colour = r.u8() != 0;
     c.hsv = r.u8() != 0;
+    c.normalise = version >= 2 && r.u8() != 0;
     c.gridRows = r.i32();
     c.gridCols = r.i32();
     c.bins = r.i32();
@@ -213,10 +218,15 @@ Result<TopoModel> TopoModel::readSections(const MapFileReader& reader,
     ByteReader desc(bytes[0], ctx(0)), pca(bytes[1], ctx(1)), mix(bytes[2], ctx(2)),
         lost(bytes[3], ctx(3));
     ByteReader* all[4] = {&desc, &pca, &mix, &lost};
+    std::uint32_t descVersion = 0;
     for (ByteReader* r : all) {
         const std::uint32_t v = r->u32();
-        if (r->ok() && v != kTopoSectionVersion) {
-            r->setError(fmt::format("version {}, expected {}", v, kTopoSectionVersion));
+        if (r->ok() && (v < kOldestTopoSectionVersion || v > kTopoSectionVersion)) {
+            r->setError(fmt::format("version {}, expected {} to {}", v, kOldestTopoSectionVersion,
+                                    kTopoSectionVersion));
+        }
+        if (r == &desc) {
+            descVersion = v;
         }
     }
     const std::size_t places = desc.count(100000, "place count");
@@ -231,7 +241,7 @@ Result<TopoModel> TopoModel::readSections(const MapFileReader& reader,
     std::vector<TopoChannel> channels;
     for (std::size_t c = 0; c < channelCount && desc.ok() && pca.ok() && mix.ok(); ++c) {
         TopoChannel ch;
-        ch.descriptor = readDescriptor(desc);
+        ch.descriptor = readDescriptor(desc, descVersion);
         ch.weight = desc.f64();
         if (desc.ok() && !(std::isfinite(ch.weight) && ch.weight > 0)) {
             desc.setError(fmt::format("channel {}: weight must be > 0", c + 1));

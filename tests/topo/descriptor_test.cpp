@@ -155,6 +155,54 @@ TEST(Descriptor, ThumbnailIsPatchNormalised) {
     EXPECT_LT(maxDiff, 0.25) << "patch normalisation should cancel an affine brightness change";
 }
 
+TEST(Descriptor, NormalisedHistogramIgnoresExposureAndSensorNoise) {
+    // A snow scene: bright ground and sky, a dark and a coloured structure.
+    cv::Mat scene(240, 640, CV_8UC3, cv::Scalar(205, 200, 196));
+    cv::rectangle(scene, cv::Rect(0, 0, 640, 90), cv::Scalar(190, 180, 170), cv::FILLED);
+    cv::rectangle(scene, cv::Rect(100, 70, 120, 60), cv::Scalar(40, 40, 150), cv::FILLED);
+    cv::rectangle(scene, cv::Rect(400, 80, 80, 40), cv::Scalar(60, 50, 40), cv::FILLED);
+    cv::Mat brighter;
+    scene.convertTo(brighter, CV_8U, 1.2);  // +0.26 stops
+    cv::Mat noisy = scene.clone();
+    cv::Mat noise(scene.size(), CV_16SC3);
+    cv::randn(noise, cv::Scalar::all(0), cv::Scalar::all(14));  // variance 0.003 on [0, 1]
+    cv::Mat wide;
+    scene.convertTo(wide, CV_16SC3);
+    wide += noise;
+    wide.convertTo(noisy, CV_8U);
+    // Earth mover's distance between the band histograms, in bins: how far
+    // the mass moved (the L1 distance of the cumulative histograms).
+    const auto emd = [](const std::vector<double>& a, const std::vector<double>& b) {
+        double total = 0.0;
+        for (std::size_t band = 0; band < 3; ++band) {
+            double ca = 0.0, cb = 0.0;
+            for (std::size_t i = band * 256; i < (band + 1) * 256; ++i) {
+                ca += a[i];
+                cb += b[i];
+                total += std::abs(ca - cb);
+            }
+        }
+        return total;
+    };
+    const DescriptorConfig plain = parse("colour-hist-1x1");
+    const DescriptorConfig norm = parse("colour-hist-1x1-norm");
+    EXPECT_TRUE(norm.normalise);
+    EXPECT_EQ(norm.name(), "colour-hist-1x1-norm");
+    EXPECT_EQ(parse("colour-hist-1x1-hsv-norm").name(), "colour-hist-1x1-hsv-norm");
+    EXPECT_EQ(norm.size(), plain.size());
+    const std::vector<double> p0 = *computeDescriptor(plain, scene);
+    const std::vector<double> n0 = *computeDescriptor(norm, scene);
+    const double plainGain = emd(p0, *computeDescriptor(plain, brighter));
+    const double normGain = emd(n0, *computeDescriptor(norm, brighter));
+    EXPECT_GT(plainGain, 60.0) << "a gain moves the plain peaks by tens of bins in each band";
+    EXPECT_LT(normGain, 4.0) << "the normalised peaks should move by about a bin at most";
+    const double plainNoise = emd(p0, *computeDescriptor(plain, noisy));
+    const double normNoise = emd(n0, *computeDescriptor(norm, noisy));
+    EXPECT_LT(normNoise, 0.5 * plainNoise)
+        << "averaging should keep the normalised peaks much less smeared by noise (plain "
+        << plainNoise << " bins)";
+}
+
 TEST(Descriptor, BadImagesAreErrors) {
     EXPECT_FALSE(computeDescriptor(parse("grey-hist-1x1"), cv::Mat()).ok());
     EXPECT_FALSE(computeDescriptor(parse("grey-hist-1x1"), cv::Mat(10, 10, CV_32FC1)).ok());

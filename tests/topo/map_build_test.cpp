@@ -161,9 +161,17 @@ TEST(Tenfold, HmmLocalizesAndRecoversOnASeparableSurvey) {
     o.train.descriptors = {"colour-hist-1x1", "hu-grey"};
     o.train.pcaComponents = 8;
     o.folds = 3;
-    Result<std::vector<TenfoldRow>> rows = evaluateTenfold(
+    Result<TenfoldReport> report = evaluateTenfold(
         survey, site, routes, {ClassifierKind::kHmm, ClassifierKind::kMaximumLikelihood}, o);
-    ASSERT_TRUE(rows.ok()) << rows.error().message;
+    ASSERT_TRUE(report.ok()) << report.error().message;
+    const std::vector<TenfoldRow>* rows = &report->rows;
+    ASSERT_EQ(report->checks.size(), 2u) << "one pairing check per descriptor";
+    const TenfoldCheck& check = report->checks[0];
+    EXPECT_EQ(check.descriptor, "colour-hist-1x1");
+    EXPECT_EQ(check.trainImages, 96 * 2) << "each image trains in 2 of 3 folds";
+    EXPECT_EQ(check.testImages, 96) << "each image is tested in 1 of 3 folds";
+    EXPECT_GE(check.trainAccuracy(), 0.99) << "training images are recognised as their place";
+    EXPECT_GE(check.testAccuracy(), 0.95) << "separable test images are recognised";
     ASSERT_EQ(rows->size(), 2u * 2u * 2u) << "route x descriptor x classifier";
     const TenfoldRow& hmm = (*rows)[4];  // kidnap, colour-hist-1x1, hmm
     EXPECT_EQ(hmm.route, "kidnap");
@@ -175,6 +183,26 @@ TEST(Tenfold, HmmLocalizesAndRecoversOnASeparableSurvey) {
     EXPECT_GE(hmm.kidnapAvg, 1.0) << "a teleport route reports the kidnapped-robot time";
     EXPECT_LE(hmm.kidnapAvg, 2.0);
     EXPECT_LT((*rows)[0].kidnapAvg, 0.0) << "a route without a teleport has no kidnap time";
+    // Calibration: a reliability table over every answer, its ECE, and for
+    // ML the ECE after a temperature fitted on the other folds.
+    ASSERT_EQ(hmm.reliability.size(), 10u);
+    long answers = 0;
+    for (const ReliabilityBin& b : hmm.reliability) {
+        answers += b.count;
+        if (b.count > 0) {
+            EXPECT_GE(b.meanConfidence, b.lower - 1e-12);
+            EXPECT_LE(b.meanConfidence, b.upper + 1e-12);
+        }
+    }
+    EXPECT_EQ(answers, hmm.totalImages) << "every answer falls in one bin";
+    EXPECT_GE(hmm.ece, 0.0);
+    EXPECT_LE(hmm.ece, 0.1) << "near-certain right answers are well calibrated";
+    EXPECT_LT(hmm.eceTempered, 0.0) << "the temperature is reported for ML only";
+    const TenfoldRow& ml = (*rows)[5];  // kidnap, colour-hist-1x1, ml
+    ASSERT_EQ(ml.classifier, "ml");
+    EXPECT_GE(ml.eceTempered, 0.0);
+    EXPECT_LE(ml.eceTempered, 1.0);
+    EXPECT_GT(ml.temperature, 0.0);
 }
 
 std::filesystem::path datasetsFallback() {

@@ -98,8 +98,8 @@ TEST(TopoModel, RoundTripThroughTheMapFileGivesTheSameLikelihoods) {
         }
     }
     TopoTrainOptions o;
-    o.descriptors = {"colour-hist-1x1-64", "hu-grey"};
-    o.weights = {1.0, 0.5};
+    o.descriptors = {"colour-hist-1x1-64", "hu-grey", "grey-hist-1x1-b32-norm"};
+    o.weights = {1.0, 0.5, 0.25};
     o.gmm.components = 2;
     std::vector<DescriptorConfig> cfgs;
     for (const std::string& n : o.descriptors) {
@@ -119,6 +119,9 @@ TEST(TopoModel, RoundTripThroughTheMapFileGivesTheSameLikelihoods) {
     ASSERT_TRUE(r.ok()) << r.error().message;
     Result<TopoModel> loaded = TopoModel::readSections(*r, 3);
     ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+    ASSERT_EQ(loaded->channels().size(), 3u);
+    EXPECT_TRUE(loaded->channels()[2].descriptor.normalise) << "the -norm flag is stored";
+    EXPECT_FALSE(loaded->channels()[0].descriptor.normalise);
     for (int i : {0, 45, 89}) {
         const std::vector<double> a = *model->logLikelihoods(images[static_cast<std::size_t>(i)]);
         const std::vector<double> b = *loaded->logLikelihoods(images[static_cast<std::size_t>(i)]);

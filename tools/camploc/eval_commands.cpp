@@ -243,7 +243,8 @@ void registerEvalTopoCommand(CLI::App* eval) {
     topo->add_option("--site", a->site, "site description (YAML)")->required();
     topo->add_option("--routes", a->routes, "route file (docs/topological.md)")->required();
     topo->add_option("--out", a->out,
-                     "output prefix: writes <out>.md, <out>.csv, <out>-<route>.png")
+                     "output prefix: writes <out>.md, <out>.csv, <out>-checks.csv, "
+                     "<out>-reliability.csv, <out>-<route>.png")
         ->required();
     topo->add_option("--descriptor", a->descriptors, "descriptors evaluated (each separately)");
     topo->add_option("--classifier", a->classifiers, "hmm, ml, bayes");
@@ -283,43 +284,70 @@ void registerEvalTopoCommand(CLI::App* eval) {
                    survey.images.size(), site.placeCount(), routes->size(), a->descriptors.size(),
                    a->folds);
         ProgressBar bar;
-        Result<std::vector<localize::TenfoldRow>> rows = localize::evaluateTenfold(
+        Result<localize::TenfoldReport> report = localize::evaluateTenfold(
             survey, site, *routes, classifiers, o,
             [&](std::string_view s, std::size_t d, std::size_t t) { bar(s, d, t); });
         bar.finish();
-        if (!rows) {
-            failWith(rows.error());
+        if (!report) {
+            failWith(report.error());
         }
+        const std::vector<localize::TenfoldRow>* rows = &report->rows;
         std::string csv =
             "route,descriptor,classifier,total_images,correct,fraction,best_fold,worst_fold,"
             "localize_avg,localize_best,localize_worst,kidnap_avg,kidnap_best,kidnap_worst,"
-            "never_localized_folds\n";
-        std::string md;
+            "never_localized_folds,ece,ece_tempered,temperature\n";
+        std::string md =
+            "### Pairing check (maximum likelihood per image, no route)\n\n"
+            "| descriptor | training images right (resubstitution) | test images right |\n"
+            "|---|---|---|\n";
+        std::string checksCsv =
+            "descriptor,train_images,train_correct,train_accuracy,test_images,test_correct,"
+            "test_accuracy\n";
+        for (const localize::TenfoldCheck& c : report->checks) {
+            md += fmt::format("| {} | {:.1f}% ({}/{}) | {:.1f}% ({}/{}) |\n", c.descriptor,
+                              100 * c.trainAccuracy(), c.trainCorrect, c.trainImages,
+                              100 * c.testAccuracy(), c.testCorrect, c.testImages);
+            checksCsv += fmt::format("{},{},{},{:.4f},{},{},{:.4f}\n", c.descriptor, c.trainImages,
+                                     c.trainCorrect, c.trainAccuracy(), c.testImages, c.testCorrect,
+                                     c.testAccuracy());
+        }
+        std::string reliabilityCsv =
+            "route,descriptor,classifier,confidence_from,confidence_to,answers,mean_confidence,"
+            "accuracy\n";
         std::string currentRoute;
         for (const localize::TenfoldRow& r : *rows) {
-            csv += fmt::format("{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.2f},{},{},{},{},{},{}\n",
-                               r.route, r.descriptor, r.classifier, r.totalImages, r.correct,
-                               r.fraction(), r.bestFoldFraction, r.worstFoldFraction, r.localizeAvg,
-                               r.localizeBest, r.localizeWorst, fmtOpt(r.kidnapAvg, 2),
-                               r.kidnapBest, r.kidnapWorst, r.neverLocalized);
+            csv += fmt::format(
+                "{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.2f},{},{},{},{},{},{},{:.4f},{},{}\n",
+                r.route, r.descriptor, r.classifier, r.totalImages, r.correct, r.fraction(),
+                r.bestFoldFraction, r.worstFoldFraction, r.localizeAvg, r.localizeBest,
+                r.localizeWorst, fmtOpt(r.kidnapAvg, 2), r.kidnapBest, r.kidnapWorst,
+                r.neverLocalized, r.ece, fmtOpt(r.eceTempered, 4),
+                r.temperature > 0 ? fmt::format("{:.3g}", r.temperature) : "-");
+            for (const localize::ReliabilityBin& b : r.reliability) {
+                reliabilityCsv += fmt::format("{},{},{},{:.1f},{:.1f},{},{:.4f},{:.4f}\n", r.route,
+                                              r.descriptor, r.classifier, b.lower, b.upper, b.count,
+                                              b.meanConfidence, b.accuracy);
+            }
             if (r.route != currentRoute) {
                 currentRoute = r.route;
                 md += fmt::format(
                     "\n### Route {}\n\n![{}]({}-{}.png)\n\n| descriptor | classifier | total "
                     "images | "
                     "correct | fraction | best fold | worst fold | localize avg | best | worst | "
-                    "kidnap avg | best | worst "
-                    "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+                    "kidnap avg | best | worst | ECE | ECE tempered (T) "
+                    "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
                     r.route, r.route, std::filesystem::path(a->out).filename().string(), r.route);
             }
             md += fmt::format(
                 "| {} | {} | {} | {} | {:.1f}% | {:.1f}% | {:.1f}% | {:.2f} | {} | {} | "
-                "{} | {} | {} |\n",
+                "{} | {} | {} | {:.3f} | {} |\n",
                 r.descriptor, r.classifier, r.totalImages, r.correct, 100 * r.fraction(),
                 100 * r.bestFoldFraction, 100 * r.worstFoldFraction, r.localizeAvg, r.localizeBest,
                 r.localizeWorst, fmtOpt(r.kidnapAvg, 2),
                 r.kidnapBest < 0 ? "-" : std::to_string(r.kidnapBest),
-                r.kidnapWorst < 0 ? "-" : std::to_string(r.kidnapWorst));
+                r.kidnapWorst < 0 ? "-" : std::to_string(r.kidnapWorst), r.ece,
+                r.eceTempered < 0 ? "-"
+                                  : fmt::format("{:.3f} ({:.3g})", r.eceTempered, r.temperature));
         }
         for (const localize::Route& route : *routes) {
             std::vector<localize::TenfoldRow> mine;
@@ -339,6 +367,12 @@ void registerEvalTopoCommand(CLI::App* eval) {
             }
         }
         if (Status s = writeFileAtomically(a->out + ".csv", csv); !s) {
+            failWith(s.error());
+        }
+        if (Status s = writeFileAtomically(a->out + "-reliability.csv", reliabilityCsv); !s) {
+            failWith(s.error());
+        }
+        if (Status s = writeFileAtomically(a->out + "-checks.csv", checksCsv); !s) {
             failWith(s.error());
         }
         if (Status s = writeFileAtomically(a->out + ".md", md); !s) {

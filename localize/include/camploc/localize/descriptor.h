@@ -2,9 +2,15 @@
 // beyond it.
 //
 // Names (parseDescriptorName):
-//   grey-hist-RxC[-bB][-hsv]     grey histogram on an R x C grid, B bins
-//   colour-hist-RxC[-bB][-hsv]   the three band histograms appended per cell
-//                                (R, G, B order; H, S, V with -hsv)
+//   grey-hist-RxC[-bB][-norm]         grey histogram on an R x C grid, B bins
+//   colour-hist-RxC[-bB][-hsv][-norm] the three band histograms appended per
+//                                     cell (R, G, B order; H, S, V with -hsv)
+// -norm (not in the dissertation): the image is first area-averaged to at most
+// 160 pixels wide, so sensor noise averages out instead of smearing every
+// histogram peak, and exposure-normalised, so its 95th grey percentile (the
+// snow, in a polar camp) maps to 230; a global gain (exposure, light level)
+// then no longer moves the large snow and sky peaks between bins. Both
+// otherwise dominate the histogram's variance and so its PCA.
 //   hu-grey                      7 Hu moments of the grey image
 //   hu-rgb                       7 Hu moments of each of the R, G, B bands (21)
 //   eigenimages                  the grey image downscaled to 32 x 12, which the
@@ -35,12 +41,13 @@ enum class DescriptorKind { kHistogram, kHuMoments, kEigenimage, kThumbnail };
 
 struct DescriptorConfig {
     DescriptorKind kind = DescriptorKind::kHistogram;
-    bool colour = true;  ///< histograms and Hu moments: three bands instead of grey
-    bool hsv = false;    ///< histograms: HSV bands instead of RGB
-    int gridRows = 1;    ///< histograms
-    int gridCols = 1;    ///< histograms
-    int bins = 256;      ///< histograms, per band, in [2, 256]
-    int widthPx = 32;    ///< eigenimage / thumbnail size
+    bool colour = true;      ///< histograms and Hu moments: three bands instead of grey
+    bool hsv = false;        ///< histograms: HSV bands instead of RGB
+    bool normalise = false;  ///< histograms: exposure-normalise the image first
+    int gridRows = 1;        ///< histograms
+    int gridCols = 1;        ///< histograms
+    int bins = 256;          ///< histograms, per band, in [2, 256]
+    int widthPx = 32;        ///< eigenimage / thumbnail size
     int heightPx = 12;
     int patchPx = 8;  ///< thumbnail normalisation patch
 

@@ -105,6 +105,16 @@ struct TenfoldOptions {
     unsigned seed = 1;
 };
 
+/// One bin of a reliability table: answers whose confidence (posterior of
+/// the best place) lies in [lower, upper), how often they were right.
+struct ReliabilityBin {
+    double lower = 0.0;
+    double upper = 0.0;
+    long count = 0;
+    double meanConfidence = 0.0;
+    double accuracy = 0.0;
+};
+
 /// Appendix A columns for one route, descriptor and classifier.
 struct TenfoldRow {
     std::string route;
@@ -122,18 +132,49 @@ struct TenfoldRow {
     int kidnapBest = -1;
     int kidnapWorst = -1;
     int neverLocalized = 0;  ///< folds that never answered correctly
+    /// Calibration of the confidence over every answer of every fold: the
+    /// reliability table and its expected calibration error.
+    std::vector<ReliabilityBin> reliability;
+    double ece = 0.0;
+    /// ML only (else negative / 0): the ECE when the log-likelihoods are
+    /// multiplied by a temperature fitted (minimum ECE), for each fold, on the held-out
+    /// log-likelihoods of the other folds' images; and its mean over folds.
+    double eceTempered = -1.0;
+    double temperature = 0.0;
     double fraction() const { return totalImages ? static_cast<double>(correct) / totalImages : 0; }
+};
+
+/// Per descriptor, route-free checks of the survey -> model pairing: the
+/// maximum-likelihood place of every training image under the model trained
+/// on it (resubstitution; low means the pairing or the model is broken), and
+/// of every test image of the fold (what the routes sample from).
+struct TenfoldCheck {
+    std::string descriptor;
+    long trainImages = 0;  ///< over all folds
+    long trainCorrect = 0;
+    long testImages = 0;
+    long testCorrect = 0;
+    double trainAccuracy() const {
+        return trainImages ? static_cast<double>(trainCorrect) / trainImages : 0;
+    }
+    double testAccuracy() const {
+        return testImages ? static_cast<double>(testCorrect) / testImages : 0;
+    }
+};
+
+struct TenfoldReport {
+    std::vector<TenfoldRow> rows;      ///< route-major, then descriptor, then classifier
+    std::vector<TenfoldCheck> checks;  ///< one per descriptor
 };
 
 /// Runs the protocol: each place's images split into `folds` random sets;
 /// fold f trains on the others and drives every route with test images of
 /// fold f, for every descriptor in options.train.descriptors separately and
 /// every classifier in `classifiers`.
-Result<std::vector<TenfoldRow>> evaluateTenfold(const SurveyManifest& survey,
-                                                const SiteDescription& site,
-                                                const std::vector<Route>& routes,
-                                                const std::vector<ClassifierKind>& classifiers,
-                                                const TenfoldOptions& options,
-                                                const ProgressFn& progress = {});
+Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDescription& site,
+                                      const std::vector<Route>& routes,
+                                      const std::vector<ClassifierKind>& classifiers,
+                                      const TenfoldOptions& options,
+                                      const ProgressFn& progress = {});
 
 }  // namespace camploc::localize
