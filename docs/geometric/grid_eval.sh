@@ -11,8 +11,9 @@ survey=${2:-build/grid-survey}
 camploc=./build/tools/camploc
 out=docs/geometric
 # Extra options for every run (default: the real-time feature configuration,
-# 300 SIFT features on the half-size image).
-extra_all=${GEO_EXTRA:---feature-downscale 0.5 --max-features 300}
+# 300 SIFT features on the half-size image; 32 FLANN checks as these runs
+# were made, see docs/geometric.md).
+extra_all=${GEO_EXTRA:---feature-downscale 0.5 --max-features 300 --index-checks 32}
 if [ ! -f "$survey/manifest.csv" ]; then
     $camploc sim survey config/sites/sample-camp.scene.yaml -o "$survey" \
         --places garage-west-bay,garage-east-bay,snow-patio --no-places --clean \

@@ -38,7 +38,7 @@ struct GeoEvalArgs {
     double priorWeight = 0.005;
     double featureDownscale = 1.0;
     int indexNeighbours = 24;
-    int indexChecks = 32;
+    int indexChecks = 64;
     double smoothSigmaPx = 0.0;
     // Grid mode
     std::string survey;

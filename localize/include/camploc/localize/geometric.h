@@ -212,7 +212,7 @@ struct LocalizeOptions {
     double ratio = 0.8;  ///< nearest clearly closer than the second
     ClusterOptions cluster;
     int indexNeighbours = 24;      ///< k of the one kNN query (indexed mode)
-    int indexChecks = 32;          ///< FLANN leaves visited per query (geo_benchmark BM_IndexKnn)
+    int indexChecks = 64;          ///< FLANN leaves visited per query (32: see docs/geometric.md)
     int minQueryKeypoints = 20;    ///< fewer: refusal
     int minClusteredMatches = 10;  ///< winning cell needs this many: else refusal
     bool continuous = true;        ///< verify views and estimate a continuous pose
