@@ -567,15 +567,21 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
         } else {
             lastWhy = fmt::format("view {}: {}", v, why);
         }
-        // Early exit: enough verified views agree on the heading (each view
-        // agrees with itself, so agreeingViews = 1 stops at the first).
+        // Early exit: enough verified rotation-only views agree on the
+        // heading (each view agrees with itself, so agreeingViews = 1 stops
+        // at the first). Only rotation-only views count: their position is
+        // the reference's, so more views add nothing, while views with a
+        // baseline give bearings and the position needs all of them (on
+        // Strecha the early exit over all views doubled the median position
+        // error).
         if (o.agreeingViews > 0 && static_cast<int>(ok.size()) >= o.agreeingViews) {
             const double tol = degToRad(o.agreeYawDeg);
             int best = 0;
             for (const Verified& a : ok) {
                 int n = 0;
                 for (const Verified& b : ok) {
-                    n += std::abs(wrapAngleRad(a.summary.yawRad - b.summary.yawRad)) <= tol;
+                    n += a.summary.rotationOnly && b.summary.rotationOnly &&
+                         std::abs(wrapAngleRad(a.summary.yawRad - b.summary.yawRad)) <= tol;
                 }
                 best = std::max(best, n);
             }

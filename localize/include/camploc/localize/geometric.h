@@ -222,8 +222,10 @@ struct LocalizeOptions {
     RansacMethod ransac = RansacMethod::kUsacFast;
     int ransacMaxIterations = 1000;
     double ransacConfidence = 0.999;
-    /// Early exit: stop verifying once this many verified views agree on the
-    /// heading within agreeYawDeg (0: always verify maxVerifyViews).
+    /// Early exit: stop verifying once this many verified rotation-only views
+    /// agree on the heading within agreeYawDeg (0: always verify
+    /// maxVerifyViews). Views with a baseline never stop it: the position
+    /// needs their bearings.
     int agreeingViews = 2;
     double agreeYawDeg = 2.0;
     /// Weight of the "near the verified references" prior relative to the
