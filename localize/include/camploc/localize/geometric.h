@@ -216,7 +216,7 @@ struct LocalizeOptions {
     double ratio = 0.8;  ///< nearest clearly closer than the second
     ClusterOptions cluster;
     int indexNeighbours = 24;      ///< k of the one kNN query (indexed mode)
-    int indexChecks = 32;          ///< FLANN leaves visited per query (geo_benchmark BM_IndexKnn)
+    int indexChecks = 64;          ///< FLANN leaves visited per query (32: see docs/geometric.md)
     int minQueryKeypoints = 20;    ///< fewer: refusal
     int minClusteredMatches = 10;  ///< winning cell needs this many: else refusal
     bool continuous = true;        ///< verify views and estimate a continuous pose
@@ -226,8 +226,10 @@ struct LocalizeOptions {
     RansacMethod ransac = RansacMethod::kUsacFast;
     int ransacMaxIterations = 1000;
     double ransacConfidence = 0.999;
-    /// Early exit: stop verifying once this many verified views agree on the
-    /// heading within agreeYawDeg (0: always verify maxVerifyViews).
+    /// Early exit: stop verifying once this many verified rotation-only views
+    /// agree on the heading within agreeYawDeg (0: always verify
+    /// maxVerifyViews). Views with a baseline never stop it: the position
+    /// needs their bearings.
     int agreeingViews = 2;
     double agreeYawDeg = 2.0;
     /// Weight of the "near the verified references" prior relative to the
