@@ -350,13 +350,13 @@ double fitTemperature(const std::vector<std::vector<double>>& ll, const std::vec
 
 }  // namespace
 
-Result<std::vector<Route>> loadRoutes(const std::filesystem::path& path) {
+Result<std::vector<EvalRoute>> loadRoutes(const std::filesystem::path& path) {
     std::ifstream in(path);
     if (!in) {
         return fail(ErrorCode::kNotFound,
                     fmt::format("{}: cannot open the route file", path.string()));
     }
-    std::vector<Route> routes;
+    std::vector<EvalRoute> routes;
     std::string line;
     for (int lineNo = 1; std::getline(in, line); ++lineNo) {
         if (const std::size_t hash = line.find('#'); hash != std::string::npos) {
@@ -373,7 +373,7 @@ Result<std::vector<Route>> loadRoutes(const std::filesystem::path& path) {
         if (colon == std::string::npos) {
             return bad("expected 'name: id id *id ...'");
         }
-        Route r;
+        EvalRoute r;
         r.name = line.substr(0, colon);
         r.name.erase(0, r.name.find_first_not_of(" \t"));
         r.name.erase(r.name.find_last_not_of(" \t") + 1);
@@ -407,7 +407,7 @@ Result<std::vector<Route>> loadRoutes(const std::filesystem::path& path) {
 }
 
 Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDescription& site,
-                                      const std::vector<Route>& routes,
+                                      const std::vector<EvalRoute>& routes,
                                       const std::vector<ClassifierKind>& classifiers,
                                       const TenfoldOptions& o, const ProgressFn& progress) {
     if (o.folds < 2 || o.minImagesPerVisit < 1 || o.maxImagesPerVisit < o.minImagesPerVisit) {
@@ -420,7 +420,7 @@ Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDe
     }
     // Route place ids -> indices.
     std::vector<std::vector<std::size_t>> routeIdx;
-    for (const Route& r : routes) {
+    for (const EvalRoute& r : routes) {
         std::vector<std::size_t> idx;
         for (int id : r.placeIds) {
             const std::optional<std::size_t> i = site.indexOfId(id);

@@ -137,13 +137,13 @@ TEST(RouteTransitions, CentreOnTheNextPlace) {
 TEST(Routes, ParsesTeleportsAndNamesBadLines) {
     const std::filesystem::path dir = std::filesystem::path(testing::TempDir());
     std::ofstream(dir / "good.routes") << "# comment\nlong: 1 2 5 # tail\n\nkidnap: 1 2 *9 5\n";
-    Result<std::vector<Route>> r = loadRoutes(dir / "good.routes");
+    Result<std::vector<EvalRoute>> r = loadRoutes(dir / "good.routes");
     ASSERT_TRUE(r.ok()) << r.error().message;
     ASSERT_EQ(r->size(), 2u);
     EXPECT_EQ((*r)[0].placeIds, (std::vector<int>{1, 2, 5}));
     EXPECT_EQ((*r)[1].teleportBefore, (std::vector<bool>{false, false, true, false}));
     std::ofstream(dir / "bad.routes") << "a: 1 2\nb: 1 x2\n";
-    Result<std::vector<Route>> bad = loadRoutes(dir / "bad.routes");
+    Result<std::vector<EvalRoute>> bad = loadRoutes(dir / "bad.routes");
     ASSERT_FALSE(bad.ok());
     EXPECT_THAT(bad.error().message, HasSubstr("bad.routes:2"));
     EXPECT_THAT(bad.error().message, HasSubstr("x2"));
@@ -154,7 +154,7 @@ TEST(Tenfold, HmmLocalizesAndRecoversOnASeparableSurvey) {
         writeSurvey(std::filesystem::path(testing::TempDir()) / "topo_tenfold");
     const SiteDescription site = loadSiteDescription(dir / "site.yaml");
     const SurveyManifest survey = loadSurveyManifest(dir / "manifest.csv");
-    const std::vector<Route> routes{
+    const std::vector<EvalRoute> routes{
         {"walk", {1, 2, 5, 9, 5}, {false, false, false, false, false}},
         {"kidnap", {1, 2, 1, 9, 5}, {false, false, false, true, false}}};
     TenfoldOptions o;

@@ -260,7 +260,7 @@ void registerEvalTopoCommand(CLI::App* eval) {
     topo->callback([a] {
         const localize::SiteDescription site = localize::loadSiteDescription(a->site);
         const localize::SurveyManifest survey = localize::loadSurveyManifest(a->survey);
-        Result<std::vector<localize::Route>> routes = localize::loadRoutes(a->routes);
+        Result<std::vector<localize::EvalRoute>> routes = localize::loadRoutes(a->routes);
         if (!routes) {
             failWith(routes.error());
         }
@@ -349,7 +349,7 @@ void registerEvalTopoCommand(CLI::App* eval) {
                 r.eceTempered < 0 ? "-"
                                   : fmt::format("{:.3f} ({:.3g})", r.eceTempered, r.temperature));
         }
-        for (const localize::Route& route : *routes) {
+        for (const localize::EvalRoute& route : *routes) {
             std::vector<localize::TenfoldRow> mine;
             for (const localize::TenfoldRow& r : *rows) {
                 if (r.route == route.name) {

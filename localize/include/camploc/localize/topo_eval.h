@@ -83,9 +83,11 @@ Result<VprReport> evaluateVpr(const VprInput& input, const VprOptions& options,
 
 // --- the ten-fold protocol (section 4.2, Appendix A) ---
 
-/// A route: place ids in visiting order; `teleportBefore[k]` marks the visit
+/// An evaluation route (named EvalRoute, apart from route.h's planned
+/// Route: one name, one type, or the program breaks the one-definition
+/// rule): place ids in visiting order; `teleportBefore[k]` marks the visit
 /// the robot is carried to (Table 4.4's asterisk).
-struct Route {
+struct EvalRoute {
     std::string name;
     std::vector<int> placeIds;
     std::vector<bool> teleportBefore;
@@ -94,7 +96,7 @@ struct Route {
 /// Route file (docs/topological.md): one route per line,
 ///   name: id id id *id id ...
 /// '#' starts a comment; '*' marks the teleported visit. Errors name file:line.
-Result<std::vector<Route>> loadRoutes(const std::filesystem::path& path);
+Result<std::vector<EvalRoute>> loadRoutes(const std::filesystem::path& path);
 
 struct TenfoldOptions {
     TopoTrainOptions train;  ///< descriptors (one channel per evaluated descriptor set)
@@ -172,7 +174,7 @@ struct TenfoldReport {
 /// fold f, for every descriptor in options.train.descriptors separately and
 /// every classifier in `classifiers`.
 Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDescription& site,
-                                      const std::vector<Route>& routes,
+                                      const std::vector<EvalRoute>& routes,
                                       const std::vector<ClassifierKind>& classifiers,
                                       const TenfoldOptions& options,
                                       const ProgressFn& progress = {});
