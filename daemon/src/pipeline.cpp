@@ -31,15 +31,6 @@ can::LocalizationMode toCan(LocalizerMode m) {
     return can::LocalizationMode::kDegraded;
 }
 
-bool nearRestricted(const localize::SiteDescription& site, std::size_t index) {
-    if (site.places()[index].hasTag("restricted")) {
-        return true;
-    }
-    const std::vector<std::size_t>& n = site.neighbours(index);
-    return std::any_of(n.begin(), n.end(),
-                       [&](std::size_t i) { return site.places()[i].hasTag("restricted"); });
-}
-
 }  // namespace
 
 MonotonicNs steadyNowNs() {
@@ -420,7 +411,10 @@ void Pipeline::tick(TickInput in) {
         if (belief->bestIndex >= 0 && !belief->lost) {
             const auto index = static_cast<std::size_t>(belief->bestIndex);
             report.placeId = site.places()[index].id;
-            report.nearRestricted = nearRestricted(site, index);
+            // The route planner already knows, per place, whether it or a
+            // neighbour is restricted.
+            const localize::RoutePlanner& planner = guidance_->planner();
+            report.nearRestricted = planner.restricted(index) || planner.nextToRestricted(index);
         }
         report.confidence = std::clamp(belief->confidence, 0.0, 1.0);
     } else {
