@@ -219,6 +219,17 @@ Result<GeometricModel> deserializeGeometricModel(const std::string& bytes) {
     if (viewCount == 0 || viewCount > kMaxViews) {
         return corrupt(fmt::format("view count {} out of range [1, {}]", viewCount, kMaxViews));
     }
+    // Each view takes at least its pose, covariance, header and descriptor
+    // encoding byte; a count the remaining bytes cannot hold is refused before
+    // anything is allocated for it (a corrupt count would otherwise reserve
+    // up to kMaxViews views).
+    constexpr std::size_t kMinViewBytes = 3 * sizeof(double) + 9 * sizeof(double) +
+                                          4 * sizeof(std::int32_t) + sizeof(std::uint8_t) +
+                                          sizeof(std::uint32_t) + sizeof(std::uint8_t);
+    if (static_cast<std::size_t>(viewCount) * kMinViewBytes > r.remaining()) {
+        return corrupt(fmt::format("view count {} cannot fit in the remaining {} bytes", viewCount,
+                                   r.remaining()));
+    }
     std::vector<ReferenceView> views(viewCount);
     for (std::uint32_t vi = 0; vi < viewCount; ++vi) {
         ReferenceView& v = views[vi];

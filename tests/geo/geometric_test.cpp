@@ -1,5 +1,6 @@
 // Tests of stage 2, geometric localization (localize/geometric.h).
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <tuple>
 
@@ -7,6 +8,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
 #include <opencv2/imgproc.hpp>
+#include <zlib.h>
 
 #include <camploc/localize/geometric.h>
 
@@ -526,6 +528,32 @@ TEST(GeoSerialize, CorruptInputIsAClearError) {
     for (std::size_t n = 0; n < bytes.size(); n += std::max<std::size_t>(1, bytes.size() / 97)) {
         EXPECT_FALSE(deserializeGeometricModel(bytes.substr(0, n))) << "truncated at " << n;
     }
+}
+
+TEST(GeoSerialize, HugeViewCountIsRefusedBeforeAllocating) {
+    // A view count within the format's limit but far beyond what the bytes can
+    // hold, under a valid checksum: refused as corrupt, by the count check
+    // rather than after allocating that many views.
+    PlaceFixture fx(1, 2, 1);
+    const GeometricModel model(fx.views, fx.k, ModelOptions{});
+    std::string bytes = serializeGeometricModel(model);
+    // magic (8), version (4), intrinsics (4 doubles), selection rule (1),
+    // three option doubles, two heading-bin doubles, then the view count.
+    constexpr std::size_t kViewCountOffset = 8 + 4 + 4 * 8 + 1 + 5 * 8;
+    std::uint32_t count = 0;
+    std::memcpy(&count, bytes.data() + kViewCountOffset, sizeof count);
+    ASSERT_EQ(count, model.views().size()) << "the view count offset moved; update the test";
+    count = 1u << 20;
+    std::memcpy(bytes.data() + kViewCountOffset, &count, sizeof count);
+    const std::uint32_t crc = static_cast<std::uint32_t>(
+        crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(bytes.data()),
+              static_cast<uInt>(bytes.size() - 4)));
+    std::memcpy(bytes.data() + bytes.size() - 4, &crc, sizeof crc);
+    const auto r = deserializeGeometricModel(bytes);
+    ASSERT_FALSE(r) << "a view count of 2^20 in " << bytes.size() << " bytes was accepted";
+    EXPECT_EQ(r.error().code, ErrorCode::kCorrupt);
+    EXPECT_NE(r.error().message.find("cannot fit"), std::string::npos)
+        << "expected the view-count check to refuse it, got: " << r.error().message;
 }
 
 }  // namespace
