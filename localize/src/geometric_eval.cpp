@@ -57,6 +57,37 @@ double percentile(std::vector<double> v, double p) {
     return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
+struct PoseError {
+    double positionM = 0;
+    double headingDeg = 0;
+};
+
+PoseError poseError(const SitePose& estimate, const SitePose& truth) {
+    return {std::hypot(estimate.xEastM - truth.xEastM, estimate.yNorthM - truth.yNorthM),
+            std::abs(radToDeg(wrapAngleRad(estimate.yawRad - truth.yawRad)))};
+}
+
+/// localizeGeometric with its single-thread wall time in milliseconds.
+Result<GeometricFix> timedLocalize(const GeometricModel& model, const ImageFeatures& query,
+                                   const CameraIntrinsics& k, const LocalizeOptions& options,
+                                   double* ms) {
+    const auto t0 = std::chrono::steady_clock::now();
+    Result<GeometricFix> fix = localizeGeometric(model, query, k, options);
+    *ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    return fix;
+}
+
+/// The error percentiles both summaries report (EvalSummary, GridSummary).
+template <typename Summary>
+void setErrorPercentiles(Summary& s, const std::vector<double>& positionM,
+                         const std::vector<double>& headingDeg, const std::vector<double>& ms) {
+    s.medianPositionErrorM = percentile(positionM, 0.5);
+    s.p90PositionErrorM = percentile(positionM, 0.9);
+    s.medianHeadingErrorDeg = percentile(headingDeg, 0.5);
+    s.p90HeadingErrorDeg = percentile(headingDeg, 0.9);
+    s.medianStageMs = percentile(ms, 0.5);
+}
+
 }  // namespace
 
 std::vector<SitePose> levelPoses(const std::vector<cv::Matx33d>& r,
@@ -234,12 +265,8 @@ std::vector<EvalSample> evaluatePosedDataset(
                     s.nearestReference = r;
                 }
             }
-            const auto t0 = std::chrono::steady_clock::now();
             const Result<GeometricFix> fix =
-                localizeGeometric(model, feats[q], data.intrinsics, options);
-            s.stageMs =
-                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                    .count();
+                timedLocalize(model, feats[q], data.intrinsics, options, &s.stageMs);
             if (!fix) {
                 s.refusal = fix.error().message;
             } else {
@@ -248,9 +275,9 @@ std::vector<EvalSample> evaluatePosedDataset(
                 const SitePose& est = fix->pose ? *fix->pose : fix->binPose;
                 s.continuous = fix->pose.has_value();
                 s.estimate = est;
-                s.positionErrorM =
-                    std::hypot(est.xEastM - s.truth.xEastM, est.yNorthM - s.truth.yNorthM);
-                s.headingErrorDeg = std::abs(radToDeg(wrapAngleRad(est.yawRad - s.truth.yawRad)));
+                const PoseError err = poseError(est, s.truth);
+                s.positionErrorM = err.positionM;
+                s.headingErrorDeg = err.headingDeg;
                 s.positionSigmaM = est.positionSigmaM();
                 s.headingSigmaDeg = radToDeg(est.yawSigmaRad());
             }
@@ -278,11 +305,7 @@ EvalSummary summarize(const std::vector<EvalSample>& samples) {
         pos.push_back(e.positionErrorM);
         yaw.push_back(e.headingErrorDeg);
     }
-    s.medianPositionErrorM = percentile(pos, 0.5);
-    s.p90PositionErrorM = percentile(pos, 0.9);
-    s.medianHeadingErrorDeg = percentile(yaw, 0.5);
-    s.p90HeadingErrorDeg = percentile(yaw, 0.9);
-    s.medianStageMs = percentile(ms, 0.5);
+    setErrorPercentiles(s, pos, yaw, ms);
     return s;
 }
 
@@ -439,12 +462,8 @@ std::vector<GridSample> evaluateGrid(const GridDataset& data, const GridEvalOpti
             s.cell = data.cells[q];
             s.headingBin = data.headingBins[q];
             s.truth = data.images[q].pose;
-            const auto t0 = std::chrono::steady_clock::now();
             const Result<GeometricFix> fix =
-                localizeGeometric(model, feats[q], data.intrinsics, options);
-            s.stageMs =
-                std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
-                    .count();
+                timedLocalize(model, feats[q], data.intrinsics, options, &s.stageMs);
             if (!fix) {
                 s.refusal = fix.error().message;
             } else {
@@ -453,10 +472,9 @@ std::vector<GridSample> evaluateGrid(const GridDataset& data, const GridEvalOpti
                 s.estimatedHeadingBin = fix->headingBin.value_or(-1);
                 s.continuous = fix->pose.has_value();
                 s.estimate = fix->pose ? *fix->pose : fix->binPose;
-                s.positionErrorM = std::hypot(s.estimate.xEastM - s.truth.xEastM,
-                                              s.estimate.yNorthM - s.truth.yNorthM);
-                s.headingErrorDeg =
-                    std::abs(radToDeg(wrapAngleRad(s.estimate.yawRad - s.truth.yawRad)));
+                const PoseError err = poseError(s.estimate, s.truth);
+                s.positionErrorM = err.positionM;
+                s.headingErrorDeg = err.headingDeg;
             }
             out.push_back(std::move(s));
             if (progress) {
@@ -487,11 +505,7 @@ GridSummary summarizeGrid(const std::vector<GridSample>& samples) {
     const double q = std::max(1, s.queries);
     s.locationAccuracy = loc / q;
     s.orientationAccuracy = ori / q;
-    s.medianPositionErrorM = percentile(pos, 0.5);
-    s.p90PositionErrorM = percentile(pos, 0.9);
-    s.medianHeadingErrorDeg = percentile(yaw, 0.5);
-    s.p90HeadingErrorDeg = percentile(yaw, 0.9);
-    s.medianStageMs = percentile(ms, 0.5);
+    setErrorPercentiles(s, pos, yaw, ms);
     return s;
 }
 
