@@ -56,6 +56,14 @@ if(CAMPLOC_BUILD_BENCHMARKS)
     find_package(benchmark REQUIRED)
 endif()
 
+# The fuzz build instruments every camploc library for libFuzzer's coverage
+# feedback (the targets themselves link -fsanitize=fuzzer, tests/fuzz.cmake);
+# without it libFuzzer sees only the target file's own edges and mutates
+# blindly past the parsers it is meant to explore.
+if(CAMPLOC_FUZZ)
+    add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
+
 # --- modules (localize must never link hal or daemon) ---
 add_subdirectory(core)
 add_subdirectory(localize)
