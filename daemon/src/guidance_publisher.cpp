@@ -25,6 +25,22 @@ double distanceToExtentM(const std::vector<Eigen::Vector2d>& extent, const Eigen
     return signedM >= 0.0 ? 0.0 : -signedM;
 }
 
+// can::RouteStatus mirrors localize::GuidanceStatus value for value on
+// purpose (the wire values are fixed by the DBC: GuidanceStatus.Status),
+// so toCan is a cast; this table stops the build if either enum drifts.
+constexpr bool sameValue(localize::GuidanceStatus a, can::RouteStatus b) {
+    return static_cast<std::uint8_t>(a) == static_cast<std::uint8_t>(b);
+}
+static_assert(sameValue(localize::GuidanceStatus::kNoGoal, can::RouteStatus::kNoGoal) &&
+                  sameValue(localize::GuidanceStatus::kOnRoute, can::RouteStatus::kOnRoute) &&
+                  sameValue(localize::GuidanceStatus::kOffRoute, can::RouteStatus::kOffRoute) &&
+                  sameValue(localize::GuidanceStatus::kGoalReached,
+                            can::RouteStatus::kGoalReached) &&
+                  sameValue(localize::GuidanceStatus::kNoSafeRoute,
+                            can::RouteStatus::kNoSafeRoute) &&
+                  sameValue(localize::GuidanceStatus::kLost, can::RouteStatus::kLost),
+              "can::RouteStatus must mirror localize::GuidanceStatus (wire values from the DBC)");
+
 can::RouteStatus toCan(localize::GuidanceStatus s) {
     return static_cast<can::RouteStatus>(static_cast<std::uint8_t>(s));
 }
