@@ -22,3 +22,7 @@ can:
 
 localizer:
   stage2: true
+
+# Return-to-camp guidance from the first frame (see config/camplocd.yaml):
+#guidance:
+#  goal: fuel                  # a tag, place:NAME or place:ID

@@ -69,3 +69,12 @@ realtime:
   fifo_priority: 0             # 1..99: SCHED_FIFO for the loop thread; 0: leave it
   cpus: []                     # CPU affinity, e.g. [1]; empty: leave it
   lock_memory: false           # mlockall after the map is loaded
+
+# Return-to-camp guidance (docs/guidance.md). With a goal, GuidanceStatus and
+# GuidanceWaypoint go out from the first tick; a set-goal or clear-goal
+# command from the vehicle controller replaces it, and it survives a map
+# reload (SIGHUP). The goal is checked against the map's site at start-up:
+# a place or tag the site lacks, or one that is restricted, stops the daemon
+# with exit code 2 and a message naming this file, the line and the key.
+#guidance:
+#  goal: fuel                  # a tag (fuel, unload, garage, ...), place:NAME or place:ID

@@ -35,4 +35,15 @@ if(CAMPLOC_BUILD_TOOLS)
         COMMAND camplocd -c ${CMAKE_CURRENT_SOURCE_DIR}/data/camplocd-missing-map.yaml)
     set_tests_properties(cli.camplocd_missing_map_message PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "map: .*no-such.map")
+    # A guidance goal the map's site lacks: a configuration error (exit 2),
+    # found once the map is loaded.
+    add_test(NAME cli.camplocd_bad_goal_exit_code
+        COMMAND sh -c "\"$0\" -c \"$1\" >/dev/null 2>&1; test $? -eq 2"
+            $<TARGET_FILE:camplocd> ${CMAKE_CURRENT_SOURCE_DIR}/data/camplocd-bad-goal.yaml)
+    set_tests_properties(cli.camplocd_bad_goal_exit_code PROPERTIES LABELS cli)
+    add_test(NAME cli.camplocd_bad_goal_message
+        COMMAND camplocd -c ${CMAKE_CURRENT_SOURCE_DIR}/data/camplocd-bad-goal.yaml)
+    set_tests_properties(cli.camplocd_bad_goal_message PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION
+        "configuration error: .*camplocd-bad-goal.yaml:7:9: guidance.goal: site fuzz-camp has no place tagged 'bakery'")
 endif()

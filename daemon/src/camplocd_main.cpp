@@ -97,6 +97,16 @@ int main(int argc, char** argv) {
         }
         log.info("map {}: site {}, {} places, {} with a geometric model", config.mapPath.string(),
                  (*map)->site->name(), (*map)->site->placeCount(), (*map)->geometricPlaces());
+        // The configured guidance goal needs the map's site to be checked.
+        try {
+            if (const auto goal = daemon::resolveGuidanceGoal(config.guidance, *(*map)->site)) {
+                log.info("guidance goal from the configuration: {}", goal->describe());
+            }
+        } catch (const ConfigError& e) {
+            std::cerr << "camplocd: configuration error: " << e.what() << "\n";
+            log.error("configuration: {}", e.what());
+            return kExitConfig;
+        }
         logReport(log, daemon::applyMemoryLock(config.realtime));
 
         // Lock-step replay runs on the recording's clock; everything else on

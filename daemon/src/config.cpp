@@ -1,3 +1,7 @@
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+
 #include <fmt/format.h>
 
 #include <camploc/core/files.h>
@@ -103,7 +107,115 @@ RealtimeConfig readRealtime(YamlMap m) {
     return c;
 }
 
+GoalSetting readGoal(const YamlValue& v) {
+    constexpr std::string_view kExpected = "a tag (e.g. fuel), place:NAME or place:ID";
+    if (!v.isScalar()) {
+        v.fail(kExpected);
+    }
+    GoalSetting g;
+    g.text = v.asNonEmptyString();
+    g.where = fmt::format("{}: {}", v.location(), v.path());
+    constexpr std::string_view kPlacePrefix = "place:";
+    const std::string_view text = g.text;
+    if (text.starts_with(kPlacePrefix)) {
+        const std::string_view rest = text.substr(kPlacePrefix.size());
+        if (rest.empty()) {
+            v.fail(kExpected);
+        }
+        const bool digits = std::all_of(rest.begin(), rest.end(), [](char c) {
+            return std::isdigit(static_cast<unsigned char>(c));
+        });
+        if (digits) {
+            int id = -1;
+            const auto [end, ec] = std::from_chars(rest.data(), rest.data() + rest.size(), id);
+            if (ec != std::errc() || end != rest.data() + rest.size() || id > 250) {
+                v.fail("a place id 0..250 after place:");
+            }
+            g.kind = GoalSetting::Kind::kPlaceId;
+            g.placeId = id;
+        } else {
+            g.kind = GoalSetting::Kind::kPlaceName;
+            g.placeName = std::string(rest);
+        }
+    } else {
+        if (text == localize::kRestrictedTag) {
+            v.failMessage("'restricted' places are never a goal");
+        }
+        if (text.find(':') != std::string_view::npos) {
+            v.fail(kExpected);
+        }
+        if (std::all_of(text.begin(), text.end(),
+                        [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
+            v.failMessage(
+                fmt::format("'{}' is not a tag; a place id is written place:{}", text, text));
+        }
+        g.kind = GoalSetting::Kind::kTag;
+        g.tag = g.text;
+    }
+    return g;
+}
+
+GuidanceConfig readGuidance(YamlMap m) {
+    GuidanceConfig c;
+    if (auto v = m.optional("goal")) {
+        c.goal = readGoal(*v);
+    }
+    m.finish();
+    return c;
+}
+
 }  // namespace
+
+std::optional<localize::RouteGoal> resolveGuidanceGoal(const GuidanceConfig& config,
+                                                       const localize::SiteDescription& site) {
+    if (!config.goal) {
+        return std::nullopt;
+    }
+    const GoalSetting& g = *config.goal;
+    const localize::RoutePlanner planner(site);
+    std::optional<std::size_t> index;
+    switch (g.kind) {
+        case GoalSetting::Kind::kPlaceName:
+            index = site.indexOfName(g.placeName);
+            break;
+        case GoalSetting::Kind::kPlaceId:
+            index = site.indexOfId(g.placeId);
+            break;
+        case GoalSetting::Kind::kTag: {
+            bool exists = false;
+            bool anySafe = false;
+            for (std::size_t i = 0; i < site.placeCount(); ++i) {
+                if (site.places()[i].hasTag(g.tag)) {
+                    exists = true;
+                    anySafe = anySafe || !planner.restricted(i);
+                }
+            }
+            if (!exists) {
+                throw ConfigError(fmt::format("{}: site {} has no place tagged '{}'", g.where,
+                                              site.name(), g.tag));
+            }
+            if (!anySafe) {
+                throw ConfigError(fmt::format(
+                    "{}: every place tagged '{}' in site {} is restricted (never on a route)",
+                    g.where, g.tag, site.name()));
+            }
+            return localize::RouteGoal::withTag(g.tag);
+        }
+    }
+    if (!index) {
+        throw ConfigError(fmt::format("{}: site {} has no place {}", g.where, site.name(),
+                                      g.kind == GoalSetting::Kind::kPlaceId
+                                          ? std::to_string(g.placeId)
+                                          : "'" + g.placeName + "'"));
+    }
+    const localize::Place& place = site.places()[*index];
+    if (planner.restricted(*index)) {
+        throw ConfigError(
+            fmt::format("{}: place {} ({}) is restricted in site {} (never on a route)", g.where,
+                        place.name, place.id, site.name()));
+    }
+    return localize::RouteGoal::place(place.id);
+}
 
 DaemonConfig parseDaemonConfig(const std::string& yamlText, const std::string& name) {
     YamlMap root = loadYamlString(yamlText, name);
@@ -136,6 +248,9 @@ DaemonConfig parseDaemonConfig(const std::string& yamlText, const std::string& n
     }
     if (auto v = root.optional("realtime")) {
         c.realtime = readRealtime(v->asMap());
+    }
+    if (auto v = root.optional("guidance")) {
+        c.guidance = readGuidance(v->asMap());
     }
     root.finish();
     return c;

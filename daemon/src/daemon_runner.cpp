@@ -11,8 +11,9 @@ namespace camploc::daemon {
 namespace {
 
 PipelineOptions pipelineOptions(const DaemonConfig& c, const hal::FrameSource& camera,
-                                bool lockStep) {
+                                bool lockStep, const SiteMap& map) {
     PipelineOptions o;
+    o.goal = resolveGuidanceGoal(c.guidance, *map.site);  // throws ConfigError
     o.localizer = c.localizer;
     o.protocol = c.protocol;
     o.lockStep = lockStep;
@@ -52,7 +53,8 @@ DaemonRunner::DaemonRunner(DaemonConfig config, std::shared_ptr<const SiteMap> m
       signals_(signals),
       options_(options),
       log_("daemon", config_.log),
-      pipeline_(pipelineOptions(config_, camera, options.lockStep), std::move(map), bus, clock) {}
+      // `map` is copied, not moved: the options read it in the same call.
+      pipeline_(pipelineOptions(config_, camera, options.lockStep, *map), map, bus, clock) {}
 
 DaemonRunner::~DaemonRunner() = default;
 
@@ -95,6 +97,12 @@ void DaemonRunner::startReload() {
         try {
             const DaemonConfig next = loadDaemonConfig(file);
             r = loadSiteMap(next.mapPath);
+            if (r) {
+                // The running goal stays in force (a new guidance.goal takes
+                // effect at the next start), but one the new map cannot
+                // serve would stop that start: refuse the reload now.
+                (void)resolveGuidanceGoal(next.guidance, *(*r)->site);
+            }
         } catch (const ConfigError& e) {
             r = fail(ErrorCode::kInvalidArgument, e.what());
         } catch (const std::exception& e) {

@@ -126,7 +126,7 @@ Pipeline::Pipeline(PipelineOptions options, std::shared_ptr<const SiteMap> map, 
       commands_(options_.protocol, options_.log.levelFor("can.commands")) {
     startNs_ = clock_.nowNs();
     rebuildLocalizer();
-    rebuildGuidance({});
+    rebuildGuidance(options_.goal);  // the configured goal, from the first tick
     commands_.setCommandCheck([this](const can::Command& c) { return guidance_->check(c); });
     if (options_.localizer.stage2 && options_.localizer.stage2Worker && !options_.lockStep) {
         worker_ = std::jthread([this](std::stop_token stop) { workerLoop(stop); });

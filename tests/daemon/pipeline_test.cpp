@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <camploc/daemon/can_protocol.h>
+#include <camploc/daemon/config.h>
 #include <camploc/daemon/daemon_runner.h>
 #include <camploc/daemon/pipeline.h>
 #include <camploc/hal/camera.h>
@@ -339,6 +340,92 @@ TEST(DaemonPipeline, ModeMachineDegradesOnCameraLossRecoversAndObeysResetCommand
     EXPECT_EQ(ack->result, can::AckResult::kAccepted);
     EXPECT_EQ(pipeline.stats().resets, 1u);
     EXPECT_TRUE(settled(modes.back())) << "settles again after the reset: " << trace;
+}
+
+TEST(DaemonPipeline, ConfiguredGoalFromTheFirstTickCommandsOverrideItAndMapSwapsKeepIt) {
+    Result<std::shared_ptr<const SiteMap>> map = loadSiteMap(fixture().map);
+    ASSERT_TRUE(map.ok()) << map.error().message;
+    // The goal as camplocd reads it: the configuration's guidance section,
+    // resolved on the map's site.
+    const DaemonConfig config =
+        parseDaemonConfig("map: site.map\nguidance: {goal: 'place:snow-patio'}\n",
+                          (fixture().dir / "goal.yaml").string());
+    PipelineOptions o;
+    o.lockStep = true;
+    o.localizer.stage2 = false;
+    o.goal = resolveGuidanceGoal(config.guidance, *(*map)->site);
+    const int patioId = 24, domeId = 13;
+    ASSERT_TRUE(o.goal && o.goal->placeId);
+    EXPECT_EQ(*o.goal->placeId, patioId) << "place:snow-patio is place 24";
+    hal::SimulatedClock clock(lockStepStartNs(replayCamera()));
+    const hal::FrameSourceRegistry registry = hal::FrameSourceRegistry::withBuiltinDrivers();
+    Result<std::unique_ptr<hal::FrameSource>> camera = registry.create(replayCamera(), clock);
+    ASSERT_TRUE(camera.ok());
+    ASSERT_TRUE((*camera)->start().ok());
+    hal::MemoryBus bus("mem0", 4096);
+    Pipeline pipeline(o, *map, bus, clock);
+
+    // Ticks: map swaps at 5 and 15, set-goal main dome at 10, clear goal at 20.
+    constexpr std::size_t kSwapAt = 5, kSetAt = 10, kSwapAgainAt = 15, kClearAt = 20, kTicks = 25;
+    std::uint8_t counter = 0;
+    const auto command = [&](can::CommandCode code, std::optional<std::uint16_t> argument) {
+        Result<hal::CanFrame> frame = can::encode(
+            can::Command{counter++, static_cast<std::uint8_t>(code), argument}, o.protocol);
+        ASSERT_TRUE(frame.ok());
+        bus.inject(*frame);
+    };
+    std::vector<std::optional<int>> goals;  ///< per tick; -1: a status without a goal id
+    std::vector<can::CommandAck> acks;
+    for (std::size_t k = 0; k < kTicks; ++k) {
+        Result<Frame> f = (*camera)->next(kNsPerSecond);
+        ASSERT_TRUE(f.ok()) << f.error().message;
+        if (k == kSwapAt || k == kSwapAgainAt) {
+            Result<std::shared_ptr<const SiteMap>> again = loadSiteMap(fixture().map);
+            ASSERT_TRUE(again.ok());
+            pipeline.swapMap(*again);
+        }
+        if (k == kSetAt) {
+            command(can::CommandCode::kSetGoal,
+                    can::encodeGoalArgument(
+                        {can::GoalArgument::Kind::kPlace, static_cast<std::uint8_t>(domeId)}));
+        }
+        if (k == kClearAt) {
+            command(can::CommandCode::kClearGoal, std::nullopt);
+        }
+        TickInput in;
+        in.frame = std::move(f).value();
+        pipeline.tick(std::move(in));
+        int statusFrames = 0;
+        std::optional<int> goal;
+        for (const hal::CanFrame& sent : bus.drainTransmitted()) {
+            const std::uint32_t pgn = can::parseJ1939Id(sent.id).pgn;
+            if (pgn == can::kPgnGuidanceStatus) {
+                Result<can::GuidanceStatus> s = can::decodeGuidanceStatus(sent);
+                ASSERT_TRUE(s.ok()) << s.error().message;
+                ++statusFrames;
+                goal = s->goalPlaceId.value_or(-1);
+            } else if (pgn == can::kPgnCommandAck) {
+                Result<can::CommandAck> a = can::decodeCommandAck(sent);
+                ASSERT_TRUE(a.ok());
+                acks.push_back(*a);
+            }
+        }
+        EXPECT_LE(statusFrames, 1) << "tick " << k << ": one GuidanceStatus a tick";
+        goals.push_back(goal);
+    }
+    for (std::size_t k = 0; k < kTicks; ++k) {
+        const std::optional<int> want = k < kSetAt     ? std::optional<int>(patioId)
+                                        : k < kClearAt ? std::optional<int>(domeId)
+                                                       : std::nullopt;
+        EXPECT_EQ(goals[k], want) << "tick " << k
+                                  << ": the configured goal (snow patio) from the first tick "
+                                     "and over a map swap, the commanded one (main dome) from "
+                                     "tick 10 and over a swap, no guidance after clear goal";
+    }
+    ASSERT_EQ(acks.size(), 2u) << "set-goal and clear-goal are acknowledged";
+    EXPECT_EQ(acks[0].result, can::AckResult::kAccepted);
+    EXPECT_EQ(acks[1].result, can::AckResult::kAccepted);
+    EXPECT_EQ(pipeline.stats().mapSwaps, 2u);
 }
 
 }  // namespace

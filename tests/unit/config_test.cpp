@@ -1,3 +1,5 @@
+#include <fstream>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -115,6 +117,116 @@ TEST(DaemonConfig, LocalizerAndRealtimeSectionsAreValidated) {
                 HasSubstr("transport 'candump' needs"));
     EXPECT_THAT(errorOf("map: m\nprotocol: {source_adress: 1}\n"),
                 HasSubstr("protocol.source_adress: unknown key"));
+}
+
+TEST(DaemonConfig, GuidanceGoalIsATagOrAPlaceByNameOrId) {
+    EXPECT_FALSE(parseDaemonConfig("map: m\n", "c.yaml").guidance.goal.has_value())
+        << "no guidance section: no goal";
+    const DaemonConfig tag = parseDaemonConfig("map: m\nguidance: {goal: fuel}\n", "c.yaml");
+    ASSERT_TRUE(tag.guidance.goal.has_value());
+    EXPECT_EQ(tag.guidance.goal->kind, GoalSetting::Kind::kTag);
+    EXPECT_EQ(tag.guidance.goal->tag, "fuel");
+    EXPECT_EQ(tag.guidance.goal->where, "c.yaml:2:18: guidance.goal") << "names file, line, key";
+    const DaemonConfig name =
+        parseDaemonConfig("map: m\nguidance:\n  goal: place:fuel-station\n", "c.yaml");
+    ASSERT_TRUE(name.guidance.goal.has_value());
+    EXPECT_EQ(name.guidance.goal->kind, GoalSetting::Kind::kPlaceName);
+    EXPECT_EQ(name.guidance.goal->placeName, "fuel-station");
+    const DaemonConfig id = parseDaemonConfig("map: m\nguidance: {goal: 'place:26'}\n", "c.yaml");
+    ASSERT_TRUE(id.guidance.goal.has_value());
+    EXPECT_EQ(id.guidance.goal->kind, GoalSetting::Kind::kPlaceId);
+    EXPECT_EQ(id.guidance.goal->placeId, 26);
+
+    EXPECT_EQ(errorOf("map: m\nguidance: {goal: 'place:'}\n"),
+              "/etc/camploc/camplocd.yaml:2:18: guidance.goal: expected a tag (e.g. fuel), "
+              "place:NAME or place:ID, found 'place:'");
+    EXPECT_THAT(errorOf("map: m\nguidance: {goal: 'place:300'}\n"),
+                HasSubstr("guidance.goal: expected a place id 0..250 after place:"));
+    EXPECT_THAT(errorOf("map: m\nguidance: {goal: 26}\n"),
+                HasSubstr("guidance.goal: '26' is not a tag; a place id is written place:26"));
+    EXPECT_THAT(errorOf("map: m\nguidance: {goal: restricted}\n"),
+                HasSubstr("guidance.goal: 'restricted' places are never a goal"));
+    EXPECT_THAT(errorOf("map: m\nguidance: {goal: 'site:fuel'}\n"),
+                HasSubstr("guidance.goal: expected a tag"));
+    EXPECT_THAT(errorOf("map: m\nguidance: {goal: [fuel]}\n"),
+                HasSubstr("guidance.goal: expected a tag"));
+    EXPECT_THAT(errorOf("map: m\nguidance: {gaol: fuel}\n"),
+                HasSubstr("guidance.gaol: unknown key 'gaol' (accepted here: goal)"));
+}
+
+localize::SiteDescription smallCamp() {
+    // 1 dome - 2 fuel pumps (fuel) - 3 drill (restricted, tagged unload).
+    std::vector<localize::Place> places(3);
+    places[0] = {1, "dome", {}, Eigen::Vector2d(0.0, 0.0), {}, {}};
+    places[1] = {2, "pumps", {"fuel"}, Eigen::Vector2d(40.0, 0.0), {}, {}};
+    places[2] = {3, "drill", {"restricted", "unload"}, Eigen::Vector2d(80.0, 0.0), {}, {}};
+    return localize::SiteDescription("small", localize::GeodeticOrigin{75.1, -42.32, 2900}, places,
+                                     {{1, 2}, {2, 3}});
+}
+
+std::string resolveError(const std::string& goal) {
+    const DaemonConfig c =
+        parseDaemonConfig("map: m\nguidance:\n  goal: " + goal + "\n", "/etc/camploc/c.yaml");
+    try {
+        resolveGuidanceGoal(c.guidance, smallCamp());
+    } catch (const ConfigError& e) {
+        return e.what();
+    }
+    return "(no error)";
+}
+
+TEST(DaemonConfig, GuidanceGoalIsResolvedOnTheSiteWithErrorsNamingFileAndKey) {
+    const localize::SiteDescription site = smallCamp();
+    auto resolve = [&site](const std::string& goal) {
+        return resolveGuidanceGoal(
+            parseDaemonConfig("map: m\nguidance: {goal: '" + goal + "'}\n", "c.yaml").guidance,
+            site);
+    };
+    EXPECT_FALSE(resolveGuidanceGoal(GuidanceConfig{}, site).has_value());
+    const std::optional<localize::RouteGoal> tag = resolve("fuel");
+    ASSERT_TRUE(tag.has_value());
+    EXPECT_FALSE(tag->placeId.has_value());
+    EXPECT_EQ(tag->tag, "fuel");
+    const std::optional<localize::RouteGoal> byName = resolve("place:pumps");
+    ASSERT_TRUE(byName && byName->placeId);
+    EXPECT_EQ(*byName->placeId, 2) << "a place name becomes its id";
+    const std::optional<localize::RouteGoal> byId = resolve("place:1");
+    ASSERT_TRUE(byId && byId->placeId);
+    EXPECT_EQ(*byId->placeId, 1);
+
+    EXPECT_EQ(resolveError("bakery"),
+              "/etc/camploc/c.yaml:3:9: guidance.goal: site small has no place tagged 'bakery'");
+    EXPECT_EQ(resolveError("place:garage"),
+              "/etc/camploc/c.yaml:3:9: guidance.goal: site small has no place 'garage'");
+    EXPECT_EQ(resolveError("place:7"),
+              "/etc/camploc/c.yaml:3:9: guidance.goal: site small has no place 7");
+    EXPECT_EQ(resolveError("place:drill"),
+              "/etc/camploc/c.yaml:3:9: guidance.goal: place drill (3) is restricted in site "
+              "small (never on a route)");
+    EXPECT_EQ(resolveError("unload"),
+              "/etc/camploc/c.yaml:3:9: guidance.goal: every place tagged 'unload' in site small "
+              "is restricted (never on a route)");
+}
+
+TEST(DaemonConfig, ExampleGuidanceSectionParsesWhenUncommented) {
+    // config/camplocd.yaml carries the guidance section commented out.
+    std::ifstream in(CAMPLOC_SOURCE_DIR "/config/camplocd.yaml");
+    std::string text, line;
+    int uncommented = 0;
+    while (std::getline(in, line)) {
+        if (line.starts_with("#guidance:") || line.starts_with("#  goal:")) {
+            line.erase(0, 1);
+            ++uncommented;
+        }
+        text += line + "\n";
+    }
+    ASSERT_EQ(uncommented, 2) << "the commented guidance example (section and goal)";
+    EXPECT_FALSE(
+        loadDaemonConfig(CAMPLOC_SOURCE_DIR "/config/camplocd.yaml").guidance.goal.has_value())
+        << "commented out: no goal";
+    const DaemonConfig c = parseDaemonConfig(text, "camplocd.yaml");
+    ASSERT_TRUE(c.guidance.goal.has_value());
+    EXPECT_EQ(c.guidance.goal->tag, "fuel");
 }
 
 }  // namespace

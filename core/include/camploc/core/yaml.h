@@ -80,9 +80,11 @@ public:
     [[noreturn]] void fail(std::string_view expected) const;
     /// Throws ConfigError "file:line:col: path: <message>".
     [[noreturn]] void failMessage(std::string_view message) const;
+    /// "file:line:col" of this value (the start of every message about it),
+    /// for checks made after parsing.
+    std::string location() const;
 
 private:
-    std::string location() const;
     std::string found() const;
 
     YAML::Node node_;

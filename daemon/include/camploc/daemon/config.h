@@ -7,6 +7,7 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
 #include <string>
 
 #include <camploc/core/log.h>
@@ -15,6 +16,8 @@
 #include <camploc/daemon/realtime.h>
 #include <camploc/hal/camera.h>
 #include <camploc/hal/can_config.h>
+#include <camploc/localize/route.h>
+#include <camploc/localize/site.h>
 #include <camploc/localize/topo_model.h>
 
 namespace camploc::daemon {
@@ -36,6 +39,27 @@ struct LocalizerConfig {
     ModeThresholds mode;          ///< confidence thresholds of the mode machine
 };
 
+/// A return-to-camp goal as written in the configuration (`guidance.goal`):
+/// a tag (`fuel`), `place:NAME` or `place:ID`. Checked against the site when
+/// the map is loaded (resolveGuidanceGoal).
+struct GoalSetting {
+    enum class Kind { kTag, kPlaceName, kPlaceId };
+    Kind kind = Kind::kTag;
+    std::string tag;        ///< kTag
+    std::string placeName;  ///< kPlaceName
+    int placeId = -1;       ///< kPlaceId
+    std::string text;       ///< as written, for messages
+    /// "FILE:LINE:COLUMN: guidance.goal", the start of every message about it.
+    std::string where;
+};
+
+/// Return-to-camp guidance (the `guidance:` section).
+struct GuidanceConfig {
+    /// Applied when the pipeline starts; a set-goal / clear-goal command
+    /// overrides it; it survives a map swap (SIGHUP) like a commanded goal.
+    std::optional<GoalSetting> goal;
+};
+
 struct DaemonConfig {
     std::filesystem::path sourceFile;  ///< the file this was read from
     LogConfig log;
@@ -49,6 +73,7 @@ struct DaemonConfig {
     can::ProtocolConfig protocol;
     LocalizerConfig localizer;
     RealtimeConfig realtime;
+    GuidanceConfig guidance;
 };
 
 /// Reads and validates a configuration file. Throws camploc::ConfigError.
@@ -56,5 +81,12 @@ DaemonConfig loadDaemonConfig(const std::filesystem::path& path);
 /// Parses configuration text; `name` stands for the file in messages (and
 /// its folder is the base of relative paths).
 DaemonConfig parseDaemonConfig(const std::string& yamlText, const std::string& name);
+
+/// The configured goal on a site (nullopt without one): a place name becomes
+/// its id. Throws camploc::ConfigError, naming the file, line and key, for a
+/// place or tag the site lacks, and for a goal whose places are all
+/// restricted (it could never have a route).
+std::optional<localize::RouteGoal> resolveGuidanceGoal(const GuidanceConfig& config,
+                                                       const localize::SiteDescription& site);
 
 }  // namespace camploc::daemon

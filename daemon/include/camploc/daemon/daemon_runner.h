@@ -61,6 +61,8 @@ struct RunSummary {
 class DaemonRunner {
 public:
     /// Everything is borrowed; `signals` may be null (tests use requestStop()).
+    /// Throws camploc::ConfigError when the configured guidance goal is not
+    /// on the map's site (resolveGuidanceGoal).
     DaemonRunner(DaemonConfig config, std::shared_ptr<const SiteMap> map, hal::FrameSource& camera,
                  hal::CanBus& bus, hal::Clock& clock, SystemdNotifier& notifier,
                  SignalEvents* signals, RunOptions options);

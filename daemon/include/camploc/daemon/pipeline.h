@@ -78,6 +78,9 @@ struct PipelineOptions {
     /// Intrinsics of the query images; when absent those of the place's
     /// geometric model, scaled to the image width.
     std::optional<localize::CameraIntrinsics> queryIntrinsics;
+    /// The guidance goal from the configuration, in force from the first
+    /// tick until a set-goal / clear-goal command replaces it.
+    std::optional<localize::RouteGoal> goal;
     LogConfig log;
 };
 
