@@ -48,10 +48,11 @@ function(camploc_add_library name)
     camploc_target_defaults(camploc_${name})
 endfunction()
 
-# camploc_add_test(<name> SOURCES ... DEPS ... [LABELS ...])
-#   A GoogleTest executable registered with ctest test by test.
+# camploc_add_test(<name> SOURCES ... DEPS ... [LABELS ...] [FIXTURES_REQUIRED ...])
+#   A GoogleTest executable registered with ctest test by test; each test
+#   requires the given ctest fixtures (made by FIXTURES_SETUP tests).
 function(camploc_add_test name)
-    cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS" ${ARGN})
+    cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;LABELS;FIXTURES_REQUIRED" ${ARGN})
     add_executable(${name} ${ARG_SOURCES})
     target_link_libraries(${name} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gmock GTest::gtest_main)
     camploc_target_defaults(${name})
@@ -60,7 +61,11 @@ function(camploc_add_test name)
     if(NOT ARG_LABELS)
         set(ARG_LABELS unit)
     endif()
-    gtest_discover_tests(${name} PROPERTIES LABELS "${ARG_LABELS}"
+    set(_properties LABELS "${ARG_LABELS}")
+    if(ARG_FIXTURES_REQUIRED)
+        list(APPEND _properties FIXTURES_REQUIRED "${ARG_FIXTURES_REQUIRED}")
+    endif()
+    gtest_discover_tests(${name} PROPERTIES ${_properties}
         DISCOVERY_TIMEOUT 60)
     if("thread" IN_LIST ARG_LABELS)
         add_dependencies(camploc_thread_tests ${name})

@@ -21,6 +21,35 @@ if(CAMPLOC_BUILD_TOOLS)
         CAMPLOCD_PATH="$<TARGET_FILE:camplocd>")
     add_dependencies(daemon_process_test camplocd)
 
+    # Return-to-camp guidance through the real pipeline on the whole sample
+    # camp (issue 9). Its survey, map and drives are rendered by `camploc`
+    # in a fixture test, once per build tree (the script keeps them while
+    # its inputs are unchanged): 520 survey images and 2193 drive frames,
+    # about 3 CPU minutes in a RelWithDebInfo build; the test itself replays
+    # them in about 15 s. Not in the sanitizer run (label `drive` there, so
+    # `-L unit` leaves it out): the Debug + ASan renderer would take many
+    # times longer, and the code it runs (the pipeline, guidance, stage 1)
+    # is already under ASan in daemon_pipeline_test and route_guidance_test.
+    if(CAMPLOC_SANITIZE)
+        set(_guidance_label drive)
+    else()
+        set(_guidance_label unit)
+    endif()
+    set(_guidance_drive ${CMAKE_CURRENT_BINARY_DIR}/guidance-drive)
+    add_test(NAME daemon.guidance_drive_data
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/make-guidance-drive.sh
+            $<TARGET_FILE:camploc> ${PROJECT_SOURCE_DIR}/config/sites/sample-camp.scene.yaml
+            ${_guidance_drive})
+    set_tests_properties(daemon.guidance_drive_data PROPERTIES LABELS ${_guidance_label}
+        FIXTURES_SETUP guidance_drive_data TIMEOUT 1200)
+    camploc_add_test(daemon_guidance_drive_test
+        SOURCES daemon/guidance_drive_test.cpp
+        DEPS camploc::daemon
+        LABELS ${_guidance_label}
+        FIXTURES_REQUIRED guidance_drive_data)
+    target_compile_definitions(daemon_guidance_drive_test PRIVATE
+        CAMPLOC_GUIDANCE_DRIVE_DIR="${_guidance_drive}")
+
     # camplocd's command line.
     add_test(NAME cli.camplocd_help COMMAND camplocd --help)
     set_tests_properties(cli.camplocd_help PROPERTIES LABELS cli

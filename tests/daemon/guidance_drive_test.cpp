@@ -1,0 +1,431 @@
+// Return-to-camp guidance through the daemon's real pipeline (issue 9): the
+// simulated sample camp rendered and localized frame by frame in lock-step
+// replay (the recording driver, DaemonRunner, stage 1 on the whole camp's
+// map), the goal from the configuration (`guidance: {goal: fuel}`), and the
+// GuidanceStatus frames decoded from the candump log it writes.
+//
+// The data (tests/daemon/make-guidance-drive.sh, the ctest fixture
+// daemon.guidance_drive_data) is the demo's survey and map and two drives:
+// from the far end of the camp to the fuel station, and the same start with
+// a kidnapping to the main dome after two legs. Stage 1 is imperfect (about
+// 78 % correct place on the demo's drive), so the bounds below are the
+// measured figures with a margin, as printed by each test.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <camploc/core/yaml.h>
+#include <camploc/daemon/can_protocol.h>
+#include <camploc/daemon/config.h>
+#include <camploc/daemon/daemon_runner.h>
+#include <camploc/daemon/pipeline.h>
+#include <camploc/daemon/systemd_notifier.h>
+#include <camploc/hal/camera.h>
+#include <camploc/hal/can_config.h>
+#include <camploc/hal/candump.h>
+#include <camploc/hal/recording.h>
+#include <camploc/localize/route.h>
+
+namespace camploc::daemon {
+namespace {
+
+const std::filesystem::path kData = CAMPLOC_GUIDANCE_DRIVE_DIR;
+
+/// The frames one tick published: LocalizationStatus, then guidance.
+struct TickFrames {
+    std::optional<can::LocalizationStatus> localization;
+    std::optional<can::GuidanceStatus> guidance;
+};
+
+struct Replay {
+    std::vector<TickFrames> ticks;  ///< one per LocalizationStatus, in order
+    int undecodable = 0;
+    int guidanceFrames = 0;
+    RunSummary summary;
+    PipelineStats stats;
+    double wallS = 0.0;
+};
+
+/// Whether the data is there; the fixture test makes it.
+bool haveData() {
+    return std::filesystem::exists(kData / "stamp");
+}
+
+std::string readAll(const std::filesystem::path& p) {
+    std::ifstream in(p, std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    return s.str();
+}
+
+/// camplocd's lock-step replay of `drive`, configured from YAML like the
+/// daemon (so the goal comes from the configuration file's guidance section).
+Replay replay(const std::string& drive) {
+    const std::filesystem::path log = kData / (drive + ".log");
+    std::filesystem::remove(log);
+    const std::string yaml = fmt::format(
+        "map: site.map\n"
+        "camera: {{driver: recording, recording: {{path: {}, mode: lockstep}}}}\n"
+        "can: {{transport: candump, log: {{output: {}}}}}\n"
+        "localizer: {{stage2: false}}\n"
+        "guidance: {{goal: fuel}}\n",
+        drive, log.filename().string());
+    DaemonConfig config = parseDaemonConfig(yaml, (kData / (drive + ".yaml")).string());
+    Result<std::shared_ptr<const SiteMap>> map = loadSiteMap(config.mapPath);
+    EXPECT_TRUE(map.ok()) << map.error().message;
+    hal::SimulatedClock clock(lockStepStartNs(config.camera));
+    const hal::FrameSourceRegistry registry = hal::FrameSourceRegistry::withBuiltinDrivers();
+    Result<std::unique_ptr<hal::FrameSource>> camera = registry.create(config.camera, clock);
+    EXPECT_TRUE(camera.ok()) << camera.error().message;
+    EXPECT_TRUE((*camera)->start().ok());
+    Result<std::unique_ptr<hal::CanBus>> bus = hal::openCanBus(config.can, clock);
+    EXPECT_TRUE(bus.ok()) << bus.error().message;
+    ::unsetenv("NOTIFY_SOCKET");
+    SystemdNotifier notifier;
+    RunOptions options;
+    options.lockStep = true;
+    Replay r;
+    const MonotonicNs t0 = steadyNowNs();
+    {
+        DaemonRunner runner(config, *map, **camera, **bus, clock, notifier, nullptr, options);
+        r.summary = runner.run();
+        r.stats = runner.stats();
+    }
+    r.wallS = nsToSeconds(steadyNowNs() - t0);
+    bus->reset();
+
+    std::istringstream in(readAll(log));
+    std::string line;
+    while (std::getline(in, line)) {
+        Result<hal::CandumpRecord> rec = hal::parseCandumpLine(line);
+        if (!rec) {
+            ++r.undecodable;
+            continue;
+        }
+        const std::uint32_t pgn = can::parseJ1939Id(rec->frame.id).pgn;
+        if (pgn == can::kPgnLocalizationStatus) {
+            Result<can::LocalizationStatus> m = can::decodeLocalizationStatus(rec->frame);
+            m ? r.ticks.push_back({*m, std::nullopt}) : void(++r.undecodable);
+        } else if (pgn == can::kPgnGuidanceStatus) {
+            Result<can::GuidanceStatus> m = can::decodeGuidanceStatus(rec->frame);
+            if (!m || r.ticks.empty() || r.ticks.back().guidance) {
+                ++r.undecodable;  // one GuidanceStatus after each LocalizationStatus
+                continue;
+            }
+            r.ticks.back().guidance = *m;
+            ++r.guidanceFrames;
+        }
+    }
+    return r;
+}
+
+std::vector<GroundTruth> truthOf(const std::string& drive) {
+    Result<hal::RecordingReader> rec = hal::RecordingReader::open(kData / drive);
+    EXPECT_TRUE(rec.ok()) << rec.error().message;
+    std::vector<GroundTruth> out;
+    if (rec) {
+        for (const hal::RecordingEntry& e : rec->entries()) {
+            out.push_back(e.truth.value_or(GroundTruth{}));
+        }
+    }
+    return out;
+}
+
+struct Camp {
+    std::shared_ptr<const SiteMap> map;
+    std::unique_ptr<localize::RoutePlanner> planner;
+    std::set<int> restrictedIds;
+    int fuelId = -1;
+
+    int idOf(const std::string& name) const {
+        return map->site->places()[*map->site->indexOfName(name)].id;
+    }
+    /// The planner's route to the fuel station, as place ids.
+    std::vector<int> routeToFuel(const std::string& from) const {
+        std::vector<int> ids;
+        if (const auto r = planner->plan(*map->site->indexOfName(from),
+                                         localize::RouteGoal::withTag("fuel"))) {
+            for (std::size_t i : r->places) {
+                ids.push_back(map->site->places()[i].id);
+            }
+        }
+        return ids;
+    }
+};
+
+const Camp& camp() {
+    static const Camp c = [] {
+        Camp x;
+        Result<std::shared_ptr<const SiteMap>> m = loadSiteMap(kData / "site.map");
+        if (!m) {
+            throw std::runtime_error(m.error().message);
+        }
+        x.map = *m;
+        x.planner = std::make_unique<localize::RoutePlanner>(*x.map->site);
+        for (std::size_t i = 0; i < x.map->site->placeCount(); ++i) {
+            if (x.planner->restricted(i)) {
+                x.restrictedIds.insert(x.map->site->places()[i].id);
+            }
+        }
+        x.fuelId = x.idOf("fuel-station");
+        return x;
+    }();
+    return c;
+}
+
+std::string statusName(const std::optional<can::GuidanceStatus>& g) {
+    if (!g) {
+        return "none";
+    }
+    return g->status ? std::string(toString(*g->status)) : std::string("n/a");
+}
+
+/// Checks that hold on every tick of a drive to the fuel station: the goal
+/// from the configuration from the first tick, a current place equal to the
+/// localization's, and never a next place that is restricted.
+void expectEveryTickConsistent(const Replay& r, std::size_t frames) {
+    const Camp& c = camp();
+    EXPECT_EQ(r.undecodable, 0) << "every frame of the log decodes, one guidance status a tick";
+    ASSERT_EQ(r.ticks.size(), frames + 1) << "one tick per frame and the final status";
+    EXPECT_EQ(r.guidanceFrames, static_cast<int>(frames))
+        << "GuidanceStatus in every tick: the configured goal is set from the first";
+    for (std::size_t i = 0; i < frames; ++i) {
+        const TickFrames& t = r.ticks[i];
+        ASSERT_TRUE(t.guidance && t.guidance->status) << "tick " << i;
+        EXPECT_EQ(t.guidance->goalPlaceId, c.fuelId)
+            << "tick " << i << ": the goal is the fuel station (tag 'fuel' of the configuration)";
+        if (t.guidance->nextPlaceId) {
+            EXPECT_EQ(c.restrictedIds.count(*t.guidance->nextPlaceId), 0u)
+                << "tick " << i << ": the route leads into restricted place "
+                << *t.guidance->nextPlaceId;
+        }
+        const bool lost = *t.guidance->status == can::RouteStatus::kLost;
+        if (!lost) {
+            EXPECT_EQ(t.guidance->currentPlaceId, t.localization->placeId)
+                << "tick " << i << ": guidance plans from the localized place";
+        }
+    }
+}
+
+/// Route statuses over frames [from, to) of a drive.
+struct StatusCounts {
+    int frames = 0;
+    int correctPlace = 0;  ///< LocalizationStatus place = the true place
+    int localized = 0;     ///< guidance not "lost"
+    int onRoute = 0;
+    int offRoute = 0;
+    int goalReached = 0;
+    int lost = 0;
+    double onRouteShare() const { return static_cast<double>(onRoute) / std::max(1, localized); }
+};
+
+StatusCounts countStatuses(const Replay& r, const std::vector<GroundTruth>& truth, std::size_t from,
+                           std::size_t to) {
+    StatusCounts c;
+    for (std::size_t i = from; i < to; ++i) {
+        ++c.frames;
+        c.correctPlace += r.ticks[i].localization->placeId == truth[i].placeId ? 1 : 0;
+        const can::RouteStatus s = *r.ticks[i].guidance->status;
+        if (s == can::RouteStatus::kLost) {
+            ++c.lost;
+            continue;
+        }
+        ++c.localized;
+        c.onRoute += s == can::RouteStatus::kOnRoute ? 1 : 0;
+        c.offRoute += s == can::RouteStatus::kOffRoute ? 1 : 0;
+        c.goalReached += s == can::RouteStatus::kGoalReached ? 1 : 0;
+    }
+    return c;
+}
+
+std::string describe(const StatusCounts& c) {
+    return fmt::format(
+        "{} frames: correct place {}, localized {}, on route {} ({:.3f} of localized), off route "
+        "{}, goal reached {}, lost {}",
+        c.frames, c.correctPlace, c.localized, c.onRoute, c.onRouteShare(), c.offRoute,
+        c.goalReached, c.lost);
+}
+
+/// The first frame in the goal place, and the first goal-reached status from it.
+struct Arrival {
+    std::size_t frame = 0;
+    std::optional<std::size_t> goalReached;
+};
+
+Arrival arrivalAt(const Replay& r, const std::vector<GroundTruth>& truth, int goalId,
+                  std::size_t from) {
+    Arrival a;
+    a.frame = truth.size();
+    for (std::size_t i = from; i < truth.size(); ++i) {
+        if (truth[i].placeId == goalId) {
+            a.frame = i;
+            break;
+        }
+    }
+    for (std::size_t i = a.frame; i < truth.size(); ++i) {
+        if (r.ticks[i].guidance->status == can::RouteStatus::kGoalReached) {
+            a.goalReached = i;
+            break;
+        }
+    }
+    return a;
+}
+
+long orMinusOne(std::optional<std::size_t> v, std::size_t base = 0) {
+    return v ? static_cast<long>(*v) - static_cast<long>(base) : -1L;
+}
+
+TEST(GuidanceDrive, FarEndToFuelKeepsOnRouteAndEndsInGoalReached) {
+    if (!haveData()) {
+        GTEST_SKIP() << "no guidance drive data in " << kData.string()
+                     << " (made by the ctest fixture daemon.guidance_drive_data)";
+    }
+    const Camp& c = camp();
+    const std::vector<int> route = c.routeToFuel("route-runway-tents");
+    ASSERT_EQ(route.size(), 10u) << "the far end: nine legs around tent city";
+    const std::vector<GroundTruth> truth = truthOf("to-fuel");
+    ASSERT_GT(truth.size(), 1000u);
+    const Replay r = replay("to-fuel");
+    EXPECT_TRUE(r.summary.endOfRecording);
+    expectEveryTickConsistent(r, truth.size());
+    if (HasFatalFailure()) {
+        return;
+    }
+    // The drive follows the planned route: every frame's true place is on it.
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+        ASSERT_NE(std::find(route.begin(), route.end(), truth[i].placeId), route.end())
+            << "frame " << i << " is in place " << truth[i].placeId << ", not on the route";
+    }
+    const Arrival arrival = arrivalAt(r, truth, c.fuelId, 0);
+    ASSERT_LT(arrival.frame, truth.size());
+    const StatusCounts before = countStatuses(r, truth, 0, arrival.frame);
+    const StatusCounts atGoal = countStatuses(r, truth, arrival.frame, truth.size());
+    fmt::print(
+        "guidance drive to-fuel: {} frames ({:.1f} s of drive replayed in {:.1f} s); before the "
+        "arrival at frame {}: {}; goal reached at frame {} ({} frames after the arrival); from "
+        "the arrival: {}; last status {}\n",
+        truth.size(), truth.size() / 5.0, r.wallS, arrival.frame, describe(before),
+        orMinusOne(arrival.goalReached), orMinusOne(arrival.goalReached, arrival.frame),
+        describe(atGoal), statusName(r.ticks[truth.size() - 1].guidance));
+
+    // Bounds: the figures measured on this data (the printed line) with a
+    // margin. Measured: 1302 frames, arrival at frame 1229; before it 1192
+    // of 1229 localized, 1085 on route (0.910), 80 off route (stage 1 naming
+    // a place off the route: re-planned and held off route for 10 ticks),
+    // 27 goal reached too early (stage 1 naming the fuel station from the
+    // garage apron), 37 lost; goal reached in the arrival frame and in 71 of
+    // the 73 frames from it.
+    EXPECT_GE(before.onRouteShare(), 0.85)
+        << "share of localized frames on route before the arrival (measured 0.910)";
+    EXPECT_GE(before.localized, before.frames * 93 / 100)
+        << "localized frames before the arrival (measured 1192 of 1229)";
+    EXPECT_LE(before.goalReached, 40) << "goal reached before arriving (measured 27)";
+    ASSERT_TRUE(arrival.goalReached.has_value())
+        << "goal reached after arriving at the fuel station";
+    EXPECT_LE(*arrival.goalReached - arrival.frame, 10u)
+        << "goal reached within 2 s of arriving (measured: in the arrival frame)";
+    EXPECT_GE(atGoal.goalReached, atGoal.frames * 9 / 10)
+        << "goal reached while at the fuel station (measured 71 of 73 frames)";
+    EXPECT_EQ(r.ticks[truth.size() - 1].guidance->status, can::RouteStatus::kGoalReached)
+        << "the drive ends in goal reached";
+}
+
+TEST(GuidanceDrive, KidnappedMidRouteReplansWithinTheRelocalizationTime) {
+    if (!haveData()) {
+        GTEST_SKIP() << "no guidance drive data in " << kData.string()
+                     << " (made by the ctest fixture daemon.guidance_drive_data)";
+    }
+    const Camp& c = camp();
+    const int domeId = c.idOf("main-dome");
+    const std::vector<int> before = c.routeToFuel("route-runway-tents");
+    const std::vector<int> after = c.routeToFuel("main-dome");
+    ASSERT_GE(after.size(), 2u);
+    ASSERT_EQ(std::find(before.begin(), before.end(), domeId), before.end())
+        << "the main dome is not on the route from the far end: the kidnapping leaves the route";
+    const std::vector<GroundTruth> truth = truthOf("kidnap");
+    ASSERT_GT(truth.size(), 100u);
+    const Replay r = replay("kidnap");
+    EXPECT_TRUE(r.summary.endOfRecording);
+    expectEveryTickConsistent(r, truth.size());
+    if (HasFatalFailure()) {
+        return;
+    }
+    // The teleport: the one jump of the true position (0.3 m a frame otherwise).
+    std::optional<std::size_t> kidnap;
+    for (std::size_t i = 1; i < truth.size(); ++i) {
+        if (std::hypot(truth[i].pose.xEastM - truth[i - 1].pose.xEastM,
+                       truth[i].pose.yNorthM - truth[i - 1].pose.yNorthM) > 10.0) {
+            ASSERT_FALSE(kidnap.has_value()) << "one kidnapping";
+            kidnap = i;
+        }
+    }
+    ASSERT_TRUE(kidnap.has_value());
+    ASSERT_EQ(truth[*kidnap].placeId, domeId);
+    // Relocalized: the first frame from the kidnapping whose place is right.
+    // Re-planned: guidance plans from the main dome, with its route's next place.
+    std::optional<std::size_t> relocalized, replanned;
+    for (std::size_t i = *kidnap; i < truth.size(); ++i) {
+        const TickFrames& t = r.ticks[i];
+        if (!relocalized && t.localization->placeId == truth[i].placeId) {
+            relocalized = i;
+        }
+        if (!replanned && t.guidance->currentPlaceId == domeId &&
+            t.guidance->nextPlaceId == after[1] &&
+            (t.guidance->status == can::RouteStatus::kOffRoute ||
+             t.guidance->status == can::RouteStatus::kOnRoute)) {
+            replanned = i;
+        }
+    }
+    const StatusCounts first = countStatuses(r, truth, 0, *kidnap);
+    const std::size_t settled = std::min(truth.size(), replanned.value_or(*kidnap) + 10);
+    const Arrival arrival = arrivalAt(r, truth, c.fuelId, *kidnap);
+    const StatusCounts second = countStatuses(r, truth, settled, arrival.frame);
+    std::string trace;
+    for (std::size_t i = *kidnap >= 3 ? *kidnap - 3 : 0; i < std::min(truth.size(), *kidnap + 12);
+         ++i) {
+        trace += fmt::format("{}:{}@{}->{}(true {}) ", i, statusName(r.ticks[i].guidance),
+                             r.ticks[i].guidance->currentPlaceId.value_or(-1),
+                             r.ticks[i].guidance->nextPlaceId.value_or(-1), truth[i].placeId);
+    }
+    fmt::print(
+        "guidance drive kidnap: {} frames ({:.1f} s of drive replayed in {:.1f} s); before the "
+        "kidnapping at frame {}: {}; relocalized after {} frames, re-planned from the main dome "
+        "after {} frames; from 10 frames after the re-plan to the arrival at frame {}: {}; goal "
+        "reached {} frames after the arrival; last status {}\n{}\n",
+        truth.size(), truth.size() / 5.0, r.wallS, *kidnap, describe(first),
+        orMinusOne(relocalized, *kidnap), orMinusOne(replanned, *kidnap), arrival.frame,
+        describe(second), orMinusOne(arrival.goalReached, arrival.frame),
+        statusName(r.ticks[truth.size() - 1].guidance), trace);
+
+    // Bounds: measured figures (printed line) with a margin. Measured:
+    // relocalized and re-planned in the teleport frame itself (0 frames
+    // after it), then off route for the 10 held ticks and on route; before
+    // the kidnapping 289 of 299 frames on route (0.967: the first ticks
+    // re-plan once from a wrong first place), from 10 frames after the
+    // re-plan to the arrival 437 of 507 localized frames (0.862; 27 goal
+    // reached too early, from the garage apron as in the drive above).
+    ASSERT_TRUE(relocalized.has_value()) << "stage 1 relocalizes after the kidnapping";
+    ASSERT_TRUE(replanned.has_value()) << "guidance re-plans from the new place";
+    EXPECT_LE(*relocalized - *kidnap, 5u) << "relocalized within 1 s (measured 0 frames)";
+    EXPECT_LE(*replanned, *relocalized + 1)
+        << "guidance re-plans within the relocalization time (the same tick; measured 0 frames "
+           "after the kidnapping for both)";
+    EXPECT_GE(first.onRouteShare(), 0.90) << "on route before the kidnapping (measured 0.967)";
+    EXPECT_GE(second.onRouteShare(), 0.80) << "on route on the new route (measured 0.862)";
+    EXPECT_LE(second.goalReached, 40) << "goal reached before arriving (measured 27)";
+    ASSERT_TRUE(arrival.goalReached.has_value());
+    EXPECT_LE(*arrival.goalReached - arrival.frame, 10u) << "goal reached within 2 s of arriving";
+    EXPECT_EQ(r.ticks[truth.size() - 1].guidance->status, can::RouteStatus::kGoalReached)
+        << "the drive ends in goal reached";
+}
+
+}  // namespace
+}  // namespace camploc::daemon

@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# Renders the data of the guidance drive test (tests/daemon/guidance_drive_test.cpp)
+# with the camp simulator, once per build tree:
+#   make-guidance-drive.sh CAMPLOC SCENE OUT
+# - OUT/survey, OUT/site.map: every place of the sample camp, 20 images each
+#   along the tracks between places (the demo's survey, tools/demo.sh) and its
+#   topological map (stage 1 only: no geometric models);
+# - OUT/to-fuel: a drive from the far end of the camp (the place with the
+#   longest safe route to the fuel station, as `camploc route` finds it) along
+#   that route to the fuel station, 5 frames/s;
+# - OUT/kidnap: the same start, teleported after two legs to the main dome
+#   (a place that is not on the route), then along the route `camploc route`
+#   plans from there to the fuel station.
+# OUT/stamp records the checksums of this script and the scene; an unchanged
+# stamp skips the work (changes to the simulator itself are not followed:
+# remove OUT to render again).
+set -euo pipefail
+camploc=$1 scene=$2 out=$3
+stamp=$(cat "$0" "$scene" | sha256sum | cut -d' ' -f1)
+if [[ -f "$out/stamp" && "$(cat "$out/stamp")" == "$stamp" ]]; then
+    echo "guidance drive data up to date in $out"
+    exit 0
+fi
+rm -rf "$out"
+mkdir -p "$out"
+jobs=${JOBS:-2}
+
+# The places of the route `camploc route` plans, comma-separated.
+route_places() {
+    "$camploc" route "$scene" --goal fuel "$@" \
+        | sed -n 's/^places: //p' | sed -e 's/ ([0-9]*)//g' -e 's/ -> /,/g'
+}
+
+"$camploc" sim survey "$scene" -o "$out/survey" --images-per-place 20 --no-grids --clean \
+    --sampling drive -j "$jobs" --seed 1
+"$camploc" map build --survey "$out/survey/manifest.csv" --site "$out/survey/site.yaml" \
+    --out "$out/site.map" --descriptor colour-hist-1x1-hsv-norm
+
+to_fuel=$(route_places)
+"$camploc" sim drive "$scene" -o "$out/to-fuel" --route "$to_fuel" --rate-hz 5 --seed 2
+
+# Two legs of the same route, then carried to the main dome.
+first_legs=$(echo "$to_fuel" | cut -d, -f1-3)
+from_dome=$(route_places --from main-dome)
+"$camploc" sim drive "$scene" -o "$out/kidnap" --route "$first_legs,*$from_dome" \
+    --rate-hz 5 --seed 3
+echo "$to_fuel" > "$out/to-fuel-route.txt"
+echo "$first_legs,*$from_dome" > "$out/kidnap-route.txt"
+echo "$stamp" > "$out/stamp"
