@@ -22,6 +22,7 @@
 #include <camploc/localize/site.h>
 #include <camploc/replay/report.h>
 
+#include "camp_map_drawing.h"
 #include "commands.h"
 
 namespace camploc::tools {
@@ -172,76 +173,28 @@ localize::SiteDescription readSite(const ReplayReportArgs& a) {
 /// the true trajectory (green, broken at kidnappings) and the estimates (red).
 void drawMap(const localize::SiteDescription& site, const replay::ReplayReport& r,
              const std::string& title, const std::string& path) {
-    auto centre = [](const localize::Place& p) -> std::optional<Eigen::Vector2d> {
-        if (p.centroidM) {
-            return *p.centroidM;
-        }
-        if (p.extentM.empty()) {
-            return std::nullopt;
-        }
-        Eigen::Vector2d c = Eigen::Vector2d::Zero();
-        for (const Eigen::Vector2d& v : p.extentM) {
-            c += v;
-        }
-        return c / static_cast<double>(p.extentM.size());
-    };
-    double minX = 1e300, maxX = -1e300, minY = 1e300, maxY = -1e300;
-    auto grow = [&](double x, double y) {
-        minX = std::min(minX, x);
-        maxX = std::max(maxX, x);
-        minY = std::min(minY, y);
-        maxY = std::max(maxY, y);
-    };
-    for (const localize::Place& p : site.places()) {
-        for (const Eigen::Vector2d& v : p.extentM) {
-            grow(v.x(), v.y());
-        }
-        if (auto c = centre(p)) {
-            grow(c->x(), c->y());
-        }
-    }
+    SiteBounds bounds = siteBounds(site);
     for (const replay::MatchedFrame& m : r.perFrame) {
-        grow(m.truth.pose.xEastM, m.truth.pose.yNorthM);
+        bounds.grow(m.truth.pose.xEastM, m.truth.pose.yNorthM);
     }
+    const double minX = bounds.minX, maxX = bounds.maxX, minY = bounds.minY, maxY = bounds.maxY;
     const int sizePx = 1000, marginPx = 50, headerPx = 60;
     const double span = std::max({maxX - minX, maxY - minY, 1.0});
     const double scale = (sizePx - 2 * marginPx) / span;
-    auto px = [&](double x, double y) {
+    const CampProjection px = [&](double x, double y) {
         return cv::Point(
             static_cast<int>(std::lround(marginPx + (x - minX) * scale)),
             static_cast<int>(std::lround(headerPx + sizePx - marginPx - (y - minY) * scale)));
     };
     cv::Mat img(sizePx + headerPx, sizePx, CV_8UC3, cv::Scalar(255, 255, 255));
-    for (const localize::Place& p : site.places()) {
-        if (p.extentM.size() < 3) {
-            continue;
-        }
-        std::vector<cv::Point> poly;
-        for (const Eigen::Vector2d& v : p.extentM) {
-            poly.push_back(px(v.x(), v.y()));
-        }
-        if (p.hasTag("restricted")) {
-            cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(200, 200, 245),
-                         cv::LINE_AA);
-        }
-        cv::polylines(img, poly, true, cv::Scalar(180, 180, 180), 1, cv::LINE_AA);
-    }
-    for (const auto& [a, b] : site.edges()) {
-        const auto ca = centre(site.places()[*site.indexOfId(a)]);
-        const auto cb = centre(site.places()[*site.indexOfId(b)]);
-        if (ca && cb) {
-            cv::line(img, px(ca->x(), ca->y()), px(cb->x(), cb->y()), cv::Scalar(215, 190, 150), 1,
-                     cv::LINE_AA);
-        }
-    }
-    for (const localize::Place& p : site.places()) {
-        if (auto c = centre(p)) {
-            cv::circle(img, px(c->x(), c->y()), 3, cv::Scalar(160, 120, 60), cv::FILLED);
-            cv::putText(img, fmt::format("{} {}", p.id, p.name),
-                        px(c->x(), c->y()) + cv::Point(5, -5), cv::FONT_HERSHEY_SIMPLEX, 0.33,
-                        cv::Scalar(110, 110, 110), 1, cv::LINE_AA);
-        }
-    }
+    PlaceStyle places;
+    places.restrictedFill = cv::Scalar(200, 200, 245);
+    places.outline = places.restrictedOutline = cv::Scalar(180, 180, 180);
+    drawPlaces(img, site, px, places);
+    drawEdges(img, site, px, EdgeStyle{false, cv::Scalar(215, 190, 150), std::nullopt});
+    drawPlaceLabels(img, site, px,
+                    LabelStyle{true, 3, cv::Scalar(160, 120, 60), false, cv::Scalar(110, 110, 110),
+                               std::nullopt});
     // True trajectory, broken at kidnappings.
     std::vector<bool> jump(r.perFrame.size(), false);
     for (const replay::Kidnapping& k : r.kidnappings) {
@@ -274,9 +227,7 @@ void drawMap(const localize::SiteDescription& site, const replay::ReplayReport& 
                 "orange star: kidnapping, shaded: restricted",
                 cv::Point(10, 45), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(60, 60, 60), 1,
                 cv::LINE_AA);
-    cv::putText(img, fmt::format("scale: 10 m = {:.0f} px", 10 * scale),
-                cv::Point(10, sizePx + headerPx - 12), cv::FONT_HERSHEY_SIMPLEX, 0.4,
-                cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+    drawScaleText(img, scale);
     if (!cv::imwrite(path, img)) {
         throw std::runtime_error(fmt::format("{}: cannot write the map plot", path));
     }

@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -24,6 +23,7 @@
 #include <camploc/localize/site.h>
 #include <camploc/sim/scene.h>
 
+#include "camp_map_drawing.h"
 #include "commands.h"
 
 namespace camploc::tools {
@@ -83,29 +83,14 @@ struct Leg {
     std::size_t intoPlace;
 };
 
-void drawMap(const localize::SiteDescription& site, const localize::RoutePlanner& planner,
-             const localize::Route& route, const std::vector<Leg>& legs,
-             const localize::SiteGeodesy& geo, const std::string& title, double pxPerM,
-             const std::string& path) {
-    double minX = std::numeric_limits<double>::infinity(), minY = minX;
-    double maxX = -minX, maxY = -minX;
-    auto grow = [&](const Eigen::Vector2d& p) {
-        minX = std::min(minX, p.x());
-        maxX = std::max(maxX, p.x());
-        minY = std::min(minY, p.y());
-        maxY = std::max(maxY, p.y());
-    };
-    for (const localize::Place& p : site.places()) {
-        for (const Eigen::Vector2d& c : p.extentM) {
-            grow(c);
-        }
-        if (p.centroidM) {
-            grow(*p.centroidM);
-        }
-    }
-    if (!std::isfinite(minX)) {
+void drawMap(const localize::SiteDescription& site, const localize::Route& route,
+             const std::vector<Leg>& legs, const localize::SiteGeodesy& geo,
+             const std::string& title, double pxPerM, const std::string& path) {
+    SiteBounds bounds = siteBounds(site);
+    if (bounds.empty()) {
         throw std::runtime_error("--png: the site has no centroids or extents to draw");
     }
+    const double minX = bounds.minX, maxX = bounds.maxX, minY = bounds.minY, maxY = bounds.maxY;
     const double marginM = 12.0;
     const int headerPx = 46, footerPx = 40;
     const int widthPx = static_cast<int>((maxX - minX + 2 * marginM) * pxPerM);
@@ -115,56 +100,25 @@ void drawMap(const localize::SiteDescription& site, const localize::RoutePlanner
         throw std::runtime_error(
             fmt::format("--png: {}x{} px is too large; lower --px-per-m", widthPx, heightPx));
     }
-    auto px = [&](const Eigen::Vector2d& p) {
-        return cv::Point(
-            static_cast<int>(std::lround((p.x() - minX + marginM) * pxPerM)),
-            headerPx + static_cast<int>(std::lround((maxY + marginM - p.y()) * pxPerM)));
+    const CampProjection toPx = [&](double x, double y) {
+        return cv::Point(static_cast<int>(std::lround((x - minX + marginM) * pxPerM)),
+                         headerPx + static_cast<int>(std::lround((maxY + marginM - y) * pxPerM)));
     };
+    auto px = [&](const Eigen::Vector2d& p) { return toPx(p.x(), p.y()); };
     cv::Mat img(heightPx, widthPx, CV_8UC3, cv::Scalar(255, 255, 255));
-    const cv::Scalar placeFill(238, 232, 226), placeLine(150, 140, 130);
-    const cv::Scalar red(40, 40, 210), routeBlue(200, 110, 20), edgeGrey(175, 175, 175);
-    // Places: filled extents; restricted ones red and hatched.
-    for (std::size_t i = 0; i < site.placeCount(); ++i) {
-        const localize::Place& p = site.places()[i];
-        if (p.extentM.size() < 3) {
-            continue;
-        }
-        std::vector<cv::Point> poly;
-        for (const Eigen::Vector2d& c : p.extentM) {
-            poly.push_back(px(c));
-        }
-        const bool restricted = planner.restricted(i);
-        cv::fillPoly(img, std::vector<std::vector<cv::Point>>{poly},
-                     restricted ? cv::Scalar(215, 215, 250) : placeFill, cv::LINE_AA);
-        if (restricted) {
-            cv::Mat mask = cv::Mat::zeros(img.size(), CV_8UC1);
-            cv::fillPoly(mask, std::vector<std::vector<cv::Point>>{poly}, cv::Scalar(255));
-            cv::Mat hatch = img.clone();
-            for (int k = -heightPx; k < widthPx; k += 10) {
-                cv::line(hatch, cv::Point(k, heightPx), cv::Point(k + heightPx, 0), red, 1,
-                         cv::LINE_AA);
-            }
-            hatch.copyTo(img, mask);
-        }
-        cv::polylines(img, std::vector<std::vector<cv::Point>>{poly}, true,
-                      restricted ? red : placeLine, restricted ? 2 : 1, cv::LINE_AA);
-    }
-    // Edges: centroid -> waypoints -> centroid.
-    for (std::size_t e = 0; e < site.edges().size(); ++e) {
-        const auto a = *site.indexOfId(site.edges()[e].first);
-        const auto b = *site.indexOfId(site.edges()[e].second);
-        if (!site.places()[a].centroidM || !site.places()[b].centroidM) {
-            continue;
-        }
-        std::vector<cv::Point> line{px(*site.places()[a].centroidM)};
-        for (const Eigen::Vector2d& w : site.edgeDetails()[e].waypointsM) {
-            line.push_back(px(w));
-        }
-        line.push_back(px(*site.places()[b].centroidM));
-        const bool toRestricted = planner.restricted(a) || planner.restricted(b);
-        cv::polylines(img, std::vector<std::vector<cv::Point>>{line}, false,
-                      toRestricted ? cv::Scalar(150, 150, 230) : edgeGrey, 1, cv::LINE_AA);
-    }
+    const cv::Scalar red(40, 40, 210), routeBlue(200, 110, 20);
+    // Places: filled extents; restricted ones red and hatched. Edges:
+    // centroid -> waypoints -> centroid.
+    PlaceStyle places;
+    places.fill = cv::Scalar(238, 232, 226);
+    places.restrictedFill = cv::Scalar(215, 215, 250);
+    places.hatch = red;
+    places.outline = cv::Scalar(150, 140, 130);
+    places.restrictedOutline = red;
+    places.restrictedOutlineWidth = 2;
+    drawPlaces(img, site, toPx, places);
+    drawEdges(img, site, toPx,
+              EdgeStyle{true, cv::Scalar(175, 175, 175), cv::Scalar(150, 150, 230)});
     // The route.
     for (const Leg& leg : legs) {
         cv::arrowedLine(img, px(leg.fromM), px(leg.toM), routeBlue, 4, cv::LINE_AA, 0,
@@ -174,20 +128,9 @@ void drawMap(const localize::SiteDescription& site, const localize::RoutePlanner
         cv::circle(img, px(legs[k].toM), 5, routeBlue, cv::FILLED, cv::LINE_AA);
     }
     // Place labels: id and name at the centroid.
-    for (std::size_t i = 0; i < site.placeCount(); ++i) {
-        const localize::Place& p = site.places()[i];
-        if (!p.centroidM) {
-            continue;
-        }
-        const cv::Point c = px(*p.centroidM);
-        cv::circle(img, c, 2, cv::Scalar(90, 90, 90), cv::FILLED, cv::LINE_AA);
-        const cv::Scalar ink =
-            planner.restricted(i) ? cv::Scalar(20, 20, 150) : cv::Scalar(50, 50, 50);
-        cv::putText(img, std::to_string(p.id), c + cv::Point(4, -4), cv::FONT_HERSHEY_SIMPLEX, 0.45,
-                    ink, 1, cv::LINE_AA);
-        cv::putText(img, p.name, c + cv::Point(-static_cast<int>(p.name.size()) * 3, 14),
-                    cv::FONT_HERSHEY_PLAIN, 0.8, ink, 1, cv::LINE_AA);
-    }
+    drawPlaceLabels(img, site, toPx,
+                    LabelStyle{false, 2, cv::Scalar(90, 90, 90), true, cv::Scalar(50, 50, 50),
+                               cv::Scalar(20, 20, 150)});
     // Start and goal.
     const std::size_t start = route.places.front();
     if (site.places()[start].centroidM) {
@@ -206,11 +149,7 @@ void drawMap(const localize::SiteDescription& site, const localize::RoutePlanner
                 cv::Point(10, 38), cv::FONT_HERSHEY_PLAIN, 0.9, cv::Scalar(60, 60, 60), 1,
                 cv::LINE_AA);
     // Scale bar (20 m) and true north at the site origin.
-    const int y0 = heightPx - 16;
-    const int barPx = static_cast<int>(20 * pxPerM);
-    cv::line(img, cv::Point(12, y0), cv::Point(12 + barPx, y0), cv::Scalar(0, 0, 0), 3);
-    cv::putText(img, "20 m", cv::Point(18 + barPx, y0 + 5), cv::FONT_HERSHEY_PLAIN, 1.0,
-                cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    drawScaleBar(img, pxPerM, 20.0);
     const Result<localize::GeodeticFix> up = geo.toGeodetic(0.0, 0.0, std::numbers::pi / 2);
     if (up && up->headingReference == localize::HeadingReference::kTrueNorth) {
         // The site's +y is up->headingDeg clockwise from true north, so true
@@ -338,7 +277,7 @@ void runRoute(const RouteArgs& a) {
         const std::string title =
             fmt::format("{}: {} -> {} ({:.0f} m)", site.name(), placeLabel(site, from),
                         placeLabel(site, goalIndex), route->costM);
-        drawMap(site, planner, *route, legs, geo, title, a.pxPerM, a.png);
+        drawMap(site, *route, legs, geo, title, a.pxPerM, a.png);
         fmt::print("wrote {}\n", a.png);
     }
 }
