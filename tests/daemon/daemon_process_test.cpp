@@ -249,7 +249,7 @@ TEST(Camplocd, NotifiesSystemdAndStopsCleanlyOnSigterm) {
     EXPECT_TRUE(statusLine) << "STATUS= carries state, place, rate and latency p99";
 }
 
-TEST(Camplocd, SighupSwapsAGoodMapAndKeepsTheOldOneOnACorruptMap) {
+TEST(Camplocd, SighupSwapsAGoodMapAndKeepsTheOldOneOnACorruptMapOrABadGoal) {
     fixture();
     NotifySocket notify("sighup");
     Camplocd d("sighup", notify);
@@ -293,6 +293,23 @@ TEST(Camplocd, SighupSwapsAGoodMapAndKeepsTheOldOneOnACorruptMap) {
         withPlace += places[i].has_value() ? 1 : 0;
     }
     EXPECT_GT(withPlace, 0) << "the old map keeps localizing after the failed reload";
+
+    // A good map again, but the file now names a guidance goal that map's
+    // site lacks: the next start would fail, so the reload is refused too.
+    std::filesystem::copy_file(fixture().map, d.dir() / "site.map",
+                               std::filesystem::copy_options::overwrite_existing);
+    std::ofstream(d.dir() / "camplocd.yaml", std::ios::app) << "guidance: {goal: bakery}\n";
+    d.signal(SIGHUP);
+    ASSERT_TRUE(notify.waitFor("RELOADING=1", 30s));
+    ASSERT_TRUE(notify.waitFor("READY=1", 60s));
+    ASSERT_TRUE(eventually(
+        [&] {
+            return d.stderrText().find(
+                       "guidance.goal: site sample-camp has no place tagged "
+                       "'bakery'") != std::string::npos;
+        },
+        30s))
+        << "the reload names the bad goal: " << d.stderrText();
     d.signal(SIGTERM);
     EXPECT_EQ(d.waitExit(10s), 0) << d.stderrText();
 }
