@@ -21,6 +21,35 @@ if(CAMPLOC_BUILD_TOOLS)
         CAMPLOCD_PATH="$<TARGET_FILE:camplocd>")
     add_dependencies(daemon_process_test camplocd)
 
+    # Return-to-camp guidance through the real pipeline on the whole sample
+    # camp (issue 9). Its survey, map and drives are rendered by `camploc`
+    # in a fixture test, once per build tree (the script keeps them while
+    # its inputs are unchanged): 520 survey images and 2193 drive frames,
+    # about 3 CPU minutes in a RelWithDebInfo build; the test itself replays
+    # them in about 15 s. Not in the sanitizer run (label `drive` there, so
+    # `-L unit` leaves it out): the Debug + ASan renderer would take many
+    # times longer, and the code it runs (the pipeline, guidance, stage 1)
+    # is already under ASan in daemon_pipeline_test and route_guidance_test.
+    if(CAMPLOC_SANITIZE)
+        set(_guidance_label drive)
+    else()
+        set(_guidance_label unit)
+    endif()
+    set(_guidance_drive ${CMAKE_CURRENT_BINARY_DIR}/guidance-drive)
+    add_test(NAME daemon.guidance_drive_data
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/make-guidance-drive.sh
+            $<TARGET_FILE:camploc> ${PROJECT_SOURCE_DIR}/config/sites/sample-camp.scene.yaml
+            ${_guidance_drive})
+    set_tests_properties(daemon.guidance_drive_data PROPERTIES LABELS ${_guidance_label}
+        FIXTURES_SETUP guidance_drive_data TIMEOUT 1200)
+    camploc_add_test(daemon_guidance_drive_test
+        SOURCES daemon/guidance_drive_test.cpp
+        DEPS camploc::daemon
+        LABELS ${_guidance_label}
+        FIXTURES_REQUIRED guidance_drive_data)
+    target_compile_definitions(daemon_guidance_drive_test PRIVATE
+        CAMPLOC_GUIDANCE_DRIVE_DIR="${_guidance_drive}")
+
     # camplocd's command line.
     add_test(NAME cli.camplocd_help COMMAND camplocd --help)
     set_tests_properties(cli.camplocd_help PROPERTIES LABELS cli
@@ -35,4 +64,15 @@ if(CAMPLOC_BUILD_TOOLS)
         COMMAND camplocd -c ${CMAKE_CURRENT_SOURCE_DIR}/data/camplocd-missing-map.yaml)
     set_tests_properties(cli.camplocd_missing_map_message PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "map: .*no-such.map")
+    # A guidance goal the map's site lacks: a configuration error (exit 2),
+    # found once the map is loaded.
+    add_test(NAME cli.camplocd_bad_goal_exit_code
+        COMMAND sh -c "\"$0\" -c \"$1\" >/dev/null 2>&1; test $? -eq 2"
+            $<TARGET_FILE:camplocd> ${CMAKE_CURRENT_SOURCE_DIR}/data/camplocd-bad-goal.yaml)
+    set_tests_properties(cli.camplocd_bad_goal_exit_code PROPERTIES LABELS cli)
+    add_test(NAME cli.camplocd_bad_goal_message
+        COMMAND camplocd -c ${CMAKE_CURRENT_SOURCE_DIR}/data/camplocd-bad-goal.yaml)
+    set_tests_properties(cli.camplocd_bad_goal_message PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION
+        "configuration error: .*camplocd-bad-goal.yaml:7:9: guidance.goal: site fuzz-camp has no place tagged 'bakery'")
 endif()
