@@ -20,7 +20,8 @@ include(GNUInstallDirs)
 include(CamplocTargets)
 
 # --- dependencies (Debian 12 packages; tools/install-deps.sh installs them) ---
-find_package(OpenCV 4.5 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d videoio)
+find_package(OpenCV 4.5 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d videoio
+             objdetect)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)

@@ -10,4 +10,4 @@ target_sources(camploc_localize PRIVATE
     ${CMAKE_CURRENT_LIST_DIR}/src/topo_map.cpp
     ${CMAKE_CURRENT_LIST_DIR}/src/topo_eval.cpp)
 target_link_libraries(camploc_localize PUBLIC opencv_core opencv_imgproc opencv_imgcodecs fmt::fmt
-    PRIVATE ZLIB::ZLIB Threads::Threads)
+    PRIVATE opencv_objdetect ZLIB::ZLIB Threads::Threads)

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/objdetect.hpp>
 
 #include <camploc/localize/descriptor.h>
 
@@ -184,6 +185,22 @@ void thumbnailDescriptor(const DescriptorConfig& c, const cv::Mat& image,
     }
 }
 
+/// HOG geometry of a configuration: window = the whole downscaled image,
+/// blocks of 2 x 2 cells moved one cell at a time, 9 orientation bins.
+cv::HOGDescriptor hogOf(const DescriptorConfig& c) {
+    const int cell = c.patchPx;
+    return cv::HOGDescriptor(cv::Size(c.widthPx, c.heightPx), cv::Size(2 * cell, 2 * cell),
+                             cv::Size(cell, cell), cv::Size(cell, cell), 9);
+}
+
+void hogDescriptor(const DescriptorConfig& c, const cv::Mat& image, std::vector<double>& out) {
+    cv::Mat small;
+    cv::resize(greyOf(image), small, cv::Size(c.widthPx, c.heightPx), 0, 0, cv::INTER_AREA);
+    std::vector<float> values;
+    hogOf(c).compute(small, values);
+    out.assign(values.begin(), values.end());
+}
+
 }  // namespace
 
 int DescriptorConfig::size() const {
@@ -196,6 +213,11 @@ int DescriptorConfig::size() const {
         case DescriptorKind::kEigenimage:
         case DescriptorKind::kThumbnail:
             return widthPx * heightPx;
+        case DescriptorKind::kHog: {
+            const int blocksX = widthPx / patchPx - 1;
+            const int blocksY = heightPx / patchPx - 1;
+            return blocksX * blocksY * 4 * 9;
+        }
     }
     return 0;
 }
@@ -223,6 +245,16 @@ std::string DescriptorConfig::name() const {
             return "eigenimages";
         case DescriptorKind::kThumbnail:
             return "thumbnail";
+        case DescriptorKind::kHog: {
+            std::string n = "hog";
+            if (widthPx != 128 || heightPx != 48) {
+                n += fmt::format("-{}x{}", widthPx, heightPx);
+            }
+            if (patchPx != 16) {
+                n += fmt::format("-c{}", patchPx);
+            }
+            return n;
+        }
     }
     return "?";
 }
@@ -264,6 +296,31 @@ Result<DescriptorConfig> parseDescriptorName(const std::string& nameIn) {
                     fmt::format("descriptor '{}': {} (known: {})", nameIn, why,
                                 fmt::join(standardDescriptorNames(), ", ")));
     };
+    if (parts[0] == "hog") {
+        c.kind = DescriptorKind::kHog;
+        c.colour = false;
+        c.widthPx = 128;
+        c.heightPx = 48;
+        c.patchPx = 16;
+        for (std::size_t i = 1; i < parts.size(); ++i) {
+            const std::size_t x = parts[i].find('x');
+            if (!parts[i].empty() && parts[i][0] == 'c' &&
+                parseInt(parts[i].substr(1), c.patchPx) && c.patchPx >= 2 && c.patchPx <= 256) {
+            } else if (x != std::string_view::npos && parseInt(parts[i].substr(0, x), c.widthPx) &&
+                       parseInt(parts[i].substr(x + 1), c.heightPx) && c.widthPx >= 4 &&
+                       c.heightPx >= 4 && c.widthPx <= 1024 && c.heightPx <= 1024) {
+            } else {
+                return bad(fmt::format(
+                    "unknown hog option '{}' (expected WxH with 4..1024, or cN with N in 2..256)",
+                    parts[i]));
+            }
+        }
+        if (c.widthPx % c.patchPx != 0 || c.heightPx % c.patchPx != 0 ||
+            c.widthPx < 2 * c.patchPx || c.heightPx < 2 * c.patchPx) {
+            return bad("hog: width and height must be multiples of the cell, at least 2 cells");
+        }
+        return c;
+    }
     if (parts.size() < 3 || parts[1] != "hist") {
         return bad("unknown descriptor");
     }
@@ -302,7 +359,7 @@ Result<DescriptorConfig> parseDescriptorName(const std::string& nameIn) {
 std::vector<std::string> standardDescriptorNames() {
     return {"grey-hist-1x1", "colour-hist-1x1",    "grey-hist-2x2", "colour-hist-2x2",
             "grey-hist-3x3", "colour-hist-3x3",    "hu-grey",       "hu-rgb",
-            "eigenimages",   "colour-hist-1x1-64", "thumbnail"};
+            "eigenimages",   "colour-hist-1x1-64", "thumbnail",     "hog"};
 }
 
 Result<std::vector<double>> computeDescriptor(const DescriptorConfig& c, const cv::Mat& image) {
@@ -334,6 +391,9 @@ Result<std::vector<double>> computeDescriptor(const DescriptorConfig& c, const c
             break;
         case DescriptorKind::kThumbnail:
             thumbnailDescriptor(c, image, out);
+            break;
+        case DescriptorKind::kHog:
+            hogDescriptor(c, image, out);
             break;
     }
     return out;

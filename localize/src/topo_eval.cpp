@@ -432,13 +432,30 @@ Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDe
         }
         routeIdx.push_back(idx);
     }
+    // Each evaluated set's parts; the distinct descriptors are extracted once.
+    std::vector<std::vector<FusionPart>> sets;
+    std::vector<std::string> setNames;
+    std::vector<std::string> distinct;
     std::vector<DescriptorConfig> cfgs;
-    for (const std::string& n : o.train.descriptors) {
-        Result<DescriptorConfig> c = parseDescriptorName(n);
-        if (!c) {
-            return c.error();
+    std::vector<std::vector<std::size_t>> setColumns;
+    for (const std::string& spec : o.train.descriptors) {
+        Result<std::vector<FusionPart>> parts = parseFusion(spec);
+        if (!parts) {
+            return parts.error();
         }
-        cfgs.push_back(*c);
+        std::vector<std::size_t> columns;
+        for (const FusionPart& part : *parts) {
+            auto it = std::find(distinct.begin(), distinct.end(), part.descriptor);
+            if (it == distinct.end()) {
+                distinct.push_back(part.descriptor);
+                cfgs.push_back(*parseDescriptorName(part.descriptor));
+                it = distinct.end() - 1;
+            }
+            columns.push_back(static_cast<std::size_t>(it - distinct.begin()));
+        }
+        setNames.push_back(fusionName(*parts));
+        sets.push_back(std::move(parts).value());
+        setColumns.push_back(std::move(columns));
     }
     Result<std::vector<Eigen::MatrixXd>> raw = extractDescriptors(
         cfgs, survey.images.size(), [&](std::size_t i) { return loadSurveyImage(survey, i); },
@@ -482,16 +499,21 @@ Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDe
     };
     // acc[descriptor][route][classifier]
     std::vector<std::vector<std::vector<Acc>>> acc(
-        cfgs.size(),
+        sets.size(),
         std::vector<std::vector<Acc>>(routes.size(), std::vector<Acc>(classifiers.size())));
-    std::vector<TenfoldCheck> checks(cfgs.size());
-    const std::size_t totalSteps = cfgs.size() * static_cast<std::size_t>(o.folds);
+    std::vector<TenfoldCheck> checks(sets.size());
+    const std::size_t totalSteps = sets.size() * static_cast<std::size_t>(o.folds);
     std::size_t step = 0;
-    for (std::size_t d = 0; d < cfgs.size(); ++d) {
+    for (std::size_t d = 0; d < sets.size(); ++d) {
         TopoTrainOptions train = o.train;
-        train.descriptors = {o.train.descriptors[d]};
+        train.descriptors.clear();
         train.weights.clear();
-        const std::vector<Eigen::MatrixXd> rawD{(*raw)[d]};
+        std::vector<Eigen::MatrixXd> rawD;
+        for (std::size_t k = 0; k < sets[d].size(); ++k) {
+            train.descriptors.push_back(sets[d][k].descriptor);
+            train.weights.push_back(sets[d][k].weight);
+            rawD.push_back((*raw)[setColumns[d][k]]);
+        }
         // Pass 1: the fold models, the pairing check, and every image's
         // log-likelihoods under the model of the fold that tests it.
         std::vector<TopoModel> models;
@@ -506,19 +528,30 @@ Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDe
             Result<TopoModel> model = trainTopoModel(rawD, *placeOf, places, train, trainRows);
             if (!model) {
                 return fail(model.error().code,
-                            fmt::format("descriptor {} fold {}: {}", cfgs[d].name(), f + 1,
+                            fmt::format("descriptor {} fold {}: {}", setNames[d], f + 1,
                                         model.error().message));
             }
             TenfoldCheck& check = checks[d];
-            check.descriptor = cfgs[d].name();
+            check.descriptor = setNames[d];
+            if (check.confusion.empty()) {
+                check.confusion.assign(places, std::vector<long>(places, 0));
+            }
             for (std::size_t i = 0; i < foldOf.size(); ++i) {
-                const Eigen::RowVectorXd row = (*raw)[d].row(static_cast<Eigen::Index>(i));
-                std::vector<double> ll = model->logLikelihoodsFromRaw(
-                    {std::vector<double>(row.data(), row.data() + row.size())});
-                const bool ok = classifyMaximumLikelihood(ll).bestIndex == (*placeOf)[i];
+                std::vector<std::vector<double>> rowRaw;
+                for (const Eigen::MatrixXd& m : rawD) {
+                    const Eigen::RowVectorXd row = m.row(static_cast<Eigen::Index>(i));
+                    rowRaw.emplace_back(row.data(), row.data() + row.size());
+                }
+                std::vector<double> ll = model->logLikelihoodsFromRaw(rowRaw);
+                const int best = classifyMaximumLikelihood(ll).bestIndex;
+                const bool ok = best == (*placeOf)[i];
                 if (foldOf[i] == f) {
                     ++check.testImages;
                     check.testCorrect += ok;
+                    if (best >= 0) {
+                        ++check.confusion[static_cast<std::size_t>((*placeOf)[i])]
+                                         [static_cast<std::size_t>(best)];
+                    }
                     heldOut[i] = std::move(ll);
                 } else {
                     ++check.trainImages;
@@ -628,12 +661,12 @@ Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDe
     report.checks = std::move(checks);
     std::vector<TenfoldRow>& rows = report.rows;
     for (std::size_t r = 0; r < routes.size(); ++r) {
-        for (std::size_t d = 0; d < cfgs.size(); ++d) {
+        for (std::size_t d = 0; d < sets.size(); ++d) {
             for (std::size_t c = 0; c < classifiers.size(); ++c) {
                 const Acc& a = acc[d][r][c];
                 TenfoldRow row;
                 row.route = routes[r].name;
-                row.descriptor = cfgs[d].name();
+                row.descriptor = setNames[d];
                 row.classifier = std::string(toString(classifiers[c]));
                 row.totalImages = a.total;
                 row.correct = a.correct;

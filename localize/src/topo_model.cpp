@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <atomic>
+#include <charconv>
 #include <cmath>
 #include <mutex>
 #include <thread>
@@ -11,9 +12,9 @@
 namespace camploc::localize {
 namespace {
 
-// Version 2 added the descriptors' exposure-normalisation flag; version 1
-// files (without it) are still read.
-constexpr std::uint32_t kTopoSectionVersion = 2;
+// Version 2 added the descriptors' exposure-normalisation flag; version 3 the
+// HOG descriptor kind. Version 1 and 2 files are still read.
+constexpr std::uint32_t kTopoSectionVersion = 3;
 constexpr std::uint32_t kOldestTopoSectionVersion = 1;
 
 /// Runs fn(i) for i in [0, count) on `threads` threads. Each index is handled
@@ -106,13 +107,22 @@ DescriptorConfig readDescriptor(ByteReader& r, std::uint32_t version) {
     if (!r.ok()) {
         return DescriptorConfig{};
     }
-    if (kind > 3 || c.gridRows < 1 || c.gridCols < 1 || c.gridRows > 16 || c.gridCols > 16 ||
+    const std::uint8_t lastKind = version >= 3
+                                      ? static_cast<std::uint8_t>(DescriptorKind::kHog)
+                                      : static_cast<std::uint8_t>(DescriptorKind::kThumbnail);
+    if (kind > lastKind || c.gridRows < 1 || c.gridCols < 1 || c.gridRows > 16 || c.gridCols > 16 ||
         c.bins < 2 || c.bins > 256 || c.widthPx < 1 || c.heightPx < 1 || c.widthPx > 4096 ||
         c.heightPx > 4096 || c.patchPx < 1) {
         r.setError(fmt::format("descriptor '{}': parameters out of range", name));
         return DescriptorConfig{};
     }
     c.kind = static_cast<DescriptorKind>(kind);
+    if (c.kind == DescriptorKind::kHog &&
+        (c.widthPx % c.patchPx != 0 || c.heightPx % c.patchPx != 0 || c.widthPx < 2 * c.patchPx ||
+         c.heightPx < 2 * c.patchPx)) {
+        r.setError(fmt::format("descriptor '{}': HOG image not a whole number of cells", name));
+        return DescriptorConfig{};
+    }
     if (c.name() != name) {
         r.setError(fmt::format("descriptor '{}': parameters describe '{}'", name, c.name()));
     }
@@ -429,6 +439,54 @@ Result<TopoModel> trainTopoModel(const std::vector<Eigen::MatrixXd>& raw,
         return s.error();
     }
     return TopoModel(placeCount, std::move(channels), std::move(thresholds));
+}
+
+Result<std::vector<FusionPart>> parseFusion(const std::string& spec) {
+    std::vector<FusionPart> parts;
+    std::size_t start = 0;
+    while (true) {
+        const std::size_t plus = spec.find('+', start);
+        const std::string item = spec.substr(start, plus - start);
+        FusionPart part;
+        const std::size_t colon = item.find(':');
+        part.descriptor = item.substr(0, colon);
+        if (colon != std::string::npos) {
+            const std::string w = item.substr(colon + 1);
+            const auto [ptr, ec] = std::from_chars(w.data(), w.data() + w.size(), part.weight);
+            if (ec != std::errc() || ptr != w.data() + w.size() || !std::isfinite(part.weight) ||
+                part.weight <= 0) {
+                return fail(
+                    ErrorCode::kInvalidArgument,
+                    fmt::format("descriptor set '{}': weight '{}' is not a number > 0", spec, w));
+            }
+        }
+        Result<DescriptorConfig> c = parseDescriptorName(part.descriptor);
+        if (!c) {
+            return fail(c.error().code,
+                        fmt::format("descriptor set '{}': {}", spec, c.error().message));
+        }
+        part.descriptor = c->name();
+        parts.push_back(std::move(part));
+        if (plus == std::string::npos) {
+            break;
+        }
+        start = plus + 1;
+    }
+    return parts;
+}
+
+std::string fusionName(const std::vector<FusionPart>& parts) {
+    std::string out;
+    for (const FusionPart& p : parts) {
+        if (!out.empty()) {
+            out += '+';
+        }
+        out += p.descriptor;
+        if (p.weight != 1.0) {
+            out += fmt::format(":{:g}", p.weight);
+        }
+    }
+    return out;
 }
 
 std::string_view toString(ClassifierKind kind) {

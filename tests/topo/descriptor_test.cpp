@@ -205,6 +205,50 @@ TEST(Descriptor, NormalisedHistogramIgnoresExposureAndSensorNoise) {
         << " bins)";
 }
 
+TEST(Descriptor, HogSizeNamesAndGradientOrientation) {
+    EXPECT_EQ(parse("hog").size(), 7 * 2 * 4 * 9) << "128x48, cells of 16: 7 x 2 blocks";
+    EXPECT_EQ(parse("hog").defaultComponents(), 25);
+    EXPECT_EQ(parse("hog-64x32-c8").size(), 7 * 3 * 4 * 9);
+    EXPECT_EQ(parse("hog-128x48-c16").name(), "hog") << "default parameters print short";
+    EXPECT_EQ(parse("hog-64x32-c8").name(), "hog-64x32-c8");
+    for (const char* bad : {"hog-10x48", "hog-128x48-c0", "hog-16x16-c16", "hog-x"}) {
+        EXPECT_FALSE(parseDescriptorName(bad).ok()) << bad << " should be refused";
+    }
+    // Vertical stripes vs horizontal stripes: every gradient of the first is
+    // horizontal (0 degrees, shared by bins 0 and 8 of 9 over 0..180), of the
+    // second vertical (90 degrees, bin 4).
+    cv::Mat vertical(120, 320, CV_8UC1, cv::Scalar(30));
+    cv::Mat horizontal(120, 320, CV_8UC1, cv::Scalar(30));
+    for (int k = 0; k < 320; k += 20) {
+        cv::rectangle(vertical, cv::Rect(k, 0, 10, 120), cv::Scalar(220), -1);
+    }
+    for (int k = 0; k < 120; k += 20) {
+        cv::rectangle(horizontal, cv::Rect(0, k, 320, 10), cv::Scalar(220), -1);
+    }
+    const DescriptorConfig c = parse("hog");
+    const std::vector<double> v = *computeDescriptor(c, vertical);
+    const std::vector<double> h = *computeDescriptor(c, horizontal);
+    ASSERT_EQ(static_cast<int>(v.size()), c.size());
+    double vBin0 = 0, vBin4 = 0, hBin0 = 0, hBin4 = 0;
+    for (std::size_t i = 0; i < v.size(); i += 9) {
+        vBin0 += v[i];
+        vBin4 += v[i + 4];
+        hBin0 += h[i];
+        hBin4 += h[i + 4];
+    }
+    EXPECT_GT(vBin0, 5 * vBin4) << "vertical edges: horizontal gradients";
+    EXPECT_GT(hBin4, 5 * hBin0) << "horizontal edges: vertical gradients";
+    // Block normalisation: halving the contrast barely changes it.
+    cv::Mat dim;
+    vertical.convertTo(dim, CV_8U, 0.5);
+    const std::vector<double> d = *computeDescriptor(c, dim);
+    double maxDiff = 0;
+    for (std::size_t i = 0; i < v.size(); ++i) {
+        maxDiff = std::max(maxDiff, std::abs(v[i] - d[i]));
+    }
+    EXPECT_LT(maxDiff, 0.02) << "HOG blocks are contrast-normalised";
+}
+
 TEST(Descriptor, BadImagesAreErrors) {
     EXPECT_FALSE(computeDescriptor(parse("grey-hist-1x1"), cv::Mat()).ok());
     EXPECT_FALSE(computeDescriptor(parse("grey-hist-1x1"), cv::Mat(10, 10, CV_32FC1)).ok());

@@ -205,6 +205,59 @@ TEST(Tenfold, HmmLocalizesAndRecoversOnASeparableSurvey) {
     EXPECT_GT(ml.temperature, 0.0);
 }
 
+TEST(Tenfold, FusedSetIsOneRowAndTheConfusionCountsEveryTestImage) {
+    const std::filesystem::path dir =
+        writeSurvey(std::filesystem::path(testing::TempDir()) / "topo_tenfold_fused");
+    const SiteDescription site = loadSiteDescription(dir / "site.yaml");
+    const SurveyManifest survey = loadSurveyManifest(dir / "manifest.csv");
+    const std::vector<EvalRoute> routes{
+        {"walk", {1, 2, 5, 9, 5}, {false, false, false, false, false}}};
+    TenfoldOptions o;
+    o.train.descriptors = {"colour-hist-1x1+hog-64x24-c8:0.5"};
+    o.train.pcaComponents = 8;
+    o.folds = 3;
+    Result<TenfoldReport> report = evaluateTenfold(survey, site, routes, {ClassifierKind::kHmm}, o);
+    ASSERT_TRUE(report.ok()) << report.error().message;
+    ASSERT_EQ(report->rows.size(), 1u) << "one fused set, one route, one classifier";
+    EXPECT_EQ(report->rows[0].descriptor, "colour-hist-1x1+hog-64x24-c8:0.5");
+    EXPECT_GE(report->rows[0].fraction(), 0.95) << "separable places must be localized";
+    ASSERT_EQ(report->checks.size(), 1u);
+    const TenfoldCheck& check = report->checks[0];
+    ASSERT_EQ(check.confusion.size(), 4u) << "4 x 4 places";
+    long total = 0, diagonal = 0;
+    for (std::size_t t = 0; t < 4; ++t) {
+        ASSERT_EQ(check.confusion[t].size(), 4u);
+        long row = 0;
+        for (std::size_t g = 0; g < 4; ++g) {
+            row += check.confusion[t][g];
+        }
+        EXPECT_EQ(row, 24) << "every test image of place " << t << " counted once over the folds";
+        total += row;
+        diagonal += check.confusion[t][t];
+    }
+    EXPECT_EQ(total, check.testImages);
+    EXPECT_EQ(diagonal, check.testCorrect) << "the diagonal is the images right";
+    // A bad set is an error naming it.
+    o.train.descriptors = {"colour-hist-1x1+hog:zero"};
+    Result<TenfoldReport> bad = evaluateTenfold(survey, site, routes, {ClassifierKind::kHmm}, o);
+    ASSERT_FALSE(bad.ok());
+    EXPECT_THAT(bad.error().message, HasSubstr("colour-hist-1x1+hog:zero"));
+}
+
+TEST(Fusion, ParsesWeightsAndCanonicalNames) {
+    Result<std::vector<FusionPart>> p = parseFusion("color-hist-1x1-hsv-norm+hog:0.5");
+    ASSERT_TRUE(p.ok()) << p.error().message;
+    ASSERT_EQ(p->size(), 2u);
+    EXPECT_EQ((*p)[0].descriptor, "colour-hist-1x1-hsv-norm");
+    EXPECT_DOUBLE_EQ((*p)[0].weight, 1.0);
+    EXPECT_EQ((*p)[1].descriptor, "hog");
+    EXPECT_DOUBLE_EQ((*p)[1].weight, 0.5);
+    EXPECT_EQ(fusionName(*p), "colour-hist-1x1-hsv-norm+hog:0.5");
+    for (const char* bad : {"hog:-1", "hog:", "hog+", "nope+hog", "hog:1x"}) {
+        EXPECT_FALSE(parseFusion(bad).ok()) << bad << " should be refused";
+    }
+}
+
 std::filesystem::path datasetsFallback() {
     return std::filesystem::path(CAMPLOC_SOURCE_DIR) / ".." / "shared" / "datasets";
 }

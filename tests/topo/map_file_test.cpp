@@ -3,6 +3,7 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include <camploc/core/files.h>
 #include <camploc/localize/map_file.h>
@@ -137,6 +138,96 @@ TEST(TopoModel, RoundTripThroughTheMapFileGivesTheSameLikelihoods) {
     const cv::Mat white(48, 64, CV_8UC3, cv::Scalar(255, 255, 255));
     EXPECT_TRUE(model->isOutlier(*model->logLikelihoods(white))) << "whiteout must be an outlier";
     EXPECT_FALSE(model->isOutlier(*model->logLikelihoods(images[5])));
+}
+
+/// The map's topo sections with their version field (the first u32 of each)
+/// set to `version`, as an older map builder wrote them.
+std::string withTopoVersion(const MapFileReader& r, std::uint32_t version) {
+    MapFileWriter w;
+    for (const std::string& name : r.sectionNames()) {
+        std::string bytes(*r.section(name));
+        if (name.rfind("topo.", 0) == 0) {
+            for (int b = 0; b < 4; ++b) {
+                bytes[static_cast<std::size_t>(b)] = static_cast<char>((version >> (8 * b)) & 0xff);
+            }
+        }
+        EXPECT_TRUE(w.addSection(name, bytes).ok());
+    }
+    return w.serialise();
+}
+
+TEST(TopoModel, HogChannelRoundTripsAndOlderSectionVersionsStillLoad) {
+    std::mt19937 rng(5);
+    std::vector<cv::Mat> images;
+    std::vector<int> place;
+    for (int p = 0; p < 2; ++p) {
+        for (int i = 0; i < 20; ++i) {
+            cv::Mat m(60, 160, CV_8UC3, cv::Scalar(200, 200, 200));
+            // Place 0: vertical bars; place 1: horizontal bars.
+            for (int k = 0; k < 5; ++k) {
+                const int at = 10 + 30 * k + static_cast<int>(rng() % 5);
+                cv::rectangle(m, p == 0 ? cv::Rect(at, 0, 8, 60) : cv::Rect(0, at % 55, 160, 4),
+                              cv::Scalar(40, 40, 40), -1);
+            }
+            images.push_back(m);
+            place.push_back(p);
+        }
+    }
+    const ImageLoader load = [&](std::size_t i) -> Result<cv::Mat> { return images[i]; };
+    const auto train = [&](const std::vector<std::string>& names) {
+        TopoTrainOptions o;
+        o.descriptors = names;
+        o.gmm.components = 1;
+        o.pcaComponents = 5;
+        std::vector<DescriptorConfig> cfgs;
+        for (const std::string& n : names) {
+            cfgs.push_back(*parseDescriptorName(n));
+        }
+        Result<std::vector<Eigen::MatrixXd>> raw = extractDescriptors(cfgs, images.size(), load, 1);
+        EXPECT_TRUE(raw.ok());
+        Result<TopoModel> m = trainTopoModel(*raw, place, 2, o);
+        EXPECT_TRUE(m.ok()) << m.error().message;
+        MapFileWriter w;
+        EXPECT_TRUE(m->writeSections(w).ok());
+        return std::pair{std::move(m).value(), w.serialise()};
+    };
+    // The current version with a HOG channel fused with a histogram.
+    const auto [hogModel, hogBytes] = train({"grey-hist-1x1-b32", "hog-64x24-c8"});
+    Result<MapFileReader> r = MapFileReader::parse(hogBytes, "hog.map");
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    Result<TopoModel> loaded = TopoModel::readSections(*r, 2);
+    ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+    ASSERT_EQ(loaded->channels().size(), 2u);
+    EXPECT_EQ(loaded->channels()[1].descriptor.name(), "hog-64x24-c8");
+    const std::vector<double> a = *hogModel.logLikelihoods(images[25]);
+    const std::vector<double> b = *loaded->logLikelihoods(images[25]);
+    for (std::size_t p = 0; p < 2; ++p) {
+        EXPECT_DOUBLE_EQ(a[p], b[p]) << "place " << p;
+    }
+    EXPECT_GT(b[1], b[0]) << "horizontal bars are place 1";
+    // The same sections marked version 2 (before HOG existed): the HOG kind
+    // is refused with a clear error.
+    Result<MapFileReader> r2 = MapFileReader::parse(withTopoVersion(*r, 2), "v2.map");
+    ASSERT_TRUE(r2.ok());
+    Result<TopoModel> refused = TopoModel::readSections(*r2, 2);
+    ASSERT_FALSE(refused.ok()) << "a version-2 map cannot hold a HOG channel";
+    EXPECT_THAT(refused.error().message, HasSubstr("out of range"));
+    // A map without HOG written as versions 1 and 2 still loads (version 1
+    // has no -norm flag byte, so only a model without -norm is rewritten).
+    const auto [histModel, histBytes] = train({"grey-hist-1x1-b32"});
+    Result<MapFileReader> rh = MapFileReader::parse(histBytes, "hist.map");
+    ASSERT_TRUE(rh.ok());
+    Result<MapFileReader> v2 = MapFileReader::parse(withTopoVersion(*rh, 2), "v2.map");
+    ASSERT_TRUE(v2.ok());
+    Result<TopoModel> old = TopoModel::readSections(*v2, 2);
+    ASSERT_TRUE(old.ok()) << "version 2 must still load: " << old.error().message;
+    EXPECT_DOUBLE_EQ(old->logLikelihoods(images[3])->at(0),
+                     histModel.logLikelihoods(images[3])->at(0));
+    Result<MapFileReader> v4 = MapFileReader::parse(withTopoVersion(*rh, 4), "v4.map");
+    ASSERT_TRUE(v4.ok());
+    Result<TopoModel> future = TopoModel::readSections(*v4, 2);
+    ASSERT_FALSE(future.ok()) << "a newer version than this build knows is refused";
+    EXPECT_THAT(future.error().message, HasSubstr("version 4, expected 1 to 3"));
 }
 
 }  // namespace

@@ -181,6 +181,11 @@ struct TopoArgs {
     int minImages = 3;
     int maxImages = 8;
     int components = 3;
+    bool bic = false;
+    int maxComponents = 6;
+    int pca = -1;
+    double floorFraction = 1e-3;
+    double likelihoodScale = 1.0;
     unsigned seed = 1;
     int threads = 0;
 };
@@ -244,9 +249,11 @@ void registerEvalTopoCommand(CLI::App* eval) {
     topo->add_option("--routes", a->routes, "route file (docs/topological.md)")->required();
     topo->add_option("--out", a->out,
                      "output prefix: writes <out>.md, <out>.csv, <out>-checks.csv, "
-                     "<out>-reliability.csv, <out>-<route>.png")
+                     "<out>-confusion.csv, <out>-reliability.csv, <out>-<route>.png")
         ->required();
-    topo->add_option("--descriptor", a->descriptors, "descriptors evaluated (each separately)");
+    topo->add_option("--descriptor", a->descriptors,
+                     "descriptor sets evaluated (each separately); a set fuses descriptors: "
+                     "NAME[:WEIGHT]+NAME[:WEIGHT]...");
     topo->add_option("--classifier", a->classifiers, "hmm, ml, bayes");
     topo->add_option("--folds", a->folds, "folds")->check(CLI::Range(2, 100));
     topo->add_option("--min-images", a->minImages, "fewest test images per visit")
@@ -255,6 +262,16 @@ void registerEvalTopoCommand(CLI::App* eval) {
         ->check(CLI::Range(1, 1000));
     topo->add_option("--components", a->components, "mixture components per place")
         ->check(CLI::Range(1, 64));
+    topo->add_flag("--bic", a->bic, "choose the component count by BIC (1..--max-components)");
+    topo->add_option("--max-components", a->maxComponents, "largest count tried with --bic")
+        ->check(CLI::Range(1, 64));
+    topo->add_option("--pca", a->pca, "PCA components (-1 = descriptor default, 0 = none)");
+    topo->add_option("--variance-floor", a->floorFraction,
+                     "per-place variance floor, fraction of the pooled variance")
+        ->check(CLI::PositiveNumber);
+    topo->add_option("--likelihood-scale", a->likelihoodScale,
+                     "HMM: log-likelihoods multiplied by this before the update")
+        ->check(CLI::PositiveNumber);
     topo->add_option("--seed", a->seed, "random seed of folds and image draws");
     topo->add_option("--threads", a->threads, "worker threads (0 = all cores)");
     topo->callback([a] {
@@ -275,6 +292,11 @@ void registerEvalTopoCommand(CLI::App* eval) {
         localize::TenfoldOptions o;
         o.train.descriptors = a->descriptors;
         o.train.gmm.components = a->components;
+        o.train.gmm.chooseByBic = a->bic;
+        o.train.gmm.maxComponents = a->maxComponents;
+        o.train.gmm.floorFraction = a->floorFraction;
+        o.train.pcaComponents = a->pca;
+        o.localizer.filter.likelihoodScale = a->likelihoodScale;
         o.train.threads = a->threads > 0 ? a->threads : defaultThreads();
         o.folds = a->folds;
         o.minImagesPerVisit = a->minImages;
@@ -310,6 +332,52 @@ void registerEvalTopoCommand(CLI::App* eval) {
             checksCsv += fmt::format("{},{},{},{:.4f},{},{},{:.4f}\n", c.descriptor, c.trainImages,
                                      c.trainCorrect, c.trainAccuracy(), c.testImages, c.testCorrect,
                                      c.testAccuracy());
+        }
+        // Confusion of the test images (maximum likelihood), all folds: the
+        // CSV has every non-zero cell, the Markdown the most frequent
+        // confusions per descriptor set.
+        std::string confusionCsv =
+            "descriptor,true_place_id,true_place,ml_place_id,ml_place,images\n";
+        md +=
+            "\n### Most frequent confusions (test images, maximum likelihood)\n\n"
+            "| descriptor | true place | taken for | images | share of the true place's "
+            "test images |\n|---|---|---|---|---|\n";
+        for (const localize::TenfoldCheck& c : report->checks) {
+            struct Cell {
+                std::size_t truth, guess;
+                long n;
+                long rowTotal;
+            };
+            std::vector<Cell> wrong;
+            for (std::size_t t = 0; t < c.confusion.size(); ++t) {
+                long rowTotal = 0;
+                for (long n : c.confusion[t]) {
+                    rowTotal += n;
+                }
+                for (std::size_t g = 0; g < c.confusion[t].size(); ++g) {
+                    const long n = c.confusion[t][g];
+                    if (n == 0) {
+                        continue;
+                    }
+                    const localize::Place& pt = site.places()[t];
+                    const localize::Place& pg = site.places()[g];
+                    confusionCsv += fmt::format("{},{},{},{},{},{}\n", c.descriptor, pt.id, pt.name,
+                                                pg.id, pg.name, n);
+                    if (g != t) {
+                        wrong.push_back({t, g, n, rowTotal});
+                    }
+                }
+            }
+            std::stable_sort(wrong.begin(), wrong.end(),
+                             [](const Cell& x, const Cell& y) { return x.n > y.n; });
+            for (std::size_t k = 0; k < std::min<std::size_t>(5, wrong.size()); ++k) {
+                const Cell& w = wrong[k];
+                md += fmt::format("| {} | {} ({}) | {} ({}) | {} | {:.0f}% |\n", c.descriptor,
+                                  site.places()[w.truth].name, site.places()[w.truth].id,
+                                  site.places()[w.guess].name, site.places()[w.guess].id, w.n,
+                                  100.0 * static_cast<double>(w.n) /
+                                      static_cast<double>(std::max<long>(1, w.rowTotal)));
+            }
         }
         std::string reliabilityCsv =
             "route,descriptor,classifier,confidence_from,confidence_to,answers,mean_confidence,"
@@ -358,7 +426,7 @@ void registerEvalTopoCommand(CLI::App* eval) {
             }
             std::vector<std::string> descNames;
             for (const std::string& n : a->descriptors) {
-                descNames.push_back(localize::parseDescriptorName(n)->name());
+                descNames.push_back(localize::fusionName(*localize::parseFusion(n)));
             }
             const std::string png = a->out + "-" + route.name + ".png";
             if (!cv::imwrite(png, barChart("route " + route.name + ": fraction localized", mine,
@@ -373,6 +441,9 @@ void registerEvalTopoCommand(CLI::App* eval) {
             failWith(s.error());
         }
         if (Status s = writeFileAtomically(a->out + "-checks.csv", checksCsv); !s) {
+            failWith(s.error());
+        }
+        if (Status s = writeFileAtomically(a->out + "-confusion.csv", confusionCsv); !s) {
             failWith(s.error());
         }
         if (Status s = writeFileAtomically(a->out + ".md", md); !s) {

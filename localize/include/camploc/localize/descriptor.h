@@ -19,6 +19,16 @@
 //                                downscaled to 32 x 16 with each 8 x 8 patch
 //                                normalised to zero mean and unit variance, as
 //                                in SeqSLAM; robust to illumination and season
+//   hog[-WxH][-cN]               (not in the dissertation) histograms of
+//                                oriented gradients (cv::HOGDescriptor, 9
+//                                bins, blocks of 2 x 2 cells of N px, stride
+//                                one cell, L2-Hys) of the grey image
+//                                area-averaged to W x H (default 128 x 48,
+//                                cells of 16 px: 14 blocks, 504 values). It
+//                                keeps where the edges of the structures are
+//                                and how they run, which a global histogram
+//                                of snow and sky loses, and is insensitive
+//                                to exposure (block normalisation)
 // Default bins: 256 on 1x1 and 2x2 grids, 128 on 3x3 and finer (Table 4.2).
 // Aliases: "colour-hist-1x1-64" = colour-hist-1x1-b64 (the polar test).
 //
@@ -37,7 +47,7 @@
 
 namespace camploc::localize {
 
-enum class DescriptorKind { kHistogram, kHuMoments, kEigenimage, kThumbnail };
+enum class DescriptorKind { kHistogram, kHuMoments, kEigenimage, kThumbnail, kHog };
 
 struct DescriptorConfig {
     DescriptorKind kind = DescriptorKind::kHistogram;
@@ -47,9 +57,9 @@ struct DescriptorConfig {
     int gridRows = 1;        ///< histograms
     int gridCols = 1;        ///< histograms
     int bins = 256;          ///< histograms, per band, in [2, 256]
-    int widthPx = 32;        ///< eigenimage / thumbnail size
+    int widthPx = 32;        ///< eigenimage / thumbnail / HOG image size
     int heightPx = 12;
-    int patchPx = 8;  ///< thumbnail normalisation patch
+    int patchPx = 8;  ///< thumbnail normalisation patch; HOG cell size
 
     /// Length of the raw descriptor (before PCA).
     int size() const;
@@ -57,10 +67,11 @@ struct DescriptorConfig {
     std::string name() const;
     /// The PCA size the map builder uses by default: 25 for histograms and 20
     /// for eigenimages (Table 4.3); 0 (no PCA) for Hu moments, which the
-    /// dissertation did not reduce, and for the thumbnail.
+    /// dissertation did not reduce, and for the thumbnail; 25 for HOG.
     int defaultComponents() const {
         switch (kind) {
             case DescriptorKind::kHistogram:
+            case DescriptorKind::kHog:
                 return 25;
             case DescriptorKind::kEigenimage:
                 return 20;
@@ -73,7 +84,7 @@ struct DescriptorConfig {
 /// Parses a descriptor name (see above); the error names the bad part.
 Result<DescriptorConfig> parseDescriptorName(const std::string& name);
 /// The descriptors of Table 4.3 in the dissertation's order, plus
-/// colour-hist-1x1-64 and thumbnail.
+/// colour-hist-1x1-64, thumbnail and hog.
 std::vector<std::string> standardDescriptorNames();
 
 /// Computes the raw descriptor of an 8-bit grey (CV_8UC1) or BGR (CV_8UC3)

@@ -99,7 +99,10 @@ struct EvalRoute {
 Result<std::vector<EvalRoute>> loadRoutes(const std::filesystem::path& path);
 
 struct TenfoldOptions {
-    TopoTrainOptions train;  ///< descriptors (one channel per evaluated descriptor set)
+    /// descriptors: each entry is one evaluated descriptor set, a single name
+    /// or a fused set "a[:w]+b[:w]" (parseFusion); weights are ignored (the
+    /// set's own are used).
+    TopoTrainOptions train;
     LocalizerOptions localizer;
     int folds = 10;
     int minImagesPerVisit = 3;  ///< each visit draws a random number of test images
@@ -156,6 +159,9 @@ struct TenfoldCheck {
     long trainCorrect = 0;
     long testImages = 0;
     long testCorrect = 0;
+    /// Test images (all folds) by true place (row) and maximum-likelihood
+    /// place (column), place indices.
+    std::vector<std::vector<long>> confusion;
     double trainAccuracy() const {
         return trainImages ? static_cast<double>(trainCorrect) / trainImages : 0;
     }
@@ -172,7 +178,7 @@ struct TenfoldReport {
 /// Runs the protocol: each place's images split into `folds` random sets;
 /// fold f trains on the others and drives every route with test images of
 /// fold f, for every descriptor in options.train.descriptors separately and
-/// every classifier in `classifiers`.
+/// every classifier in `classifiers`. Rows name a set by fusionName.
 Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDescription& site,
                                       const std::vector<EvalRoute>& routes,
                                       const std::vector<ClassifierKind>& classifiers,

@@ -54,6 +54,18 @@ struct TopoTrainOptions {
     double lostMarginPerDim = 2.0;
 };
 
+/// One descriptor of a fused set and its weight.
+struct FusionPart {
+    std::string descriptor;  ///< canonical name (descriptor.h)
+    double weight = 1.0;
+};
+/// Parses a descriptor set "name[:weight]+name[:weight]..." (one name = no
+/// fusion), e.g. "colour-hist-1x1-hsv-norm+hog:0.5"; the error names the bad
+/// part. Names come back canonical.
+Result<std::vector<FusionPart>> parseFusion(const std::string& spec);
+/// The canonical spelling of a set (weights of 1 omitted).
+std::string fusionName(const std::vector<FusionPart>& parts);
+
 /// The trained model. Immutable after training or loading.
 class TopoModel {
 public:
