@@ -11,6 +11,9 @@ if(CAMPLOC_BUILD_TOOLS)
         COMMAND camploc map info ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-unknown-key.yaml)
     set_tests_properties(cli.map_info_not_a_map PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "bad-unknown-key.yaml: not a camploc map file")
+    add_test(NAME cli.eval_topo_help COMMAND camploc eval topo --help)
+    set_tests_properties(cli.eval_topo_help PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "NAME\\[:WEIGHT\\]\\+.*--bic.*--likelihood-scale")
     add_test(NAME cli.eval_vpr_help COMMAND camploc eval vpr --help)
     set_tests_properties(cli.eval_vpr_help PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "--dataset.*--place-size")
