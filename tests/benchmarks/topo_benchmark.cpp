@@ -95,6 +95,14 @@ BENCHMARK_CAPTURE(BM_TopoFrame, colour_hist_3x3, std::string("colour-hist-3x3"))
     ->Arg(26)
     ->Arg(1000)
     ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TopoFrame, colour_hist_1x1_hsv_norm, std::string("colour-hist-1x1-hsv-norm"))
+    ->Arg(26)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TopoFrame, hog, std::string("hog"))
+    ->Arg(26)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TopoFrame, thumbnail, std::string("thumbnail"))
     ->Arg(26)
     ->Arg(1000)
