@@ -18,6 +18,7 @@ bench_vcan0
 camp=$(bench_camp)
 
 # The service user and the unit, as the package installs them.
+mkdir -p /etc/sysusers.d
 install -m 0644 "$CAMPLOC_ROOT/systemd/camploc.sysusers" /etc/sysusers.d/camploc.conf
 systemd-sysusers /etc/sysusers.d/camploc.conf
 id camploc
