@@ -22,7 +22,9 @@ ninep="trans=virtio,version=9p2000.L,msize=512000"
 
 if [ "$mode" = systemd ]; then
     mkdir -p /lower /rw /newroot
-    mount -t 9p -o $ninep,ro host /lower || { echo "bench-guest: no host root" >/dev/console; poweroff -f; }
+    # cache=loose, as in the chroot boot below: without it camplocd under
+    # systemd logged nothing within the unit's 90 s start timeout.
+    mount -t 9p -o $ninep,ro,cache=loose host /lower || { echo "bench-guest: no host root" >/dev/console; poweroff -f; }
     mount -t tmpfs rw /rw
     mkdir -p /rw/upper /rw/work
     mount -t overlay overlay -o lowerdir=/lower,upperdir=/rw/upper,workdir=/rw/work /newroot

@@ -5,6 +5,7 @@
 # to the unit's /usr/bin/camplocd), the sysusers file creates the camploc
 # user, and /etc/camploc/camplocd.yaml replays the camp of prepare-camp.sh in
 # real time (the recording camera, looped) and publishes on vcan0 (SocketCAN).
+# The unit's only change is a drop-in with a longer TimeoutStartSec (TCG).
 # - `systemctl start camplocd` returns only after READY=1: when it returns the
 #   unit is active and the journal already says the map is loaded, the camera
 #   streams and CAN is open; the STATUS= line is set; camplocd publishes on
@@ -32,8 +33,15 @@ cp -r "$camp/drive" /var/lib/camploc/drive
 chown -R camploc:camploc /var/lib/camploc
 bench_config /etc/camploc/camplocd.yaml /var/lib/camploc/site.map /var/lib/camploc/drive realtime socketcan
 cat /etc/camploc/camplocd.yaml
+# The bench's only change to the unit, a drop-in: the start-up timeout. Under
+# TCG camplocd needs well over systemd's default 90 s to load and reach
+# READY=1 (the first try, without it, ended "start operation timed out").
+mkdir -p /etc/systemd/system/camplocd.service.d
+cat >/etc/systemd/system/camplocd.service.d/bench.conf <<'UNIT'
+[Service]
+TimeoutStartSec=400
+UNIT
 systemctl daemon-reload
-systemd-analyze verify /etc/systemd/system/camplocd.service || true
 
 stdbuf -oL candump -L vcan0 >/tmp/s55-can.log &
 dump=$!
