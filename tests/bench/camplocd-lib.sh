@@ -1,4 +1,4 @@
-# Helpers of the camplocd bench scenarios (40-*, 41-*, 55-*), sourced by them in
+# Shell functions of the camplocd bench scenarios (40-*, 41-*, 55-*), sourced by them in
 # the guest: the camp of prepare-camp.sh, configurations, waiting for the
 # daemon's log, decoding candump logs into JSON lines.
 
@@ -88,4 +88,5 @@ bench_command() {
     printf '%02X%02XFFFFFFFFFF%s' "$b0" "$b1" \
         "$(bench_crc8 0x00 0xEF 0x00 "$b0" "$b1" 0xFF 0xFF 0xFF 0xFF 0xFF)"
 }
+# shellcheck disable=SC2034  # used by the scenarios that source this file
 bench_command_id=0CEF8027  # priority 3, PGN 0xEF00 to camploc (0x80) from 0x27
