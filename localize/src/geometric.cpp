@@ -418,12 +418,13 @@ std::size_t GeometricModel::orientationDbKeypoints() const {
     return n;
 }
 
-void GeometricModel::Impl::build(const std::vector<ReferenceView>& views, std::size_t cellCount) {
+void GeometricModel::Impl::build(std::vector<ReferenceView>& views, std::size_t cellCount) {
     cellHeadings.assign(cellCount, {});
     for (int db = 0; db < 2; ++db) {
         groups[db].clear();
     }
     std::vector<cv::Mat> parts;
+    std::vector<std::pair<std::size_t, int>> firstRow;  // (view, its first entry)
     for (std::size_t v = 0; v < views.size(); ++v) {
         const ReferenceView& view = views[v];
         const int cellIndex = viewCellIndex[v];
@@ -443,12 +444,12 @@ void GeometricModel::Impl::build(const std::vector<ReferenceView>& views, std::s
             entryFlags.push_back(flags);
         }
         parts.push_back(view.features.descriptors);
+        firstRow.emplace_back(v, first);
         for (int db = 0; db < 2; ++db) {
             if ((flags & (db == 0 ? kLocation : kOrientation)) == 0) {
                 continue;
             }
             Group& g = groups[db][{cellIndex, view.headingBin}];
-            appendRows(g.descriptors, view.features.descriptors);
             for (int k = 0; k < view.features.descriptors.rows; ++k) {
                 g.entries.push_back(first + k);
             }
@@ -459,9 +460,31 @@ void GeometricModel::Impl::build(const std::vector<ReferenceView>& views, std::s
     }
     if (!parts.empty()) {
         cv::vconcat(parts, allDescriptors);
+        parts.clear();
+        // One copy of the descriptors: each view's become its rows of the union.
+        for (const auto& [v, first] : firstRow) {
+            cv::Mat& d = views[v].features.descriptors;
+            d = allDescriptors.rowRange(first, first + d.rows);
+        }
         index = std::make_unique<cv::flann::Index>(allDescriptors, cv::flann::KDTreeIndexParams(4),
                                                    cvflann::FLANN_DIST_L2);
     }
+}
+
+cv::Mat GeometricModel::Impl::descriptors(const Group& g) const {
+    if (g.entries.empty()) {
+        return cv::Mat(0, allDescriptors.cols, CV_32F);
+    }
+    const int first = g.entries.front();
+    const int last = g.entries.back();
+    if (last - first + 1 == static_cast<int>(g.entries.size())) {
+        return allDescriptors.rowRange(first, last + 1);
+    }
+    cv::Mat out(static_cast<int>(g.entries.size()), allDescriptors.cols, allDescriptors.type());
+    for (std::size_t i = 0; i < g.entries.size(); ++i) {
+        allDescriptors.row(g.entries[i]).copyTo(out.row(static_cast<int>(i)));
+    }
+    return out;
 }
 
 }  // namespace camploc::localize

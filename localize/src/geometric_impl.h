@@ -18,12 +18,17 @@ struct GeometricModel::Impl {
     static constexpr std::uint8_t kLocation = 1;
     static constexpr std::uint8_t kOrientation = 2;
 
-    /// Descriptors of one (cell, heading) group of one database, for the
-    /// linear scan; entries index the union arrays below.
+    /// One (cell, heading) group of one database, for the linear scan:
+    /// entries index the union arrays below, ascending. The group holds no
+    /// descriptors of its own (every copy of a place's descriptors costs a
+    /// few megabytes of the daemon's memory); descriptors() reads them from
+    /// allDescriptors.
     struct Group {
-        cv::Mat descriptors;
         std::vector<int> entries;
     };
+    /// A group's descriptors, one row per entry: a view of allDescriptors
+    /// when the entries are consecutive (a view's rows are), else a copy.
+    cv::Mat descriptors(const Group& g) const;
 
     std::vector<int> viewCellIndex;              ///< per view: index into cells()
     std::vector<std::vector<int>> cellHeadings;  ///< per cell index: heading bins, ascending
@@ -31,7 +36,9 @@ struct GeometricModel::Impl {
     /// by (cell index, heading bin).
     std::map<std::pair<int, int>, Group> groups[2];
 
-    // The union of both databases, in one FLANN kd-tree index.
+    // The union of both databases, in one FLANN kd-tree index. It is the only
+    // copy of these descriptors: build() points each view's descriptors at
+    // its rows.
     cv::Mat allDescriptors;
     std::vector<int> entryView;
     std::vector<int> entryKeypoint;
@@ -39,7 +46,9 @@ struct GeometricModel::Impl {
     /// cv::flann::Index::knnSearch is not const; the index is only read.
     mutable std::unique_ptr<cv::flann::Index> index;
 
-    void build(const std::vector<ReferenceView>& views, std::size_t cellCount);
+    /// Fills the groups and the index; afterwards the descriptors of each view
+    /// in a database are a view of its rows of allDescriptors.
+    void build(std::vector<ReferenceView>& views, std::size_t cellCount);
 };
 
 }  // namespace camploc::localize

@@ -31,11 +31,13 @@ struct Accepted {
 void linearMatchCell(const Impl& im, int db, int cellIndex, const cv::Mat& query, double ratio,
                      std::vector<Accepted>& out) {
     std::vector<const Impl::Group*> groups;
+    std::vector<cv::Mat> descriptors;  // per group
     std::vector<int> headings;
     for (int h : im.cellHeadings[cellIndex]) {
         auto it = im.groups[db].find({cellIndex, h});
-        if (it != im.groups[db].end() && it->second.descriptors.rows > 0) {
+        if (it != im.groups[db].end() && !it->second.entries.empty()) {
             groups.push_back(&it->second);
+            descriptors.push_back(im.descriptors(it->second));
             headings.push_back(h);
         }
     }
@@ -45,11 +47,11 @@ void linearMatchCell(const Impl& im, int db, int cellIndex, const cv::Mat& query
     cv::BFMatcher matcher(cv::NORM_L2);
     if (groups.size() == 1) {
         const Impl::Group& g = *groups[0];
-        if (g.descriptors.rows < 2) {
+        if (descriptors[0].rows < 2) {
             return;
         }
         std::vector<std::vector<cv::DMatch>> knn;
-        matcher.knnMatch(query, g.descriptors, knn, 2);
+        matcher.knnMatch(query, descriptors[0], knn, 2);
         for (const auto& m : knn) {
             if (m.size() == 2 && m[0].distance < ratio * m[1].distance) {
                 out.push_back({m[0].queryIdx, g.entries[m[0].trainIdx]});
@@ -64,7 +66,7 @@ void linearMatchCell(const Impl& im, int db, int cellIndex, const cv::Mat& query
     std::vector<std::vector<cv::DMatch>> perGroup(groups.size());
     for (std::size_t gi = 0; gi < groups.size(); ++gi) {
         std::vector<cv::DMatch> m;
-        matcher.match(query, groups[gi]->descriptors, m);
+        matcher.match(query, descriptors[gi], m);
         perGroup[gi] = std::move(m);
     }
     // best over groups, second = best over the other groups (headings differ).
