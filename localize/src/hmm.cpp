@@ -217,6 +217,11 @@ ForwardFilter::ForwardFilter(const TransitionModel& transitions, FilterOptions o
     reset();
 }
 
+ForwardFilter::ForwardFilter(const ForwardFilter& state, const TransitionModel& transitions)
+    : ForwardFilter(state) {
+    transitions_ = &transitions;
+}
+
 void ForwardFilter::reset() {
     const std::size_t n = transitions_->size();
     belief_.assign(n, n > 0 ? 1.0 / static_cast<double>(n) : 0.0);

@@ -476,6 +476,13 @@ void TopoLocalizer::reset() {
     bayes_.reset();
 }
 
+TopoLocalizer::TopoLocalizer(const TopoLocalizer& other)
+    : model_(other.model_),
+      options_(other.options_),
+      transitions_(other.transitions_),
+      forward_(other.forward_, transitions_),  // the copy's own transitions
+      bayes_(other.bayes_) {}
+
 Result<PlaceBelief> TopoLocalizer::localize(const cv::Mat& image) {
     Result<std::vector<double>> ll = model_->logLikelihoods(image);
     if (!ll) {

@@ -106,6 +106,9 @@ struct Observation {
 class ForwardFilter {
 public:
     ForwardFilter(const TransitionModel& transitions, FilterOptions options);
+    /// A copy of `state`'s belief that borrows `transitions` (an equal model:
+    /// the owner of a filter and its transitions copies both).
+    ForwardFilter(const ForwardFilter& state, const TransitionModel& transitions);
     /// Back to the uniform belief (global localization).
     void reset();
     /// One frame. An outlier frame only predicts (the belief spreads) and is

@@ -123,6 +123,10 @@ public:
     /// place graph (index-based adjacency).
     TopoLocalizer(const TopoModel& model, const std::vector<std::vector<std::size_t>>& neighbours,
                   const LocalizerOptions& options);
+    /// A copy with the same belief, independent of `other` afterwards (the
+    /// daemon runs a frame's stage 1 on a copy ahead of time).
+    TopoLocalizer(const TopoLocalizer& other);
+    TopoLocalizer& operator=(const TopoLocalizer&) = delete;
     Result<PlaceBelief> localize(const cv::Mat& image);
     Result<PlaceBelief> update(const std::vector<double>& logLikelihoods);
     void reset();
