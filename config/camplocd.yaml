@@ -56,6 +56,7 @@ localizer:
   stage2: true                 # geometric stage in places with a geometric model
   stage2_budget_ms: 60         # one stage-2 run stops at this budget with its best answer
   stage2_worker: true          # stage 2 on a worker thread: the loop never waits for it
+                               # (lock-step replay: overlapped with the next frame, same output)
   stage2_max_features: 500     # SIFT keypoints of a query image
   # The mode machine (daemon/mode_machine.h).
   confident_above: 0.8         # best-place posterior that counts as confident

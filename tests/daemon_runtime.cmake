@@ -14,3 +14,10 @@ if(SYSTEMD_ANALYZE)
 else()
     message(WARNING "systemd-analyze not found: the unit file checks will not run")
 endif()
+
+# Lock-step stage 2 on worker threads against the inline path, on synthetic
+# images (cheap enough for ThreadSanitizer).
+camploc_add_test(daemon_pipeline_workers_test
+    SOURCES daemon/pipeline_workers_test.cpp
+    DEPS camploc::daemon opencv_imgproc
+    LABELS unit thread)

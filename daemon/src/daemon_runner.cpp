@@ -16,6 +16,9 @@ PipelineOptions pipelineOptions(const DaemonConfig& c, const hal::FrameSource& c
     o.localizer = c.localizer;
     o.protocol = c.protocol;
     o.lockStep = lockStep;
+    // Lock-step: stage 2 on workers overlapped with the next frame (the same
+    // output as inline, on both cores).
+    o.lockStepWorkers = lockStep && c.localizer.stage2Worker;
     o.log = c.log;
     if (c.camera.intrinsics) {
         o.queryIntrinsics =
@@ -241,12 +244,14 @@ RunSummary DaemonRunner::run() {
     const PipelineStats& s = pipeline_.stats();
     log_.notice(
         "stopped after {} ticks ({}): {} frames, stage 1 {}, stage 2 {} ({} fixes, {} refusals, "
-        "{} late, {} busy), capture-to-publish {}, {} deadline misses, {} frame drops",
+        "{} late, {} busy), tick-to-publish {}, capture-to-publish {}, {} deadline misses, {} "
+        "frame drops",
         summary_.ticks,
         summary_.endOfRecording ? "end of recording"
                                 : (summary_.terminated ? "stop requested" : "tick limit"),
         s.frames, s.stage1.summary(), s.stage2.summary(), s.stage2Fixes, s.stage2Refusals,
-        s.stage2Late, s.stage2Busy, s.captureToPublish.summary(), s.deadlineMisses, s.cameraDrops);
+        s.stage2Late, s.stage2Busy, s.tickToPublish.summary(), s.captureToPublish.summary(),
+        s.deadlineMisses, s.cameraDrops);
     return summary_;
 }
 

@@ -114,6 +114,40 @@ struct Pipeline::Stage2Result {
     Result<localize::GeometricFix> fix = fail(ErrorCode::kUnavailable, "not run");
 };
 
+/// What a tick's first half (commands, stage 1, the stage-2 decision) hands
+/// to its second half (mode, pose, publishing).
+struct Pipeline::TickState {
+    MonotonicNs tickStartSteadyNs = 0;
+    bool haveFrame = false;
+    MonotonicNs frameCaptureNs = 0;
+    MonotonicNs frameSteadyNs = 0;
+    std::optional<PlaceBelief> belief;
+    ModeInputs mi;
+    can::CameraState camera = can::CameraState::kOk;
+    bool reloadFailed = false;
+    /// The clock when the tick ran; set when the second half is deferred past
+    /// the next frame (lock-step moves the clock to each frame).
+    std::optional<MonotonicNs> nowNs;
+};
+
+/// A lock-step tick whose stage 2 runs on a worker thread.
+struct Pipeline::Pending {
+    TickState state;
+    std::future<std::optional<Stage2Result>> stage2;
+};
+
+/// The next frame's stage 1, run on a copy of the localizer while the pending
+/// tick's stage 2 runs, and the stage 2 it called for (already started).
+struct Pipeline::Speculation {
+    std::unique_ptr<localize::TopoLocalizer> localizer;
+    std::optional<Result<PlaceBelief>> belief;
+    std::int64_t stage1Ns = 0;
+    std::uint64_t generation = 0;
+    std::shared_ptr<const SiteMap> map;
+    std::optional<std::size_t> stage2Place;
+    std::future<std::optional<Stage2Result>> stage2;
+};
+
 Pipeline::Pipeline(PipelineOptions options, std::shared_ptr<const SiteMap> map, hal::CanBus& bus,
                    hal::Clock& clock)
     : options_(std::move(options)),
@@ -131,9 +165,18 @@ Pipeline::Pipeline(PipelineOptions options, std::shared_ptr<const SiteMap> map, 
     if (options_.localizer.stage2 && options_.localizer.stage2Worker && !options_.lockStep) {
         worker_ = std::jthread([this](std::stop_token stop) { workerLoop(stop); });
     }
+    // A deferred tick is published on its own frame's time, so the lock-step
+    // clock (the recording's, simulated) is set back for it; on another clock
+    // stage 2 stays inline.
+    simulatedClock_ = dynamic_cast<hal::SimulatedClock*>(&clock_);
+    overlapLockStep_ = options_.localizer.stage2 && options_.lockStepWorkers && options_.lockStep &&
+                       simulatedClock_ != nullptr;
 }
 
 Pipeline::~Pipeline() {
+    if (pending_ && pending_->stage2.valid()) {
+        pending_->stage2.wait();  // the job borrows this pipeline's options
+    }
     if (worker_.joinable()) {
         worker_.request_stop();
         wake_.notify_all();
@@ -215,6 +258,57 @@ void Pipeline::workerLoop(std::stop_token stop) {
     }
 }
 
+std::optional<std::size_t> Pipeline::stage2Place(const std::optional<PlaceBelief>& belief) const {
+    if (belief && !belief->lost && belief->bestIndex >= 0 &&
+        belief->confidence >= options_.localizer.mode.confidentAbove && options_.localizer.stage2 &&
+        map_->geometric[static_cast<std::size_t>(belief->bestIndex)] != nullptr) {
+        return static_cast<std::size_t>(belief->bestIndex);
+    }
+    return std::nullopt;
+}
+
+std::future<std::optional<Pipeline::Stage2Result>> Pipeline::launchStage2(Stage2Job job) const {
+    // One thread per job: lock-step keeps at most two jobs in flight, and a
+    // thread start costs far less than a stage-2 run.
+    return std::async(std::launch::async,
+                      [this, job = std::move(job)]() { return runStage2(job); });
+}
+
+std::unique_ptr<Pipeline::Speculation> Pipeline::speculate(const Frame& frame) const {
+    auto spec = std::make_unique<Speculation>();
+    spec->localizer = std::make_unique<localize::TopoLocalizer>(*localizer_);
+    spec->generation = generation_;
+    spec->map = map_;
+    const MonotonicNs t0 = steadyNowNs();
+    spec->belief = spec->localizer->localize(frame.image);
+    spec->stage1Ns = steadyNowNs() - t0;
+    if (*spec->belief) {
+        spec->stage2Place = stage2Place(spec->belief->value());
+    }
+    if (spec->stage2Place) {
+        spec->stage2 =
+            launchStage2(Stage2Job{map_, *spec->stage2Place, frame, generation_, stats_.ticks + 1});
+    }
+    return spec;
+}
+
+void Pipeline::flush() {
+    if (!pending_) {
+        return;
+    }
+    std::unique_ptr<Pending> p = std::move(pending_);
+    std::optional<Stage2Result> done = p->stage2.get();
+    if (done) {
+        done->tick = stats_.ticks;  // lock-step: published in its own tick's order
+    }
+    // The next frame moved the clock; the bus stamps what it sends with the
+    // clock, so it goes back to this tick's time while the tick publishes.
+    const MonotonicNs next = simulatedClock_->nowNs();
+    simulatedClock_->set(*p->state.nowNs);
+    completeTick(p->state, std::move(done));
+    simulatedClock_->set(next);
+}
+
 // --------------------------------------------------------------------- tick
 
 void Pipeline::swapMap(std::shared_ptr<const SiteMap> map) {
@@ -290,7 +384,20 @@ void Pipeline::handleCommands() {
 }
 
 void Pipeline::tick(TickInput in) {
-    const MonotonicNs tickStart = in.tickStartSteadyNs != 0 ? in.tickStartSteadyNs : steadyNowNs();
+    // Lock-step with workers: the previous frame's stage 2 may still run.
+    // This frame's stage 1 (and the stage 2 it calls for) starts now on a
+    // copy of the localizer, then the previous tick is published, then this
+    // tick goes on as usual and keeps that work when nothing changed the
+    // belief in between.
+    std::unique_ptr<Speculation> spec;
+    if (pending_) {
+        if (in.frame && !paused_ && !pendingMap_) {
+            spec = speculate(*in.frame);
+        }
+        flush();
+    }
+    TickState st;
+    st.tickStartSteadyNs = in.tickStartSteadyNs != 0 ? in.tickStartSteadyNs : steadyNowNs();
     ++stats_.ticks;
     stats_.cameraDrops = in.cameraDropsTotal;
     stats_.deadlineMisses = in.deadlineMissesTotal;
@@ -308,7 +415,7 @@ void Pipeline::tick(TickInput in) {
         lastFix_.reset();
     }
     handleCommands();
-    const localize::SiteDescription& site = *map_->site;
+    const bool specValid = spec && spec->generation == generation_ && spec->map == map_;
 
     // Stage 2 results that came back from the worker since the last tick.
     std::optional<Stage2Result> done;
@@ -322,19 +429,26 @@ void Pipeline::tick(TickInput in) {
         workerIdle = !workerBusy_;
     }
 
-    ModeInputs mi;
-    mi.cameraHealthy =
+    st.mi.cameraHealthy =
         in.camera == can::CameraState::kOk || in.camera == can::CameraState::kStarting;
-    const bool haveFrame = in.frame.has_value() && !paused_;
-    MonotonicNs frameSteadyNs = 0;
-    std::optional<PlaceBelief> belief;
-    if (haveFrame) {
-        frameSteadyNs = steadyNowNs();
-        Result<PlaceBelief> b = localizer_->localize(in.frame->image);
-        stats_.stage1.record(steadyNowNs() - frameSteadyNs);
+    st.camera = in.camera;
+    st.reloadFailed = reloadError_.has_value();
+    st.haveFrame = in.frame.has_value() && !paused_;
+    if (st.haveFrame) {
+        st.frameCaptureNs = in.frame->captureNs;
+        st.frameSteadyNs = steadyNowNs();
+        Result<PlaceBelief> b = fail(ErrorCode::kInternal, "stage 1 did not run");
+        if (specValid) {
+            localizer_ = std::move(spec->localizer);
+            b = std::move(*spec->belief);
+            stats_.stage1.record(spec->stage1Ns);
+        } else {
+            b = localizer_->localize(in.frame->image);
+            stats_.stage1.record(steadyNowNs() - st.frameSteadyNs);
+        }
         ++stats_.frames;
         if (b) {
-            belief = std::move(b).value();
+            st.belief = std::move(b).value();
         } else {
             ++stats_.stage1Errors;
             log_.warning("stage 1 failed on frame {}: {}", in.frame->sequence, b.error().message);
@@ -345,11 +459,8 @@ void Pipeline::tick(TickInput in) {
 
     // Stage 2 on the best place when stage 1 is confident.
     std::optional<Stage2Result> fresh;
-    if (belief && !belief->lost && belief->bestIndex >= 0 &&
-        belief->confidence >= options_.localizer.mode.confidentAbove && options_.localizer.stage2 &&
-        map_->geometric[static_cast<std::size_t>(belief->bestIndex)] != nullptr) {
-        Stage2Job job{map_, static_cast<std::size_t>(belief->bestIndex), *in.frame, generation_,
-                      stats_.ticks};
+    if (const std::optional<std::size_t> place = stage2Place(st.belief)) {
+        Stage2Job job{map_, *place, *in.frame, generation_, stats_.ticks};
         if (worker_.joinable()) {
             if (workerIdle) {
                 std::lock_guard lock(mutex_);
@@ -359,6 +470,16 @@ void Pipeline::tick(TickInput in) {
             } else {
                 ++stats_.stage2Busy;
             }
+        } else if (overlapLockStep_) {
+            // Published by the next tick (or flush()), after it started its
+            // own frame.
+            auto p = std::make_unique<Pending>();
+            p->stage2 = specValid && spec->stage2Place == place ? std::move(spec->stage2)
+                                                                : launchStage2(std::move(job));
+            st.nowNs = clock_.nowNs();
+            p->state = std::move(st);
+            pending_ = std::move(p);
+            return;
         } else {
             fresh = runStage2(job);
         }
@@ -366,6 +487,13 @@ void Pipeline::tick(TickInput in) {
     if (fresh) {
         done = std::move(fresh);
     }
+    completeTick(st, std::move(done));
+}
+
+void Pipeline::completeTick(TickState& st, std::optional<Stage2Result> done) {
+    const localize::SiteDescription& site = *map_->site;
+    const std::optional<PlaceBelief>& belief = st.belief;
+    ModeInputs& mi = st.mi;
     std::optional<SitePose> pose;
     MonotonicNs poseCaptureNs = 0;
     std::optional<int> inliers;
@@ -404,10 +532,10 @@ void Pipeline::tick(TickInput in) {
     mi.geometricFix = pose.has_value();
     const LocalizerMode mode = modes_.update(mi);
 
-    const MonotonicNs nowNs = clock_.nowNs();
+    const MonotonicNs nowNs = st.nowNs ? *st.nowNs : clock_.nowNs();
     can::PoseReport report;
     if (belief) {
-        report.captureNs = in.frame->captureNs;
+        report.captureNs = st.frameCaptureNs;
         if (belief->bestIndex >= 0 && !belief->lost) {
             const auto index = static_cast<std::size_t>(belief->bestIndex);
             report.placeId = site.places()[index].id;
@@ -447,11 +575,11 @@ void Pipeline::tick(TickInput in) {
         publish(guidance_->tick(gi, nowNs));
     }
     const MonotonicNs publishedSteady = steadyNowNs();
-    stats_.tickToPublish.record(publishedSteady - tickStart);
-    if (haveFrame) {
+    stats_.tickToPublish.record(publishedSteady - st.tickStartSteadyNs);
+    if (st.haveFrame) {
         // Age of the frame when the tick received it, plus the time since.
-        const MonotonicNs ageAtReceipt = std::max<MonotonicNs>(0, nowNs - in.frame->captureNs);
-        stats_.captureToPublish.record(ageAtReceipt + (publishedSteady - frameSteadyNs));
+        const MonotonicNs ageAtReceipt = std::max<MonotonicNs>(0, nowNs - st.frameCaptureNs);
+        stats_.captureToPublish.record(ageAtReceipt + (publishedSteady - st.frameSteadyNs));
     }
     lastReport_ = report;
 
@@ -464,14 +592,14 @@ void Pipeline::tick(TickInput in) {
     outcome_.poseCaptureNs = poseCaptureNs;
     outcome_.poseLate = late;
 
-    cameraState_ = in.camera;
+    cameraState_ = st.camera;
     if (!healthSent_ || nowNs - lastHealthNs_ >= kNsPerSecond) {
         const double windowS = healthSent_ ? nsToSeconds(nowNs - lastHealthNs_) : 0.0;
         frameRateHz_ = windowS > 0.0 ? (stats_.frames - framesAtLastHealth_) / windowS : 0.0;
         can::DaemonState state = can::DaemonState::kRunning;
         if (paused_) {
             state = can::DaemonState::kPaused;
-        } else if (!mi.cameraHealthy || reloadError_) {
+        } else if (!mi.cameraHealthy || st.reloadFailed) {
             state = can::DaemonState::kDegraded;
         }
         publishHealth(nowNs, state);
@@ -496,6 +624,7 @@ void Pipeline::publishHealth(MonotonicNs nowNs, can::DaemonState state) {
 }
 
 void Pipeline::finish() {
+    flush();
     if (worker_.joinable()) {
         worker_.request_stop();
         wake_.notify_all();

@@ -9,8 +9,14 @@
 // Stage 2 runs inline, or on a worker thread (LocalizerConfig::stage2Worker)
 // so that the loop never waits for it: a result that arrives in a later tick
 // is published with its frame's capture time, so its age on CAN is true,
-// never fresh. In lock-step replay stage 2 runs inline without a time budget,
-// so the output depends only on the recording, not on the machine's speed.
+// never fresh. In lock-step replay stage 2 runs without a time budget, so the
+// output depends only on the recording, not on the machine's speed: inline,
+// or (lockStepWorkers) on worker threads overlapped with the next frame: while
+// frame N's stage 2 runs, the tick of frame N+1 runs stage 1 on a copy of
+// the belief and starts that frame's stage 2 too; then frame N is published,
+// and frame N+1's work is kept only if N+1's commands and map swap left the
+// belief as it was (else redone). The CAN output is byte-identical to the
+// inline path's (tested), one tick later in wall time.
 // A tick without a new frame republishes the last estimate with its growing
 // age. All published times come from the injected clock (the recording's
 // clock in lock-step); latencies are measured on CLOCK_MONOTONIC.
@@ -19,6 +25,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <filesystem>
+#include <future>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -73,8 +80,12 @@ MonotonicNs steadyNowNs();
 struct PipelineOptions {
     LocalizerConfig localizer;
     can::ProtocolConfig protocol;
-    /// Lock-step replay: stage 2 inline and without a time budget.
+    /// Lock-step replay: stage 2 without a time budget, inline ...
     bool lockStep = false;
+    /// ... or, with this, on worker threads overlapped with the next tick
+    /// (same CAN output; each tick's frames go out during the next tick() or
+    /// flush(), so lastOutcome() and statusLine() lag by one tick).
+    bool lockStepWorkers = false;
     /// Intrinsics of the query images; when absent those of the place's
     /// geometric model, scaled to the image width.
     std::optional<localize::CameraIntrinsics> queryIntrinsics;
@@ -138,8 +149,13 @@ public:
     /// second has passed on the clock since the last ones.
     void tick(TickInput input);
     /// The last status and health frames with DaemonState stopping (shutdown).
-    /// Stops the worker first.
+    /// Stops the worker first, and publishes a lock-step tick still waiting
+    /// for its stage 2.
     void finish();
+    /// Lock-step with stage-2 workers: completes and publishes the tick still
+    /// waiting for its stage 2 (tick() does it at the start of the next one).
+    /// No-op otherwise.
+    void flush();
 
     /// Swaps in a new map at the next tick boundary (the belief restarts).
     void swapMap(std::shared_ptr<const SiteMap> map);
@@ -157,12 +173,20 @@ public:
 private:
     struct Stage2Job;
     struct Stage2Result;
+    struct TickState;
+    struct Pending;
+    struct Speculation;
 
     void handleCommands();
     void publish(const std::vector<hal::CanFrame>& frames);
     void publishHealth(MonotonicNs nowNs, can::DaemonState state);
     std::optional<Stage2Result> runStage2(const Stage2Job& job) const;
     void workerLoop(std::stop_token stop);
+    /// The place stage 2 runs on for this belief, if any.
+    std::optional<std::size_t> stage2Place(const std::optional<PlaceBelief>& belief) const;
+    std::future<std::optional<Stage2Result>> launchStage2(Stage2Job job) const;
+    std::unique_ptr<Speculation> speculate(const Frame& frame) const;
+    void completeTick(TickState& state, std::optional<Stage2Result> done);
     void rebuildLocalizer();
     void rebuildGuidance(std::optional<localize::RouteGoal> goal);
     localize::CameraIntrinsics intrinsicsFor(const localize::GeometricModel& model,
@@ -204,6 +228,10 @@ private:
     std::unique_ptr<Stage2Result> result_;  ///< guarded by mutex_
     bool workerBusy_ = false;               ///< guarded by mutex_
     std::jthread worker_;
+    /// Lock-step with stage-2 workers: the tick waiting for its stage 2.
+    bool overlapLockStep_ = false;
+    hal::SimulatedClock* simulatedClock_ = nullptr;  ///< clock_, when it is one
+    std::unique_ptr<Pending> pending_;
 };
 
 }  // namespace camploc::daemon

@@ -1,0 +1,241 @@
+// Lock-step replay with stage 2 on worker threads (PipelineOptions::
+// lockStepWorkers) publishes exactly what the inline path publishes, also
+// across a reset-belief command and a map swap. The fixture is cheap enough
+// for ThreadSanitizer (label `thread`): a two-place site built from synthetic
+// images, no simulator rendering.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include <camploc/daemon/can_protocol.h>
+#include <camploc/daemon/pipeline.h>
+#include <camploc/hal/clock.h>
+#include <camploc/hal/memory_bus.h>
+#include <camploc/localize/descriptor.h>
+#include <camploc/localize/geometric.h>
+#include <camploc/localize/site.h>
+#include <camploc/localize/topo_map.h>
+#include <camploc/localize/topo_model.h>
+
+#include "../geo/synthetic_place.h"
+
+namespace camploc::daemon {
+namespace {
+
+constexpr int kWidthPx = 320;
+constexpr int kHeightPx = 120;
+
+// Place 0 ("textured", grey shapes, with a geometric model of 2 cells x 2
+// headings) and place 1 ("blue", a blue-tinted other canvas, no model).
+struct SyntheticCamp {
+    geotest::SyntheticPlace textured{2, 2, kWidthPx, kHeightPx, 7};
+    geotest::SyntheticPlace other{2, 2, kWidthPx, kHeightPx, 11};
+
+    cv::Mat texturedView(int cell, int heading, double dxPx, unsigned seed) const {
+        cv::Mat bgr;
+        cv::cvtColor(textured.view(cell, heading, dxPx, 0.0, 0.0, 2.0, seed), bgr,
+                     cv::COLOR_GRAY2BGR);
+        return bgr;
+    }
+    cv::Mat blueView(int cell, int heading, double dxPx, unsigned seed) const {
+        const cv::Mat g = other.view(cell, heading, dxPx, 0.0, 0.0, 2.0, seed);
+        cv::Mat half = g * 0.4;
+        cv::Mat bgr;
+        cv::merge(std::vector<cv::Mat>{g, half, half}, bgr);
+        return bgr;
+    }
+};
+
+std::shared_ptr<const SiteMap> buildMap(const SyntheticCamp& camp) {
+    std::vector<localize::Place> places(2);
+    places[0].id = 1;
+    places[0].name = "textured";
+    places[1].id = 2;
+    places[1].name = "blue";
+    auto site = std::make_unique<localize::SiteDescription>(
+        "synthetic", localize::GeodeticOrigin{-75.1, 123.3, 3200.0}, places,
+        std::vector<std::pair<int, int>>{{1, 2}});
+
+    // Stage 1: a colour histogram, 6 training images per place.
+    const std::string descriptor = "colour-hist-1x1";
+    Result<localize::DescriptorConfig> config = localize::parseDescriptorName(descriptor);
+    EXPECT_TRUE(config.ok());
+    std::vector<cv::Mat> images;
+    std::vector<int> placeOfRow;
+    for (int p = 0; p < 2; ++p) {
+        for (int i = 0; i < 6; ++i) {
+            images.push_back(p == 0 ? camp.texturedView(i % 2, i / 2 % 2, 3.0 * i, 100 + i)
+                                    : camp.blueView(i % 2, i / 2 % 2, 3.0 * i, 200 + i));
+            placeOfRow.push_back(p);
+        }
+    }
+    Result<std::vector<Eigen::MatrixXd>> raw = localize::extractDescriptors(
+        {*config}, images.size(), [&](std::size_t i) -> Result<cv::Mat> { return images[i]; }, 1);
+    EXPECT_TRUE(raw.ok()) << raw.error().message;
+    localize::TopoTrainOptions train;
+    train.descriptors = {descriptor};
+    train.pcaComponents = 2;
+    train.gmm.components = 1;
+    train.threads = 1;
+    Result<localize::TopoModel> model = localize::trainTopoModel(*raw, placeOfRow, 2, train);
+    EXPECT_TRUE(model.ok()) << model.error().message;
+
+    // Stage 2 in the textured place: one posed view per cell and heading.
+    std::vector<localize::ReferenceView> views;
+    localize::FeatureOptions features;
+    for (int cell = 0; cell < 2; ++cell) {
+        for (int heading = 0; heading < 2; ++heading) {
+            localize::ReferenceView v;
+            v.pose.xEastM = 1.0 * cell;
+            v.pose.yNorthM = 0.0;
+            v.pose.yawRad = 0.5 * heading;
+            v.cell = cell;
+            v.headingBin = heading;
+            Result<localize::ImageFeatures> f = localize::extractFeatures(
+                camp.textured.view(cell, heading, 0.0, 0.0, 0.0, 0.0, 1), features);
+            EXPECT_TRUE(f.ok()) << f.error().message;
+            v.features = std::move(f).value();
+            views.push_back(std::move(v));
+        }
+    }
+    std::vector<std::unique_ptr<localize::GeometricModel>> geometric(2);
+    geometric[0] = std::make_unique<localize::GeometricModel>(
+        std::move(views), localize::CameraIntrinsics{160.0, 160.0, 160.0, 60.0},
+        localize::ModelOptions{}, localize::HeadingBins{0.0, 0.5});
+
+    localize::TopoMap topo;
+    topo.site = std::move(site);
+    topo.model = std::make_unique<localize::TopoModel>(std::move(model).value());
+    Result<std::shared_ptr<const SiteMap>> map =
+        makeSiteMap(std::move(topo), std::move(geometric), "synthetic.map");
+    EXPECT_TRUE(map.ok()) << map.error().message;
+    return *map;
+}
+
+// A memory bus that records the clock at every send, as the candump log
+// stamps its lines.
+class StampingBus final : public hal::CanBus {
+public:
+    explicit StampingBus(const hal::Clock& clock) : clock_(clock), bus_("mem0", 1 << 16) {}
+    const std::string& name() const override { return bus_.name(); }
+    bool fdEnabled() const override { return bus_.fdEnabled(); }
+    Status send(const hal::CanFrame& frame) override {
+        stamps.push_back(clock_.nowNs());
+        return bus_.send(frame);
+    }
+    Result<std::optional<hal::CanFrame>> receive() override { return bus_.receive(); }
+    hal::CanBusStatus status() const override { return bus_.status(); }
+    void inject(const hal::CanFrame& frame) { bus_.inject(frame); }
+    std::vector<hal::CanFrame> drainTransmitted() { return bus_.drainTransmitted(); }
+
+    std::vector<MonotonicNs> stamps;
+
+private:
+    const hal::Clock& clock_;
+    hal::MemoryBus bus_;
+};
+
+struct ReplayRun {
+    std::vector<hal::CanFrame> sent;
+    std::vector<MonotonicNs> stamps;
+    PipelineStats stats;
+};
+
+// Ticks over `frames` frames at 5 Hz on a simulated clock; a reset-belief
+// command arrives before tick `resetAt`, a map swap before `swapAt`.
+ReplayRun replay(const std::shared_ptr<const SiteMap>& map, const std::vector<cv::Mat>& frames,
+                 bool workers, std::size_t resetAt, std::size_t swapAt) {
+    hal::SimulatedClock clock(5 * kNsPerSecond);
+    StampingBus bus(clock);
+    PipelineOptions o;
+    o.lockStep = true;
+    o.lockStepWorkers = workers;
+    o.localizer.detectOutliers = false;
+    o.localizer.mode.confidentAbove = 0.6;
+    ReplayRun r;
+    {
+        Pipeline pipeline(o, map, bus, clock);
+        for (std::size_t i = 0; i < frames.size(); ++i) {
+            clock.set(5 * kNsPerSecond + static_cast<MonotonicNs>(i) * kNsPerSecond / 5);
+            if (i == resetAt) {
+                can::Command cmd;
+                cmd.code = static_cast<std::uint8_t>(can::CommandCode::kResetBelief);
+                Result<hal::CanFrame> f = can::encode(cmd, o.protocol);
+                EXPECT_TRUE(f.ok());
+                bus.inject(*f);
+            }
+            if (i == swapAt) {
+                pipeline.swapMap(map);
+            }
+            TickInput in;
+            Frame f;
+            f.image = frames[i];
+            f.captureNs = clock.nowNs();
+            f.sequence = i;
+            in.frame = std::move(f);
+            pipeline.tick(std::move(in));
+        }
+        pipeline.finish();
+        r.stats = pipeline.stats();
+    }
+    r.sent = bus.drainTransmitted();
+    r.stamps = bus.stamps;
+    return r;
+}
+
+std::string describe(const hal::CanFrame& f) {
+    std::string bytes;
+    for (int i = 0; i < f.length; ++i) {
+        bytes += fmt::format("{:02x}", f.data[static_cast<std::size_t>(i)]);
+    }
+    return fmt::format("{:08x}#{}", f.id, bytes);
+}
+
+TEST(PipelineWorkers, LockStepWithStage2WorkersPublishesWhatTheInlinePathPublishes) {
+    const SyntheticCamp camp;
+    const std::shared_ptr<const SiteMap> map = buildMap(camp);
+    ASSERT_NE(map, nullptr);
+    // Textured, blue, textured again: stage 2 runs on the textured frames.
+    std::vector<cv::Mat> frames;
+    for (int i = 0; i < 8; ++i) {
+        frames.push_back(camp.texturedView(i % 2, i / 4 % 2, 2.0 + i, 300 + i));
+    }
+    for (int i = 0; i < 4; ++i) {
+        frames.push_back(camp.blueView(i % 2, 0, 1.0 + i, 400 + i));
+    }
+    for (int i = 0; i < 8; ++i) {
+        frames.push_back(camp.texturedView(1 - i % 2, i / 4 % 2, 4.0 - i, 500 + i));
+    }
+    const std::size_t resetAt = 5, swapAt = 16;
+    const ReplayRun inlined = replay(map, frames, false, resetAt, swapAt);
+    const ReplayRun workers = replay(map, frames, true, resetAt, swapAt);
+
+    EXPECT_GE(inlined.stats.stage2Runs, 8u) << "stage 2 runs on most textured frames";
+    EXPECT_GE(inlined.stats.stage2Fixes, 4u) << "and gives fixes on the synthetic views";
+    EXPECT_EQ(inlined.stats.resets, 1u) << "the reset-belief command is acted on";
+    EXPECT_EQ(inlined.stats.stage1Errors, 0u) << "stage 1 works on every frame";
+    EXPECT_EQ(workers.stats.stage1Errors, 0u)
+        << "stage 1 on a copy of the localizer works on every frame";
+    EXPECT_EQ(inlined.stats.mapSwaps, 1u);
+    EXPECT_EQ(workers.stats.stage2Runs, inlined.stats.stage2Runs);
+    EXPECT_EQ(workers.stats.stage2Fixes, inlined.stats.stage2Fixes);
+    EXPECT_EQ(workers.stats.resets, 1u);
+    EXPECT_EQ(workers.stats.mapSwaps, 1u);
+    EXPECT_EQ(workers.stats.frames, frames.size());
+    ASSERT_EQ(workers.sent.size(), inlined.sent.size())
+        << "the same number of CAN frames with and without stage-2 workers";
+    for (std::size_t i = 0; i < inlined.sent.size(); ++i) {
+        ASSERT_EQ(describe(workers.sent[i]), describe(inlined.sent[i]))
+            << "CAN frame " << i << " differs between the worker and inline paths";
+        ASSERT_EQ(workers.sent[i].extended, inlined.sent[i].extended) << "CAN frame " << i;
+        ASSERT_EQ(workers.stamps[i], inlined.stamps[i])
+            << "CAN frame " << i << " is sent at another time on the clock";
+    }
+}
+
+}  // namespace
+}  // namespace camploc::daemon
