@@ -1,54 +1,80 @@
 #!/usr/bin/env bash
-# Lock-step throughput, per-stage latency and resident memory of camplocd on a
-# simulated drive of the sample camp at 640x240 (both stages on when the map
-# carries geometric models, i.e. when `camploc map build` has --geometric).
-# Prints figures; asserts nothing. Usage: tools/bench-daemon.sh [BUILD_DIR]
+# The daemon targets of docs/daemon.md, measured on the sample camp with the
+# demo's map (both stages): a 30 frames/s drive at 640x240, replayed
+#  1. in lock-step (throughput, CPU time, maximum RSS), then
+#  2. in real time (the recording paced by its timestamps and looped, the
+#     loop at 10 Hz, stage 2 on its worker) for TICKS ticks (default 6000 =
+#     10 minutes): deadline misses, tick-to-publish and capture-to-publish.
+# Prints figures and the load average; asserts nothing.
+# Usage: [TICKS=N] [LOCKSTEP_FRAMES=N] [CAMPLOC=tool] [CAMPLOCD=daemon] \
+#        tools/bench-daemon.sh [BUILD_DIR]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${1:-build}
 out=out/bench-daemon
 jobs=${JOBS:-$(nproc)}
+ticks=${TICKS:-6000}
+lockstepFrames=${LOCKSTEP_FRAMES:-1000}
 scene=config/sites/sample-camp.scene.yaml
-camploc=$build/tools/camploc
-camplocd=$build/daemon/camplocd
+camploc=${CAMPLOC:-$build/tools/camploc}
+camplocd=${CAMPLOCD:-$build/daemon/camplocd}
 rm -rf "$out"
 mkdir -p "$out"
+load() { cut -d' ' -f1-3 /proc/loadavg; }
 
-echo "== survey (all places, 12 images each, grids at 1 image per cell and heading)"
-"$camploc" sim survey "$scene" -o "$out/survey" --images-per-place 12 --grid-images 1 \
-    -j "$jobs" --seed 1 >/dev/null
-geometric=()
-if "$camploc" map build --help | grep -q -- '--geometric'; then
-    geometric=(--geometric)
-fi
-echo "== map build ${geometric[*]:-(stage 1 only: this build has no --geometric)}"
+# The demo's survey and map (tools/demo.sh has why these options).
+echo "== survey and map (as tools/demo.sh)"
+"$camploc" sim survey "$scene" -o "$out/survey" --images-per-place 20 --no-grids --clean \
+    --sampling drive -j "$jobs" --seed 1 >/dev/null
 "$camploc" map build --survey "$out/survey/manifest.csv" --site "$out/survey/site.yaml" \
-    --out "$out/site.map" "${geometric[@]}" >/dev/null
-echo "== drive: route 'short' at 10 Hz, 640x240"
-"$camploc" sim drive "$scene" -o "$out/drive" --route-name short --rate-hz 10 --seed 1 >/dev/null
+    --out "$out/site.map" --descriptor colour-hist-1x1-hsv-norm \
+    --geometric --geo-max-views 12 --geo-max-keypoints 1800 >/dev/null
+echo "== drive: route 'kidnap' at 30 frames/s, 640x240"
+"$camploc" sim drive "$scene" -o "$out/drive" --route-name kidnap --rate-hz 30 --seed 1 >/dev/null
 frames=$(($(wc -l < "$out/drive/index.tsv") - 1))
+echo "recording:    $frames frames ($(du -sh "$out/drive" | cut -f1))"
 
-cat > "$out/camplocd.yaml" <<CONF
+config() {  # MODE LOOP -> a camplocd configuration on stdout
+    cat <<CONF
 map: site.map
 log: {level: info}
+loop: {rate_hz: 10}
 camera:
   driver: recording
-  recording: {path: drive, mode: lockstep}
+  recording: {path: drive, mode: $1, loop: $2}
 can:
   transport: candump
-  log: {output: can.log}
+  log: {output: can-$1.log}
 localizer: {stage2: true}
 CONF
-echo "== camplocd -c $out/camplocd.yaml (lock-step, $frames frames)"
+}
+
+config lockstep false > "$out/lockstep.yaml"
+n=$((lockstepFrames < frames ? lockstepFrames : frames))
+echo
+echo "== lock-step: camplocd -c $out/lockstep.yaml --max-ticks $n (load average $(load))"
 start=$(date +%s.%N)
-/usr/bin/time -f "%M %e %U %S" -o "$out/time.txt" "$camplocd" -c "$out/camplocd.yaml" \
-    2> "$out/camplocd.log"
+/usr/bin/time -f "%M %e %U %S" -o "$out/time-lockstep.txt" \
+    "$camplocd" -c "$out/lockstep.yaml" --max-ticks "$n" 2> "$out/camplocd-lockstep.log"
 end=$(date +%s.%N)
-read -r rssKb elapsed user sys < "$out/time.txt"
-echo "frames:       $frames"
+read -r rssKb _ user sys < "$out/time-lockstep.txt"
+echo "frames:       $n"
 echo "wall time:    $(printf '%.2f' "$(echo "$end - $start" | bc)") s (includes map load and start-up)"
-echo "throughput:   $(printf '%.1f' "$(echo "$frames / ($end - $start)" | bc -l)") frames/s"
+echo "throughput:   $(printf '%.1f' "$(echo "$n / ($end - $start)" | bc -l)") frames/s"
 echo "CPU time:     user ${user} s, system ${sys} s"
 echo "max RSS:      $((rssKb / 1024)) MB"
-echo "camplocd's summary:"
-grep -o 'stopped after.*' "$out/camplocd.log" | sed 's/, /\n  /g'
+echo "load average: $(load)"
+grep -o 'stopped after.*' "$out/camplocd-lockstep.log" | sed 's/, /\n  /g'
+
+config realtime true > "$out/realtime.yaml"
+echo
+echo "== real time: camplocd -c $out/realtime.yaml --max-ticks $ticks (10 Hz: $((ticks / 10)) s;" \
+    "load average $(load))"
+/usr/bin/time -f "%M %e %U %S" -o "$out/time-realtime.txt" \
+    "$camplocd" -c "$out/realtime.yaml" --max-ticks "$ticks" 2> "$out/camplocd-realtime.log"
+read -r rssKb elapsed user sys < "$out/time-realtime.txt"
+echo "ticks:        $ticks in ${elapsed} s"
+echo "CPU time:     user ${user} s, system ${sys} s"
+echo "max RSS:      $((rssKb / 1024)) MB"
+echo "load average: $(load) (at the end)"
+grep -o 'stopped after.*' "$out/camplocd-realtime.log" | sed 's/, /\n  /g'
