@@ -27,8 +27,8 @@ echo "== survey and map (as tools/demo.sh)"
 "$camploc" sim survey "$scene" -o "$out/survey" --images-per-place 20 --no-grids --clean \
     --sampling drive -j "$jobs" --seed 1 >/dev/null
 "$camploc" map build --survey "$out/survey/manifest.csv" --site "$out/survey/site.yaml" \
-    --out "$out/site.map" --descriptor colour-hist-1x1-hsv-norm \
-    --geometric --geo-max-views 12 --geo-max-keypoints 1800 >/dev/null
+    --out "$out/site.map" --descriptor colour-hist-1x1-hsv-norm --weight 0.1 \
+    --descriptor hog --weight 0.1 --geometric --geo-max-views 12 --geo-max-keypoints 1800 >/dev/null
 echo "== drive: route 'kidnap' at 30 frames/s, 640x240"
 "$camploc" sim drive "$scene" -o "$out/drive" --route-name kidnap --rate-hz 30 --seed 1 >/dev/null
 frames=$(($(wc -l < "$out/drive/index.tsv") - 1))

@@ -48,12 +48,14 @@ step "camploc sim survey $scene -> $out/survey"
 "$camploc" sim survey "$scene" -o "$out/survey" --images-per-place 20 --no-grids --clean \
     --sampling drive -j "$jobs" --seed 1
 
-# The map: the topological stage (normalised HSV histogram, 3 mixture
-# components; docs/topological.md has why)
-# and the geometric stage (SIFT reference views, capped per place).
+# The map: the topological stage (the normalised HSV histogram fused with a
+# HOG descriptor, each channel's likelihood tempered by 0.1, 3 mixture
+# components; docs/topological.md has why) and the geometric stage (SIFT
+# reference views, capped per place).
 step "camploc map build --geometric -> $out/site.map"
 "$camploc" map build --survey "$out/survey/manifest.csv" --site "$out/survey/site.yaml" \
-    --out "$out/site.map" --descriptor colour-hist-1x1-hsv-norm \
+    --out "$out/site.map" --descriptor colour-hist-1x1-hsv-norm --weight 0.1 \
+    --descriptor hog --weight 0.1 \
     --geometric --geo-max-views 12 --geo-max-keypoints 1800
 "$camploc" map info "$out/site.map"
 
@@ -115,8 +117,10 @@ cp "$out/map.png" docs/demo-map.png
     echo "   (all 26 places, 20 posed images each along the tracks between places,"
     echo "   seed 1, overcast like the drive)."
     echo "2. \`camploc map build --geometric\` builds the map: topological stage"
-    echo "   (colour-hist-1x1-hsv-norm: HSV histogram of the exposure-normalised,"
-    echo "   noise-averaged image; PCA, 3 mixture components per place) and"
+    echo "   (colour-hist-1x1-hsv-norm, the HSV histogram of the exposure-normalised,"
+    echo "   noise-averaged image, fused with hog, a HOG descriptor of the grey image;"
+    echo "   each channel's log-likelihood weighted 0.1; PCA, 3 mixture components per"
+    echo "   place) and"
     echo "   geometric stage (at most 12 SIFT reference views and 1800 keypoints per"
     echo "   place)."
     echo "3. \`camploc sim drive --route-name kidnap --rate-hz 5\` records a drive:"
