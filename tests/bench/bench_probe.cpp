@@ -15,21 +15,38 @@
 //   can-receiver --interface IF [--commands N] [--timeout S]
 //       camploc's CommandReceiver on a SocketCAN interface: acknowledges
 //       every command addressed to camploc and prints its CommandStats.
+//   now
+//       prints CLOCK_MONOTONIC in ns (the clock of camplocd's CAN log).
+//   press-control --device D --name NAME
+//       presses a V4L2 button control (e.g. vivid's "Disconnect") and prints
+//       CLOCK_MONOTONIC just before the press.
+//   check-camera-loss --can LOG --lost-at NS --back-at NS
+//       camplocd's CAN log around a camera loss: the heartbeat kept coming,
+//       reported the camera not ok soon after the loss, and poses came back
+//       after the camera did.
 #include <algorithm>
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
+#include <fstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include <CLI/CLI.hpp>
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <linux/videodev2.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
+#include <sys/ioctl.h>
+#include <unistd.h>
 
 #include <camploc/daemon/can_protocol.h>
 #include <camploc/hal/camera.h>
+#include <camploc/hal/candump.h>
 #include <camploc/hal/clock.h>
 #include <camploc/hal/pixel_convert.h>
 #include <camploc/hal/recording.h>
@@ -237,6 +254,31 @@ Result<std::vector<cv::Mat>> loadAll(const hal::RecordingReader& r) {
     return out;
 }
 
+// Where two frames differ by more than 24 grey levels in some channel: the
+// bounding box and the share of such pixels, e.g. ", differs in 16..639 x
+// 16..175 (12.1 % of the pixels)". Tells a uniform offset (the whole frame)
+// from an overlay drawn by the device (a box), the first question when a
+// captured frame does not match.
+std::string differingRegion(const cv::Mat& a, const cv::Mat& b) {
+    cv::Mat d;
+    cv::absdiff(a, b, d);
+    std::vector<cv::Mat> ch;
+    cv::split(d, ch);
+    cv::Mat m = ch[0];
+    for (std::size_t k = 1; k < ch.size(); ++k) {
+        m = cv::max(m, ch[k]);
+    }
+    cv::Mat mask = m > 24;
+    const int n = cv::countNonZero(mask);
+    if (n == 0) {
+        return ", no pixel differs by more than 24";
+    }
+    const cv::Rect r = cv::boundingRect(mask);
+    return fmt::format(", differs by more than 24 in x {}..{}, y {}..{} ({:.1f} % of the pixels)",
+                       r.x, r.x + r.width - 1, r.y, r.y + r.height - 1,
+                       100.0 * n / static_cast<double>(mask.total()));
+}
+
 cv::Mat small(const cv::Mat& m) {
     cv::Mat s;
     cv::resize(m, s, cv::Size(m.cols / 4, m.rows / 4), 0, 0, cv::INTER_AREA);
@@ -305,8 +347,9 @@ int compare(const CompareArgs& a) {
         const bool ok = rt <= a.maxRoundTripMad && mad <= a.maxMad;
         fmt::print(
             "captured {:3} (sequence {:6}): played frame {:3}, MAD {:.3f} vs the original, "
-            "{:.3f} vs its YUYV round trip{}\n",
-            i, captured->entries()[i].sequence, best, mad, rt, ok ? "" : "  NO MATCH");
+            "{:.3f} vs its YUYV round trip{}{}\n",
+            i, captured->entries()[i].sequence, best, mad, rt, ok ? "" : "  NO MATCH",
+            ok ? "" : differingRegion((*c)[i], roundTrip[best]));
         if (ok) {
             ++matched;
             order.push_back(best);
@@ -427,6 +470,192 @@ int canReceiver(const CanReceiverArgs& a) {
     return 0;
 }
 
+// ------------------------------------------------------------ press-control ---
+
+int pressControl(const std::string& device, const std::string& name) {
+    const int fd = ::open(device.c_str(), O_RDWR | O_CLOEXEC);
+    if (fd < 0) {
+        return failWith(fmt::format("{}: cannot open: {}", device, std::strerror(errno)));
+    }
+    auto lower = [](std::string t) {
+        std::transform(t.begin(), t.end(), t.begin(),
+                       [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+        return t;
+    };
+    v4l2_queryctrl q{};
+    q.id = V4L2_CTRL_FLAG_NEXT_CTRL;
+    std::vector<std::string> names;
+    while (::ioctl(fd, VIDIOC_QUERYCTRL, &q) == 0) {
+        const std::string n(reinterpret_cast<const char*>(q.name),
+                            strnlen(reinterpret_cast<const char*>(q.name), sizeof q.name));
+        if (q.type == V4L2_CTRL_TYPE_BUTTON) {
+            names.push_back(n);
+            if (lower(n) == lower(name)) {
+                v4l2_control c{};
+                c.id = q.id;
+                c.value = 1;
+                hal::SystemClock clock;
+                const MonotonicNs t = clock.nowNs();
+                const int r = ::ioctl(fd, VIDIOC_S_CTRL, &c);
+                const int err = errno;
+                ::close(fd);
+                if (r < 0) {
+                    return failWith(
+                        fmt::format("{}: pressing '{}': {}", device, n, std::strerror(err)));
+                }
+                fmt::print("pressed '{}' on {} at monotonic {} ns\n", n, device, t);
+                return 0;
+            }
+        }
+        q.id |= V4L2_CTRL_FLAG_NEXT_CTRL;
+    }
+    ::close(fd);
+    return failWith(fmt::format("{}: no button control named '{}' (buttons: {})", device, name,
+                                fmt::join(names, ", ")));
+}
+
+// -------------------------------------------------------- check-camera-loss ---
+
+struct CameraLossArgs {
+    std::string canLog;
+    std::int64_t lostAtNs = 0;
+    std::int64_t backAtNs = 0;
+    double maxReportS = 1.0;
+    double maxResumeS = 30.0;
+    double maxHeartbeatGapS = 1.5;
+};
+
+int checkCameraLoss(const CameraLossArgs& a) {
+    namespace can = daemon::can;
+    std::ifstream in(a.canLog);
+    if (!in) {
+        return failWith(fmt::format("{}: cannot open", a.canLog));
+    }
+    struct Hb {
+        MonotonicNs t;
+        std::optional<can::CameraState> camera;
+        std::optional<can::DaemonState> state;
+    };
+    struct St {
+        MonotonicNs t;
+        std::optional<can::LocalizationMode> mode;
+        std::optional<int> placeId;
+    };
+    std::vector<Hb> hbs;
+    std::vector<St> sts;
+    std::string line;
+    std::size_t bad = 0;
+    while (std::getline(in, line)) {
+        Result<hal::CandumpRecord> r = hal::parseCandumpLine(line);
+        if (!r) {
+            ++bad;
+            continue;
+        }
+        const std::uint32_t pgn = can::parseJ1939Id(r->frame.id).pgn;
+        if (pgn == can::kPgnHeartbeat) {
+            if (Result<can::Heartbeat> m = can::decodeHeartbeat(r->frame)) {
+                hbs.push_back({r->timestampNs, m->camera, m->state});
+            } else {
+                ++bad;
+            }
+        } else if (pgn == can::kPgnLocalizationStatus) {
+            if (Result<can::LocalizationStatus> m = can::decodeLocalizationStatus(r->frame)) {
+                sts.push_back({r->timestampNs, m->mode, m->placeId});
+            } else {
+                ++bad;
+            }
+        }
+    }
+    if (hbs.empty() || sts.empty()) {
+        return failWith(
+            fmt::format("{}: {} heartbeats and {} LocalizationStatus frames; "
+                        "expected both",
+                        a.canLog, hbs.size(), sts.size()));
+    }
+    auto rel = [](MonotonicNs t, MonotonicNs from) { return nsToSeconds(t - from); };
+    fmt::print(
+        "{}: {} heartbeats from {:+.2f} s to {:+.2f} s around the loss, {} status frames, "
+        "{} undecodable lines\n",
+        a.canLog, hbs.size(), rel(hbs.front().t, a.lostAtNs), rel(hbs.back().t, a.lostAtNs),
+        sts.size(), bad);
+    double worstGapS = 0.0;
+    for (std::size_t i = 1; i < hbs.size(); ++i) {
+        worstGapS = std::max(worstGapS, nsToSeconds(hbs[i].t - hbs[i - 1].t));
+    }
+    // The heartbeat's camera state and the status's mode over time.
+    std::string trace;
+    std::optional<can::CameraState> lastCam;
+    for (const Hb& h : hbs) {
+        if (h.camera != lastCam) {
+            trace += fmt::format(" {:+.2f}s:{}", rel(h.t, a.lostAtNs),
+                                 h.camera ? std::string(can::toString(*h.camera)) : "n/a");
+            lastCam = h.camera;
+        }
+    }
+    fmt::print("heartbeat camera state changes (s after the loss):{}\n", trace);
+    fmt::print("largest gap between heartbeats {:.2f} s (limit {:.2f} s)\n", worstGapS,
+               a.maxHeartbeatGapS);
+    const auto firstHb = std::find_if(hbs.begin(), hbs.end(), [&](const Hb& h) {
+        return h.t >= a.lostAtNs && h.camera && *h.camera != can::CameraState::kOk;
+    });
+    const auto firstDegraded = std::find_if(sts.begin(), sts.end(), [&](const St& s) {
+        return s.t >= a.lostAtNs && s.mode == can::LocalizationMode::kDegraded;
+    });
+    const auto hasPlace = [](const St& s) {
+        return s.placeId.has_value() && s.mode != can::LocalizationMode::kDegraded &&
+               s.mode != can::LocalizationMode::kLost;
+    };
+    const bool placeBefore = std::any_of(
+        sts.begin(), sts.end(), [&](const St& s) { return s.t < a.lostAtNs && hasPlace(s); });
+    const auto resumed = std::find_if(
+        sts.begin(), sts.end(), [&](const St& s) { return s.t >= a.backAtNs && hasPlace(s); });
+    const auto cameraOk = std::find_if(hbs.begin(), hbs.end(), [&](const Hb& h) {
+        return h.t >= a.backAtNs && h.camera == can::CameraState::kOk;
+    });
+    auto after = [&](bool found, MonotonicNs t, MonotonicNs from) {
+        return found ? fmt::format("{:.3f} s", rel(t, from)) : std::string("never");
+    };
+    fmt::print(
+        "heartbeat reports the camera not ok {} after the loss (limit {:.1f} s); status "
+        "mode degraded {} after it\n",
+        after(firstHb != hbs.end(), firstHb != hbs.end() ? firstHb->t : 0, a.lostAtNs),
+        a.maxReportS,
+        after(firstDegraded != sts.end(), firstDegraded != sts.end() ? firstDegraded->t : 0,
+              a.lostAtNs));
+    fmt::print(
+        "camera back at {:+.2f} s: heartbeat camera ok {} later, a place again {} later "
+        "(limit {:.0f} s)\n",
+        rel(a.backAtNs, a.lostAtNs),
+        after(cameraOk != hbs.end(), cameraOk != hbs.end() ? cameraOk->t : 0, a.backAtNs),
+        after(resumed != sts.end(), resumed != sts.end() ? resumed->t : 0, a.backAtNs),
+        a.maxResumeS);
+    if (!placeBefore) {
+        return failWith(
+            "no LocalizationStatus with a place before the loss; expected the daemon "
+            "to localize from the camera first");
+    }
+    if (worstGapS > a.maxHeartbeatGapS) {
+        return failWith(fmt::format("the heartbeat stopped for {:.2f} s, expected at most {:.2f} s",
+                                    worstGapS, a.maxHeartbeatGapS));
+    }
+    if (hbs.back().t < a.backAtNs) {
+        return failWith("no heartbeat after the camera came back");
+    }
+    if (firstHb == hbs.end() || rel(firstHb->t, a.lostAtNs) > a.maxReportS) {
+        return failWith(
+            fmt::format("expected a heartbeat with the camera not ok within {:.1f} s "
+                        "of the loss",
+                        a.maxReportS));
+    }
+    if (resumed == sts.end() || rel(resumed->t, a.backAtNs) > a.maxResumeS) {
+        return failWith(
+            fmt::format("expected a place again within {:.0f} s of the camera's "
+                        "return",
+                        a.maxResumeS));
+    }
+    return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -473,7 +702,40 @@ int main(int argc, char** argv) {
     c4->add_option("--timeout", cv.timeoutS, "seconds")->capture_default_str();
     c4->add_option("--ready-file", cv.readyFile, "created once the socket is bound");
 
+    CLI::App* c5 = app.add_subcommand("now", "print CLOCK_MONOTONIC in ns");
+
+    std::string pcDevice;
+    std::string pcName;
+    CLI::App* c6 = app.add_subcommand("press-control", "press a V4L2 button control");
+    c6->add_option("-d,--device", pcDevice, "video node")->required();
+    c6->add_option("--name", pcName, "control name, e.g. Disconnect")->required();
+
+    CameraLossArgs cl;
+    CLI::App* c7 =
+        app.add_subcommand("check-camera-loss", "camplocd's CAN log around a camera loss");
+    c7->add_option("--can", cl.canLog, "camplocd's candump log")->required();
+    c7->add_option("--lost-at", cl.lostAtNs, "CLOCK_MONOTONIC ns of the loss")->required();
+    c7->add_option("--back-at", cl.backAtNs, "CLOCK_MONOTONIC ns of the camera's return")
+        ->required();
+    c7->add_option("--max-report-s", cl.maxReportS, "loss to a heartbeat saying so")
+        ->capture_default_str();
+    c7->add_option("--max-resume-s", cl.maxResumeS, "return to a place again")
+        ->capture_default_str();
+    c7->add_option("--max-heartbeat-gap-s", cl.maxHeartbeatGapS, "between heartbeats")
+        ->capture_default_str();
+
     CLI11_PARSE(app, argc, argv);
+    if (c5->parsed()) {
+        hal::SystemClock clock;
+        fmt::print("{}\n", clock.nowNs());
+        return 0;
+    }
+    if (c6->parsed()) {
+        return pressControl(pcDevice, pcName);
+    }
+    if (c7->parsed()) {
+        return checkCameraLoss(cl);
+    }
     if (c1->parsed()) {
         return checkRecording(cr);
     }

@@ -1,10 +1,10 @@
-# bench: known-failing captured frames differ from the played ones by a uniform ~20 grey levels (suspected YUV quantization range); see docs/bench.md
 # Scenario 2b: recorded frames reach camploc's V4L2 capture driver through a
 # real kernel device. `camploc camera play` (the V4L2 output writer) feeds a
 # simulated 640x480 drive into vivid's output node, paced by its
 # timestamps; vivid loops the output to its capture node (HDMI in and out,
-# 640x480p60 timings, YUYV sRGB on both, loop_video=1, the output streaming
-# continuously); `camploc record` captures it with the V4L2 driver. Every
+# 640x480p60 timings, YUYV sRGB on both, loop_video=1, vivid's on-screen text
+# off, the output streaming continuously); `camploc record` captures it with
+# the V4L2 driver. Every
 # captured frame must match a played frame: mean absolute difference at most
 # 1.0 grey level against the played frame after our own YUYV encode+decode
 # (the loop copies the bytes) and at most 6 against the original BGR frame
@@ -22,6 +22,11 @@ v4l2-ctl -d "$out" --set-dv-bt-timings index=0
 v4l2-ctl -d "$cap" --set-fmt-video width=640,height=480,pixelformat=YUYV,colorspace=srgb
 v4l2-ctl -d "$out" --set-fmt-video-out width=640,height=480,pixelformat=YUYV,colorspace=srgb
 v4l2-ctl -d "$cap" -c loop_video=1
+# vivid draws its on-screen text (time, sequence, control values) over every
+# captured frame, looped ones included (vivid_fillbuff writes it after
+# vivid_copy_buffer): a box at x 16..439, y 16..143 that made every captured
+# frame differ from the played one by a mean of ~20 grey levels. Off:
+v4l2-ctl -d "$cap" -c osd_text_mode=2
 v4l2-ctl -d "$cap" --get-fmt-video | grep -E "Width/Height|Pixel Format"
 
 # The simulated drive was rendered on the host (20-v4l2-loop.prepare):
@@ -53,7 +58,5 @@ camploc-bench-probe check-recording /tmp/loop-cap --width 640 --height 480 --min
 camploc-bench-probe compare "$drive" /tmp/loop-cap --max-roundtrip-mad 1.0 --max-mad 6 \
     --min-matched 0.8 --min-distinct 3
 
-# Hook for the daemon (after it lands): run camplocd with a v4l2 camera on
-# "$cap" while `camploc camera play` feeds the drive, decode its CAN poses
-# and compare them with the drive's ground truth and its lock-step run.
+# camplocd on this loop: 21-v4l2-daemon (and 22-v4l2-camera-loss).
 echo "vivid output-to-capture loop carries the played recording"
