@@ -165,5 +165,44 @@ TEST(ReplayReport, NeverRelocalizedIsReported) {
     EXPECT_THAT(formatReportText(r), HasSubstr("frame rate (heartbeat)     not in the log"));
 }
 
+TEST(ReplayPlayed, TimelineRepeatsPassesStampedMidInterval) {
+    const std::vector<TruthFrame> truth = drive();  // 20 frames, 200 ms apart
+    const MonotonicNs playStartNs = 50 * kNsPerSecond;
+    // Two passes of 4 s start before 57 s (50 s and 54 s), the third (58 s) does not.
+    const std::vector<TruthFrame> t =
+        playedTimeline(truth, playStartNs, kFrameNs, playStartNs + 7 * kNsPerSecond);
+    ASSERT_EQ(t.size(), 40u) << "expected two passes of 20 frames";
+    EXPECT_EQ(t[0].captureNs, playStartNs + kFrameNs / 2) << "frame 0 shown from 50.0 to 50.2 s";
+    EXPECT_EQ(t[19].captureNs, playStartNs + 19 * kFrameNs + kFrameNs / 2)
+        << "the last frame is shown for one interval";
+    EXPECT_EQ(t[20].captureNs, playStartNs + 20 * kFrameNs + kFrameNs / 2)
+        << "pass 2 starts one interval after the last frame of pass 1";
+    EXPECT_EQ(t[20].sequence, 0u);
+    EXPECT_EQ(t[25].placeId, truth[5].placeId);
+    EXPECT_TRUE(playedTimeline({}, playStartNs, kFrameNs, playStartNs + kNsPerSecond).empty());
+    EXPECT_TRUE(playedTimeline(truth, playStartNs, 0, playStartNs + kNsPerSecond).empty());
+}
+
+TEST(ReplayPlayed, EstimateMatchesTheFrameOnTheDeviceAtItsCapture) {
+    const std::vector<TruthFrame> truth = drive();
+    const MonotonicNs playStartNs = 50 * kNsPerSecond;
+    const std::vector<TruthFrame> t =
+        playedTimeline(truth, playStartNs, kFrameNs, playStartNs + 5 * kNsPerSecond);
+    // Captured 190 ms into the display of pass 2's frame 12 (just before
+    // frame 13 is due), sent 30 ms later.
+    Estimate e;
+    e.ageS = 0.030;
+    const MonotonicNs captureNs = playStartNs + 20 * kFrameNs + 12 * kFrameNs + 190'000'000;
+    e.sendNs = captureNs + 30'000'000;
+    e.placeId = 2;
+    std::size_t unmatched = 99;
+    const std::vector<std::optional<Estimate>> m = matchEstimates(t, {e}, kFrameNs / 2, &unmatched);
+    EXPECT_EQ(unmatched, 0u);
+    for (std::size_t i = 0; i < m.size(); ++i) {
+        EXPECT_EQ(m[i].has_value(), i == 32u)
+            << "frame " << i << ": expected the estimate on pass 2's frame 12 (index 32) only";
+    }
+}
+
 }  // namespace
 }  // namespace camploc::replay

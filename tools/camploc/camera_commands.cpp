@@ -2,6 +2,7 @@
 // camploc cameras: lists the camera drivers and the devices they can see;
 // camploc camera play: feeds a recording into a V4L2 output node.
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
 #include <memory>
 #include <optional>
@@ -498,6 +499,10 @@ int runPlay(const PlayOptions& o) {
     hal::SystemClock clock;
     StopSignals signals;
     const MonotonicNs startNs = clock.nowNs();
+    // The start of the first pass on CLOCK_MONOTONIC (V4L2 capture timestamps'
+    // clock), for `camploc replay report --played-from-ns`.
+    fmt::print("playing from monotonic {} ns, a pass every {} ns\n", startNs, passNs);
+    std::fflush(stdout);
     const MonotonicNs endNs = o.durationS > 0 ? startNs + secondsToNs(o.durationS) : INT64_MAX;
     MonotonicNs passStartNs = startNs;
     std::size_t shown = entries.size();  // none yet

@@ -2,6 +2,7 @@
 // against the drive's ground truth (tools/replay/report.h does the
 // computation; this file decodes the inputs and draws the map, which is
 // presentation only).
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -40,6 +41,7 @@ struct ReplayReportArgs {
     std::string png;
     double toleranceMs = 0;
     double kidnapJumpM = 5.0;
+    std::int64_t playedFromNs = -1;  ///< -1: not played through a device
 };
 
 struct DecodedLog {
@@ -294,11 +296,33 @@ void runReport(const ReplayReportArgs& a) {
     }
     const localize::SiteDescription site = readSite(a);
     const DecodedLog log = decodeLog(a.canLog);
-    const std::vector<replay::TruthFrame> truth = readTruth(a.recording);
+    std::vector<replay::TruthFrame> truth = readTruth(a.recording);
     if (log.estimates.empty()) {
         throw std::runtime_error(
             fmt::format("{}: no LocalizationStatus frames in {} lines; is this camplocd's CAN log?",
                         a.canLog, log.lines));
+    }
+    if (a.playedFromNs >= 0) {
+        // The drive reached camplocd through a V4L2 device (`camploc camera
+        // play --loop`): the truth is what the device showed at each
+        // estimate's capture time, pass after pass.
+        Result<hal::RecordingReader> rec = hal::RecordingReader::open(a.recording);
+        if (!rec) {
+            throw std::runtime_error(rec.error().message);
+        }
+        const double rateHz = rec->header().frameRateHz;
+        const MonotonicNs intervalNs =
+            rateHz > 0 ? secondsToNs(1.0 / rateHz)
+                       : (truth.size() > 1 ? (truth.back().captureNs - truth.front().captureNs) /
+                                                 static_cast<MonotonicNs>(truth.size() - 1)
+                                           : kNsPerSecond / 10);
+        MonotonicNs untilNs = a.playedFromNs;
+        for (const replay::Estimate& e : log.estimates) {
+            untilNs = std::max(untilNs, e.captureNs().value_or(e.sendNs) + 1);
+        }
+        truth = replay::playedTimeline(truth, a.playedFromNs, intervalNs, untilNs);
+        fmt::print("played from {} ns: {} frames shown in {} passes\n", a.playedFromNs,
+                   truth.size(), truth.size() / std::max<std::size_t>(1, rec->entries().size()));
     }
     replay::ReportOptions o;
     o.toleranceNs = static_cast<MonotonicNs>(a.toleranceMs * 1e6);
@@ -353,6 +377,12 @@ void registerReplayCommands(CLI::App& app) {
         ->add_option("--kidnap-jump-m", a->kidnapJumpM,
                      "a ground-truth jump longer than this between frames is a kidnapping")
         ->check(CLI::PositiveNumber);
+    report
+        ->add_option("--played-from-ns", a->playedFromNs,
+                     "the drive was played (looped) into a V4L2 output device by `camploc "
+                     "camera play` from this CLOCK_MONOTONIC time (it prints it): match each "
+                     "estimate to the frame the device showed at its capture time")
+        ->check(CLI::NonNegativeNumber);
     report->callback([a] { runReport(*a); });
 }
 

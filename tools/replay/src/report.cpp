@@ -111,6 +111,28 @@ std::vector<std::optional<Estimate>> matchEstimates(const std::vector<TruthFrame
     return out;
 }
 
+std::vector<TruthFrame> playedTimeline(const std::vector<TruthFrame>& truth, MonotonicNs startNs,
+                                       MonotonicNs intervalNs, MonotonicNs untilNs) {
+    std::vector<TruthFrame> out;
+    if (truth.empty() || intervalNs <= 0) {
+        return out;
+    }
+    const MonotonicNs firstNs = truth.front().captureNs;
+    const MonotonicNs passNs = truth.back().captureNs - firstNs + intervalNs;
+    for (MonotonicNs passStart = startNs; passStart < untilNs; passStart += passNs) {
+        for (std::size_t i = 0; i < truth.size(); ++i) {
+            const MonotonicNs from = passStart + (truth[i].captureNs - firstNs);
+            const MonotonicNs to = i + 1 < truth.size()
+                                       ? passStart + (truth[i + 1].captureNs - firstNs)
+                                       : passStart + passNs;
+            TruthFrame f = truth[i];
+            f.captureNs = from + (to - from) / 2;
+            out.push_back(f);
+        }
+    }
+    return out;
+}
+
 ReplayReport computeReport(const std::vector<TruthFrame>& truth,
                            const std::vector<Estimate>& estimates,
                            const std::vector<HeartbeatSample>& heartbeats,

@@ -129,6 +129,20 @@ std::vector<std::optional<Estimate>> matchEstimates(const std::vector<TruthFrame
                                                     MonotonicNs toleranceNs,
                                                     std::size_t* unmatched = nullptr);
 
+/// The truth as a V4L2 output device showed it when `camploc camera play`
+/// played the recording (looped) from `startNs` on, on the clock of the
+/// machine that played it (CLOCK_MONOTONIC, the clock of V4L2 capture
+/// timestamps and of camplocd's real-time CAN log): pass p shows frame i from
+/// startNs + p * passNs + (capture_i - capture_0) until the next frame is due,
+/// the last frame of a pass for `intervalNs`. Each returned frame is stamped at
+/// the middle of the time it was shown, so matching an estimate's capture time
+/// to the nearest frame within half the (uniform) frame interval picks the
+/// frame on the device at that time. Passes are repeated while they start
+/// before `untilNs`; the frames keep their recorded sequence numbers.
+/// Empty when `truth` is empty or `intervalNs` is not positive.
+std::vector<TruthFrame> playedTimeline(const std::vector<TruthFrame>& truth, MonotonicNs startNs,
+                                       MonotonicNs intervalNs, MonotonicNs untilNs);
+
 ReplayReport computeReport(const std::vector<TruthFrame>& truth,
                            const std::vector<Estimate>& estimates,
                            const std::vector<HeartbeatSample>& heartbeats,
