@@ -465,7 +465,8 @@ void Pipeline::tick(TickInput in) {
     outcome_.poseLate = late;
 
     cameraState_ = in.camera;
-    if (!healthSent_ || nowNs - lastHealthNs_ >= kNsPerSecond) {
+    const bool cameraChanged = healthSent_ && cameraState_ != healthCamera_;
+    if (!healthSent_ || cameraChanged || nowNs - lastHealthNs_ >= kNsPerSecond) {
         const double windowS = healthSent_ ? nsToSeconds(nowNs - lastHealthNs_) : 0.0;
         frameRateHz_ = windowS > 0.0 ? (stats_.frames - framesAtLastHealth_) / windowS : 0.0;
         can::DaemonState state = can::DaemonState::kRunning;
@@ -486,6 +487,7 @@ void Pipeline::publishHealth(MonotonicNs nowNs, can::DaemonState state) {
     h.state = state;
     h.startNs = startNs_;
     h.camera = cameraState_;
+    healthCamera_ = cameraState_;
     h.frameRateHz = std::min(frameRateHz_, 50.0);
     h.deadlineMisses =
         static_cast<int>(std::min<std::uint64_t>(stats_.deadlineMisses - missesAtLastHealth_, 250));

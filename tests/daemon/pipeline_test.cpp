@@ -341,5 +341,46 @@ TEST(DaemonPipeline, ModeMachineDegradesOnCameraLossRecoversAndObeysResetCommand
     EXPECT_TRUE(settled(modes.back())) << "settles again after the reset: " << trace;
 }
 
+TEST(DaemonPipeline, HeartbeatAtOneHertzAndAtOnceWhenTheCameraStateChanges) {
+    Result<std::shared_ptr<const SiteMap>> map = loadSiteMap(fixture().map);
+    ASSERT_TRUE(map.ok()) << map.error().message;
+    hal::SimulatedClock clock(kNsPerSecond);
+    hal::MemoryBus bus("mem0", 4096);
+    PipelineOptions o;
+    o.localizer.stage2Worker = false;
+    Pipeline pipeline(o, *map, bus, clock);
+    // 10 Hz ticks without frames: the camera is fine for ticks 0-14, absent
+    // for 15-24 (lost), back from 25.
+    std::vector<std::pair<int, can::CameraState>> heartbeats;
+    for (int i = 0; i < 40; ++i) {
+        TickInput in;
+        in.camera = i >= 15 && i < 25 ? can::CameraState::kAbsent : can::CameraState::kOk;
+        pipeline.tick(std::move(in));
+        for (const hal::CanFrame& f : bus.drainTransmitted()) {
+            if (can::parseJ1939Id(f.id).pgn != can::kPgnHeartbeat) {
+                continue;
+            }
+            Result<can::Heartbeat> hb = can::decodeHeartbeat(f);
+            ASSERT_TRUE(hb.ok()) << hb.error().message;
+            ASSERT_TRUE(hb->camera.has_value()) << "tick " << i << ": camera state not available";
+            heartbeats.emplace_back(i, *hb->camera);
+        }
+        clock.advance(100 * kNsPerMillisecond);
+    }
+    std::string seen;
+    for (const auto& [tick, state] : heartbeats) {
+        seen += fmt::format("{}:{} ", tick, static_cast<int>(state));
+    }
+    // Tick 0 (first), 10 (1 s), 15 (lost: at once), 25 (back: at once, also
+    // 1 s after 15), 35 (1 s).
+    const std::vector<std::pair<int, can::CameraState>> expected{{0, can::CameraState::kOk},
+                                                                 {10, can::CameraState::kOk},
+                                                                 {15, can::CameraState::kAbsent},
+                                                                 {25, can::CameraState::kOk},
+                                                                 {35, can::CameraState::kOk}};
+    EXPECT_EQ(heartbeats, expected)
+        << "heartbeats (tick:camera state) were " << seen << "; expected 0:0 10:0 15:4 25:0 35:0";
+}
+
 }  // namespace
 }  // namespace camploc::daemon

@@ -191,6 +191,10 @@ private:
     MonotonicNs startNs_ = 0;
     MonotonicNs lastHealthNs_ = 0;
     bool healthSent_ = false;
+    /// CameraState in the last heartbeat: a change is sent at once, not at
+    /// the next 1 Hz heartbeat (the controller learns of a lost camera within
+    /// a tick).
+    can::CameraState healthCamera_ = can::CameraState::kStarting;
     std::uint64_t framesAtLastHealth_ = 0;
     std::uint64_t missesAtLastHealth_ = 0;
     double frameRateHz_ = 0.0;
