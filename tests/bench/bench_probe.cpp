@@ -15,6 +15,11 @@
 //   can-receiver --interface IF [--commands N] [--timeout S]
 //       camploc's CommandReceiver on a SocketCAN interface: acknowledges
 //       every command addressed to camploc and prints its CommandStats.
+//   yuyv-roundtrip IN [OUT]
+//       a copy of recording IN whose frames went through our YUYV encoding
+//       and decoding: what vivid's loop hands the V4L2 driver (it copies the
+//       bytes), for a lock-step reference on the same images. Without OUT,
+//       every PNG under folder IN (a survey) is rewritten in place.
 //   now
 //       prints CLOCK_MONOTONIC in ns (the clock of camplocd's CAN log).
 //   press-control --device D --name NAME
@@ -30,6 +35,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <thread>
@@ -40,6 +46,7 @@
 #include <fmt/format.h>
 #include <linux/videodev2.h>
 #include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sys/ioctl.h>
 #include <unistd.h>
@@ -470,6 +477,78 @@ int canReceiver(const CanReceiverArgs& a) {
     return 0;
 }
 
+// ----------------------------------------------------------- yuyv-roundtrip ---
+
+Result<cv::Mat> throughYuyv(const cv::Mat& m) {
+    std::vector<std::uint8_t> yuyv(static_cast<std::size_t>(m.cols) * m.rows * 2);
+    if (Status st = hal::convertBgrToYuyv(m, yuyv); !st) {
+        return st.error();
+    }
+    Result<cv::Mat> back = hal::convertYuyv(yuyv, m.cols, m.rows, 0, hal::OutputFormat::kBgr8);
+    if (!back) {
+        return back.error();
+    }
+    return back->clone();
+}
+
+/// Every PNG under `dir` (a survey's images) rewritten through YUYV.
+int yuyvRoundTripImages(const std::string& dir) {
+    std::size_t n = 0;
+    for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+        if (!e.is_regular_file() || e.path().extension() != ".png") {
+            continue;
+        }
+        const cv::Mat m = cv::imread(e.path().string(), cv::IMREAD_COLOR);
+        if (m.empty()) {
+            return failWith(fmt::format("{}: cannot read", e.path().string()));
+        }
+        Result<cv::Mat> back = throughYuyv(m);
+        if (!back) {
+            return failWith(fmt::format("{}: {}", e.path().string(), back.error().message));
+        }
+        if (!cv::imwrite(e.path().string(), *back)) {
+            return failWith(fmt::format("{}: cannot write", e.path().string()));
+        }
+        ++n;
+    }
+    fmt::print("{}: {} images rewritten through YUYV and back\n", dir, n);
+    return n > 0 ? 0 : failWith(fmt::format("{}: no PNG images", dir));
+}
+
+int yuyvRoundTrip(const std::string& inDir, const std::string& outDir) {
+    if (outDir.empty()) {
+        return yuyvRoundTripImages(inDir);
+    }
+    Result<hal::RecordingReader> in = hal::RecordingReader::open(inDir);
+    if (!in) {
+        return failWith(in.error().message);
+    }
+    Result<hal::RecordingWriter> out = hal::RecordingWriter::create(outDir, in->header());
+    if (!out) {
+        return failWith(out.error().message);
+    }
+    for (std::size_t i = 0; i < in->entries().size(); ++i) {
+        Result<Frame> f = in->loadFrame(i);
+        if (!f) {
+            return failWith(f.error().message);
+        }
+        Result<cv::Mat> back = throughYuyv(f->image);
+        if (!back) {
+            return failWith(back.error().message);
+        }
+        f->image = *back;
+        if (Status st = out->append(*f); !st) {
+            return failWith(st.error().message);
+        }
+    }
+    if (Status st = out->close(); !st) {
+        return failWith(st.error().message);
+    }
+    fmt::print("{}: {} frames through YUYV and back into {}\n", inDir, in->entries().size(),
+               outDir);
+    return 0;
+}
+
 // ------------------------------------------------------------ press-control ---
 
 int pressControl(const std::string& device, const std::string& name) {
@@ -702,6 +781,14 @@ int main(int argc, char** argv) {
     c4->add_option("--timeout", cv.timeoutS, "seconds")->capture_default_str();
     c4->add_option("--ready-file", cv.readyFile, "created once the socket is bound");
 
+    std::string rtIn;
+    std::string rtOut;
+    CLI::App* c8 = app.add_subcommand("yuyv-roundtrip", "a recording's frames through YUYV");
+    c8->add_option("in", rtIn, "recording")->required();
+    c8->add_option("out", rtOut,
+                   "new recording folder (none: IN is a folder of PNG images, "
+                   "rewritten in place)");
+
     CLI::App* c5 = app.add_subcommand("now", "print CLOCK_MONOTONIC in ns");
 
     std::string pcDevice;
@@ -725,6 +812,9 @@ int main(int argc, char** argv) {
         ->capture_default_str();
 
     CLI11_PARSE(app, argc, argv);
+    if (c8->parsed()) {
+        return yuyvRoundTrip(rtIn, rtOut);
+    }
     if (c5->parsed()) {
         hal::SystemClock clock;
         fmt::print("{}\n", clock.nowNs());
