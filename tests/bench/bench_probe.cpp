@@ -599,6 +599,7 @@ struct CameraLossArgs {
     std::string canLog;
     std::int64_t lostAtNs = 0;
     std::int64_t backAtNs = 0;
+    std::int64_t playingAtNs = 0;  ///< the writer feeds the drive again (0: back-at)
     double maxReportS = 1.0;
     double maxResumeS = 30.0;
     double maxHeartbeatGapS = 1.5;
@@ -686,8 +687,9 @@ int checkCameraLoss(const CameraLossArgs& a) {
     };
     const bool placeBefore = std::any_of(
         sts.begin(), sts.end(), [&](const St& s) { return s.t < a.lostAtNs && hasPlace(s); });
-    const auto resumed = std::find_if(
-        sts.begin(), sts.end(), [&](const St& s) { return s.t >= a.backAtNs && hasPlace(s); });
+    const MonotonicNs inputNs = std::max(a.backAtNs, a.playingAtNs);
+    const auto resumed = std::find_if(sts.begin(), sts.end(),
+                                      [&](const St& s) { return s.t >= inputNs && hasPlace(s); });
     const auto cameraOk = std::find_if(hbs.begin(), hbs.end(), [&](const Hb& h) {
         return h.t >= a.backAtNs && h.camera == can::CameraState::kOk;
     });
@@ -702,12 +704,12 @@ int checkCameraLoss(const CameraLossArgs& a) {
         after(firstDegraded != sts.end(), firstDegraded != sts.end() ? firstDegraded->t : 0,
               a.lostAtNs));
     fmt::print(
-        "camera back at {:+.2f} s: heartbeat camera ok {} later, a place again {} later "
-        "(limit {:.0f} s)\n",
+        "camera back at {:+.2f} s: heartbeat camera ok {} later; the drive on the device "
+        "again at {:+.2f} s, a place again {} after that (limit {:.0f} s)\n",
         rel(a.backAtNs, a.lostAtNs),
         after(cameraOk != hbs.end(), cameraOk != hbs.end() ? cameraOk->t : 0, a.backAtNs),
-        after(resumed != sts.end(), resumed != sts.end() ? resumed->t : 0, a.backAtNs),
-        a.maxResumeS);
+        rel(inputNs, a.lostAtNs),
+        after(resumed != sts.end(), resumed != sts.end() ? resumed->t : 0, inputNs), a.maxResumeS);
     if (!placeBefore) {
         return failWith(
             "no LocalizationStatus with a place before the loss; expected the daemon "
@@ -726,10 +728,13 @@ int checkCameraLoss(const CameraLossArgs& a) {
                         "of the loss",
                         a.maxReportS));
     }
-    if (resumed == sts.end() || rel(resumed->t, a.backAtNs) > a.maxResumeS) {
+    if (cameraOk == hbs.end()) {
+        return failWith("no heartbeat with the camera ok after its return");
+    }
+    if (resumed == sts.end() || rel(resumed->t, inputNs) > a.maxResumeS) {
         return failWith(
-            fmt::format("expected a place again within {:.0f} s of the camera's "
-                        "return",
+            fmt::format("expected a place again within {:.0f} s of the drive being "
+                        "on the device again",
                         a.maxResumeS));
     }
     return 0;
@@ -804,6 +809,8 @@ int main(int argc, char** argv) {
     c7->add_option("--lost-at", cl.lostAtNs, "CLOCK_MONOTONIC ns of the loss")->required();
     c7->add_option("--back-at", cl.backAtNs, "CLOCK_MONOTONIC ns of the camera's return")
         ->required();
+    c7->add_option("--playing-at", cl.playingAtNs,
+                   "CLOCK_MONOTONIC ns when the writer fed the drive again (default: back-at)");
     c7->add_option("--max-report-s", cl.maxReportS, "loss to a heartbeat saying so")
         ->capture_default_str();
     c7->add_option("--max-resume-s", cl.maxResumeS, "return to a place again")

@@ -54,11 +54,12 @@ localizer: {stage2: false}
 CONF
 }
 
-# bench_play DRIVE LOG: `camploc camera play --loop` into $out in the
-# background (pid in $play), waiting until it has started; sets $play_from_ns
-# to the CLOCK_MONOTONIC start of its first pass.
+# bench_play DRIVE LOG [OPTION...]: `camploc camera play --loop` into $out in
+# the background (pid in $play), waiting until it has started; sets
+# $play_from_ns to the CLOCK_MONOTONIC start of its first pass.
 bench_play() {
-    camploc camera play "$1" --device "$out" --loop --duration 900 >"$2.out" 2>"$2.err" &
+    camploc camera play "$1" --device "$out" --loop --duration 900 "${@:3}" >"$2.out" \
+        2>"$2.err" &
     play=$!
     local i
     for i in $(seq 240); do
