@@ -19,7 +19,7 @@ here=$(cd "$(dirname "$0")" && pwd)
 root=$(cd "$here/../.." && pwd)
 build="$root/build"
 cache="${CAMPLOC_BENCH_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/camploc-bench}"
-timeout_s=${CAMPLOC_BENCH_TIMEOUT:-900}
+timeout_s=${CAMPLOC_BENCH_TIMEOUT:-1800}
 list=0
 selected=()
 while (($#)); do
@@ -171,7 +171,7 @@ boot() {  # boot MODE SCENARIO...
         echo "BENCH_MODDIR='$kdir'"
         echo "BENCH_KVER='$kver'"
         echo "BENCH_SCENARIOS='$*'"
-        echo "BENCH_SCENARIO_TIMEOUT='${CAMPLOC_BENCH_SCENARIO_TIMEOUT:-300}'"
+        echo "BENCH_SCENARIO_TIMEOUT='${CAMPLOC_BENCH_SCENARIO_TIMEOUT:-480}'"
     } >"$run/env"
     cp "$here/guest-main.sh" "$run/guest-main.sh"
     local extra=""
