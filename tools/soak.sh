@@ -52,8 +52,10 @@ out=out/soak
 rm -rf "$out"
 mkdir -p "$out"
 
-# The same survey, map and drive as the demo (tools/demo.sh), so the soak
-# exercises the product's configuration, not a toy one.
+# The demo's survey and drive (tools/demo.sh) and a map with both stages, so
+# the soak exercises the product's code paths, not a toy configuration; the
+# stage-1 descriptor is the plain colour-hist-1x1-hsv-norm (the demo's fused
+# map came later; a leak does not depend on the descriptor).
 step "survey, map and the kidnap drive (${width}x${height}) -> $out/"
 "$camploc" sim survey "$scene" -o "$out/survey" --images-per-place 20 --no-grids --clean \
     --sampling drive -j "$jobs" --seed 1 >/dev/null
