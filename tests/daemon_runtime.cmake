@@ -19,5 +19,4 @@ endif()
 # images (cheap enough for ThreadSanitizer).
 camploc_add_test(daemon_pipeline_workers_test
     SOURCES daemon/pipeline_workers_test.cpp
-    DEPS camploc::daemon opencv_imgproc
-    LABELS unit thread)
+    DEPS camploc::daemon opencv_imgproc)

@@ -2,8 +2,9 @@
 # ThreadSanitizer build (CAMPLOC_TSAN; tools/test-all.sh builds only
 # camploc_thread_tests there and runs `ctest -L thread`). In the other builds
 # these cases already run with the unit tests, so they are registered only
-# under TSan. Tests added with camploc_add_test(... LABELS unit thread) join
-# the TSan build by themselves.
+# under TSan. (A second label given to camploc_add_test does not reach ctest:
+# gtest_discover_tests flattens a list-valued property, so every threaded
+# test is registered here.)
 if(CAMPLOC_TSAN)
     # The fixed-rate loop (clock_nanosleep deadlines) and signal handling
     # (signals blocked in every thread, read from a signalfd).
@@ -16,4 +17,8 @@ if(CAMPLOC_TSAN)
     # One renderer shared by two threads.
     camploc_add_thread_test(sim_render_two_threads EXECUTABLE sim_test
         FILTER "SimRender.SameInputsGiveTheSameImageByteForByte" COUNT 1)
+    # Lock-step stage 2 on worker threads (std::async) beside the tick's
+    # stage 1 on a copy of the localizer.
+    camploc_add_thread_test(daemon_pipeline_workers EXECUTABLE daemon_pipeline_workers_test
+        FILTER "PipelineWorkers.*" COUNT 1)
 endif()

@@ -3,12 +3,21 @@
 // across a reset-belief command and a map swap. The fixture is cheap enough
 // for ThreadSanitizer (label `thread`): a two-place site built from synthetic
 // images, no simulator rendering.
+//
+// GCC 12 at -O2 with -fsanitize=thread reports a false -Wmaybe-uninitialized
+// when this file copies PipelineOptions (the disengaged
+// std::optional<RouteGoal>'s string is never read); -Werror would stop the
+// ThreadSanitizer build on it.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #include <memory>
 #include <string>
 #include <vector>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <camploc/daemon/can_protocol.h>
@@ -196,6 +205,11 @@ std::string describe(const hal::CanFrame& f) {
 }
 
 TEST(PipelineWorkers, LockStepWithStage2WorkersPublishesWhatTheInlinePathPublishes) {
+    // OpenCV's own parallel_for runs on oneTBB, which is not instrumented:
+    // ThreadSanitizer cannot see its joins and reports memory handed from
+    // its pool to this thread as a race. The threads under test are the
+    // pipeline's, so OpenCV runs single-threaded here.
+    cv::setNumThreads(1);
     const SyntheticCamp camp;
     const std::shared_ptr<const SiteMap> map = buildMap(camp);
     ASSERT_NE(map, nullptr);
