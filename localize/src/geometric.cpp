@@ -466,8 +466,12 @@ void GeometricModel::Impl::build(std::vector<ReferenceView>& views, std::size_t 
             cv::Mat& d = views[v].features.descriptors;
             d = allDescriptors.rowRange(first, first + d.rows);
         }
-        index = std::make_unique<cv::flann::Index>(allDescriptors, cv::flann::KDTreeIndexParams(4),
-                                                   cvflann::FLANN_DIST_L2);
+        // vconcat's result is continuous and CV_32F, so the matrix is one
+        // block the kd-trees can point into; it is never reassigned.
+        const cvflann::Matrix<float> data(allDescriptors.ptr<float>(), allDescriptors.rows,
+                                          allDescriptors.cols);
+        index = std::make_unique<FlannIndex>(data, cvflann::KDTreeIndexParams(4));
+        index->buildIndex();
     }
 }
 

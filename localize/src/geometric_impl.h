@@ -8,7 +8,7 @@
 #include <vector>
 
 #include <opencv2/core.hpp>
-#include <opencv2/flann.hpp>
+#include <opencv2/flann/flann_base.hpp>
 
 #include <camploc/localize/geometric.h>
 
@@ -43,8 +43,13 @@ struct GeometricModel::Impl {
     std::vector<int> entryView;
     std::vector<int> entryKeypoint;
     std::vector<std::uint8_t> entryFlags;
-    /// cv::flann::Index::knnSearch is not const; the index is only read.
-    mutable std::unique_ptr<cv::flann::Index> index;
+    /// The kd-trees over allDescriptors, which they point into. OpenCV's
+    /// own cvflann::Index rather than its cv::flann::Index wrapper, because
+    /// the wrapper clones its input: one more copy of every descriptor
+    /// (18 MB with the sample camp's map). knnSearch is not const; the
+    /// index is only read.
+    using FlannIndex = cvflann::Index<cvflann::L2<float>>;
+    mutable std::unique_ptr<FlannIndex> index;
 
     /// Fills the groups and the index; afterwards the descriptors of each view
     /// in a database are a view of its rows of allDescriptors.

@@ -394,8 +394,14 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
             return fail(ErrorCode::kUnavailable, "no geometric fix: the place has no keypoints");
         }
         const int k = std::clamp(o.indexNeighbours, 2, static_cast<int>(im.entryView.size()));
-        im.index->knnSearch(query.descriptors, knn.indices, knn.dists, k,
-                            cv::flann::SearchParams(o.indexChecks));
+        const cv::Mat q =
+            query.descriptors.isContinuous() ? query.descriptors : query.descriptors.clone();
+        knn.indices.create(q.rows, k, CV_32S);
+        knn.dists.create(q.rows, k, CV_32F);
+        const cvflann::Matrix<float> queries(const_cast<float*>(q.ptr<float>()), q.rows, q.cols);
+        cvflann::Matrix<int> indices(knn.indices.ptr<int>(), q.rows, k);
+        cvflann::Matrix<float> dists(knn.dists.ptr<float>(), q.rows, k);
+        im.index->knnSearch(queries, indices, dists, k, cvflann::SearchParams(o.indexChecks));
         indexedMatchCells(im, views, knn, 0, -1, o.ratio, locAccepted);
     } else {
         for (std::size_t c = 0; c < cellCount; ++c) {
