@@ -68,6 +68,9 @@ LocalizerConfig readLocalizer(YamlMap m) {
     if (auto v = m.optional("stage2_max_features")) {
         c.stage2MaxFeatures = static_cast<int>(v->asInt(20, 20000));
     }
+    if (auto v = m.optional("stage2_feature_downscale")) {
+        c.stage2FeatureDownscale = v->asDouble(0.25, 1.0);
+    }
     if (auto v = m.optional("confident_above")) {
         c.mode.confidentAbove = v->asDouble(0.0, 1.0);
     }

@@ -226,6 +226,7 @@ std::optional<Pipeline::Stage2Result> Pipeline::runStage2(const Stage2Job& job) 
     r.tick = job.tick;
     localize::FeatureOptions features;
     features.maxFeatures = options_.localizer.stage2MaxFeatures;
+    features.downscale = options_.localizer.stage2FeatureDownscale;
     localize::LocalizeOptions lo;
     const MonotonicNs t0 = steadyNowNs();
     if (!options_.lockStep) {

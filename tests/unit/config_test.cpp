@@ -88,12 +88,16 @@ TEST(DaemonConfig, DefaultsWithoutDeviceSections) {
 TEST(DaemonConfig, LocalizerAndRealtimeSectionsAreValidated) {
     const DaemonConfig c = parseDaemonConfig(
         "map: m\nlocalizer: {classifier: bayes, stage2: false, stage2_budget_ms: 25, "
-        "confident_above: 0.9, unconfident_below: 0.4, ticks_to_lose: 3}\n"
+        "stage2_feature_downscale: 1, confident_above: 0.9, unconfident_below: 0.4, "
+        "ticks_to_lose: 3}\n"
         "realtime: {fifo_priority: 20, cpus: [1], lock_memory: true}\n",
         "/etc/camploc/camplocd.yaml");
     EXPECT_EQ(c.localizer.classifier, localize::ClassifierKind::kNaiveBayes);
     EXPECT_FALSE(c.localizer.stage2);
     EXPECT_DOUBLE_EQ(c.localizer.stage2BudgetMs, 25.0);
+    EXPECT_DOUBLE_EQ(c.localizer.stage2FeatureDownscale, 1.0);
+    EXPECT_DOUBLE_EQ(parseDaemonConfig("map: m\n", "x.yaml").localizer.stage2FeatureDownscale, 0.5)
+        << "the default: SIFT on the half-size frame";
     EXPECT_EQ(c.localizer.mode.ticksToLose, 3);
     EXPECT_EQ(c.realtime.fifoPriority, 20);
     EXPECT_EQ(c.realtime.cpus, std::vector<int>{1});
@@ -103,6 +107,8 @@ TEST(DaemonConfig, LocalizerAndRealtimeSectionsAreValidated) {
                 HasSubstr("localizer.classifier: expected one of hmm, ml, bayes, found 'svm'"));
     EXPECT_THAT(errorOf("map: m\nlocalizer: {stage2_budget_ms: .nan}\n"),
                 HasSubstr("localizer.stage2_budget_ms: expected a number"));
+    EXPECT_THAT(errorOf("map: m\nlocalizer: {stage2_feature_downscale: 2}\n"),
+                HasSubstr("localizer.stage2_feature_downscale: expected"));
     EXPECT_THAT(errorOf("map: m\nlocalizer: {confident_above: 0.5, unconfident_below: 0.7}\n"),
                 HasSubstr("unconfident_below must not be above confident_above"));
     EXPECT_THAT(errorOf("map: m\nlocalizer: {stage_2: true}\n"),

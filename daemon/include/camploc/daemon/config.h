@@ -36,7 +36,11 @@ struct LocalizerConfig {
     /// time only; a lock-step replay waits for each result, to stay deterministic).
     bool stage2Worker = true;
     int stage2MaxFeatures = 500;  ///< SIFT keypoints of a query image
-    ModeThresholds mode;          ///< confidence thresholds of the mode machine
+    /// SIFT runs on the query frame resized by this, [0.25, 1]. cv::SIFT
+    /// doubles its input first, so 0.5 detects on a base of the frame's own
+    /// size: about a third of the full-size cost (docs/geometric.md, Speed).
+    double stage2FeatureDownscale = 0.5;
+    ModeThresholds mode;  ///< confidence thresholds of the mode machine
 };
 
 /// A return-to-camp goal as written in the configuration (`guidance.goal`):

@@ -57,6 +57,7 @@ localizer:
   stage2_budget_ms: 60         # one stage-2 run stops at this budget with its best answer
   stage2_worker: true          # stage 2 on a worker thread: the loop never waits for it
   stage2_max_features: 500     # SIFT keypoints of a query image
+  stage2_feature_downscale: 0.5  # SIFT on the frame resized by this: 0.5 costs half of 1.0 (docs/daemon.md)
   # The mode machine (daemon/mode_machine.h).
   confident_above: 0.8         # best-place posterior that counts as confident
   unconfident_below: 0.5       # below this counts towards "lost"
