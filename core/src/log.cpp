@@ -82,4 +82,22 @@ void Logger::emit(LogLevel level, const std::string& message,
     logSink()->write(record);
 }
 
+std::string RepeatLimiter::filter(const std::string& message, std::int64_t nowNs) {
+    if (message != last_) {
+        last_ = message;
+        lastLoggedNs_ = nowNs;
+        suppressed_ = 0;
+        return message;
+    }
+    ++suppressed_;
+    if (nowNs - lastLoggedNs_ < intervalNs_) {
+        return {};
+    }
+    std::string out = fmt::format("{} (again {} times in the last {:.0f} s)", message, suppressed_,
+                                  static_cast<double>(nowNs - lastLoggedNs_) / 1e9);
+    lastLoggedNs_ = nowNs;
+    suppressed_ = 0;
+    return out;
+}
+
 }  // namespace camploc

@@ -186,11 +186,18 @@ bool DaemonRunner::tickOnce(MonotonicNs tickStartSteadyNs) {
     if (frame) {
         in.frame = std::move(frame).value();
         lastFrameSteadyNs_ = steadyNowNs();
+        cameraErrors_.reset();
     } else if (camera_.status().state == hal::SourceState::kEnded) {
         summary_.endOfRecording = true;
         return false;
     } else if (frame.error().code != ErrorCode::kUnavailable) {
-        log_.warning("camera: {}", frame.error().message);
+        // A lost camera fails every tick: the first failure, any new one and
+        // then one line per 10 s with the count.
+        if (std::string line =
+                cameraErrors_.filter("camera: " + frame.error().message, steadyNowNs());
+            !line.empty()) {
+            log_.warning("{}", line);
+        }
     }
     const hal::FrameSourceStatus cs = camera_.status();
     in.camera = cameraState();

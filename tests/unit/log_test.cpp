@@ -56,5 +56,27 @@ TEST(LogLevel, ParsesEveryNameAndRejectsOthers) {
     EXPECT_EQ(l, LogLevel::kError) << "a failed parse must leave the level unchanged";
 }
 
+TEST(RepeatLimiter, PassesFirstAndNewMessagesThenOneSummaryPerInterval) {
+    constexpr std::int64_t kSecond = 1'000'000'000;
+    RepeatLimiter limiter(10 * kSecond);
+    EXPECT_EQ(limiter.filter("camera: ENODEV", 0), "camera: ENODEV") << "the first one passes";
+    // Ten ticks a second for 9.9 s: all silent.
+    int passed = 0;
+    for (int t = 1; t < 100; ++t) {
+        passed += !limiter.filter("camera: ENODEV", t * kSecond / 10).empty();
+    }
+    EXPECT_EQ(passed, 0) << "expected the repeats inside the interval to stay silent";
+    EXPECT_EQ(limiter.filter("camera: ENODEV", 10 * kSecond),
+              "camera: ENODEV (again 100 times in the last 10 s)")
+        << "expected one summary with the count once the interval has passed";
+    EXPECT_EQ(limiter.filter("camera: ENODEV", 10 * kSecond + 1), "")
+        << "expected the interval to restart at the summary";
+    EXPECT_EQ(limiter.filter("camera: EIO", 10 * kSecond + 2), "camera: EIO")
+        << "expected a different message to pass at once";
+    limiter.reset();
+    EXPECT_EQ(limiter.filter("camera: EIO", 10 * kSecond + 3), "camera: EIO")
+        << "expected the message to pass at once after reset()";
+}
+
 }  // namespace
 }  // namespace camploc

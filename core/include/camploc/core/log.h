@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -79,6 +80,26 @@ struct LogConfig {
     std::map<std::string, LogLevel, std::less<>> categories;
 
     LogLevel levelFor(std::string_view category) const;
+};
+
+/// Keeps a message that repeats every tick (a camera that stays lost fails
+/// each read) from flooding the log: the first occurrence and any different
+/// message pass at once; the same message again passes once per interval,
+/// with how many times it came meanwhile. Not thread-safe (one per caller).
+class RepeatLimiter {
+public:
+    explicit RepeatLimiter(std::int64_t intervalNs) : intervalNs_(intervalNs) {}
+    /// The text to log now, or an empty string to stay silent.
+    std::string filter(const std::string& message, std::int64_t nowNs);
+    /// Forgets the last message (the condition ended), so its next
+    /// occurrence passes at once.
+    void reset() { last_.clear(); }
+
+private:
+    std::int64_t intervalNs_;
+    std::string last_;
+    std::int64_t lastLoggedNs_ = 0;
+    std::uint64_t suppressed_ = 0;
 };
 
 class Logger {

@@ -27,6 +27,7 @@
 #include <string>
 #include <thread>
 
+#include <camploc/core/log.h>
 #include <camploc/daemon/config.h>
 #include <camploc/daemon/fixed_rate_loop.h>
 #include <camploc/daemon/pipeline.h>
@@ -100,6 +101,7 @@ private:
     MonotonicNs lastStatusSteadyNs_ = 0;
     MonotonicNs lastLogSteadyNs_ = 0;
     MonotonicNs lastFrameSteadyNs_ = 0;
+    RepeatLimiter cameraErrors_{10 * kNsPerSecond};
 
     // A reload in progress: loaded on reloadThread_, taken at a tick boundary.
     std::jthread reloadThread_;
