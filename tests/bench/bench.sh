@@ -230,8 +230,12 @@ if ((failed)); then
         echo "---- $(basename "$f") (last 30 lines) ----"
         tail -n 30 "$f"
     done
-    keep="$cache/last-failed-run"
-    rm -rf "$keep" && cp -r "$run" "$keep"
+    # One folder per failed run (runs may overlap on one machine); the
+    # newest is also linked as last-failed-run; the five newest are kept.
+    keep="$cache/failed-run-$(date +%Y%m%dT%H%M%S)-$$"
+    cp -r "$run" "$keep"
+    ls -dt "$cache"/failed-run-* | tail -n +6 | xargs -r rm -rf
+    ln -sfn "$(basename "$keep")" "$cache/last-failed-run"
     echo "bench: FAILED (logs kept in $keep)"
     exit 1
 fi

@@ -1,4 +1,5 @@
-# Shell functions of the camplocd bench scenarios (40-*, 41-*, 55-*), sourced by them in
+# Shell functions of the camplocd bench scenarios (40-*, 41-*, 55-*; 30-* for the
+# command frames), sourced by them in
 # the guest: the camp of prepare-camp.sh, configurations, waiting for the
 # daemon's log, decoding candump logs into JSON lines.
 
@@ -71,7 +72,7 @@ bench_now() {
 }
 
 # CRC-8/SAE-J1850 (poly 0x1D, init 0xFF, final xor 0xFF) over the bytes given,
-# written from docs/can-protocol.md (as in 30-socketcan-tools).
+# written from docs/can-protocol.md, independently of the codec.
 bench_crc8() {
     local crc=0xFF b i
     for b in "$@"; do

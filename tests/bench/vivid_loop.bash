@@ -82,3 +82,18 @@ bench_wait_for() {
     echo "bench: '$2' not in $1 within $3 s" >&2
     return 1
 }
+
+# bench_camplocd_on_vivid NAME MAP DRIVE: the loop and the camera link, a
+# configuration /tmp/NAME.yaml whose CAN log is /tmp/NAME-can.log, the writer
+# feeding DRIVE (bench_play, output /tmp/NAME-play.*), then camplocd (log
+# /tmp/NAME-daemon.log, pid in $daemon) until it logs "running:".
+bench_camplocd_on_vivid() {
+    bench_vivid_loop
+    bench_camera_link
+    bench_camplocd_config "/tmp/$1.yaml" "/tmp/$1-can.log" "$2"
+    rm -f "/tmp/$1-can.log"
+    bench_play "$3" "/tmp/$1-play"
+    camplocd -c "/tmp/$1.yaml" >"/tmp/$1-daemon.log" 2>&1 &
+    daemon=$!
+    bench_wait_for "/tmp/$1-daemon.log" "running:" 120
+}

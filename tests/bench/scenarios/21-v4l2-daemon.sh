@@ -17,14 +17,7 @@ frames=$(($(wc -l <"$prep/drive/index.tsv") - 1))
 rate=$(awk '/^frame_rate_hz:/ {print $2}' "$prep/drive/recording.yaml")
 echo "lock-step reference (host): correct place $lock_ok of $lock_n estimated frames in a place ($lock_frac); drive $frames frames at $rate Hz"
 
-bench_vivid_loop
-bench_camera_link
-bench_camplocd_config /tmp/rt.yaml /tmp/rt-can.log "$prep/site.map"
-rm -f /tmp/rt-can.log
-bench_play "$prep/drive" /tmp/rt-play
-camplocd -c /tmp/rt.yaml >/tmp/rt-daemon.log 2>&1 &
-daemon=$!
-bench_wait_for /tmp/rt-daemon.log "running:" 120
+bench_camplocd_on_vivid rt "$prep/site.map" "$prep/drive"
 pass_s=$(awk -v n="$frames" -v r="$rate" 'BEGIN { printf "%d", n / r + 3 }')
 echo "camplocd running; letting it localize for $pass_s s (one pass and 3 s)"
 sleep "$pass_s"

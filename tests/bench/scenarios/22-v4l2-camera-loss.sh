@@ -13,14 +13,7 @@ set -euo pipefail
 . "$CAMPLOC_ROOT/tests/bench/vivid_loop.bash"
 prep="$BENCH_SHARE/prep/22-v4l2-camera-loss"
 
-bench_vivid_loop
-bench_camera_link
-bench_camplocd_config /tmp/loss.yaml /tmp/loss-can.log "$prep/site.map"
-rm -f /tmp/loss-can.log
-bench_play "$prep/drive" /tmp/loss-play
-camplocd -c /tmp/loss.yaml >/tmp/loss-daemon.log 2>&1 &
-daemon=$!
-bench_wait_for /tmp/loss-daemon.log "running:" 120
+bench_camplocd_on_vivid loss "$prep/site.map" "$prep/drive"
 sleep 8
 sleep 600 <"$cap" &  # holds the capture node open: no reconnect while it lives
 holder=$!

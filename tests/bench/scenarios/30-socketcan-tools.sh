@@ -15,25 +15,13 @@
 set -euo pipefail
 bench_vcan0
 
-# CRC-8/SAE-J1850 (poly 0x1D, init 0xFF, final xor 0xFF) over the bytes given.
-crc8() {
-    local crc=0xFF b i
-    for b in "$@"; do
-        crc=$((crc ^ b))
-        for i in 1 2 3 4 5 6 7 8; do
-            if ((crc & 0x80)); then crc=$((((crc << 1) ^ 0x1D) & 0xFF)); else crc=$(((crc << 1) & 0xFF)); fi
-        done
-    done
-    printf '%02X' $((crc ^ 0xFF))
-}
-[[ $(crc8 0x31 0x32 0x33 0x34 0x35 0x36 0x37 0x38 0x39) == 4B ]] || { echo "crc8 self-check failed"; exit 1; }
-# A command payload: counter (reserved high bits 1), code, argument 0xFFFF,
-# 3 reserved bytes 0xFF, then the CRC over the PGN 0xEF00 (00 EF 00) and bytes 0..6.
-command_frame() {  # COUNTER CODE -> 16 hex digits
-    local b0=$((0xF0 | $1)) b1=$2
-    printf '%02X%02XFFFFFFFFFF%s' "$b0" "$b1" "$(crc8 0x00 0xEF 0x00 "$b0" "$b1" 0xFF 0xFF 0xFF 0xFF 0xFF)"
-}
-id=0CEF8027  # priority 3, PGN 0xEF00 to camploc (0x80) from the controller (0x27)
+# bench_crc8 (CRC-8/SAE-J1850 written in bash from docs/can-protocol.md,
+# independently of the codec) and bench_command (a command frame's payload)
+# come from the camplocd scenarios' library; checked here against the
+# catalogue value of CRC-8/SAE-J1850 first.
+. "$CAMPLOC_ROOT/tests/bench/camplocd-lib.sh"
+[[ $(bench_crc8 0x31 0x32 0x33 0x34 0x35 0x36 0x37 0x38 0x39) == 4B ]] || { echo "crc8 self-check failed"; exit 1; }
+id=$bench_command_id
 
 rm -f /tmp/can.log /tmp/rx.ready
 candump -L vcan0 >/tmp/can.log &
@@ -44,19 +32,19 @@ rx=$!
 for _ in $(seq 100); do [[ -e /tmp/rx.ready ]] && break; sleep 0.1; done
 sleep 0.3
 
-good0=$(command_frame 0 1)
+good0=$(bench_command 0 1)
 echo "reset-belief, counter 0 (from the document): $id#$good0"
 cansend vcan0 "$id#$good0"
 sleep 0.3
-good1=$(command_frame 1 1)
+good1=$(bench_command 1 1)
 camploc can send reset-belief --interface vcan0 --counter 1 | tee /tmp/send.out
 grep -q "acknowledged: accepted (command counter 1)" /tmp/send.out
-bad_crc=$(command_frame 2 1)
+bad_crc=$(bench_command 2 1)
 bad_crc=${bad_crc:0:14}$(printf '%02X' $((0x${bad_crc:14:2} ^ 0x5A)))
 cansend vcan0 "$id#$bad_crc"; sleep 0.3       # bad CRC
 cansend vcan0 "$id#F201"; sleep 0.3           # 2 data bytes
-cansend vcan0 "$id#$(command_frame 2 9)"; sleep 0.3   # code 9: unknown command
-cansend vcan0 "$id#$(command_frame 2 1)"; sleep 0.3   # counter 2 again: bad counter
+cansend vcan0 "$id#$(bench_command 2 9)"; sleep 0.3   # code 9: unknown command
+cansend vcan0 "$id#$(bench_command 2 1)"; sleep 0.3   # counter 2 again: bad counter
 wait "$rx"
 sleep 0.3
 kill "$dump"
