@@ -15,7 +15,7 @@ out=out/bench-daemon
 jobs=${JOBS:-$(nproc)}
 ticks=${TICKS:-6000}
 lockstepFrames=${LOCKSTEP_FRAMES:-1000}
-scene=config/sites/sample-camp.scene.yaml
+. tools/sample-camp.sh
 camploc=${CAMPLOC:-$build/tools/camploc}
 camplocd=${CAMPLOCD:-$build/daemon/camplocd}
 rm -rf "$out"
@@ -24,13 +24,10 @@ load() { cut -d' ' -f1-3 /proc/loadavg; }
 
 # The demo's survey and map (tools/demo.sh has why these options).
 echo "== survey and map (as tools/demo.sh)"
-"$camploc" sim survey "$scene" -o "$out/survey" --images-per-place 20 --no-grids --clean \
-    --sampling drive -j "$jobs" --seed 1 >/dev/null
-"$camploc" map build --survey "$out/survey/manifest.csv" --site "$out/survey/site.yaml" \
-    --out "$out/site.map" --descriptor colour-hist-1x1-hsv-norm --weight 0.1 \
-    --descriptor hog --weight 0.1 --geometric --geo-max-views 12 --geo-max-keypoints 1800 >/dev/null
+sample_camp_survey "$out/survey" >/dev/null
+sample_camp_map "$out/survey" "$out/site.map" >/dev/null
 echo "== drive: route 'kidnap' at 30 frames/s, 640x240"
-"$camploc" sim drive "$scene" -o "$out/drive" --route-name kidnap --rate-hz 30 --seed 1 >/dev/null
+sample_camp_drive "$out/drive" 30 >/dev/null
 frames=$(($(wc -l < "$out/drive/index.tsv") - 1))
 echo "recording:    $frames frames ($(du -sh "$out/drive" | cut -f1))"
 

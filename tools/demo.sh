@@ -34,7 +34,8 @@ camploc=build/tools/camploc
 camplocd=build/daemon/camplocd
 "$camplocd" --version
 
-scene=config/sites/sample-camp.scene.yaml
+. tools/sample-camp.sh
+scene=$sample_camp_scene
 out=out/demo
 rm -rf "$out"
 mkdir -p "$out"
@@ -45,24 +46,20 @@ mkdir -p "$out"
 # --clean); the geometric grids are left out (the drive does not enter the
 # garage bays or the patio grid).
 step "camploc sim survey $scene -> $out/survey"
-"$camploc" sim survey "$scene" -o "$out/survey" --images-per-place 20 --no-grids --clean \
-    --sampling drive -j "$jobs" --seed 1
+sample_camp_survey "$out/survey"
 
 # The map: the topological stage (the normalised HSV histogram fused with a
 # HOG descriptor, each channel's likelihood tempered by 0.1, 3 mixture
 # components; docs/topological.md has why) and the geometric stage (SIFT
 # reference views, capped per place).
 step "camploc map build --geometric -> $out/site.map"
-"$camploc" map build --survey "$out/survey/manifest.csv" --site "$out/survey/site.yaml" \
-    --out "$out/site.map" --descriptor colour-hist-1x1-hsv-norm --weight 0.1 \
-    --descriptor hog --weight 0.1 \
-    --geometric --geo-max-views 12 --geo-max-keypoints 1800
+sample_camp_map "$out/survey" "$out/site.map"
 "$camploc" map info "$out/site.map"
 
 # The drive: the sample camp's `kidnap` route (main dome, down to the garage
 # apron, then teleported to the tent city and back to the dome), 5 frames/s.
 step "camploc sim drive --route-name kidnap -> $out/drive"
-"$camploc" sim drive "$scene" -o "$out/drive" --route-name kidnap --rate-hz 5 --seed 1
+sample_camp_drive "$out/drive" 5
 
 # camplocd in lock-step replay: every frame of the recording is processed on
 # the recording's clock; CAN frames go to the candump log (the paths are in

@@ -47,7 +47,7 @@ for b in "$camploc" "$camplocd"; do
         "cmake --build $build --target camploc camplocd" >&2; exit 2; }
 done
 
-scene=config/sites/sample-camp.scene.yaml
+. tools/sample-camp.sh
 out=out/soak
 rm -rf "$out"
 mkdir -p "$out"
@@ -57,13 +57,9 @@ mkdir -p "$out"
 # stage-1 descriptor is the plain colour-hist-1x1-hsv-norm (the demo's fused
 # map came later; a leak does not depend on the descriptor).
 step "survey, map and the kidnap drive (${width}x${height}) -> $out/"
-"$camploc" sim survey "$scene" -o "$out/survey" --images-per-place 20 --no-grids --clean \
-    --sampling drive -j "$jobs" --seed 1 >/dev/null
-"$camploc" map build --survey "$out/survey/manifest.csv" --site "$out/survey/site.yaml" \
-    --out "$out/site.map" --descriptor colour-hist-1x1-hsv-norm \
-    --geometric --geo-max-views 12 --geo-max-keypoints 1800 >/dev/null
-"$camploc" sim drive "$scene" -o "$out/drive" --route-name kidnap --rate-hz 5 --seed 1 \
-    --width "$width" --height "$height" >/dev/null
+sample_camp_survey "$out/survey" >/dev/null
+sample_camp_map "$out/survey" "$out/site.map" --descriptor colour-hist-1x1-hsv-norm >/dev/null
+sample_camp_drive "$out/drive" 5 --width "$width" --height "$height" >/dev/null
 lap=$(($(wc -l < "$out/drive/index.tsv") - 1))
 ((lap > 0)) || { echo "soak.sh: the drive has no frames" >&2; exit 1; }
 
