@@ -75,7 +75,7 @@ realtime:
 # Return-to-camp guidance (docs/guidance.md). With a goal, GuidanceStatus and
 # GuidanceWaypoint go out from the first tick; a set-goal or clear-goal
 # command from the vehicle controller replaces it, and it survives a map
-# reload (SIGHUP). The goal is checked against the map's site at start-up:
+# reload (SIGHUP) unless this section changed (then the new goal applies). The goal is checked against the map's site at start-up:
 # a place or tag the site lacks, or one that is restricted, stops the daemon
 # with exit code 2 and a message naming this file, the line and the key.
 #guidance:

@@ -82,9 +82,10 @@ void Logger::emit(LogLevel level, const std::string& message,
     logSink()->write(record);
 }
 
-std::string RepeatLimiter::filter(const std::string& message, std::int64_t nowNs) {
-    if (message != last_) {
-        last_ = message;
+std::string RepeatLimiter::filter(const std::string& key, const std::string& message,
+                                  std::int64_t nowNs) {
+    if (key != last_) {
+        last_ = key;
         lastLoggedNs_ = nowNs;
         suppressed_ = 0;
         return message;

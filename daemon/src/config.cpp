@@ -224,6 +224,7 @@ DaemonConfig parseDaemonConfig(const std::string& yamlText, const std::string& n
     YamlMap root = loadYamlString(yamlText, name);
     DaemonConfig c;
     c.sourceFile = name;
+    c.sourceText = yamlText;
     if (auto v = root.optional("log")) {
         c.log = readLog(v->asMap());
     }
@@ -257,6 +258,76 @@ DaemonConfig parseDaemonConfig(const std::string& yamlText, const std::string& n
     }
     root.finish();
     return c;
+}
+
+namespace {
+
+// yaml-cpp's Node::operator== compares identity, not content, hence this.
+bool sameYaml(const YAML::Node& a, const YAML::Node& b) {
+    if (a.Type() != b.Type()) {
+        return false;
+    }
+    switch (a.Type()) {
+        case YAML::NodeType::Scalar:
+            return a.Scalar() == b.Scalar();
+        case YAML::NodeType::Sequence:
+            if (a.size() != b.size()) {
+                return false;
+            }
+            for (std::size_t i = 0; i < a.size(); ++i) {
+                if (!sameYaml(a[i], b[i])) {
+                    return false;
+                }
+            }
+            return true;
+        case YAML::NodeType::Map:
+            if (a.size() != b.size()) {
+                return false;
+            }
+            for (const auto& kv : a) {
+                const YAML::Node other = b[kv.first.Scalar()];
+                if (!other.IsDefined() || !sameYaml(kv.second, other)) {
+                    return false;
+                }
+            }
+            return true;
+        default:  // null, undefined
+            return true;
+    }
+}
+
+}  // namespace
+
+std::vector<std::string> changedSections(const std::string& previous, const std::string& next) {
+    YAML::Node a;
+    YAML::Node b;
+    try {
+        a = YAML::Load(previous);
+        b = YAML::Load(next);
+    } catch (const YAML::Exception& e) {
+        throw ConfigError(std::string("cannot compare configurations: ") + e.what());
+    }
+    std::vector<std::string> out;
+    auto section = [](const YAML::Node& root, const std::string& key) {
+        return root.IsMap() ? root[key] : YAML::Node(YAML::NodeType::Undefined);
+    };
+    for (const YAML::Node* root : {&b, &a}) {
+        if (!root->IsMap()) {
+            continue;
+        }
+        for (const auto& kv : *root) {
+            const std::string key = kv.first.Scalar();
+            if (std::find(out.begin(), out.end(), key) != out.end()) {
+                continue;
+            }
+            const YAML::Node x = section(a, key);
+            const YAML::Node y = section(b, key);
+            if (x.IsDefined() != y.IsDefined() || (x.IsDefined() && !sameYaml(x, y))) {
+                out.push_back(key);
+            }
+        }
+    }
+    return out;
 }
 
 DaemonConfig loadDaemonConfig(const std::filesystem::path& path) {

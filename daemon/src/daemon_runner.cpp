@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <exception>
 
 #include <fmt/format.h>
@@ -57,7 +58,8 @@ DaemonRunner::DaemonRunner(DaemonConfig config, std::shared_ptr<const SiteMap> m
       options_(options),
       log_("daemon", config_.log),
       // `map` is copied, not moved: the options read it in the same call.
-      pipeline_(pipelineOptions(config_, camera, options.lockStep, *map), map, bus, clock) {}
+      pipeline_(pipelineOptions(config_, camera, options.lockStep, *map), map, bus, clock),
+      startText_(config_.sourceText) {}
 
 DaemonRunner::~DaemonRunner() = default;
 
@@ -96,15 +98,19 @@ void DaemonRunner::startReload() {
     }
     const std::filesystem::path file = config_.sourceFile;
     reloadThread_ = std::jthread([this, file] {
-        Result<std::shared_ptr<const SiteMap>> r = fail(ErrorCode::kInternal, "reload did not run");
+        Result<Reloaded> r = fail(ErrorCode::kInternal, "reload did not run");
         try {
-            const DaemonConfig next = loadDaemonConfig(file);
-            r = loadSiteMap(next.mapPath);
-            if (r) {
-                // The running goal stays in force (a new guidance.goal takes
-                // effect at the next start), but one the new map cannot
-                // serve would stop that start: refuse the reload now.
-                (void)resolveGuidanceGoal(next.guidance, *(*r)->site);
+            Reloaded next;
+            next.config = loadDaemonConfig(file);
+            Result<std::shared_ptr<const SiteMap>> map = loadSiteMap(next.config.mapPath);
+            if (!map) {
+                r = map.error();
+            } else {
+                next.map = std::move(map).value();
+                // A goal the new map cannot serve refuses the reload (it
+                // would also stop the next start).
+                next.goal = resolveGuidanceGoal(next.config.guidance, *next.map->site);
+                r = std::move(next);
             }
         } catch (const ConfigError& e) {
             r = fail(ErrorCode::kInvalidArgument, e.what());
@@ -118,7 +124,7 @@ void DaemonRunner::startReload() {
 }
 
 void DaemonRunner::finishReload() {
-    std::optional<Result<std::shared_ptr<const SiteMap>>> r;
+    std::optional<Result<Reloaded>> r;
     {
         std::lock_guard lock(reloadMutex_);
         if (!reloadDone_) {
@@ -130,11 +136,58 @@ void DaemonRunner::finishReload() {
     }
     reloadThread_.join();
     if (r && r->ok()) {
-        const std::shared_ptr<const SiteMap>& m = r->value();
-        log_.notice("reload: map {} loaded ({} places, {} with a geometric model); swapped in",
-                    m->path.string(), m->site->placeCount(), m->geometricPlaces());
-        pipeline_.swapMap(m);
+        Reloaded& next = r->value();
+        const std::shared_ptr<const SiteMap>& m = next.map;
+        // The map, the localizer settings (all but stage2_worker), the log
+        // levels and a changed guidance goal apply now; the devices, the
+        // protocol, the loop and the real-time settings at the next start.
+        std::vector<std::string> atStart;
+        try {
+            for (const std::string& section : changedSections(startText_, next.config.sourceText)) {
+                if (section != "map" && section != "localizer" && section != "log" &&
+                    section != "guidance") {
+                    atStart.push_back(section);
+                }
+            }
+        } catch (const ConfigError&) {
+            // Both texts were parsed before; nothing to report.
+        }
+        const bool workerAsStarted = config_.localizer.stage2Worker;
+        if (next.config.localizer.stage2Worker != workerAsStarted) {
+            atStart.push_back("localizer.stage2_worker");
+        }
+        std::vector<std::string> sinceLast;
+        try {
+            sinceLast = changedSections(config_.sourceText, next.config.sourceText);
+        } catch (const ConfigError&) {
+        }
+        Reconfiguration settings;
+        settings.localizer = next.config.localizer;
+        settings.log = next.config.log;
+        settings.replaceGoal =
+            std::find(sinceLast.begin(), sinceLast.end(), "guidance") != sinceLast.end();
+        settings.goal = next.goal;
+        log_ = Logger("daemon", next.config.log);
+        log_.notice(
+            "reload: map {} loaded ({} places, {} with a geometric model); swapped in, with the "
+            "file's localizer and log settings{}",
+            m->path.string(), m->site->placeCount(), m->geometricPlaces(),
+            settings.replaceGoal ? " and its guidance goal" : "");
+        for (const std::string& section : atStart) {
+            log_.warning(
+                "reload: {} changed in {}; it takes effect at the next start (the running "
+                "one is kept)",
+                section, next.config.sourceFile.string());
+        }
+        pipeline_.swapMap(m, std::move(settings));
         pipeline_.setReloadError(std::nullopt);
+        // What runs now: the reloaded file but the start-up sections as started.
+        config_.sourceText = next.config.sourceText;
+        config_.mapPath = next.config.mapPath;
+        config_.log = next.config.log;
+        config_.localizer = next.config.localizer;
+        config_.localizer.stage2Worker = workerAsStarted;
+        config_.guidance = next.config.guidance;
         ++summary_.reloads;
     } else {
         const std::string message = r ? r->error().message : std::string("no result");
@@ -191,10 +244,11 @@ bool DaemonRunner::tickOnce(MonotonicNs tickStartSteadyNs) {
         summary_.endOfRecording = true;
         return false;
     } else if (frame.error().code != ErrorCode::kUnavailable) {
-        // A lost camera fails every tick: the first failure, any new one and
-        // then one line per 10 s with the count.
+        // A lost camera fails every tick: the first failure, another kind
+        // of failure, and one line per 10 s with the count.
         if (std::string line =
-                cameraErrors_.filter("camera: " + frame.error().message, steadyNowNs());
+                cameraErrors_.filter(std::string(toString(frame.error().code)),
+                                     "camera: " + frame.error().message, steadyNowNs());
             !line.empty()) {
             log_.warning("{}", line);
         }

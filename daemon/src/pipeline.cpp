@@ -103,6 +103,10 @@ struct Pipeline::Stage2Job {
     Frame frame;
     std::uint64_t generation = 0;
     std::uint64_t tick = 0;
+    /// The settings when the job was made: a reload may change the
+    /// pipeline's while a worker runs the job.
+    localize::FeatureOptions features;
+    double budgetMs = 0.0;
 };
 
 struct Pipeline::Stage2Result {
@@ -162,7 +166,8 @@ Pipeline::Pipeline(PipelineOptions options, std::shared_ptr<const SiteMap> map, 
     rebuildLocalizer();
     rebuildGuidance(options_.goal);  // the configured goal, from the first tick
     commands_.setCommandCheck([this](const can::Command& c) { return guidance_->check(c); });
-    if (options_.localizer.stage2 && options_.localizer.stage2Worker && !options_.lockStep) {
+    // Started even with stage 2 off: a reload may switch it on.
+    if (options_.localizer.stage2Worker && !options_.lockStep) {
         worker_ = std::jthread([this](std::stop_token stop) { workerLoop(stop); });
     }
     // A deferred tick is published on its own frame's time, so the lock-step
@@ -224,17 +229,13 @@ std::optional<Pipeline::Stage2Result> Pipeline::runStage2(const Stage2Job& job) 
     r.captureNs = job.frame.captureNs;
     r.generation = job.generation;
     r.tick = job.tick;
-    localize::FeatureOptions features;
-    features.maxFeatures = options_.localizer.stage2MaxFeatures;
-    features.downscale = options_.localizer.stage2FeatureDownscale;
     localize::LocalizeOptions lo;
     const MonotonicNs t0 = steadyNowNs();
     if (!options_.lockStep) {
-        lo.deadlineNs =
-            t0 + static_cast<MonotonicNs>(options_.localizer.stage2BudgetMs * kNsPerMillisecond);
+        lo.deadlineNs = t0 + static_cast<MonotonicNs>(job.budgetMs * kNsPerMillisecond);
         lo.now = [] { return steadyNowNs(); };
     }
-    r.fix = localize::localizeGeometricImage(*model, job.frame.image, features,
+    r.fix = localize::localizeGeometricImage(*model, job.frame.image, job.features,
                                              intrinsicsFor(*model, job.frame.image), lo);
     r.durationNs = steadyNowNs() - t0;
     return r;
@@ -268,6 +269,15 @@ std::optional<std::size_t> Pipeline::stage2Place(const std::optional<PlaceBelief
     return std::nullopt;
 }
 
+Pipeline::Stage2Job Pipeline::makeStage2Job(std::size_t placeIndex, const Frame& frame,
+                                            std::uint64_t tick) const {
+    Stage2Job job{
+        map_, placeIndex, frame, generation_, tick, {}, options_.localizer.stage2BudgetMs};
+    job.features.maxFeatures = options_.localizer.stage2MaxFeatures;
+    job.features.downscale = options_.localizer.stage2FeatureDownscale;
+    return job;
+}
+
 std::future<std::optional<Pipeline::Stage2Result>> Pipeline::launchStage2(Stage2Job job) const {
     // One thread per job: lock-step keeps at most two jobs in flight, and a
     // thread start costs far less than a stage-2 run.
@@ -287,8 +297,7 @@ std::unique_ptr<Pipeline::Speculation> Pipeline::speculate(const Frame& frame) c
         spec->stage2Place = stage2Place(spec->belief->value());
     }
     if (spec->stage2Place) {
-        spec->stage2 =
-            launchStage2(Stage2Job{map_, *spec->stage2Place, frame, generation_, stats_.ticks + 1});
+        spec->stage2 = launchStage2(makeStage2Job(*spec->stage2Place, frame, stats_.ticks + 1));
     }
     return spec;
 }
@@ -312,8 +321,10 @@ void Pipeline::flush() {
 
 // --------------------------------------------------------------------- tick
 
-void Pipeline::swapMap(std::shared_ptr<const SiteMap> map) {
+void Pipeline::swapMap(std::shared_ptr<const SiteMap> map,
+                       std::optional<Reconfiguration> settings) {
     pendingMap_ = std::move(map);
+    pendingSettings_ = std::move(settings);
 }
 
 void Pipeline::setReloadError(std::optional<std::string> message) {
@@ -404,6 +415,20 @@ void Pipeline::tick(TickInput in) {
     stats_.deadlineMisses = in.deadlineMissesTotal;
     if (pendingMap_) {
         std::optional<localize::RouteGoal> goal = guidance_->goal();
+        if (pendingSettings_) {
+            // No stage-2 job reads options_ (each carries its settings), and
+            // the worker thread stays as started.
+            const bool worker = options_.localizer.stage2Worker;
+            options_.localizer = pendingSettings_->localizer;
+            options_.localizer.stage2Worker = worker;
+            options_.log = pendingSettings_->log;
+            log_ = Logger("daemon.pipeline", options_.log);
+            modes_.setThresholds(options_.localizer.mode);
+            if (pendingSettings_->replaceGoal) {
+                goal = pendingSettings_->goal;
+            }
+            pendingSettings_.reset();
+        }
         guidance_.reset();  // it borrows the old map's site
         map_ = std::move(pendingMap_);
         pendingMap_.reset();
@@ -461,7 +486,7 @@ void Pipeline::tick(TickInput in) {
     // Stage 2 on the best place when stage 1 is confident.
     std::optional<Stage2Result> fresh;
     if (const std::optional<std::size_t> place = stage2Place(st.belief)) {
-        Stage2Job job{map_, *place, *in.frame, generation_, stats_.ticks};
+        Stage2Job job = makeStage2Job(*place, *in.frame, stats_.ticks);
         if (worker_.joinable()) {
             if (workerIdle) {
                 std::lock_guard lock(mutex_);

@@ -76,13 +76,20 @@ public:
         seen_ = all_.size();
         return out;
     }
-    /// Waits until a message containing `text` arrives (after the ones seen).
+    /// Waits until a message containing `text` arrives (after the ones seen)
+    /// and marks the messages up to it seen; later ones stay for the next
+    /// wait (a failed reload's READY=1 can come in the same poll as its
+    /// RELOADING=1).
     bool waitFor(const std::string& text, std::chrono::seconds timeout) {
         const auto end = std::chrono::steady_clock::now() + timeout;
         while (std::chrono::steady_clock::now() < end) {
-            for (const std::string& m : drain()) {
-                if (m.find(text) != std::string::npos) {
-                    return true;
+            {
+                std::lock_guard lock(mutex_);
+                for (; seen_ < all_.size(); ++seen_) {
+                    if (all_[seen_].find(text) != std::string::npos) {
+                        ++seen_;
+                        return true;
+                    }
                 }
             }
             std::this_thread::sleep_for(10ms);
@@ -147,6 +154,22 @@ std::vector<std::optional<int>> statusPlaces(const std::string& log) {
         }
     }
     return out;
+}
+
+/// LocalizationStatus frames of a log that carry an inlier count (stage 2 fixes).
+int statusesWithInliers(const std::string& log) {
+    int n = 0;
+    std::istringstream in(log);
+    std::string line;
+    while (std::getline(in, line)) {
+        Result<hal::CandumpRecord> r = hal::parseCandumpLine(line);
+        if (r && can::parseJ1939Id(r->frame.id).pgn == can::kPgnLocalizationStatus) {
+            if (Result<can::LocalizationStatus> s = can::decodeLocalizationStatus(r->frame)) {
+                n += s->inlierCount.has_value() ? 1 : 0;
+            }
+        }
+    }
+    return n;
 }
 
 /// A camplocd child process replaying the fixture drive in real time, looped.
@@ -312,6 +335,53 @@ TEST(Camplocd, SighupSwapsAGoodMapAndKeepsTheOldOneOnACorruptMapOrABadGoal) {
         << "the reload names the bad goal: " << d.stderrText();
     d.signal(SIGTERM);
     EXPECT_EQ(d.waitExit(10s), 0) << d.stderrText();
+}
+
+TEST(Camplocd, SighupAppliesTheLocalizerSettingsAndNamesTheSectionsNeedingARestart) {
+    fixture();
+    NotifySocket notify("sighup-settings");
+    Camplocd d("sighup-settings", notify);
+    ASSERT_TRUE(notify.waitFor("READY=1", 60s)) << d.stderrText();
+    ASSERT_TRUE(eventually([&] { return heartbeats(d.canLog()).size() >= 2; }, 30s));
+
+    // The snow-patio map (stage 1 is sure of its one place, and the place has
+    // a geometric model), stage 2 switched on, and a new loop rate.
+    std::filesystem::copy_file(fixture().patioMap, d.dir() / "patio.map");
+    std::string text = readAll(d.dir() / "camplocd.yaml");
+    const auto replace = [&text](const std::string& from, const std::string& to) {
+        const std::size_t at = text.find(from);
+        ASSERT_NE(at, std::string::npos) << "the test's configuration has '" << from << "'";
+        text.replace(at, from.size(), to);
+    };
+    replace("map: site.map", "map: patio.map");
+    replace("localizer: {stage2: false}", "localizer: {stage2: true}");
+    replace("loop: {rate_hz: 10}", "loop: {rate_hz: 5}");
+    std::ofstream(d.dir() / "camplocd.yaml", std::ios::trunc) << text;
+    d.signal(SIGHUP);
+    ASSERT_TRUE(notify.waitFor("RELOADING=1", 30s));
+    ASSERT_TRUE(notify.waitFor("READY=1", 60s));
+    ASSERT_TRUE(eventually(
+        [&] { return d.stderrText().find("with the file's localizer") != std::string::npos; }, 30s))
+        << d.stderrText();
+    EXPECT_NE(d.stderrText().find("reload: loop changed in"), std::string::npos)
+        << "expected the loop section named as taking effect at the next start:\n"
+        << d.stderrText();
+    EXPECT_EQ(countContaining({d.stderrText()}, "reload: localizer changed"), 0)
+        << "the localizer section applies while running";
+    // Stage 2 was off at start; only the reloaded setting can make it run:
+    // a LocalizationStatus with an inlier count (a geometric fix) comes once
+    // the looped drive passes the patio.
+    ASSERT_TRUE(eventually([&] { return statusesWithInliers(d.canLog()) > 0; }, 90s))
+        << "expected geometric fixes after the reload switched stage 2 on";
+    d.signal(SIGTERM);
+    EXPECT_EQ(d.waitExit(10s), 0) << d.stderrText();
+    const std::string err = d.stderrText();
+    const std::size_t at = err.find(", stage 2 p50");
+    ASSERT_NE(at, std::string::npos) << err;
+    const std::size_t n = err.find("(n ", at);
+    ASSERT_NE(n, std::string::npos) << err;
+    EXPECT_GT(std::stoi(err.substr(n + 3)), 0)
+        << "expected stage 2 runs after the reload switched it on: " << err.substr(at, 80);
 }
 
 /// A frame source (test-only) that hands out synthetic frames until told to

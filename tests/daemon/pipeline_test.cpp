@@ -367,8 +367,12 @@ TEST(DaemonPipeline, ConfiguredGoalFromTheFirstTickCommandsOverrideItAndMapSwaps
     hal::MemoryBus bus("mem0", 4096);
     Pipeline pipeline(o, *map, bus, clock);
 
-    // Ticks: map swaps at 5 and 15, set-goal main dome at 10, clear goal at 20.
-    constexpr std::size_t kSwapAt = 5, kSetAt = 10, kSwapAgainAt = 15, kClearAt = 20, kTicks = 25;
+    // Ticks: map swaps at 5 and 15, set-goal main dome at 10, clear goal at
+    // 20; reloads at 23 (the file's guidance changed: its goal, the snow
+    // patio, replaces the running one) and 26 (guidance unchanged: the
+    // running goal stays although the settings name another).
+    constexpr std::size_t kSwapAt = 5, kSetAt = 10, kSwapAgainAt = 15, kClearAt = 20;
+    constexpr std::size_t kReloadAt = 23, kReloadSameAt = 26, kTicks = 29;
     std::uint8_t counter = 0;
     const auto command = [&](can::CommandCode code, std::optional<std::uint16_t> argument) {
         Result<hal::CanFrame> frame = can::encode(
@@ -385,6 +389,15 @@ TEST(DaemonPipeline, ConfiguredGoalFromTheFirstTickCommandsOverrideItAndMapSwaps
             Result<std::shared_ptr<const SiteMap>> again = loadSiteMap(fixture().map);
             ASSERT_TRUE(again.ok());
             pipeline.swapMap(*again);
+        }
+        if (k == kReloadAt || k == kReloadSameAt) {
+            Result<std::shared_ptr<const SiteMap>> again = loadSiteMap(fixture().map);
+            ASSERT_TRUE(again.ok());
+            Reconfiguration settings;
+            settings.localizer = o.localizer;
+            settings.replaceGoal = k == kReloadAt;
+            settings.goal = localize::RouteGoal::place(k == kReloadAt ? patioId : domeId);
+            pipeline.swapMap(*again, settings);
         }
         if (k == kSetAt) {
             command(can::CommandCode::kSetGoal,
@@ -416,18 +429,21 @@ TEST(DaemonPipeline, ConfiguredGoalFromTheFirstTickCommandsOverrideItAndMapSwaps
         goals.push_back(goal);
     }
     for (std::size_t k = 0; k < kTicks; ++k) {
-        const std::optional<int> want = k < kSetAt     ? std::optional<int>(patioId)
-                                        : k < kClearAt ? std::optional<int>(domeId)
-                                                       : std::nullopt;
+        const std::optional<int> want = k < kSetAt      ? std::optional<int>(patioId)
+                                        : k < kClearAt  ? std::optional<int>(domeId)
+                                        : k < kReloadAt ? std::nullopt
+                                                        : std::optional<int>(patioId);
         EXPECT_EQ(goals[k], want) << "tick " << k
                                   << ": the configured goal (snow patio) from the first tick "
                                      "and over a map swap, the commanded one (main dome) from "
-                                     "tick 10 and over a swap, no guidance after clear goal";
+                                     "tick 10 and over a swap, no guidance after clear goal, "
+                                     "the reloaded file's goal (snow patio) from tick 23, kept "
+                                     "over a reload whose guidance section did not change";
     }
     ASSERT_EQ(acks.size(), 2u) << "set-goal and clear-goal are acknowledged";
     EXPECT_EQ(acks[0].result, can::AckResult::kAccepted);
     EXPECT_EQ(acks[1].result, can::AckResult::kAccepted);
-    EXPECT_EQ(pipeline.stats().mapSwaps, 2u);
+    EXPECT_EQ(pipeline.stats().mapSwaps, 4u);
 }
 
 TEST(DaemonPipeline, HeartbeatAtOneHertzAndAtOnceWhenTheCameraStateChanges) {

@@ -85,6 +85,24 @@ TEST(DaemonConfig, DefaultsWithoutDeviceSections) {
     EXPECT_TRUE(c.localizer.stage2Worker);
 }
 
+TEST(DaemonConfig, ChangedSectionsCompareContentNotLayout) {
+    const std::string a =
+        "# rover 3\nmap: site.map\nloop: {rate_hz: 10}\ncamera:\n  driver: v4l2\n"
+        "  v4l2: {device: /dev/video0}\nlocalizer: {stage2: true}\n";
+    const std::string sameInBlockStyle =
+        "map: site.map\nloop:\n  rate_hz: 10   # Hz\ncamera: {driver: v4l2, v4l2: {device: "
+        "/dev/video0}}\nlocalizer:\n  stage2: true\n";
+    EXPECT_TRUE(changedSections(a, sameInBlockStyle).empty())
+        << "expected comments, layout and flow/block style not to count";
+    const std::string changed =
+        "map: other.map\nloop: {rate_hz: 5}\ncamera:\n  driver: v4l2\n"
+        "  v4l2: {device: /dev/video1}\nguidance: {goal: fuel}\n";
+    EXPECT_EQ(changedSections(a, changed),
+              (std::vector<std::string>{"map", "loop", "camera", "guidance", "localizer"}))
+        << "expected changed values, a new section and a removed one, in that order";
+    EXPECT_THROW(changedSections(a, "map: [unclosed"), ConfigError);
+}
+
 TEST(DaemonConfig, LocalizerAndRealtimeSectionsAreValidated) {
     const DaemonConfig c = parseDaemonConfig(
         "map: m\nlocalizer: {classifier: bayes, stage2: false, stage2_budget_ms: 25, "

@@ -56,26 +56,31 @@ TEST(LogLevel, ParsesEveryNameAndRejectsOthers) {
     EXPECT_EQ(l, LogLevel::kError) << "a failed parse must leave the level unchanged";
 }
 
-TEST(RepeatLimiter, PassesFirstAndNewMessagesThenOneSummaryPerInterval) {
+TEST(RepeatLimiter, PassesFirstAndNewConditionsThenOneSummaryPerInterval) {
     constexpr std::int64_t kSecond = 1'000'000'000;
     RepeatLimiter limiter(10 * kSecond);
-    EXPECT_EQ(limiter.filter("camera: ENODEV", 0), "camera: ENODEV") << "the first one passes";
-    // Ten ticks a second for 9.9 s: all silent.
+    EXPECT_EQ(limiter.filter("device-lost", "lost; next reopen in 700 ms", 0),
+              "lost; next reopen in 700 ms")
+        << "the first one passes";
+    // Ten ticks a second for 9.9 s, each with another message: all silent.
     int passed = 0;
     for (int t = 1; t < 100; ++t) {
-        passed += !limiter.filter("camera: ENODEV", t * kSecond / 10).empty();
+        passed += !limiter
+                       .filter("device-lost", fmt::format("lost; next reopen in {} ms", 700 - t),
+                               t * kSecond / 10)
+                       .empty();
     }
-    EXPECT_EQ(passed, 0) << "expected the repeats inside the interval to stay silent";
-    EXPECT_EQ(limiter.filter("camera: ENODEV", 10 * kSecond),
-              "camera: ENODEV (again 100 times in the last 10 s)")
-        << "expected one summary with the count once the interval has passed";
-    EXPECT_EQ(limiter.filter("camera: ENODEV", 10 * kSecond + 1), "")
-        << "expected the interval to restart at the summary";
-    EXPECT_EQ(limiter.filter("camera: EIO", 10 * kSecond + 2), "camera: EIO")
-        << "expected a different message to pass at once";
+    EXPECT_EQ(passed, 0) << "expected the repeats of one key inside the interval to stay silent";
+    EXPECT_EQ(limiter.filter("device-lost", "lost; next reopen in 500 ms", 10 * kSecond),
+              "lost; next reopen in 500 ms (again 100 times in the last 10 s)")
+        << "expected one line with the latest message and the count after the interval";
+    EXPECT_EQ(limiter.filter("device-lost", "lost", 10 * kSecond + 1), "")
+        << "expected the interval to restart at that line";
+    EXPECT_EQ(limiter.filter("io", "EIO", 10 * kSecond + 2), "EIO")
+        << "expected another key to pass at once";
     limiter.reset();
-    EXPECT_EQ(limiter.filter("camera: EIO", 10 * kSecond + 3), "camera: EIO")
-        << "expected the message to pass at once after reset()";
+    EXPECT_EQ(limiter.filter("io", "EIO", 10 * kSecond + 3), "EIO")
+        << "expected the key to pass at once after reset()";
 }
 
 }  // namespace

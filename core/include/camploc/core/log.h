@@ -82,15 +82,17 @@ struct LogConfig {
     LogLevel levelFor(std::string_view category) const;
 };
 
-/// Keeps a message that repeats every tick (a camera that stays lost fails
-/// each read) from flooding the log: the first occurrence and any different
-/// message pass at once; the same message again passes once per interval,
-/// with how many times it came meanwhile. Not thread-safe (one per caller).
+/// Keeps a condition that repeats every tick (a camera that stays lost fails
+/// each read) from flooding the log. A condition is named by a key (e.g. the
+/// error code), since its message may change each time ("next reopen in 616
+/// ms"): the first occurrence and any other key pass at once; the same key
+/// again passes once per interval, with its latest message and how many
+/// times it came meanwhile. Not thread-safe (one per caller).
 class RepeatLimiter {
 public:
     explicit RepeatLimiter(std::int64_t intervalNs) : intervalNs_(intervalNs) {}
     /// The text to log now, or an empty string to stay silent.
-    std::string filter(const std::string& message, std::int64_t nowNs);
+    std::string filter(const std::string& key, const std::string& message, std::int64_t nowNs);
     /// Forgets the last message (the condition ended), so its next
     /// occurrence passes at once.
     void reset() { last_.clear(); }

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <camploc/core/log.h>
 #include <camploc/daemon/can_protocol.h>
@@ -66,6 +67,7 @@ struct GuidanceConfig {
 
 struct DaemonConfig {
     std::filesystem::path sourceFile;  ///< the file this was read from
+    std::string sourceText;            ///< its text as read (a reload compares sections)
     LogConfig log;
     LoopConfig loop;
     /// The site map to load; relative paths are relative to the config file.
@@ -85,6 +87,12 @@ DaemonConfig loadDaemonConfig(const std::filesystem::path& path);
 /// Parses configuration text; `name` stands for the file in messages (and
 /// its folder is the base of relative paths).
 DaemonConfig parseDaemonConfig(const std::string& yamlText, const std::string& name);
+
+/// The top-level sections (`camera`, `localizer`, ...) whose content differs
+/// between two configuration texts: comments, layout and flow or block style
+/// do not count; a section present in one text only does. Throws
+/// camploc::ConfigError when a text is not YAML.
+std::vector<std::string> changedSections(const std::string& previous, const std::string& next);
 
 /// The configured goal on a site (nullopt without one): a place name becomes
 /// its id. Throws camploc::ConfigError, naming the file, line and key, for a

@@ -107,7 +107,17 @@ private:
     std::jthread reloadThread_;
     std::mutex reloadMutex_;
     bool reloadDone_ = false;  ///< guarded by reloadMutex_
-    std::optional<Result<std::shared_ptr<const SiteMap>>> reloadResult_;  ///< guarded
+    /// A reload's result: the new configuration and map, and its goal on
+    /// that map's site.
+    struct Reloaded {
+        DaemonConfig config;
+        std::shared_ptr<const SiteMap> map;
+        std::optional<localize::RouteGoal> goal;
+    };
+    std::optional<Result<Reloaded>> reloadResult_;  ///< guarded by reloadMutex_
+    /// The configuration text camplocd started with: the sections that apply
+    /// only at start-up are compared with it on every reload.
+    std::string startText_;
 };
 
 }  // namespace camploc::daemon

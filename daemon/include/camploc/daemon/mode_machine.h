@@ -47,6 +47,8 @@ public:
     LocalizerMode update(const ModeInputs& in);
     /// Global relocalization (reset-belief command, or after a kidnapping).
     void reset();
+    /// New thresholds (a reload), from the next update on.
+    void setThresholds(ModeThresholds thresholds) { t_ = thresholds; }
     LocalizerMode mode() const { return mode_; }
     std::uint64_t transitions() const { return transitions_; }
 

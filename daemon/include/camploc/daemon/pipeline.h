@@ -95,6 +95,20 @@ struct PipelineOptions {
     LogConfig log;
 };
 
+/// What a reload (SIGHUP) changes besides the map: the settings that apply
+/// while running (DaemonRunner reports the others as taking effect at the
+/// next start).
+struct Reconfiguration {
+    /// All but stage2Worker, which stays as started (the worker thread is
+    /// started once).
+    LocalizerConfig localizer;
+    LogConfig log;
+    /// The file's guidance section changed: `goal` replaces the running goal
+    /// (a commanded one too). Otherwise the running goal stays.
+    bool replaceGoal = false;
+    std::optional<localize::RouteGoal> goal;
+};
+
 struct PipelineStats {
     LatencyHistogram stage1;            ///< stage 1 per frame
     LatencyHistogram stage2;            ///< stage 2 per run (inline or on the worker)
@@ -160,8 +174,10 @@ public:
     /// No-op otherwise.
     void flush();
 
-    /// Swaps in a new map at the next tick boundary (the belief restarts).
-    void swapMap(std::shared_ptr<const SiteMap> map);
+    /// Swaps in a new map at the next tick boundary (the belief restarts),
+    /// and with `settings` the reloaded configuration's running settings.
+    void swapMap(std::shared_ptr<const SiteMap> map,
+                 std::optional<Reconfiguration> settings = std::nullopt);
     /// A reload problem to report (heartbeat state degraded) until cleared.
     void setReloadError(std::optional<std::string> message);
     std::shared_ptr<const SiteMap> map() const { return map_; }
@@ -187,6 +203,7 @@ private:
     void workerLoop(std::stop_token stop);
     /// The place stage 2 runs on for this belief, if any.
     std::optional<std::size_t> stage2Place(const std::optional<PlaceBelief>& belief) const;
+    Stage2Job makeStage2Job(std::size_t placeIndex, const Frame& frame, std::uint64_t tick) const;
     std::future<std::optional<Stage2Result>> launchStage2(Stage2Job job) const;
     std::unique_ptr<Speculation> speculate(const Frame& frame) const;
     void completeTick(TickState& state, std::optional<Stage2Result> done);
@@ -198,6 +215,7 @@ private:
     PipelineOptions options_;
     std::shared_ptr<const SiteMap> map_;
     std::shared_ptr<const SiteMap> pendingMap_;
+    std::optional<Reconfiguration> pendingSettings_;
     hal::CanBus& bus_;
     hal::Clock& clock_;
     Logger log_;
