@@ -3,9 +3,14 @@
 # made once per build tree by the camp simulator (tests/daemon/daemon_fixture.h).
 if(CAMPLOC_BUILD_TOOLS)
     set(_daemon_fixture ${CMAKE_CURRENT_BINARY_DIR}/daemon-fixture)
+    # camplocd's lock-step replay set-up, shared by the tests that replay a
+    # recording through DaemonRunner (tests/daemon/replay_fixture.h).
+    add_library(camploc_replay_fixture STATIC daemon/replay_fixture.cpp)
+    target_link_libraries(camploc_replay_fixture PUBLIC camploc::daemon GTest::gtest)
+    camploc_target_defaults(camploc_replay_fixture)
     camploc_add_test(daemon_pipeline_test
         SOURCES daemon/pipeline_test.cpp
-        DEPS camploc::daemon camploc::sim opencv_imgcodecs
+        DEPS camploc::daemon camploc::sim opencv_imgcodecs camploc_replay_fixture
         LABELS unit)
     # Not labelled `thread`: both tests render their simulated data in the
     # build tree first, which under ThreadSanitizer takes longer than the
@@ -26,29 +31,43 @@ if(CAMPLOC_BUILD_TOOLS)
     # in a fixture test, once per build tree (the script keeps them while
     # its inputs are unchanged): 520 survey images and 2193 drive frames,
     # about 3 CPU minutes in a RelWithDebInfo build; the test itself replays
-    # them in about 15 s. Not in the sanitizer run (label `drive` there, so
-    # `-L unit` leaves it out): the Debug + ASan renderer would take many
-    # times longer, and the code it runs (the pipeline, guidance, stage 1)
-    # is already under ASan in daemon_pipeline_test and route_guidance_test.
+    # them in about 15 s. CAMPLOC_GUIDANCE_DRIVE_DATA names the data another
+    # build tree rendered (its tests/guidance-drive): the fixture test then
+    # only checks it is there and up to date, and the test reads it in place.
+    # tools/test-all.sh gives the sanitizer build the normal build's data,
+    # since the Debug + ASan renderer would take many times longer and the
+    # images and map do not depend on the sanitizer. In the sanitizer build
+    # both are labelled `drive` rather than `unit`, so `ctest -L unit` there
+    # does not start that render.
+    set(CAMPLOC_GUIDANCE_DRIVE_DATA "" CACHE PATH
+        "Guidance drive data rendered by another build tree (its tests/guidance-drive), read in place; empty: render it in this tree")
     if(CAMPLOC_SANITIZE)
         set(_guidance_label drive)
     else()
         set(_guidance_label unit)
     endif()
-    set(_guidance_drive ${CMAKE_CURRENT_BINARY_DIR}/guidance-drive)
-    add_test(NAME daemon.guidance_drive_data
-        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/daemon/make-guidance-drive.sh
-            $<TARGET_FILE:camploc> ${PROJECT_SOURCE_DIR}/config/sites/sample-camp.scene.yaml
-            ${_guidance_drive})
+    set(_guidance_script ${CMAKE_CURRENT_SOURCE_DIR}/daemon/make-guidance-drive.sh)
+    set(_guidance_scene ${PROJECT_SOURCE_DIR}/config/sites/sample-camp.scene.yaml)
+    if(CAMPLOC_GUIDANCE_DRIVE_DATA)
+        set(_guidance_drive ${CAMPLOC_GUIDANCE_DRIVE_DATA})
+        add_test(NAME daemon.guidance_drive_data
+            COMMAND ${_guidance_script} --check ${_guidance_scene} ${_guidance_drive})
+    else()
+        set(_guidance_drive ${CMAKE_CURRENT_BINARY_DIR}/guidance-drive)
+        add_test(NAME daemon.guidance_drive_data
+            COMMAND ${_guidance_script} $<TARGET_FILE:camploc> ${_guidance_scene}
+                ${_guidance_drive})
+    endif()
     set_tests_properties(daemon.guidance_drive_data PROPERTIES LABELS ${_guidance_label}
         FIXTURES_SETUP guidance_drive_data TIMEOUT 1200)
     camploc_add_test(daemon_guidance_drive_test
         SOURCES daemon/guidance_drive_test.cpp
-        DEPS camploc::daemon
+        DEPS camploc::daemon camploc_replay_fixture
         LABELS ${_guidance_label}
         FIXTURES_REQUIRED guidance_drive_data)
     target_compile_definitions(daemon_guidance_drive_test PRIVATE
-        CAMPLOC_GUIDANCE_DRIVE_DIR="${_guidance_drive}")
+        CAMPLOC_GUIDANCE_DRIVE_DIR="${_guidance_drive}"
+        CAMPLOC_GUIDANCE_REPLAY_DIR="${CMAKE_CURRENT_BINARY_DIR}/guidance-drive-replay")
 
     # camplocd's command line.
     add_test(NAME cli.camplocd_help COMMAND camplocd --help)

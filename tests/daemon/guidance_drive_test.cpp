@@ -34,10 +34,15 @@
 #include <camploc/hal/recording.h>
 #include <camploc/localize/route.h>
 
+#include "replay_fixture.h"
+
 namespace camploc::daemon {
 namespace {
 
+/// The rendered data (read only: it may be another build tree's, see
+/// tests/daemon.cmake) and where the replays write their CAN logs.
 const std::filesystem::path kData = CAMPLOC_GUIDANCE_DRIVE_DIR;
+const std::filesystem::path kReplayDir = CAMPLOC_GUIDANCE_REPLAY_DIR;
 
 /// The frames one tick published: LocalizationStatus, then guidance.
 struct TickFrames {
@@ -59,50 +64,31 @@ bool haveData() {
     return std::filesystem::exists(kData / "stamp");
 }
 
-std::string readAll(const std::filesystem::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 /// camplocd's lock-step replay of `drive`, configured from YAML like the
 /// daemon (so the goal comes from the configuration file's guidance section).
+/// The data is read in place; the CAN log is written to kReplayDir.
 Replay replay(const std::string& drive) {
-    const std::filesystem::path log = kData / (drive + ".log");
-    std::filesystem::remove(log);
+    std::filesystem::create_directories(kReplayDir);
     const std::string yaml = fmt::format(
-        "map: site.map\n"
-        "camera: {{driver: recording, recording: {{path: {}, mode: lockstep}}}}\n"
+        "map: '{}'\n"
+        "camera: {{driver: recording, recording: {{path: '{}', mode: lockstep}}}}\n"
         "can: {{transport: candump, log: {{output: {}}}}}\n"
         "localizer: {{stage2: false}}\n"
         "guidance: {{goal: fuel}}\n",
-        drive, log.filename().string());
-    DaemonConfig config = parseDaemonConfig(yaml, (kData / (drive + ".yaml")).string());
-    Result<std::shared_ptr<const SiteMap>> map = loadSiteMap(config.mapPath);
-    EXPECT_TRUE(map.ok()) << map.error().message;
-    hal::SimulatedClock clock(lockStepStartNs(config.camera));
-    const hal::FrameSourceRegistry registry = hal::FrameSourceRegistry::withBuiltinDrivers();
-    Result<std::unique_ptr<hal::FrameSource>> camera = registry.create(config.camera, clock);
-    EXPECT_TRUE(camera.ok()) << camera.error().message;
-    EXPECT_TRUE((*camera)->start().ok());
-    Result<std::unique_ptr<hal::CanBus>> bus = hal::openCanBus(config.can, clock);
-    EXPECT_TRUE(bus.ok()) << bus.error().message;
-    ::unsetenv("NOTIFY_SOCKET");
-    SystemdNotifier notifier;
-    RunOptions options;
-    options.lockStep = true;
+        (kData / "site.map").string(), (kData / drive).string(), drive + ".log");
+    const DaemonConfig config = parseDaemonConfig(yaml, (kReplayDir / (drive + ".yaml")).string());
     Replay r;
-    const MonotonicNs t0 = steadyNowNs();
-    {
-        DaemonRunner runner(config, *map, **camera, **bus, clock, notifier, nullptr, options);
-        r.summary = runner.run();
-        r.stats = runner.stats();
+    Result<std::shared_ptr<const SiteMap>> map = loadSiteMap(config.mapPath);
+    if (!map) {
+        ADD_FAILURE() << map.error().message;
+        return r;
     }
-    r.wallS = nsToSeconds(steadyNowNs() - t0);
-    bus->reset();
+    const testing::LockStepReplay run = testing::runLockStepReplay(config, *map);
+    r.summary = run.summary;
+    r.stats = run.stats;
+    r.wallS = run.wallS;
 
-    std::istringstream in(readAll(log));
+    std::istringstream in(run.log);
     std::string line;
     while (std::getline(in, line)) {
         Result<hal::CandumpRecord> rec = hal::parseCandumpLine(line);

@@ -2,6 +2,7 @@
 # Renders the data of the guidance drive test (tests/daemon/guidance_drive_test.cpp)
 # with the camp simulator, once per build tree:
 #   make-guidance-drive.sh CAMPLOC SCENE OUT
+#   make-guidance-drive.sh --check SCENE OUT
 # - OUT/survey, OUT/site.map: every place of the sample camp, 20 images each
 #   along the tracks between places (the demo's survey, tools/demo.sh) and its
 #   topological map (stage 1 only: no geometric models);
@@ -13,13 +14,27 @@
 #   plans from there to the fuel station.
 # OUT/stamp records the checksums of this script and the scene; an unchanged
 # stamp skips the work (changes to the simulator itself are not followed:
-# remove OUT to render again).
+# remove OUT to render again). --check renders nothing: it passes when OUT
+# holds this script's data for SCENE with an up-to-date stamp (data another
+# build tree rendered, CAMPLOC_GUIDANCE_DRIVE_DATA in tests/daemon.cmake) and
+# fails saying so otherwise.
 set -euo pipefail
-camploc=$1 scene=$2 out=$3
+if [[ "$1" == --check ]]; then
+    camploc="" scene=$2 out=$3
+else
+    camploc=$1 scene=$2 out=$3
+fi
 stamp=$(cat "$0" "$scene" | sha256sum | cut -d' ' -f1)
 if [[ -f "$out/stamp" && "$(cat "$out/stamp")" == "$stamp" ]]; then
     echo "guidance drive data up to date in $out"
     exit 0
+fi
+if [[ -z "$camploc" ]]; then
+    echo "FAIL: no up-to-date guidance drive data in $out (missing, or rendered by another" \
+        "version of this script or of $scene): run the fixture test" \
+        "daemon.guidance_drive_data in the build tree that renders it, or configure this" \
+        "one without CAMPLOC_GUIDANCE_DRIVE_DATA" >&2
+    exit 1
 fi
 rm -rf "$out"
 mkdir -p "$out"

@@ -23,18 +23,12 @@
 #include <camploc/hal/recording.h>
 
 #include "daemon_fixture.h"
+#include "replay_fixture.h"
 
 namespace camploc::daemon {
 namespace {
 
 using testing::fixture;
-
-std::string readAll(const std::filesystem::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
 
 hal::CameraConfig replayCamera() {
     hal::CameraConfig c;
@@ -93,38 +87,15 @@ DecodedLog decodeLog(const std::string& text) {
     return out;
 }
 
-struct LockStepRun {
-    std::string log;
-    PipelineStats stats;
-    RunSummary summary;
-};
+using LockStepRun = testing::LockStepReplay;
 
 LockStepRun runLockStep(std::shared_ptr<const SiteMap> map, const std::string& name) {
-    ::unsetenv("NOTIFY_SOCKET");
-    const std::filesystem::path logPath = fixture().dir / (name + ".log");
-    std::filesystem::remove(logPath);
     DaemonConfig config;
     config.camera = replayCamera();
-    hal::SimulatedClock clock(lockStepStartNs(config.camera));
     config.can.transport = hal::CanTransport::kCandumpLog;
-    config.can.logOutput = logPath;
+    config.can.logOutput = fixture().dir / (name + ".log");
     config.localizer.stage2Worker = false;
-    const hal::FrameSourceRegistry registry = hal::FrameSourceRegistry::withBuiltinDrivers();
-    Result<std::unique_ptr<hal::FrameSource>> camera = registry.create(config.camera, clock);
-    EXPECT_TRUE(camera.ok()) << camera.error().message;
-    EXPECT_TRUE((*camera)->start().ok());
-    Result<std::unique_ptr<hal::CanBus>> bus = hal::openCanBus(config.can, clock);
-    EXPECT_TRUE(bus.ok()) << bus.error().message;
-    SystemdNotifier notifier;
-    RunOptions options;
-    options.lockStep = true;
-    DaemonRunner runner(config, std::move(map), **camera, **bus, clock, notifier, nullptr, options);
-    LockStepRun r;
-    r.summary = runner.run();
-    r.stats = runner.stats();
-    bus->reset();
-    r.log = readAll(logPath);
-    return r;
+    return testing::runLockStepReplay(config, std::move(map));
 }
 
 double headingErrorDeg(double aRad, double bRad) {
