@@ -52,3 +52,15 @@ include(daemon.cmake)
 include(thread.cmake)
 include(package.cmake)
 include(badinput.cmake)
+
+# In the sanitizer build a sanitizer report fails every test registered
+# here, also where the exit status alone would not: a test with a
+# PASS_REGULAR_EXPRESSION passes on any exit status once its text is printed,
+# and a script may not look at every child's status. (tools/test-all.sh also
+# makes every report abort the process, which fails even a WILL_FAIL test;
+# the GoogleTest executables fail on the report's exit status.)
+if(CAMPLOC_SANITIZE)
+    get_property(_registered DIRECTORY PROPERTY TESTS)
+    set_tests_properties(${_registered} PROPERTIES FAIL_REGULAR_EXPRESSION
+        "ERROR: AddressSanitizer|ERROR: LeakSanitizer|runtime error: |SUMMARY: UndefinedBehaviorSanitizer")
+endif()

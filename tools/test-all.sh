@@ -1,8 +1,11 @@
 #!/usr/bin/env bash
 # Builds camploc and runs the whole test suite: the normal build (warnings as
 # errors) with every ctest test (among them, as root, the Debian package
-# installed and removed with dpkg); the unit tests again under AddressSanitizer +
-# UndefinedBehaviorSanitizer; the threading tests (label "thread") under
+# installed and removed with dpkg); every test that runs camploc's code again
+# under AddressSanitizer + UndefinedBehaviorSanitizer (the unit, CLI and
+# integration tests, the guidance drive on the data the normal build rendered;
+# left out there: the package, systemd unit and DBC tests, see that step);
+# the threading tests (label "thread") under
 # ThreadSanitizer; the libFuzzer targets (clang) for a fixed number
 # of executions each; and the qemu bench against real kernel drivers.
 # Exits non-zero on any failure.
@@ -24,13 +27,28 @@ step "ctest: all tests (build/)"
 ctest --test-dir build --output-on-failure -j "$jobs"
 
 step "configure and build with ASan+UBSan (build-asan/)"
+# The guidance drive test replays the survey, map and drives the normal
+# build's ctest rendered (they do not depend on the sanitizer; the Debug+ASan
+# renderer would take many times longer), so only its replay runs sanitized.
 cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCAMPLOC_SANITIZE=ON \
-    -DCAMPLOC_WERROR=ON -DCAMPLOC_BUILD_BENCHMARKS=OFF >/dev/null
+    -DCAMPLOC_WERROR=ON -DCAMPLOC_BUILD_BENCHMARKS=OFF \
+    -DCAMPLOC_GUIDANCE_DRIVE_DATA="$PWD/build/tests/guidance-drive" >/dev/null
 cmake --build build-asan -j "$jobs"
 
-step "ctest: unit tests under ASan+UBSan (build-asan/)"
-ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir build-asan --output-on-failure -j "$jobs" -L unit
+step "ctest: every test of camploc's code under ASan+UBSan (build-asan/)"
+# Every ctest test (unit, cli, drive, dataset ...) but three labels, whose
+# tests gain nothing from the sanitizers:
+#   package  builds the .deb from the build tree and installs it with dpkg;
+#            a sanitized build is not what is packaged (and it needs root)
+#   systemd  systemd-analyze checks the unit file offline; camplocd is not run
+#   dbc      npm ci and node's candied decoder; our program they check
+#            (can_dbc_frames) runs sanitized here as cli.can_sample_log
+# Every sanitizer report aborts the process (abort_on_error), so it fails the
+# test even where a non-zero exit is expected (WILL_FAIL) or only the output
+# is matched; tests/CMakeLists.txt also fails such tests on the report text.
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 \
+UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:abort_on_error=1 \
+    ctest --test-dir build-asan --output-on-failure -j "$jobs" -LE '^(package|systemd|dbc)$'
 
 step "configure and build the threading tests with ThreadSanitizer (build-tsan/)"
 cmake -S . -B build-tsan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAMPLOC_TSAN=ON \
