@@ -24,3 +24,10 @@ if(CAMPLOC_BUILD_BENCHMARKS)
     target_link_libraries(topo_benchmark PRIVATE camploc::localize benchmark::benchmark)
     camploc_target_defaults(topo_benchmark)
 endif()
+if(TARGET camploc_sim)
+    # Stage 1 through the camera path: rendered survey, YUYV round-tripped
+    # queries (hal's conversion), in memory.
+    camploc_add_test(topo_camera_path_test
+        SOURCES topo/camera_path_test.cpp
+        DEPS camploc::sim camploc::localize camploc::hal)
+endif()

@@ -1,0 +1,319 @@
+// Stage 1 through the camera path (issue 6): a map surveyed from rendered BGR
+// images localizing frames that went through the YUYV 4:2:2 encoding and
+// decoding every V4L2 camera of ours delivers (hal::convertBgrToYuyv, then
+// hal::convertYuyv, the code the V4L2 driver runs), in lock-step, no device.
+//
+// The survey and the drive are rendered in memory by the camp simulator at
+// the bench's settings (tests/bench/scenarios/21-v4l2-daemon.prepare: the
+// survey 10 images per place along the tracks, overcast, no noise; the drive
+// the route `short` at 10 Hz, 8 m/s, 2 s stops), here at 320x120.
+//
+// `CameraPath.Diagnosis` prints which part of the conversion and which part
+// of the descriptor moves the answer (docs/topological.md, "Through the
+// camera path"); it asserts only that the harness reproduces the finding.
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
+
+#include <camploc/hal/pixel_convert.h>
+#include <camploc/hal/v4l2_output.h>
+#include <camploc/localize/topo_map.h>
+#include <camploc/localize/topo_model.h>
+#include <camploc/sim/drive.h>
+#include <camploc/sim/renderer.h>
+#include <camploc/sim/scene.h>
+#include <camploc/sim/survey.h>
+
+namespace camploc {
+namespace {
+
+/// What the V4L2 driver hands out for a camera that sent `bgr` as YUYV.
+cv::Mat yuyvRoundTrip(const cv::Mat& bgr) {
+    std::vector<std::uint8_t> yuyv(static_cast<std::size_t>(bgr.cols) * bgr.rows * 2);
+    EXPECT_TRUE(hal::convertBgrToYuyv(bgr, yuyv).ok());
+    Result<cv::Mat> back = hal::convertYuyv(yuyv, bgr.cols, bgr.rows, 0, hal::OutputFormat::kBgr8);
+    EXPECT_TRUE(back.ok());
+    return back ? *back : cv::Mat();
+}
+
+/// Parts of the YUYV round trip, applied one at a time in floating point
+/// (the same BT.601 matrix as hal::convertBgrToYuyv, or the full-range one
+/// of JPEG), to find which one moves the descriptor.
+struct Degradation {
+    bool quantiseLuma = false;
+    bool quantiseChroma = false;
+    bool subsampleChroma = false;  ///< 4:2:2: a pixel pair shares its mean chroma
+    bool fullRange = false;        ///< Y 0..255 instead of 16..235
+};
+
+cv::Mat degrade(const cv::Mat& bgr, const Degradation& d) {
+    const cv::Matx34f limited(0.098f, 0.504f, 0.257f, 16.0f,     //
+                              0.439f, -0.291f, -0.148f, 128.0f,  //
+                              -0.071f, -0.368f, 0.439f, 128.0f);
+    const cv::Matx34f full(0.114f, 0.587f, 0.299f, 0.0f,          //
+                           0.5f, -0.331264f, -0.168736f, 128.0f,  //
+                           -0.081312f, -0.418688f, 0.5f, 128.0f);
+    const cv::Matx34f& m = d.fullRange ? full : limited;
+    cv::Mat f, yuv;
+    bgr.convertTo(f, CV_32FC3);
+    cv::transform(f, yuv, m);
+    const auto q = [](float v) { return std::clamp(std::round(v), 0.0f, 255.0f); };
+    for (int r = 0; r < yuv.rows; ++r) {
+        auto* p = yuv.ptr<cv::Vec3f>(r);
+        for (int c = 0; c + 1 < yuv.cols; c += 2) {
+            for (int k = 0; k < 2; ++k) {
+                if (d.quantiseLuma) {
+                    p[c + k][0] = q(p[c + k][0]);
+                }
+            }
+            if (d.subsampleChroma) {
+                for (int ch = 1; ch < 3; ++ch) {
+                    const float mean = 0.5f * (p[c][ch] + p[c + 1][ch]);
+                    p[c][ch] = p[c + 1][ch] = mean;
+                }
+            }
+            for (int k = 0; k < 2; ++k) {
+                if (d.quantiseChroma) {
+                    p[c + k][1] = q(p[c + k][1]);
+                    p[c + k][2] = q(p[c + k][2]);
+                }
+            }
+        }
+    }
+    const cv::Matx33f a(m(0, 0), m(0, 1), m(0, 2), m(1, 0), m(1, 1), m(1, 2), m(2, 0), m(2, 1),
+                        m(2, 2));
+    const cv::Matx33f ai = a.inv();
+    const cv::Vec3f offset = -(ai * cv::Vec3f(m(0, 3), m(1, 3), m(2, 3)));
+    const cv::Matx34f inverse(ai(0, 0), ai(0, 1), ai(0, 2), offset[0],  //
+                              ai(1, 0), ai(1, 1), ai(1, 2), offset[1],  //
+                              ai(2, 0), ai(2, 1), ai(2, 2), offset[2]);
+    cv::Mat back, out;
+    cv::transform(yuv, back, inverse);
+    back.convertTo(out, CV_8UC3);  // rounds and saturates
+    return out;
+}
+
+/// The rendered camp: survey images and drive frames with their place index.
+struct Camp {
+    std::unique_ptr<sim::Scene> scene;
+    std::unique_ptr<localize::SiteDescription> site;
+    std::vector<cv::Mat> survey;
+    std::vector<int> surveyPlace;
+    std::vector<cv::Mat> drive;
+    std::vector<int> drivePlace;  ///< -1 outside every place
+};
+
+const Camp& camp() {
+    static const std::unique_ptr<Camp> c = [] {
+        auto out = std::make_unique<Camp>();
+        out->scene = sim::loadScene(std::string(CAMPLOC_SOURCE_DIR) +
+                                    "/config/sites/sample-camp.scene.yaml");
+        out->site = std::make_unique<localize::SiteDescription>(out->scene->siteDescription());
+        const sim::Renderer renderer(*out->scene,
+                                     sim::CameraModel::withFieldOfView(320, 120, 90.0));
+        sim::SurveyOptions o;
+        o.imagesPerPlace = 10;
+        o.sampling = sim::PlaceSampling::kDrive;
+        o.gridImages = false;
+        o.seed = 1;
+        o.outdoorMix = sim::ConditionMix{.noiseFraction = 0,
+                                         .blurFraction = 0,
+                                         .blowingSnowFraction = 0,
+                                         .flatLightFraction = 0,
+                                         .lowSunFraction = 0,
+                                         .clearFraction = 0,
+                                         .exposureSpreadEv = 0};
+        o.indoorMix = o.outdoorMix;
+        o.indoorMix.indoor = true;
+        for (const sim::SurveyTask& t : sim::planSurvey(*out->scene, o)) {
+            out->survey.push_back(renderer.render(*t.image.pose, t.conditions, t.seed));
+            out->surveyPlace.push_back(static_cast<int>(*out->site->indexOfId(t.image.placeId)));
+        }
+        sim::DriveOptions d;
+        d.route = out->scene->routes.at("short");
+        d.rateHz = 10;
+        d.speedMps = 8;
+        d.dwellS = 2;
+        d.seed = 1;
+        Result<std::vector<sim::DriveFrame>> frames =
+            sim::planDrive(*out->scene, renderer.camera(), d);
+        EXPECT_TRUE(frames.ok());
+        for (std::size_t i = 0; i < frames->size(); ++i) {
+            const sim::DriveFrame& f = (*frames)[i];
+            out->drive.push_back(renderer.render(f.pose, f.conditions, sim::deriveSeed(d.seed, i)));
+            const std::optional<std::size_t> idx =
+                f.placeId >= 0 ? out->site->indexOfId(f.placeId) : std::nullopt;
+            out->drivePlace.push_back(idx ? static_cast<int>(*idx) : -1);
+        }
+        return out;
+    }();
+    return *c;
+}
+
+std::vector<cv::Mat> mapImages(const std::vector<cv::Mat>& in, cv::Mat (*f)(const cv::Mat&)) {
+    std::vector<cv::Mat> out;
+    out.reserve(in.size());
+    for (const cv::Mat& m : in) {
+        out.push_back(f(m));
+    }
+    return out;
+}
+
+localize::TopoModel train(const std::vector<cv::Mat>& images, const std::vector<int>& place,
+                          const localize::TopoTrainOptions& o, std::size_t placeCount) {
+    std::vector<localize::DescriptorConfig> configs;
+    for (const std::string& n : o.descriptors) {
+        configs.push_back(*localize::parseDescriptorName(n));
+    }
+    Result<std::vector<Eigen::MatrixXd>> raw = localize::extractDescriptors(
+        configs, images.size(), [&](std::size_t i) -> Result<cv::Mat> { return images[i]; }, 2);
+    EXPECT_TRUE(raw.ok());
+    Result<localize::TopoModel> m = localize::trainTopoModel(*raw, place, placeCount, o);
+    EXPECT_TRUE(m.ok()) << m.error().message;
+    return std::move(m).value();
+}
+
+/// Stage 1 on a drive: frames inside a place that ML and the HMM name right,
+/// and frames the model calls outliers.
+struct Score {
+    int frames = 0;
+    int mlRight = 0;
+    int hmmRight = 0;
+    int outliers = 0;
+    double ml() const { return frames ? static_cast<double>(mlRight) / frames : 0.0; }
+    double hmm() const { return frames ? static_cast<double>(hmmRight) / frames : 0.0; }
+    std::string text() const {
+        return fmt::format("ML {:5.1f} %  HMM {:5.1f} %  outliers {:3d} of {}", 100 * ml(),
+                           100 * hmm(), outliers, frames);
+    }
+};
+
+Score scoreLogLikelihoods(const localize::TopoModel& model,
+                          const std::vector<std::vector<double>>& lls) {
+    const Camp& c = camp();
+    localize::TopoLocalizer hmm(model, localize::placeGraph(*c.site), {});
+    Score s;
+    for (std::size_t i = 0; i < lls.size(); ++i) {
+        Result<PlaceBelief> b = hmm.update(lls[i]);
+        EXPECT_TRUE(b.ok());
+        if (c.drivePlace[i] < 0) {
+            continue;
+        }
+        ++s.frames;
+        const PlaceBelief ml = localize::classifyMaximumLikelihood(lls[i]);
+        s.mlRight += ml.bestIndex == c.drivePlace[i];
+        s.hmmRight += !b->lost && b->bestIndex == c.drivePlace[i];
+        s.outliers += model.isOutlier(lls[i]);
+    }
+    return s;
+}
+
+Score score(const localize::TopoModel& model, const std::vector<cv::Mat>& frames) {
+    std::vector<std::vector<double>> lls;
+    for (const cv::Mat& f : frames) {
+        Result<std::vector<double>> ll = model.logLikelihoods(f);
+        EXPECT_TRUE(ll.ok());
+        lls.push_back(*ll);
+    }
+    return scoreLogLikelihoods(model, lls);
+}
+
+localize::TopoTrainOptions optionsFor(const std::string& spec) {
+    localize::TopoTrainOptions o;
+    o.descriptors.clear();
+    Result<std::vector<localize::FusionPart>> parts = localize::parseFusion(spec);
+    EXPECT_TRUE(parts.ok()) << spec;
+    if (parts) {
+        for (const localize::FusionPart& p : *parts) {
+            o.descriptors.push_back(p.descriptor);
+            o.weights.push_back(p.weight);
+        }
+    }
+    return o;
+}
+
+TEST(CameraPath, Diagnosis) {
+    const Camp& c = camp();
+    const std::size_t places = c.site->placeCount();
+    const std::vector<cv::Mat> rt = mapImages(c.drive, yuyvRoundTrip);
+
+    // The round trip's pixel error.
+    double mad = 0;
+    for (std::size_t i = 0; i < rt.size(); ++i) {
+        cv::Mat d;
+        cv::absdiff(rt[i], c.drive[i], d);
+        const cv::Scalar m = cv::mean(d);
+        mad += (m[0] + m[1] + m[2]) / 3.0 / static_cast<double>(rt.size());
+    }
+    fmt::print("YUYV round trip of the drive: mean absolute difference {:.3f} levels\n", mad);
+
+    const std::string hsv = "colour-hist-1x1-hsv-norm";
+    const localize::TopoModel model = train(c.survey, c.surveyPlace, optionsFor(hsv), places);
+    const Score plain = score(model, c.drive);
+    const Score yuyv = score(model, rt);
+    fmt::print("{}: rendered frames {}\n{}: YUYV frames     {}\n", hsv, plain.text(), hsv,
+               yuyv.text());
+
+    // Which part of the conversion.
+    const std::vector<std::pair<std::string, Degradation>> parts = {
+        {"float round trip, nothing rounded", {}},
+        {"luma rounded (limited range)", {.quantiseLuma = true}},
+        {"chroma rounded", {.quantiseChroma = true}},
+        {"chroma 4:2:2, not rounded", {.subsampleChroma = true}},
+        {"chroma 4:2:2 and rounded", {.quantiseChroma = true, .subsampleChroma = true}},
+        {"all (limited range)",
+         {.quantiseLuma = true, .quantiseChroma = true, .subsampleChroma = true}},
+        {"all (full range)",
+         {.quantiseLuma = true,
+          .quantiseChroma = true,
+          .subsampleChroma = true,
+          .fullRange = true}},
+    };
+    for (const auto& [name, d] : parts) {
+        std::vector<cv::Mat> frames;
+        for (const cv::Mat& f : c.drive) {
+            frames.push_back(degrade(f, d));
+        }
+        fmt::print("  {:<36} {}\n", name, score(model, frames).text());
+    }
+
+    // Which band of the descriptor: the rendered frame's histogram with one
+    // band (256 bins) taken from its YUYV round trip.
+    const localize::DescriptorConfig cfg = *localize::parseDescriptorName(hsv);
+    std::vector<std::vector<double>> rawPlain, rawRt;
+    for (std::size_t i = 0; i < rt.size(); ++i) {
+        rawPlain.push_back(*localize::computeDescriptor(cfg, c.drive[i]));
+        rawRt.push_back(*localize::computeDescriptor(cfg, rt[i]));
+    }
+    const char* bands[] = {"hue", "saturation", "value"};
+    for (int band = 0; band < 3; ++band) {
+        std::vector<std::vector<double>> lls;
+        for (std::size_t i = 0; i < rt.size(); ++i) {
+            std::vector<double> mixed = rawPlain[i];
+            std::copy(rawRt[i].begin() + band * cfg.bins, rawRt[i].begin() + (band + 1) * cfg.bins,
+                      mixed.begin() + band * cfg.bins);
+            lls.push_back(model.logLikelihoodsFromRaw({mixed}));
+        }
+        fmt::print("  only the {:<10} band from YUYV:    {}\n", bands[band],
+                   scoreLogLikelihoods(model, lls).text());
+    }
+
+    // Other descriptors and fixes.
+    for (const std::string spec :
+         {"colour-hist-1x1", "colour-hist-1x1-norm", "colour-hist-1x1-b64-hsv-norm",
+          "colour-hist-1x1-b32-hsv-norm", "hog", "colour-hist-1x1-hsv-norm:0.1+hog:0.1"}) {
+        const localize::TopoModel m = train(c.survey, c.surveyPlace, optionsFor(spec), places);
+        fmt::print("{}:\n  rendered {}\n  YUYV     {}\n", spec, score(m, c.drive).text(),
+                   score(m, rt).text());
+    }
+    EXPECT_LT(yuyv.hmm(), plain.hmm() - 0.2) << "the harness reproduces the finding";
+}
+
+}  // namespace
+}  // namespace camploc
