@@ -60,6 +60,18 @@ std::vector<cv::Mat> bandsOf(const DescriptorConfig& c, const cv::Mat& image) {
     return {split[2], split[1], split[0]};
 }
 
+/// max(B, G, R) - min(B, G, R) of each pixel (grey images: 0).
+cv::Mat chromaOf(const cv::Mat& image) {
+    if (image.channels() != 3) {
+        return cv::Mat::zeros(image.size(), CV_8UC1);
+    }
+    std::vector<cv::Mat> ch;
+    cv::split(image, ch);
+    cv::Mat hi = cv::max(cv::max(ch[0], ch[1]), ch[2]);
+    cv::Mat lo = cv::min(cv::min(ch[0], ch[1]), ch[2]);
+    return hi - lo;
+}
+
 /// The image area-averaged to at most 160 pixels wide (sensor noise averages
 /// out instead of smearing every histogram peak) and scaled so its 95th grey
 /// percentile becomes 230 (gain clamped to [1/4, 4]; a black image is left
@@ -103,10 +115,55 @@ cv::Mat exposureNormalised(const cv::Mat& full) {
     return out;
 }
 
+// -soft (see descriptor.h): the histogram smoothing, in grey levels, and the
+// chroma (max - min of B, G, R, in levels) below which a pixel has no hue
+// and from which its hue counts fully. A camera's colour is only good to a
+// level or two: YUYV's 8-bit chroma alone moves B by up to 1 level and R by
+// 0.8, which turns the 2-4 level tint of overcast snow from cyan to green.
+constexpr double kSoftSigmaLevels = 4.0;
+constexpr double kHueChromaFromLevels = 8.0;
+constexpr double kHueChromaFullLevels = 32.0;
+
+/// Spreads each bin's mass over its neighbours with a Gaussian of `sigmaBins`
+/// (mass-preserving: reflected at the ends, wrapped around for hue).
+void smoothHistogram(std::vector<double>& h, double sigmaBins, bool circular) {
+    if (sigmaBins < 0.25) {
+        return;
+    }
+    const int n = static_cast<int>(h.size());
+    const int radius = static_cast<int>(std::ceil(3.0 * sigmaBins));
+    std::vector<double> k(static_cast<std::size_t>(2 * radius + 1));
+    double sum = 0.0;
+    for (int d = -radius; d <= radius; ++d) {
+        k[static_cast<std::size_t>(d + radius)] = std::exp(-0.5 * d * d / (sigmaBins * sigmaBins));
+        sum += k[static_cast<std::size_t>(d + radius)];
+    }
+    std::vector<double> out(h.size(), 0.0);
+    for (int i = 0; i < n; ++i) {
+        if (h[static_cast<std::size_t>(i)] == 0.0) {
+            continue;
+        }
+        for (int d = -radius; d <= radius; ++d) {
+            int j = i + d;
+            if (circular) {
+                j = ((j % n) + n) % n;
+            } else {
+                while (j < 0 || j >= n) {
+                    j = j < 0 ? -j - 1 : 2 * n - 1 - j;
+                }
+            }
+            out[static_cast<std::size_t>(j)] +=
+                h[static_cast<std::size_t>(i)] * k[static_cast<std::size_t>(d + radius)] / sum;
+        }
+    }
+    h = std::move(out);
+}
+
 void histogramDescriptor(const DescriptorConfig& c, const cv::Mat& imageIn,
                          std::vector<double>& out) {
     const cv::Mat image = c.normalise ? exposureNormalised(imageIn) : imageIn;
     const std::vector<cv::Mat> bands = bandsOf(c, image);
+    const cv::Mat chroma = c.soft && c.hsv ? chromaOf(image) : cv::Mat();
     const int histSize[] = {c.bins};
     const float range[] = {0.0f, 256.0f};
     const float* ranges[] = {range};
@@ -119,12 +176,42 @@ void histogramDescriptor(const DescriptorConfig& c, const cv::Mat& imageIn,
             const int x1 = (col + 1) * image.cols / c.gridCols;
             const cv::Rect cell(x0, y0, x1 - x0, y1 - y0);
             const double pixels = static_cast<double>(cell.area());
-            for (const cv::Mat& band : bands) {
-                cv::Mat roi = band(cell);
-                cv::Mat hist;
-                cv::calcHist(&roi, 1, channels, cv::Mat(), hist, 1, histSize, ranges);
+            for (std::size_t bi = 0; bi < bands.size(); ++bi) {
+                cv::Mat roi = bands[bi](cell);
+                std::vector<double> h(static_cast<std::size_t>(c.bins), 0.0);
+                const bool hue = c.soft && c.hsv && bi == 0;
+                if (hue) {
+                    // Each pixel's hue counts by how measurable it is; the rest
+                    // of its unit of mass is spread over every hue bin.
+                    const cv::Mat cellChroma = chroma(cell);
+                    double spread = 0.0;
+                    for (int y = 0; y < roi.rows; ++y) {
+                        const std::uint8_t* hueRow = roi.ptr<std::uint8_t>(y);
+                        const std::uint8_t* chromaRow = cellChroma.ptr<std::uint8_t>(y);
+                        for (int x = 0; x < roi.cols; ++x) {
+                            const double w =
+                                std::clamp((chromaRow[x] - kHueChromaFromLevels) /
+                                               (kHueChromaFullLevels - kHueChromaFromLevels),
+                                           0.0, 1.0);
+                            h[static_cast<std::size_t>(hueRow[x] * c.bins / 256)] += w;
+                            spread += 1.0 - w;
+                        }
+                    }
+                    for (double& v : h) {
+                        v += spread / c.bins;
+                    }
+                } else {
+                    cv::Mat hist;
+                    cv::calcHist(&roi, 1, channels, cv::Mat(), hist, 1, histSize, ranges);
+                    for (int b = 0; b < c.bins; ++b) {
+                        h[static_cast<std::size_t>(b)] = hist.at<float>(b);
+                    }
+                }
+                if (c.soft) {
+                    smoothHistogram(h, kSoftSigmaLevels * c.bins / 256.0, c.hsv && bi == 0);
+                }
                 for (int b = 0; b < c.bins; ++b) {
-                    out.push_back(hist.at<float>(b) / pixels);
+                    out.push_back(h[static_cast<std::size_t>(b)] / pixels);
                 }
             }
         }
@@ -237,6 +324,9 @@ std::string DescriptorConfig::name() const {
             if (normalise) {
                 n += "-norm";
             }
+            if (soft) {
+                n += "-soft";
+            }
             return n;
         }
         case DescriptorKind::kHuMoments:
@@ -343,11 +433,13 @@ Result<DescriptorConfig> parseDescriptorName(const std::string& nameIn) {
             c.hsv = true;
         } else if (parts[i] == "norm") {
             c.normalise = true;
+        } else if (parts[i] == "soft") {
+            c.soft = true;
         } else if (!parts[i].empty() && parts[i][0] == 'b' &&
                    parseInt(parts[i].substr(1), c.bins) && c.bins >= 2 && c.bins <= 256) {
         } else {
             return bad(fmt::format(
-                "unknown option '{}' (expected bN with N in 2..256, hsv or norm)", parts[i]));
+                "unknown option '{}' (expected bN with N in 2..256, hsv, norm or soft)", parts[i]));
         }
     }
     if (c.hsv && !c.colour) {

@@ -13,8 +13,9 @@ namespace camploc::localize {
 namespace {
 
 // Version 2 added the descriptors' exposure-normalisation flag; version 3 the
-// HOG descriptor kind. Version 1 and 2 files are still read.
-constexpr std::uint32_t kTopoSectionVersion = 3;
+// HOG descriptor kind; version 4 the histograms' -soft flag as bit 1 of the
+// normalise byte (bit 0: -norm). Versions 1 to 3 are still read.
+constexpr std::uint32_t kTopoSectionVersion = 4;
 constexpr std::uint32_t kOldestTopoSectionVersion = 1;
 
 /// Runs fn(i) for i in [0, count) on `threads` threads. Each index is handled
@@ -79,7 +80,7 @@ void writeDescriptor(ByteWriter& w, const DescriptorConfig& c) {
     w.u8(static_cast<std::uint8_t>(c.kind));
     w.u8(c.colour ? 1 : 0);
     w.u8(c.hsv ? 1 : 0);
-    w.u8(c.normalise ? 1 : 0);
+    w.u8(static_cast<std::uint8_t>((c.normalise ? 1 : 0) | (c.soft ? 2 : 0)));
     w.i32(c.gridRows);
     w.i32(c.gridCols);
     w.i32(c.bins);
@@ -94,7 +95,9 @@ DescriptorConfig readDescriptor(ByteReader& r, std::uint32_t version) {
     const std::uint8_t kind = r.u8();
     c.colour = r.u8() != 0;
     c.hsv = r.u8() != 0;
-    c.normalise = version >= 2 && r.u8() != 0;
+    const std::uint8_t flags = version >= 2 ? r.u8() : 0;
+    c.normalise = (flags & 1) != 0;
+    c.soft = version >= 4 && (flags & 2) != 0;
     c.gridRows = r.i32();
     c.gridCols = r.i32();
     c.bins = r.i32();

@@ -9,8 +9,9 @@
 // the route `short` at 10 Hz, 8 m/s, 2 s stops), here at 320x120.
 //
 // `CameraPath.Diagnosis` prints which part of the conversion and which part
-// of the descriptor moves the answer (docs/topological.md, "Through the
-// camera path"); it asserts only that the harness reproduces the finding.
+// of the descriptor moves the answer, and asserts the diagnosis
+// (docs/topological.md, "Through the camera path"); the second test asserts
+// the fix.
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -224,8 +225,9 @@ Score score(const localize::TopoModel& model, const std::vector<cv::Mat>& frames
     return scoreLogLikelihoods(model, lls);
 }
 
-localize::TopoTrainOptions optionsFor(const std::string& spec) {
+localize::TopoTrainOptions optionsFor(const std::string& spec, double floorFraction = 1e-3) {
     localize::TopoTrainOptions o;
+    o.gmm.floorFraction = floorFraction;
     o.descriptors.clear();
     Result<std::vector<localize::FusionPart>> parts = localize::parseFusion(spec);
     EXPECT_TRUE(parts.ok()) << spec;
@@ -275,13 +277,19 @@ TEST(CameraPath, Diagnosis) {
           .subsampleChroma = true,
           .fullRange = true}},
     };
+    std::vector<Score> partScores;
     for (const auto& [name, d] : parts) {
         std::vector<cv::Mat> frames;
         for (const cv::Mat& f : c.drive) {
             frames.push_back(degrade(f, d));
         }
-        fmt::print("  {:<36} {}\n", name, score(model, frames).text());
+        partScores.push_back(score(model, frames));
+        fmt::print("  {:<36} {}\n", name, partScores.back().text());
     }
+    EXPECT_NEAR(partScores[0].hmm(), plain.hmm(), 0.02) << "the float round trip alone is exact";
+    EXPECT_GT(partScores[1].hmm(), plain.hmm() - 0.1) << "luma rounding costs little (5 points)";
+    EXPECT_NEAR(partScores[3].hmm(), plain.hmm(), 0.02) << "4:2:2 siting alone costs nothing";
+    EXPECT_LT(partScores[2].hmm(), 0.05) << "rounding the chroma to 8 bits is the cause";
 
     // Which band of the descriptor: the rendered frame's histogram with one
     // band (256 bins) taken from its YUYV round trip.
@@ -292,6 +300,7 @@ TEST(CameraPath, Diagnosis) {
         rawRt.push_back(*localize::computeDescriptor(cfg, rt[i]));
     }
     const char* bands[] = {"hue", "saturation", "value"};
+    std::vector<Score> bandScores;
     for (int band = 0; band < 3; ++band) {
         std::vector<std::vector<double>> lls;
         for (std::size_t i = 0; i < rt.size(); ++i) {
@@ -300,19 +309,51 @@ TEST(CameraPath, Diagnosis) {
                       mixed.begin() + band * cfg.bins);
             lls.push_back(model.logLikelihoodsFromRaw({mixed}));
         }
+        bandScores.push_back(scoreLogLikelihoods(model, lls));
         fmt::print("  only the {:<10} band from YUYV:    {}\n", bands[band],
-                   scoreLogLikelihoods(model, lls).text());
+                   bandScores.back().text());
     }
+    EXPECT_LT(bandScores[0].hmm(), 0.05) << "the hue band alone loses every frame";
 
-    // Other descriptors and fixes.
-    for (const std::string spec :
-         {"colour-hist-1x1", "colour-hist-1x1-norm", "colour-hist-1x1-b64-hsv-norm",
-          "colour-hist-1x1-b32-hsv-norm", "hog", "colour-hist-1x1-hsv-norm:0.1+hog:0.1"}) {
-        const localize::TopoModel m = train(c.survey, c.surveyPlace, optionsFor(spec), places);
-        fmt::print("{}:\n  rendered {}\n  YUYV     {}\n", spec, score(m, c.drive).text(),
-                   score(m, rt).text());
+    // Other descriptors, and -soft (default variance floor, and 0.1).
+    for (const auto& [spec, floor] : std::vector<std::pair<std::string, double>>{
+             {"colour-hist-1x1", 1e-3},
+             {"colour-hist-1x1-b32-hsv-norm", 1e-3},
+             {"hog", 1e-3},
+             {"colour-hist-1x1-hsv-norm:0.1+hog:0.1", 1e-3},
+             {"colour-hist-1x1-hsv-norm", 0.1},
+             {"colour-hist-1x1-soft", 1e-3},
+             {"colour-hist-1x1-hsv-norm-soft", 1e-3},
+             {"colour-hist-1x1-hsv-norm-soft", 0.1},
+             {"colour-hist-1x1-hsv-norm-soft:0.1+hog:0.1", 0.1}}) {
+        const localize::TopoModel m =
+            train(c.survey, c.surveyPlace, optionsFor(spec, floor), places);
+        fmt::print("{} (variance floor {:g}):\n  rendered {}\n  YUYV     {}\n", spec, floor,
+                   score(m, c.drive).text(), score(m, rt).text());
     }
-    EXPECT_LT(yuyv.hmm(), plain.hmm() - 0.2) << "the harness reproduces the finding";
+    // Measured: 65.8 % -> 0.0 % (HMM), every YUYV frame an outlier.
+    EXPECT_GT(plain.hmm(), 0.5) << "rendered frames localize (measured 65.8 %)";
+    EXPECT_LT(yuyv.hmm(), 0.05) << "the finding: YUYV frames do not (measured 0 %)";
+}
+
+// The fix: -soft (hue only where the chroma makes it measurable, smoothed
+// bins) with the variance floor at 0.1 of the pooled variance. Measured at
+// 320x120: rendered 82.0 %, YUYV 83.9 % (HMM); ML 82.6 / 83.2 %.
+TEST(CameraPath, SoftHistogramLocalizesYuyvFramesAsWellAsRenderedOnes) {
+    const Camp& c = camp();
+    const std::vector<cv::Mat> rt = mapImages(c.drive, yuyvRoundTrip);
+    const localize::TopoModel m =
+        train(c.survey, c.surveyPlace, optionsFor("colour-hist-1x1-hsv-norm-soft", 0.1),
+              c.site->placeCount());
+    const Score plain = score(m, c.drive);
+    const Score yuyv = score(m, rt);
+    fmt::print("colour-hist-1x1-hsv-norm-soft, floor 0.1: rendered {}; YUYV {}\n", plain.text(),
+               yuyv.text());
+    EXPECT_GE(plain.hmm(), 0.7) << "rendered frames (measured 82.0 %)";
+    EXPECT_NEAR(yuyv.hmm(), plain.hmm(), 0.05)
+        << "YUYV frames within 5 points of rendered ones (measured 83.9 vs 82.0 %)";
+    EXPECT_NEAR(yuyv.ml(), plain.ml(), 0.05) << "ML too (measured 83.2 vs 82.6 %)";
+    EXPECT_EQ(yuyv.outliers, 0) << "no YUYV frame is an outlier";
 }
 
 }  // namespace

@@ -205,6 +205,51 @@ TEST(Descriptor, NormalisedHistogramIgnoresExposureAndSensorNoise) {
         << " bins)";
 }
 
+TEST(Descriptor, SoftHistogramIgnoresTheHueOfGreyPixelsAndSmoothsBins) {
+    const DescriptorConfig soft = parse("colour-hist-1x1-hsv-norm-soft");
+    EXPECT_TRUE(soft.soft);
+    EXPECT_EQ(soft.name(), "colour-hist-1x1-hsv-norm-soft");
+    EXPECT_EQ(parse("grey-hist-2x2-b64-soft").name(), "grey-hist-2x2-b64-soft");
+    EXPECT_EQ(soft.size(), 768);
+    // Overcast snow as rendered: a tint of 2 levels (hue cyan), and the same
+    // snow after YUYV (R 1 lower, B 1 lower: hue 160 instead of 180 degrees).
+    const cv::Mat snow(60, 160, CV_8UC3, cv::Scalar(227, 227, 225));
+    const cv::Mat snowYuyv(60, 160, CV_8UC3, cv::Scalar(226, 227, 224));
+    const DescriptorConfig hard = parse("colour-hist-1x1-hsv-norm");
+    const auto l1 = [](const std::vector<double>& a, const std::vector<double>& b, int from,
+                       int to) {
+        double d = 0;
+        for (int i = from; i < to; ++i) {
+            d += std::abs(a[static_cast<std::size_t>(i)] - b[static_cast<std::size_t>(i)]);
+        }
+        return d;
+    };
+    const std::vector<double> h0 = *computeDescriptor(hard, snow);
+    const std::vector<double> h1 = *computeDescriptor(hard, snowYuyv);
+    EXPECT_NEAR(l1(h0, h1, 0, 256), 2.0, 1e-9) << "without -soft the whole hue mass moves";
+    const std::vector<double> s0 = *computeDescriptor(soft, snow);
+    const std::vector<double> s1 = *computeDescriptor(soft, snowYuyv);
+    EXPECT_LT(l1(s0, s1, 0, 256), 1e-9) << "a chroma of 2 levels has no hue: flat either way";
+    EXPECT_NEAR(s0[10], 1.0 / 256, 1e-12) << "grey pixels spread evenly over the hue bins";
+    // Saturation and value peaks one level apart overlap under the 4-level
+    // smoothing (a Gaussian's L1 change for a shift of sigma / 4 is about 0.2).
+    EXPECT_LT(l1(s0, s1, 256, 768), 0.5) << "smoothed S and V bands barely move";
+    EXPECT_GT(l1(h0, h1, 256, 768), 1.9) << "unsmoothed, a one-level shift moves a whole peak";
+    // Every band still sums to 1, also at the ends (mass reflected) and for
+    // strongly coloured pixels, whose hue counts fully.
+    const cv::Mat red(60, 160, CV_8UC3, cv::Scalar(0, 0, 255));
+    const std::vector<double> r = *computeDescriptor(soft, red);
+    for (int band = 0; band < 3; ++band) {
+        double sum = 0;
+        for (int i = 0; i < 256; ++i) {
+            sum += r[static_cast<std::size_t>(256 * band + i)];
+        }
+        EXPECT_NEAR(sum, 1.0, 1e-9) << "band " << band;
+    }
+    EXPECT_GT(r[0], r[128] * 100) << "a saturated red counts at hue 0 (wrapped around)";
+    EXPECT_NEAR(r[2], r[254], 1e-12) << "hue smoothing wraps around symmetrically";
+}
+
 TEST(Descriptor, HogSizeNamesAndGradientOrientation) {
     EXPECT_EQ(parse("hog").size(), 7 * 2 * 4 * 9) << "128x48, cells of 16: 7 x 2 blocks";
     EXPECT_EQ(parse("hog").defaultComponents(), 25);

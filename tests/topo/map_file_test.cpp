@@ -223,11 +223,20 @@ TEST(TopoModel, HogChannelRoundTripsAndOlderSectionVersionsStillLoad) {
     ASSERT_TRUE(old.ok()) << "version 2 must still load: " << old.error().message;
     EXPECT_DOUBLE_EQ(old->logLikelihoods(images[3])->at(0),
                      histModel.logLikelihoods(images[3])->at(0));
-    Result<MapFileReader> v4 = MapFileReader::parse(withTopoVersion(*rh, 4), "v4.map");
-    ASSERT_TRUE(v4.ok());
-    Result<TopoModel> future = TopoModel::readSections(*v4, 2);
+    // A -soft channel round-trips (version 4) and gives the same likelihoods.
+    const auto [softModel, softBytes] = train({"colour-hist-1x1-b32-hsv-norm-soft"});
+    Result<MapFileReader> rs = MapFileReader::parse(softBytes, "soft.map");
+    ASSERT_TRUE(rs.ok());
+    Result<TopoModel> softLoaded = TopoModel::readSections(*rs, 2);
+    ASSERT_TRUE(softLoaded.ok()) << softLoaded.error().message;
+    EXPECT_EQ(softLoaded->channels()[0].descriptor.name(), "colour-hist-1x1-b32-hsv-norm-soft");
+    EXPECT_DOUBLE_EQ(softLoaded->logLikelihoods(images[3])->at(1),
+                     softModel.logLikelihoods(images[3])->at(1));
+    Result<MapFileReader> v5 = MapFileReader::parse(withTopoVersion(*rh, 5), "v5.map");
+    ASSERT_TRUE(v5.ok());
+    Result<TopoModel> future = TopoModel::readSections(*v5, 2);
     ASSERT_FALSE(future.ok()) << "a newer version than this build knows is refused";
-    EXPECT_THAT(future.error().message, HasSubstr("version 4, expected 1 to 3"));
+    EXPECT_THAT(future.error().message, HasSubstr("version 5, expected 1 to 4"));
 }
 
 }  // namespace

@@ -2,8 +2,9 @@
 // beyond it.
 //
 // Names (parseDescriptorName):
-//   grey-hist-RxC[-bB][-norm]         grey histogram on an R x C grid, B bins
-//   colour-hist-RxC[-bB][-hsv][-norm] the three band histograms appended per
+//   grey-hist-RxC[-bB][-norm][-soft]  grey histogram on an R x C grid, B bins
+//   colour-hist-RxC[-bB][-hsv][-norm][-soft]
+//                                     the three band histograms appended per
 //                                     cell (R, G, B order; H, S, V with -hsv)
 // -norm (not in the dissertation): the image is first area-averaged to at most
 // 160 pixels wide, so sensor noise averages out instead of smearing every
@@ -11,6 +12,16 @@
 // snow, in a polar camp) maps to 230; a global gain (exposure, light level)
 // then no longer moves the large snow and sky peaks between bins. Both
 // otherwise dominate the histogram's variance and so its PCA.
+// -soft (not in the dissertation): the descriptor tolerates the colour error
+// of a camera path (YUYV 4:2:2 with 8-bit chroma moves a pixel's B by up to
+// 1 level and R by 0.8). Every band histogram is smoothed with a Gaussian of
+// 4 grey levels (mass-preserving; wrapped around for hue), and with -hsv a
+// pixel's hue counts only as far as its chroma (max - min of B, G, R) makes
+// it measurable: not at all below 8 levels, fully from 32, linearly between,
+// the rest of its mass spread evenly over the hue bins. Without it the hue
+// of overcast snow and sky (tints of 2-4 levels) jumps by 20 degrees through
+// YUYV, and a map from rendered images names the right place on no YUYV
+// frame (docs/topological.md, "Through the camera path").
 //   hu-grey                      7 Hu moments of the grey image
 //   hu-rgb                       7 Hu moments of each of the R, G, B bands (21)
 //   eigenimages                  the grey image downscaled to 32 x 12, which the
@@ -54,6 +65,7 @@ struct DescriptorConfig {
     bool colour = true;      ///< histograms and Hu moments: three bands instead of grey
     bool hsv = false;        ///< histograms: HSV bands instead of RGB
     bool normalise = false;  ///< histograms: exposure-normalise the image first
+    bool soft = false;       ///< histograms: smoothed bins, hue weighted by chroma (-soft)
     int gridRows = 1;        ///< histograms
     int gridCols = 1;        ///< histograms
     int bins = 256;          ///< histograms, per band, in [2, 256]
