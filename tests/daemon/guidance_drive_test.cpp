@@ -304,6 +304,13 @@ TEST(GuidanceDrive, FarEndToFuelKeepsOnRouteAndEndsInGoalReached) {
         ASSERT_NE(std::find(route.begin(), route.end(), truth[i].placeId), route.end())
             << "frame " << i << " is in place " << truth[i].placeId << ", not on the route";
     }
+    // One frame is not enough to be sure: the first frame's view down the
+    // fuel line is explained almost as well by the transit place
+    // route-dome-garage as by its own place. With the untempered map the
+    // filter named route-dome-garage with confidence 1.00 (a 7-nat lead).
+    ASSERT_TRUE(r.ticks[0].localization->confidence.has_value());
+    EXPECT_LT(*r.ticks[0].localization->confidence, 0.9)
+        << "the first frame's confidence (measured 0.372)";
     const Arrival arrival = arrivalAt(r, truth, c.fuelId, 0);
     ASSERT_LT(arrival.frame, truth.size());
     const StatusCounts before = countStatuses(r, truth, 0, arrival.frame);
@@ -317,17 +324,18 @@ TEST(GuidanceDrive, FarEndToFuelKeepsOnRouteAndEndsInGoalReached) {
         describe(atGoal), statusName(r.ticks[truth.size() - 1].guidance));
 
     // Bounds: the figures measured on this data (the printed line) with a
-    // margin. Measured: 1302 frames, arrival at frame 1229; before it 1192
-    // of 1229 localized, 1085 on route (0.910), 80 off route (stage 1 naming
-    // a place off the route: re-planned and held off route for 10 ticks),
-    // 27 goal reached too early (stage 1 naming the fuel station from the
-    // garage apron), 37 lost; goal reached in the arrival frame and in 71 of
-    // the 73 frames from it.
+    // margin. Measured (the demo's tempered map): 1302 frames, arrival at
+    // frame 1229; before it 1181 of 1229 localized, 1096 on route (0.928),
+    // 79 off route (stage 1 naming a place off the route: re-planned and
+    // held off route for 10 ticks), 6 goal reached too early (stage 1 naming
+    // the fuel station from the garage apron), 48 lost; goal reached in the
+    // arrival frame and in 71 of the 73 frames from it. (The untempered map
+    // before: 1192 localized, 0.910 on route, 27 goal reached too early.)
     EXPECT_GE(before.onRouteShare(), 0.85)
-        << "share of localized frames on route before the arrival (measured 0.910)";
+        << "share of localized frames on route before the arrival (measured 0.928)";
     EXPECT_GE(before.localized, before.frames * 93 / 100)
-        << "localized frames before the arrival (measured 1192 of 1229)";
-    EXPECT_LE(before.goalReached, 40) << "goal reached before arriving (measured 27)";
+        << "localized frames before the arrival (measured 1181 of 1229)";
+    EXPECT_LE(before.goalReached, 40) << "goal reached before arriving (measured 6)";
     ASSERT_TRUE(arrival.goalReached.has_value())
         << "goal reached after arriving at the fuel station";
     EXPECT_LE(*arrival.goalReached - arrival.frame, 10u)
@@ -410,8 +418,9 @@ TEST(GuidanceDrive, KidnappedMidRouteReplansWithinTheRelocalizationTime) {
     // after it), then off route for the 10 held ticks and on route; before
     // the kidnapping 289 of 299 frames on route (0.967: the first ticks
     // re-plan once from a wrong first place), from 10 frames after the
-    // re-plan to the arrival 437 of 507 localized frames (0.862; 27 goal
-    // reached too early, from the garage apron as in the drive above).
+    // re-plan to the arrival 429 of 509 localized frames (0.843; 6 goal
+    // reached too early, from the garage apron as in the drive above; the
+    // untempered map: 0.862 and 27).
     ASSERT_TRUE(relocalized.has_value()) << "stage 1 relocalizes after the kidnapping";
     ASSERT_TRUE(replanned.has_value()) << "guidance re-plans from the new place";
     EXPECT_LE(*relocalized - *kidnap, 5u) << "relocalized within 1 s (measured 0 frames)";
@@ -419,8 +428,8 @@ TEST(GuidanceDrive, KidnappedMidRouteReplansWithinTheRelocalizationTime) {
         << "guidance re-plans within the relocalization time (the same tick; measured 0 frames "
            "after the kidnapping for both)";
     EXPECT_GE(first.onRouteShare(), 0.90) << "on route before the kidnapping (measured 0.967)";
-    EXPECT_GE(second.onRouteShare(), 0.80) << "on route on the new route (measured 0.862)";
-    EXPECT_LE(second.goalReached, 40) << "goal reached before arriving (measured 27)";
+    EXPECT_GE(second.onRouteShare(), 0.80) << "on route on the new route (measured 0.843)";
+    EXPECT_LE(second.goalReached, 40) << "goal reached before arriving (measured 6)";
     ASSERT_TRUE(arrival.goalReached.has_value());
     EXPECT_LE(*arrival.goalReached - arrival.frame, 10u) << "goal reached within 2 s of arriving";
     EXPECT_EQ(r.ticks[truth.size() - 1].guidance->status, can::RouteStatus::kGoalReached)

@@ -4,7 +4,10 @@
 #   make-guidance-drive.sh CAMPLOC SCENE OUT
 # - OUT/survey, OUT/site.map: every place of the sample camp, 20 images each
 #   along the tracks between places (the demo's survey, tools/demo.sh) and its
-#   topological map (stage 1 only: no geometric models);
+#   topological map as the demo builds it (the HSV histogram fused with HOG,
+#   each weighted 0.1; stage 1 only: no geometric models). Untempered
+#   (weight 1), its likelihoods put the first frame at the wrong place with
+#   confidence 1.00 (a 7-nat lead; docs/topological.md);
 # - OUT/to-fuel: a drive from the far end of the camp (the place with the
 #   longest safe route to the fuel station, as `camploc route` finds it) along
 #   that route to the fuel station, 5 frames/s;
@@ -34,7 +37,8 @@ route_places() {
 "$camploc" sim survey "$scene" -o "$out/survey" --images-per-place 20 --no-grids --clean \
     --sampling drive -j "$jobs" --seed 1
 "$camploc" map build --survey "$out/survey/manifest.csv" --site "$out/survey/site.yaml" \
-    --out "$out/site.map" --descriptor colour-hist-1x1-hsv-norm
+    --out "$out/site.map" --descriptor colour-hist-1x1-hsv-norm --weight 0.1 \
+    --descriptor hog --weight 0.1
 
 to_fuel=$(route_places)
 "$camploc" sim drive "$scene" -o "$out/to-fuel" --route "$to_fuel" --rate-hz 5 --seed 2
