@@ -213,6 +213,50 @@ int cvMethod(RansacMethod m) {
     return cv::RANSAC;
 }
 
+// How many correspondences (normalised coordinates) a pure rotation explains
+// within `thr`: the rotation that best maps the first bearings onto the
+// second (orthogonal Procrustes: SVD of their correlation), fitted on the
+// essential matrix's inliers and refitted once on its own inliers. A camera
+// that stands where the reference stood leaves no parallax, so this counts
+// nearly every match; a camera a step away loses the near points. (OpenCV
+// has no pure-rotation estimator; the closed form is a few lines.)
+int pureRotationInliers(const std::vector<cv::Point2d>& p1, const std::vector<cv::Point2d>& p2,
+                        const cv::Mat& seedMask, double thr) {
+    const std::size_t n = p1.size();
+    auto bearing = [](const cv::Point2d& p) { return Eigen::Vector3d(p.x, p.y, 1.0).normalized(); };
+    std::vector<char> use(n, 0);
+    for (std::size_t i = 0; i < n; ++i) {
+        use[i] = seedMask.empty() || seedMask.at<std::uint8_t>(static_cast<int>(i)) != 0;
+    }
+    int count = 0;
+    for (int pass = 0; pass < 2; ++pass) {
+        Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+        int used = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (use[i]) {
+                m += bearing(p2[i]) * bearing(p1[i]).transpose();
+                ++used;
+            }
+        }
+        if (used < 3) {
+            return 0;
+        }
+        const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+        Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+        d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+        const Eigen::Matrix3d r = svd.matrixU() * d * svd.matrixV().transpose();
+        count = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const Eigen::Vector3d x = r * Eigen::Vector3d(p1[i].x, p1[i].y, 1.0);
+            const bool in =
+                x.z() > 0 && std::hypot(x.x() / x.z() - p2[i].x, x.y() / x.z() - p2[i].y) <= thr;
+            use[i] = in;
+            count += in;
+        }
+    }
+    return count;
+}
+
 }  // namespace
 
 Result<RelativePose> estimateRelativePose(const std::vector<cv::Point2f>& firstPx,
@@ -293,6 +337,7 @@ Result<RelativePose> estimateRelativePose(const std::vector<cv::Point2f>& firstP
         return fail(ErrorCode::kUnavailable,
                     fmt::format("only {} RANSAC inliers (need {})", out.inliers, minInliers));
     }
+    out.rotationInliers = pureRotationInliers(p1, p2, maskE, thr);
     return out;
 }
 
@@ -420,6 +465,15 @@ std::size_t GeometricModel::orientationDbKeypoints() const {
 
 void GeometricModel::Impl::build(std::vector<ReferenceView>& views, std::size_t cellCount) {
     cellHeadings.assign(cellCount, {});
+    cellCentreM.assign(cellCount, cv::Point2d(0, 0));
+    std::vector<int> cellViews(cellCount, 0);
+    for (std::size_t v = 0; v < views.size(); ++v) {
+        cellCentreM[viewCellIndex[v]] += cv::Point2d(views[v].pose.xEastM, views[v].pose.yNorthM);
+        ++cellViews[viewCellIndex[v]];
+    }
+    for (std::size_t c = 0; c < cellCount; ++c) {
+        cellCentreM[c] /= std::max(1, cellViews[c]);
+    }
     for (int db = 0; db < 2; ++db) {
         groups[db].clear();
     }

@@ -470,6 +470,16 @@ std::vector<GridSample> evaluateGrid(const GridDataset& data, const GridEvalOpti
                 s.fix = true;
                 s.estimatedCell = fix->cell;
                 s.estimatedHeadingBin = fix->headingBin.value_or(-1);
+                s.voteCell = fix->voteCell;
+                s.poseCell = fix->poseCell.value_or(-1);
+                s.cellClusteredMatches = fix->cellClusteredMatches;
+                s.secondCellClusteredMatches = fix->secondCellClusteredMatches;
+                for (const VerifiedView& v : fix->verified) {
+                    s.verifiedViews +=
+                        fmt::format("{}{}:{}:{}:{}", s.verifiedViews.empty() ? "" : " ",
+                                    model.views()[v.view].cell, v.inliers, v.rotationInliers,
+                                    v.rotationOnly ? 'r' : 't');
+                }
                 s.continuous = fix->pose.has_value();
                 s.estimate = fix->pose ? *fix->pose : fix->binPose;
                 const PoseError err = poseError(s.estimate, s.truth);
@@ -488,7 +498,7 @@ std::vector<GridSample> evaluateGrid(const GridDataset& data, const GridEvalOpti
 GridSummary summarizeGrid(const std::vector<GridSample>& samples) {
     GridSummary s;
     std::vector<double> pos, yaw, ms;
-    int loc = 0, ori = 0;
+    int loc = 0, vote = 0, ori = 0;
     for (const GridSample& e : samples) {
         ++s.queries;
         ms.push_back(e.stageMs);
@@ -498,12 +508,14 @@ GridSummary summarizeGrid(const std::vector<GridSample>& samples) {
         ++s.fixes;
         s.continuous += e.continuous;
         loc += e.estimatedCell == e.cell;
+        vote += e.voteCell == e.cell;
         ori += e.estimatedHeadingBin == e.headingBin;
         pos.push_back(e.positionErrorM);
         yaw.push_back(e.headingErrorDeg);
     }
     const double q = std::max(1, s.queries);
     s.locationAccuracy = loc / q;
+    s.voteLocationAccuracy = vote / q;
     s.orientationAccuracy = ori / q;
     setErrorPercentiles(s, pos, yaw, ms);
     return s;

@@ -31,6 +31,7 @@ struct GeometricModel::Impl {
     cv::Mat descriptors(const Group& g) const;
 
     std::vector<int> viewCellIndex;              ///< per view: index into cells()
+    std::vector<cv::Point2d> cellCentreM;        ///< per cell index: mean of its views' positions
     std::vector<std::vector<int>> cellHeadings;  ///< per cell index: heading bins, ascending
     /// groups[0]: location database, groups[1]: orientation database, keyed
     /// by (cell index, heading bin).

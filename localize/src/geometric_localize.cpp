@@ -273,6 +273,7 @@ std::optional<Verified> verifyView(const GeometricModel& model, int v, const Ima
     out.summary.view = v;
     out.summary.inliers = rel->inliers;
     out.summary.rotationOnly = rel->rotationOnly;
+    out.summary.rotationInliers = rel->rotationInliers;
     out.summary.yawRad = wrapAngleRad(view.pose.yawRad + yawChangeRad(rel->rotation));
     out.refPos = Eigen::Vector2d(view.pose.xEastM, view.pose.yNorthM);
     if (!rel->rotationOnly) {
@@ -449,6 +450,7 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
     GeometricFix fix;
     fix.queryKeypoints = nq;
     fix.cell = model.cells()[bestCell];
+    fix.voteCell = fix.cell;
     fix.cellClusteredMatches = bestScore;
     fix.secondCellClusteredMatches = secondScore;
     {
@@ -607,6 +609,23 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
         pose.covariance.block<2, 2>(0, 0) = fix.binPose.covariance.block<2, 2>(0, 0);
     }
     fix.pose = pose;
+    // The cell nearest the continuous position; with CellDecision::kPose it
+    // is the answer (the bin answer moves to its centre; the heading bin
+    // stays the vote cell's, from its orientation database).
+    std::size_t nearest = 0;
+    for (std::size_t c = 1; c < cellCount; ++c) {
+        const cv::Point2d p(pose.xEastM, pose.yNorthM);
+        if (cv::norm(im.cellCentreM[c] - p) < cv::norm(im.cellCentreM[nearest] - p)) {
+            nearest = c;
+        }
+    }
+    fix.poseCell = model.cells()[nearest];
+    if (o.cellDecision == CellDecision::kPose) {
+        fix.cell = *fix.poseCell;
+        fix.cellFromPose = true;
+        fix.binPose.xEastM = im.cellCentreM[nearest].x;
+        fix.binPose.yNorthM = im.cellCentreM[nearest].y;
+    }
     return fix;
 }
 

@@ -464,6 +464,112 @@ TEST(GeoLocalize, TimeBudgetStopsWithBestAnswerSoFar) {
     EXPECT_EQ(none.error().code, ErrorCode::kTimeout);
 }
 
+// --- the cell decision -----------------------------------------------------
+
+// Two cells 0.3 m apart (a 1 ft grid step) seeing one 3-D scene with depths of
+// 1.5-6 m, built from projected points with random descriptors (no images):
+// the query stands in cell 0 looking east; cell 0's reference view, from the
+// same point, sees 45 of the scene's points; cell 1's view, 0.3 m to the
+// north, sees 110 of them. The vote (most matches) picks cell 1; the
+// verification finds cell 0's view a pure rotation and cell 1's a baseline
+// whose bearing points back at cell 0, so the continuous position, and with
+// CellDecision::kPose the cell, is cell 0's.
+struct TwoCellScene {
+    CameraIntrinsics k{300, 300, 319.5, 119.5};
+    std::vector<cv::Vec3d> points;  // site frame: x east, y north, z up
+    cv::Mat descriptors;            // one random 128-float row per point
+
+    TwoCellScene() {
+        cv::RNG rng(21);
+        const cv::Vec3d camera(0, 0, 1.0);
+        for (int i = 0; i < 120; ++i) {
+            // A pixel of the query and a depth, back-projected (camera looking
+            // east: forward = +x, right = -y, down = -z).
+            const double u = rng.uniform(40.0, 600.0), v = rng.uniform(20.0, 220.0);
+            const double depth = rng.uniform(1.5, 6.0);
+            const double right = (u - k.cxPx) / k.fxPx * depth;
+            const double down = (v - k.cyPx) / k.fyPx * depth;
+            points.push_back(camera + cv::Vec3d(depth, -right, -down));
+        }
+        descriptors = cv::Mat(static_cast<int>(points.size()), 128, CV_32F);
+        rng.fill(descriptors, cv::RNG::UNIFORM, 0.0, 100.0);
+    }
+
+    // Features of the points [first, last) seen from (x, y) looking east, with
+    // pixel noise and descriptor noise.
+    ImageFeatures view(double xM, double yM, int first, int last, unsigned seed) const {
+        cv::RNG rng(seed);
+        ImageFeatures f;
+        f.widthPx = 640;
+        f.heightPx = 240;
+        f.descriptors = cv::Mat(0, 128, CV_32F);
+        for (int i = first; i < last; ++i) {
+            const cv::Vec3d d = points[i] - cv::Vec3d(xM, yM, 1.0);
+            const double u = k.fxPx * (-d[1]) / d[0] + k.cxPx + rng.gaussian(0.2);
+            const double v = k.fyPx * (-d[2]) / d[0] + k.cyPx + rng.gaussian(0.2);
+            if (u < 0 || u > 639 || v < 0 || v > 239) {
+                continue;
+            }
+            f.keypoints.emplace_back(static_cast<float>(u), static_cast<float>(v), 4.0f, 0.0f);
+            cv::Mat row = descriptors.row(i).clone();
+            cv::Mat noise(row.size(), CV_32F);
+            rng.fill(noise, cv::RNG::NORMAL, 0.0, 2.0);
+            f.descriptors.push_back(cv::Mat(row + noise));
+        }
+        return f;
+    }
+
+    GeometricModel model() const {
+        std::vector<ReferenceView> views(2);
+        views[0].cell = 0;
+        views[0].features = view(0.0, 0.0, 0, 45, 1);
+        views[1].cell = 1;
+        views[1].pose.yNorthM = 0.3048;
+        views[1].features = view(0.0, 0.3048, 0, 110, 2);
+        return GeometricModel(std::move(views), k, ModelOptions{});
+    }
+};
+
+TEST(GeoLocalize, CellFromThePoseWhenTheVotePicksTheNeighbour) {
+    const TwoCellScene scene;
+    const GeometricModel model = scene.model();
+    ASSERT_GE(model.views()[1].features.keypoints.size(), 100u)
+        << "cell 1's view should see most points";
+    const ImageFeatures query = scene.view(0.0, 0.0, 0, 120, 3);
+    LocalizeOptions byPose;
+    byPose.agreeingViews = 0;
+    const auto fix = localizeGeometric(model, query, scene.k, byPose);
+    ASSERT_TRUE(fix) << fix.error().message;
+    EXPECT_EQ(fix->voteCell, 1) << "the vote should prefer the view with more matches ("
+                                << fix->cellClusteredMatches << " vs "
+                                << fix->secondCellClusteredMatches << ")";
+    ASSERT_TRUE(fix->pose) << "expected a continuous pose: " << fix->note;
+    EXPECT_LT(std::hypot(fix->pose->xEastM, fix->pose->yNorthM), 0.05)
+        << "the query stands in cell 0 at (0, 0); continuous position (" << fix->pose->xEastM
+        << ", " << fix->pose->yNorthM << ")";
+    ASSERT_TRUE(fix->poseCell);
+    EXPECT_EQ(*fix->poseCell, 0) << "cell nearest the continuous position";
+    EXPECT_EQ(fix->cell, 0) << "CellDecision::kPose answers the pose's cell";
+    EXPECT_TRUE(fix->cellFromPose);
+    EXPECT_NEAR(fix->binPose.yNorthM, 0.0, 1e-9) << "the bin answer moves to the answer's cell";
+
+    LocalizeOptions byVote = byPose;
+    byVote.cellDecision = CellDecision::kVote;
+    const auto vote = localizeGeometric(model, query, scene.k, byVote);
+    ASSERT_TRUE(vote) << vote.error().message;
+    EXPECT_EQ(vote->cell, 1) << "CellDecision::kVote keeps the dissertation's answer";
+    EXPECT_FALSE(vote->cellFromPose);
+    EXPECT_NEAR(vote->binPose.yNorthM, 0.3048, 1e-9) << "bin answer at the vote cell's centre";
+
+    LocalizeOptions noPose = byPose;
+    noPose.continuous = false;
+    const auto fallback = localizeGeometric(model, query, scene.k, noPose);
+    ASSERT_TRUE(fallback) << fallback.error().message;
+    EXPECT_FALSE(fallback->pose);
+    EXPECT_EQ(fallback->cell, 1) << "without a continuous pose the vote is the fallback";
+    EXPECT_FALSE(fallback->cellFromPose);
+}
+
 // --- serialisation ----------------------------------------------------------
 
 TEST(GeoSerialize, RoundTripKeepsViewsFlagsAndDecisions) {

@@ -31,10 +31,12 @@ struct GeoEvalArgs {
     double downscale = 0.25;
     int maxFeatures = 1500;
     std::string search = "indexed";
+    std::string cellDecision = "pose";
     std::string csv;
     std::string plot;
     bool noContinuous = false;
     int verifyViews = 4;
+    int agreeViews = 2;
     double priorWeight = 0.005;
     double featureDownscale = 1.0;
     int indexNeighbours = 24;
@@ -204,10 +206,12 @@ void runGeoEval(const GeoEvalArgs& a) {
 constexpr const char* kSummaryHeader =
     "grid,condition,images,images_per_cell_heading,folds,max_features,fixes,continuous,"
     "location_accuracy,orientation_accuracy,position_error_median_m,position_error_p90_m,"
-    "heading_error_median_deg,heading_error_p90_deg,stage_ms_median,wall_s";
+    "heading_error_median_deg,heading_error_p90_deg,stage_ms_median,wall_s,cell_decision,"
+    "vote_location_accuracy";
 
-// Grouped bars of location and orientation accuracy, one group per row of the
-// summary CSV (like the dissertation's Figures 5.19 and 5.20).
+// Grouped bars of location accuracy (the answer's cell and the vote's) and
+// orientation accuracy, one group per row of the summary CSV (like the
+// dissertation's Figures 5.19 and 5.20).
 void drawSummaryPlot(const std::string& csvPath, const std::string& path) {
     std::ifstream in(csvPath);
     std::string line;
@@ -217,7 +221,7 @@ void drawSummaryPlot(const std::string& csvPath, const std::string& path) {
     }
     struct Row {
         std::string name;
-        double loc, ori;
+        double loc, vote, ori;
     };
     std::vector<Row> rows;
     while (std::getline(in, line)) {
@@ -227,13 +231,13 @@ void drawSummaryPlot(const std::string& csvPath, const std::string& path) {
         while (std::getline(ss, item, ',')) {
             f.push_back(item);
         }
-        if (f.size() < 10) {
+        if (f.size() < 18) {
             throw std::runtime_error(fmt::format("{}: short line '{}'", csvPath, line));
         }
-        rows.push_back({f[0] + " " + f[1], std::stod(f[8]), std::stod(f[9])});
+        rows.push_back({f[0] + " " + f[1], std::stod(f[8]), std::stod(f[17]), std::stod(f[9])});
     }
-    const int barW = 26, groupW = 2 * barW + 30, left = 70, top = 50, plotH = 400;
-    const int width = std::max(500, left + 20 + groupW * static_cast<int>(rows.size()));
+    const int barW = 22, groupW = 3 * barW + 30, left = 70, top = 50, plotH = 400;
+    const int width = std::max(760, left + 20 + groupW * static_cast<int>(rows.size()));
     const int height = top + plotH + 170;
     cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
     const double lo = 0.5;  // y axis from 50% to 100%
@@ -254,7 +258,9 @@ void drawSummaryPlot(const std::string& csvPath, const std::string& path) {
         const int x = left + 15 + static_cast<int>(i) * groupW;
         cv::rectangle(img, {x, yPx(rows[i].loc)}, {x + barW, yPx(lo)}, cv::Scalar(180, 110, 30),
                       cv::FILLED);
-        cv::rectangle(img, {x + barW + 2, yPx(rows[i].ori)}, {x + 2 * barW + 2, yPx(lo)},
+        cv::rectangle(img, {x + barW + 2, yPx(rows[i].vote)}, {x + 2 * barW + 2, yPx(lo)},
+                      cv::Scalar(230, 190, 140), cv::FILLED);
+        cv::rectangle(img, {x + 2 * barW + 4, yPx(rows[i].ori)}, {x + 3 * barW + 4, yPx(lo)},
                       cv::Scalar(40, 160, 240), cv::FILLED);
         // Rotated labels: draw horizontally on a strip and rotate it.
         cv::Mat strip(24, 160, CV_8UC3, cv::Scalar(255, 255, 255));
@@ -262,13 +268,15 @@ void drawSummaryPlot(const std::string& csvPath, const std::string& path) {
                     cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
         cv::Mat rotated;
         cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
-        const int lx = x + barW - 12, ly = top + plotH + 6;
+        const int lx = x + barW + 2, ly = top + plotH + 6;
         if (lx + rotated.cols <= img.cols && ly + rotated.rows <= img.rows) {
             rotated.copyTo(img(cv::Rect(lx, ly, rotated.cols, rotated.rows)));
         }
     }
-    cv::putText(img, "grid ten-fold: location (blue) and orientation (orange) accuracy", {10, 22},
-                cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::putText(img,
+                "grid ten-fold: location (blue; light blue: the vote's cell) and orientation "
+                "(orange) accuracy",
+                {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     cv::putText(img, "red lines: 95% / 90% (issue targets with noise)", {10, 40},
                 cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
     if (!cv::imwrite(path, img)) {
@@ -288,6 +296,9 @@ void runGridEval(const GeoEvalArgs& a) {
         a.search == "linear" ? localize::SearchMode::kLinear : localize::SearchMode::kIndexed;
     lo.continuous = !a.noContinuous;
     lo.maxVerifyViews = a.verifyViews;
+    lo.agreeingViews = a.agreeViews;
+    lo.cellDecision =
+        a.cellDecision == "vote" ? localize::CellDecision::kVote : localize::CellDecision::kPose;
     lo.interpolationPriorWeight = a.priorWeight;
     lo.indexNeighbours = a.indexNeighbours;
     lo.indexChecks = a.indexChecks;
@@ -317,29 +328,32 @@ void runGridEval(const GeoEvalArgs& a) {
     std::string csv =
         "image,fold,cell,heading_bin,truth_x_m,truth_y_m,truth_yaw_deg,fix,est_cell,"
         "est_heading_bin,continuous,est_x_m,est_y_m,est_yaw_deg,position_error_m,"
-        "heading_error_deg,stage_ms,refusal\n";
+        "heading_error_deg,stage_ms,vote_cell,pose_cell,cell_matches,second_cell_matches,verified,"
+        "refusal\n";
     for (const auto& s : samples) {
         csv += fmt::format(
             "{},{},{},{},{:.4f},{:.4f},{:.3f},{},{},{},{},{:.4f},{:.4f},{:.3f},{:.4f},{:.3f},{:.2f}"
-            ","
-            "{}\n",
+            ",{},{},{},{},{},{}\n",
             data.images[s.image].image.filename().string(), s.fold, s.cell, s.headingBin,
             s.truth.xEastM, s.truth.yNorthM, radToDeg(s.truth.yawRad), s.fix ? 1 : 0,
             s.estimatedCell, s.estimatedHeadingBin, s.continuous ? 1 : 0, s.estimate.xEastM,
             s.estimate.yNorthM, radToDeg(s.estimate.yawRad), s.positionErrorM, s.headingErrorDeg,
-            s.stageMs, s.refusal);
+            s.stageMs, s.voteCell, s.poseCell, s.cellClusteredMatches, s.secondCellClusteredMatches,
+            s.verifiedViews, s.refusal);
     }
     const localize::GridSummary sum = localize::summarizeGrid(samples);
     const double wallS =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::string condition = a.label.empty() ? "-" : a.label;
     fmt::print(
-        "summary: grid {} ({}), {} queries, {} fixes, {} continuous; location accuracy {:.4f}, "
-        "orientation accuracy {:.4f}; position error median {:.3f} m, p90 {:.3f} m; heading "
-        "error median {:.2f} deg, p90 {:.2f} deg; stage median {:.1f} ms; wall {:.0f} s\n",
+        "summary: grid {} ({}), {} queries, {} fixes, {} continuous; location accuracy {:.4f} "
+        "(cell decision {}; vote {:.4f}), orientation accuracy {:.4f}; position error median "
+        "{:.3f} m, p90 {:.3f} m; heading error median {:.2f} deg, p90 {:.2f} deg; stage median "
+        "{:.1f} ms; wall {:.0f} s\n",
         data.name, condition, sum.queries, sum.fixes, sum.continuous, sum.locationAccuracy,
-        sum.orientationAccuracy, sum.medianPositionErrorM, sum.p90PositionErrorM,
-        sum.medianHeadingErrorDeg, sum.p90HeadingErrorDeg, sum.medianStageMs, wallS);
+        a.cellDecision, sum.voteLocationAccuracy, sum.orientationAccuracy, sum.medianPositionErrorM,
+        sum.p90PositionErrorM, sum.medianHeadingErrorDeg, sum.p90HeadingErrorDeg, sum.medianStageMs,
+        wallS);
     if (!a.csv.empty()) {
         if (const Status st = writeFileAtomically(a.csv, csv); !st) {
             throw std::runtime_error(st.error().message);
@@ -361,11 +375,11 @@ void runGridEval(const GeoEvalArgs& a) {
         }
         text += fmt::format(
             "{},{},{},{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.4f},{:.3f},{:.3f},"
-            "{:.1f},{:.0f}\n",
+            "{:.1f},{:.0f},{},{:.4f}\n",
             data.name, condition, sum.queries, minPer, go.folds, fo.maxFeatures, sum.fixes,
             sum.continuous, sum.locationAccuracy, sum.orientationAccuracy, sum.medianPositionErrorM,
             sum.p90PositionErrorM, sum.medianHeadingErrorDeg, sum.p90HeadingErrorDeg,
-            sum.medianStageMs, wallS);
+            sum.medianStageMs, wallS, a.cellDecision, sum.voteLocationAccuracy);
         if (const Status st = writeFileAtomically(a.summaryCsv, text); !st) {
             throw std::runtime_error(st.error().message);
         }
@@ -448,12 +462,23 @@ void registerGeoCommands(CLI::App& app) {
     geo->add_option("--index-checks", a->indexChecks, "indexed search: FLANN leaves visited")
         ->capture_default_str()
         ->check(CLI::Range(1, 100000));
+    geo->add_option("--cell-decision", a->cellDecision,
+                    "grid mode: the cell answer: pose (the cell nearest the verified continuous "
+                    "position, else the vote) or vote (most cluster-supported matches, the "
+                    "dissertation's)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"pose", "vote"}));
     geo->add_option("--search", a->search, "indexed (FLANN) or linear")
         ->check(CLI::IsMember({"indexed", "linear"}));
     geo->add_option("--csv", a->csv, "write per-image results as CSV");
     geo->add_option("--plot", a->plot, "write a top-down PNG plot");
     geo->add_option("--verify-views", a->verifyViews, "best views verified geometrically")
         ->check(CLI::Range(1, 50));
+    geo->add_option("--agree-views", a->agreeViews,
+                    "stop verifying once this many rotation-only views agree on the heading "
+                    "(0: verify all --verify-views)")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 50));
     geo->add_option("--prior-weight", a->priorWeight,
                     "weight of the near-the-references prior in the position solve")
         ->check(CLI::Range(0.0, 10.0));

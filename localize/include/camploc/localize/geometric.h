@@ -203,6 +203,14 @@ enum class SearchMode { kIndexed, kLinear };
 /// synthetic two-view test (0.7-0.9 degrees).
 enum class RansacMethod { kRansac, kUsacFast, kUsacAccurate };
 
+/// How GeometricFix::cell is chosen. kVote is the dissertation's answer: the
+/// cell with most cluster-supported matches. kPose: the cell whose centre is
+/// nearest the verified continuous position, when there is one (else the
+/// vote). On a 1 ft grid the neighbouring cells see nearly the same scene, so
+/// the vote often picks a neighbour while the verification, which measures
+/// parallax, tells them apart (docs/geometric.md, grid section).
+enum class CellDecision { kVote, kPose };
+
 struct RelativePoseOptions {
     double thresholdPx = 2.0;  ///< inlier threshold in the second image's pixels
     int minInliers = 12;
@@ -213,6 +221,7 @@ struct RelativePoseOptions {
 
 struct LocalizeOptions {
     SearchMode search = SearchMode::kIndexed;
+    CellDecision cellDecision = CellDecision::kPose;
     double ratio = 0.8;  ///< nearest clearly closer than the second
     ClusterOptions cluster;
     int indexNeighbours = 24;      ///< k of the one kNN query (indexed mode)
@@ -253,13 +262,18 @@ struct VerifiedView {
     int inliers = 0;
     bool rotationOnly = false;  ///< a pure rotation explained the matches
     double yawRad = 0.0;        ///< the query's yaw implied by this view
+    int rotationInliers = 0;    ///< RelativePose::rotationInliers
 };
 
 struct GeometricFix {
-    int cell = 0;                  ///< winning cell label
-    int cellClusteredMatches = 0;  ///< its cluster-supported matches
+    int cell = 0;      ///< the answer's cell label (LocalizeOptions::cellDecision)
+    int voteCell = 0;  ///< the cell with most cluster-supported matches (dissertation)
+    /// The cell whose centre is nearest the continuous position, if any.
+    std::optional<int> poseCell;
+    bool cellFromPose = false;     ///< cell == *poseCell by CellDecision::kPose
+    int cellClusteredMatches = 0;  ///< the vote cell's cluster-supported matches
     int secondCellClusteredMatches = 0;
-    std::optional<int> headingBin;  ///< winning heading bin in the cell
+    std::optional<int> headingBin;  ///< winning heading bin in the vote cell
     int headingClusteredMatches = 0;
     /// The bin answer: the cell's position (mean of its views) and the bin's
     /// yaw (or the yaw of its best view when bins carry no yaw meaning).
@@ -298,6 +312,10 @@ struct RelativePose {
     cv::Vec3d translation;
     int inliers = 0;
     bool rotationOnly = false;
+    /// Matches a pure rotation (no translation) explains within the
+    /// threshold: nearly all of them when the second camera stands where the
+    /// first stood, fewer the farther it stands (parallax).
+    int rotationInliers = 0;
 };
 Result<RelativePose> estimateRelativePose(const std::vector<cv::Point2f>& firstPx,
                                           const CameraIntrinsics& first,

@@ -148,6 +148,14 @@ struct GridSample {
     double headingErrorDeg = 0;
     double stageMs = 0;  ///< localizeGeometric wall time (single thread)
     std::string refusal;
+    // Diagnostics of the cell decision.
+    int voteCell = -1;  ///< the cell with most cluster-supported matches (dissertation)
+    int poseCell = -1;  ///< the cell nearest the continuous position (-1: none)
+    int cellClusteredMatches = 0;
+    int secondCellClusteredMatches = 0;
+    /// The verified views, "cell:inliers:rotationInliers:r" (rotation only) or
+    /// ":t" (with a baseline), separated by spaces, in verification order.
+    std::string verifiedViews;
 };
 
 struct GridSummary {
@@ -155,6 +163,7 @@ struct GridSummary {
     int fixes = 0;
     int continuous = 0;
     double locationAccuracy = 0;      ///< cell right, over all queries (a refusal is wrong)
+    double voteLocationAccuracy = 0;  ///< the same for the vote's cell (dissertation)
     double orientationAccuracy = 0;   ///< heading bin right, over all queries
     double medianPositionErrorM = 0;  ///< over fixes (continuous pose, else bin answer)
     double p90PositionErrorM = 0;
