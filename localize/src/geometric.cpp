@@ -214,47 +214,84 @@ int cvMethod(RansacMethod m) {
 }
 
 // How many correspondences (normalised coordinates) a pure rotation explains
-// within `thr`: the rotation that best maps the first bearings onto the
-// second (orthogonal Procrustes: SVD of their correlation), fitted on the
-// essential matrix's inliers and refitted once on its own inliers. A camera
-// that stands where the reference stood leaves no parallax, so this counts
-// nearly every match; a camera a step away loses the near points. (OpenCV
-// has no pure-rotation estimator; the closed form is a few lines.)
+// within `thr`. A camera that stands where the reference stood leaves no
+// parallax, so a rotation explains nearly every match; a camera a step away
+// loses the near points. The rotation is estimated robustly: RANSAC on
+// two-point samples (two bearings fix a rotation), each hypothesis and the
+// final refit by orthogonal Procrustes (SVD of the bearings' correlation),
+// with a fixed seed so the count is deterministic. (OpenCV has no
+// pure-rotation estimator; the closed form is a few lines.)
 int pureRotationInliers(const std::vector<cv::Point2d>& p1, const std::vector<cv::Point2d>& p2,
-                        const cv::Mat& seedMask, double thr) {
-    const std::size_t n = p1.size();
-    auto bearing = [](const cv::Point2d& p) { return Eigen::Vector3d(p.x, p.y, 1.0).normalized(); };
-    std::vector<char> use(n, 0);
-    for (std::size_t i = 0; i < n; ++i) {
-        use[i] = seedMask.empty() || seedMask.at<std::uint8_t>(static_cast<int>(i)) != 0;
+                        double thr, int maxIterations, cv::Matx33d& rotation) {
+    const int n = static_cast<int>(p1.size());
+    if (n < 3) {
+        return 0;
     }
-    int count = 0;
-    for (int pass = 0; pass < 2; ++pass) {
+    std::vector<Eigen::Vector3d> b1(n), b2(n);
+    for (int i = 0; i < n; ++i) {
+        b1[i] = Eigen::Vector3d(p1[i].x, p1[i].y, 1.0).normalized();
+        b2[i] = Eigen::Vector3d(p2[i].x, p2[i].y, 1.0).normalized();
+    }
+    auto fit = [&](const std::vector<int>& idx) {
         Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
-        int used = 0;
-        for (std::size_t i = 0; i < n; ++i) {
-            if (use[i]) {
-                m += bearing(p2[i]) * bearing(p1[i]).transpose();
-                ++used;
-            }
-        }
-        if (used < 3) {
-            return 0;
+        for (int i : idx) {
+            m += b2[i] * b1[i].transpose();
         }
         const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
         Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
         d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
-        const Eigen::Matrix3d r = svd.matrixU() * d * svd.matrixV().transpose();
-        count = 0;
-        for (std::size_t i = 0; i < n; ++i) {
+        return Eigen::Matrix3d(svd.matrixU() * d * svd.matrixV().transpose());
+    };
+    auto inliersOf = [&](const Eigen::Matrix3d& r, std::vector<int>* out) {
+        int count = 0;
+        for (int i = 0; i < n; ++i) {
             const Eigen::Vector3d x = r * Eigen::Vector3d(p1[i].x, p1[i].y, 1.0);
-            const bool in =
-                x.z() > 0 && std::hypot(x.x() / x.z() - p2[i].x, x.y() / x.z() - p2[i].y) <= thr;
-            use[i] = in;
-            count += in;
+            if (x.z() > 0 && std::hypot(x.x() / x.z() - p2[i].x, x.y() / x.z() - p2[i].y) <= thr) {
+                ++count;
+                if (out != nullptr) {
+                    out->push_back(i);
+                }
+            }
+        }
+        return count;
+    };
+    cv::RNG rng(0x5eed);
+    int best = 0;
+    Eigen::Matrix3d bestR = Eigen::Matrix3d::Identity();
+    int needed = maxIterations;
+    for (int it = 0; it < needed && it < maxIterations; ++it) {
+        const int i = rng.uniform(0, n);
+        int j = rng.uniform(0, n - 1);
+        j += j >= i;
+        const Eigen::Matrix3d r = fit({i, j});
+        const int count = inliersOf(r, nullptr);
+        if (count > best) {
+            best = count;
+            bestR = r;
+            // Adaptive stop at 99.9% confidence of one all-inlier sample.
+            const double w = static_cast<double>(best) / n;
+            const double miss = 1.0 - w * w;
+            needed =
+                miss <= 0.0 ? 0 : static_cast<int>(std::ceil(std::log(0.001) / std::log(miss)));
         }
     }
-    return count;
+    for (int pass = 0; pass < 2 && best >= 3; ++pass) {
+        std::vector<int> idx;
+        inliersOf(bestR, &idx);
+        const Eigen::Matrix3d r = fit(idx);
+        const int count = inliersOf(r, nullptr);
+        if (count < best) {
+            break;
+        }
+        best = count;
+        bestR = r;
+    }
+    for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) {
+            rotation(a, b) = bestR(a, b);
+        }
+    }
+    return best;
 }
 
 }  // namespace
@@ -337,7 +374,10 @@ Result<RelativePose> estimateRelativePose(const std::vector<cv::Point2f>& firstP
         return fail(ErrorCode::kUnavailable,
                     fmt::format("only {} RANSAC inliers (need {})", out.inliers, minInliers));
     }
-    out.rotationInliers = pureRotationInliers(p1, p2, maskE, thr);
+    if (options.pureRotation) {
+        out.rotationInliers =
+            pureRotationInliers(p1, p2, thr, std::min(iters, 200), out.pureRotation);
+    }
     return out;
 }
 

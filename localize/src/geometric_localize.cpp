@@ -235,6 +235,7 @@ double circularMean(const std::vector<double>& anglesRad, const std::vector<doub
 
 struct Verified {
     VerifiedView summary;
+    double standpointYawRad = 0.0;  ///< the query's yaw by the pure rotation
     Eigen::Vector2d refPos;
     std::optional<Eigen::Vector2d> bearing;  ///< unit, site frame, reference -> query
 };
@@ -263,6 +264,7 @@ std::optional<Verified> verifyView(const GeometricModel& model, int v, const Ima
     ro.method = o.ransac;
     ro.maxIterations = o.ransacMaxIterations;
     ro.confidence = o.ransacConfidence;
+    ro.pureRotation = o.standpointCells > 0;
     Result<RelativePose> rel =
         estimateRelativePose(refPts, model.intrinsics(), qPts, queryIntrinsics, ro);
     if (!rel) {
@@ -274,6 +276,7 @@ std::optional<Verified> verifyView(const GeometricModel& model, int v, const Ima
     out.summary.inliers = rel->inliers;
     out.summary.rotationOnly = rel->rotationOnly;
     out.summary.rotationInliers = rel->rotationInliers;
+    out.standpointYawRad = wrapAngleRad(view.pose.yawRad + yawChangeRad(rel->pureRotation));
     out.summary.yawRad = wrapAngleRad(view.pose.yawRad + yawChangeRad(rel->rotation));
     out.refPos = Eigen::Vector2d(view.pose.xEastM, view.pose.yNorthM);
     if (!rel->rotationOnly) {
@@ -551,12 +554,22 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
     std::sort(ranked.begin(), ranked.end(), [](const auto& x, const auto& y) {
         return x.first != y.first ? x.first > y.first : x.second < y.second;
     });
+    const bool standpointSearch = o.standpointCells > 0;
+    // Standpoint search: the best-supported view of each cell, best first,
+    // the next view of a cell when its view fails verification, until
+    // standpointCells cells have a verified view (at most twice as many tries).
+    const int maxTries = standpointSearch ? 2 * o.standpointCells : o.maxVerifyViews;
+    std::vector<char> cellVerified(cellCount, 0);
+    int cellsVerified = 0;
     std::vector<Verified> ok;
     std::string lastWhy;
     int tried = 0;
     for (const auto& [score, v] : ranked) {
-        if (tried >= o.maxVerifyViews) {
+        if (tried >= maxTries || (standpointSearch && cellsVerified >= o.standpointCells)) {
             break;
+        }
+        if (standpointSearch && cellVerified[im.viewCellIndex[v]]) {
+            continue;
         }
         if (pastDeadline(o)) {
             fix.budgetExhausted = true;
@@ -566,6 +579,8 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
         ++tried;
         std::string why;
         if (auto verified = verifyView(model, v, query, queryIntrinsics, o, why)) {
+            cellsVerified += cellVerified[im.viewCellIndex[v]] == 0;
+            cellVerified[im.viewCellIndex[v]] = 1;
             ok.push_back(*verified);
             fix.verified.push_back(verified->summary);
         } else {
@@ -578,7 +593,8 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
         // baseline give bearings and the position needs all of them (on
         // Strecha the early exit over all views doubled the median position
         // error).
-        if (o.agreeingViews > 0 && static_cast<int>(ok.size()) >= o.agreeingViews) {
+        if (!standpointSearch && o.agreeingViews > 0 &&
+            static_cast<int>(ok.size()) >= o.agreeingViews) {
             const double tol = degToRad(o.agreeYawDeg);
             int best = 0;
             for (const Verified& a : ok) {
@@ -601,12 +617,35 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
         }
         return fix;
     }
-    SitePose pose = solvePose(ok, o.interpolationPriorWeight);
-    if (ok.size() >= 2) {
-        fix.positionSource = PositionSource::kTriangulated;
-    } else {
-        fix.positionSource = PositionSource::kReference;
+    const Verified* standpoint = nullptr;
+    if (standpointSearch) {
+        for (const Verified& v : ok) {
+            if (v.summary.rotationInliers >= o.minInliers &&
+                (standpoint == nullptr ||
+                 v.summary.rotationInliers > standpoint->summary.rotationInliers)) {
+                standpoint = &v;
+            }
+        }
+    }
+    SitePose pose;
+    if (standpoint != nullptr) {
+        // The query stands where that reference stood: its position (with the
+        // cell answer's uncertainty, uniform over the distance to the nearest
+        // other cell) and the heading of its pure rotation.
+        pose.xEastM = standpoint->refPos.x();
+        pose.yNorthM = standpoint->refPos.y();
+        pose.yawRad = standpoint->standpointYawRad;
         pose.covariance.block<2, 2>(0, 0) = fix.binPose.covariance.block<2, 2>(0, 0);
+        pose.covariance(2, 2) = std::pow(degToRad(0.5), 2);
+        fix.positionSource = PositionSource::kStandpoint;
+    } else {
+        pose = solvePose(ok, o.interpolationPriorWeight);
+        if (ok.size() >= 2) {
+            fix.positionSource = PositionSource::kTriangulated;
+        } else {
+            fix.positionSource = PositionSource::kReference;
+            pose.covariance.block<2, 2>(0, 0) = fix.binPose.covariance.block<2, 2>(0, 0);
+        }
     }
     fix.pose = pose;
     // The cell nearest the continuous position; with CellDecision::kPose it

@@ -37,6 +37,7 @@ struct GeoEvalArgs {
     bool noContinuous = false;
     int verifyViews = 4;
     int agreeViews = 2;
+    int standpointCells = 0;
     double priorWeight = 0.005;
     double featureDownscale = 1.0;
     int indexNeighbours = 24;
@@ -297,6 +298,7 @@ void runGridEval(const GeoEvalArgs& a) {
     lo.continuous = !a.noContinuous;
     lo.maxVerifyViews = a.verifyViews;
     lo.agreeingViews = a.agreeViews;
+    lo.standpointCells = a.standpointCells;
     lo.cellDecision =
         a.cellDecision == "vote" ? localize::CellDecision::kVote : localize::CellDecision::kPose;
     lo.interpolationPriorWeight = a.priorWeight;
@@ -477,6 +479,11 @@ void registerGeoCommands(CLI::App& app) {
     geo->add_option("--agree-views", a->agreeViews,
                     "stop verifying once this many rotation-only views agree on the heading "
                     "(0: verify all --verify-views)")
+        ->capture_default_str()
+        ->check(CLI::Range(0, 50));
+    geo->add_option("--standpoint-cells", a->standpointCells,
+                    "grid mode: standpoint search over the best view of this many cells (the "
+                    "view a pure rotation explains best gives the position; 0: off)")
         ->capture_default_str()
         ->check(CLI::Range(0, 50));
     geo->add_option("--prior-weight", a->priorWeight,

@@ -217,6 +217,8 @@ struct RelativePoseOptions {
     RansacMethod method = RansacMethod::kUsacFast;
     int maxIterations = 1000;
     double confidence = 0.999;
+    /// Also fit a pure rotation (RelativePose::rotationInliers, pureRotation).
+    bool pureRotation = false;
 };
 
 struct LocalizeOptions {
@@ -241,6 +243,14 @@ struct LocalizeOptions {
     /// needs their bearings.
     int agreeingViews = 2;
     double agreeYawDeg = 2.0;
+    /// Standpoint search (0: off, the default): verify the best-supported view
+    /// of each of this many cells (ranked by that view's cluster support; no
+    /// early exit), fit a pure rotation to each, and take the view a rotation
+    /// explains best (at least minInliers) as the query's standpoint: the
+    /// continuous position is that reference's position and the heading its
+    /// rotation's (PositionSource::kStandpoint). For grid maps, where a cell's
+    /// views share one position and the neighbouring cells look alike.
+    int standpointCells = 0;
     /// Weight of the "near the verified references" prior relative to the
     /// bearing constraints (resolves the position along a line of references).
     double interpolationPriorWeight = 0.005;
@@ -255,6 +265,7 @@ enum class PositionSource {
     kNone,          ///< no continuous position (bin answer only)
     kTriangulated,  ///< bearings and positions of two or more verified references
     kReference,     ///< one verified reference only: its position, wide covariance
+    kStandpoint,    ///< the reference a pure rotation explains best (standpoint search)
 };
 
 struct VerifiedView {
@@ -262,7 +273,7 @@ struct VerifiedView {
     int inliers = 0;
     bool rotationOnly = false;  ///< a pure rotation explained the matches
     double yawRad = 0.0;        ///< the query's yaw implied by this view
-    int rotationInliers = 0;    ///< RelativePose::rotationInliers
+    int rotationInliers = 0;    ///< RelativePose::rotationInliers (standpoint search only)
 };
 
 struct GeometricFix {
@@ -312,10 +323,12 @@ struct RelativePose {
     cv::Vec3d translation;
     int inliers = 0;
     bool rotationOnly = false;
-    /// Matches a pure rotation (no translation) explains within the
-    /// threshold: nearly all of them when the second camera stands where the
-    /// first stood, fewer the farther it stands (parallax).
+    /// With RelativePoseOptions::pureRotation: the matches a pure rotation
+    /// (no translation, fitted robustly) explains within the threshold:
+    /// nearly all of them when the second camera stands where the first
+    /// stood, fewer the farther it stands (parallax); and that rotation.
     int rotationInliers = 0;
+    cv::Matx33d pureRotation = cv::Matx33d::eye();
 };
 Result<RelativePose> estimateRelativePose(const std::vector<cv::Point2f>& firstPx,
                                           const CameraIntrinsics& first,
