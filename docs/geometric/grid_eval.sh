@@ -12,8 +12,9 @@ camploc=./build/tools/camploc
 out=docs/geometric
 # Extra options for every run (default: the real-time feature configuration,
 # 300 SIFT features on the half-size image; 32 FLANN checks as these runs
-# were made, see docs/geometric.md).
-extra_all=${GEO_EXTRA:---feature-downscale 0.5 --max-features 300 --index-checks 32}
+# were made; the standpoint search over 5 cells, whose answer gives the cell;
+# see docs/geometric.md).
+extra_all=${GEO_EXTRA:---feature-downscale 0.5 --max-features 300 --index-checks 32 --standpoint-cells 5}
 if [ ! -f "$survey/manifest.csv" ]; then
     $camploc sim survey config/sites/sample-camp.scene.yaml -o "$survey" \
         --places garage-west-bay,garage-east-bay,snow-patio --no-places --clean \

@@ -561,6 +561,27 @@ TEST(GeoLocalize, CellFromThePoseWhenTheVotePicksTheNeighbour) {
     EXPECT_FALSE(vote->cellFromPose);
     EXPECT_NEAR(vote->binPose.yNorthM, 0.3048, 1e-9) << "bin answer at the vote cell's centre";
 
+    // The standpoint search: cell 0's view is a pure rotation of the query,
+    // cell 1's has 0.3 m of parallax, so the standpoint is cell 0's reference.
+    LocalizeOptions standpoint = byPose;
+    standpoint.standpointCells = 2;
+    const auto sp = localizeGeometric(model, query, scene.k, standpoint);
+    ASSERT_TRUE(sp) << sp.error().message;
+    ASSERT_TRUE(sp->pose) << sp->note;
+    EXPECT_EQ(sp->positionSource, PositionSource::kStandpoint);
+    ASSERT_EQ(sp->verified.size(), 2u) << "one view of each of the two cells verified";
+    for (const VerifiedView& v : sp->verified) {
+        if (model.views()[v.view].cell == 0) {
+            EXPECT_GE(v.rotationInliers, 40) << "a rotation explains (nearly) all 45 matches";
+        } else {
+            EXPECT_LT(v.rotationInliers, 40) << "parallax: a rotation explains fewer of 110";
+        }
+    }
+    EXPECT_EQ(sp->cell, 0) << "standpoint in cell 0; the vote said " << sp->voteCell;
+    EXPECT_LT(std::hypot(sp->pose->xEastM, sp->pose->yNorthM), 1e-9)
+        << "the position is the standpoint reference's";
+    EXPECT_LT(std::abs(radToDeg(sp->pose->yawRad)), 0.5) << "heading east (0 degrees)";
+
     LocalizeOptions noPose = byPose;
     noPose.continuous = false;
     const auto fallback = localizeGeometric(model, query, scene.k, noPose);
