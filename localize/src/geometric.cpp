@@ -213,6 +213,87 @@ int cvMethod(RansacMethod m) {
     return cv::RANSAC;
 }
 
+// How many correspondences (normalised coordinates) a pure rotation explains
+// within `thr`. A camera that stands where the reference stood leaves no
+// parallax, so a rotation explains nearly every match; a camera a step away
+// loses the near points. The rotation is estimated robustly: RANSAC on
+// two-point samples (two bearings fix a rotation), each hypothesis and the
+// final refit by orthogonal Procrustes (SVD of the bearings' correlation),
+// with a fixed seed so the count is deterministic. (OpenCV has no
+// pure-rotation estimator; the closed form is a few lines.)
+int pureRotationInliers(const std::vector<cv::Point2d>& p1, const std::vector<cv::Point2d>& p2,
+                        double thr, int maxIterations, cv::Matx33d& rotation) {
+    const int n = static_cast<int>(p1.size());
+    if (n < 3) {
+        return 0;
+    }
+    std::vector<Eigen::Vector3d> b1(n), b2(n);
+    for (int i = 0; i < n; ++i) {
+        b1[i] = Eigen::Vector3d(p1[i].x, p1[i].y, 1.0).normalized();
+        b2[i] = Eigen::Vector3d(p2[i].x, p2[i].y, 1.0).normalized();
+    }
+    auto fit = [&](const std::vector<int>& idx) {
+        Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+        for (int i : idx) {
+            m += b2[i] * b1[i].transpose();
+        }
+        const Eigen::JacobiSVD<Eigen::Matrix3d> svd(m, Eigen::ComputeFullU | Eigen::ComputeFullV);
+        Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
+        d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
+        return Eigen::Matrix3d(svd.matrixU() * d * svd.matrixV().transpose());
+    };
+    auto inliersOf = [&](const Eigen::Matrix3d& r, std::vector<int>* out) {
+        int count = 0;
+        for (int i = 0; i < n; ++i) {
+            const Eigen::Vector3d x = r * Eigen::Vector3d(p1[i].x, p1[i].y, 1.0);
+            if (x.z() > 0 && std::hypot(x.x() / x.z() - p2[i].x, x.y() / x.z() - p2[i].y) <= thr) {
+                ++count;
+                if (out != nullptr) {
+                    out->push_back(i);
+                }
+            }
+        }
+        return count;
+    };
+    cv::RNG rng(0x5eed);
+    int best = 0;
+    Eigen::Matrix3d bestR = Eigen::Matrix3d::Identity();
+    int needed = maxIterations;
+    for (int it = 0; it < needed && it < maxIterations; ++it) {
+        const int i = rng.uniform(0, n);
+        int j = rng.uniform(0, n - 1);
+        j += j >= i;
+        const Eigen::Matrix3d r = fit({i, j});
+        const int count = inliersOf(r, nullptr);
+        if (count > best) {
+            best = count;
+            bestR = r;
+            // Adaptive stop at 99.9% confidence of one all-inlier sample.
+            const double w = static_cast<double>(best) / n;
+            const double miss = 1.0 - w * w;
+            needed =
+                miss <= 0.0 ? 0 : static_cast<int>(std::ceil(std::log(0.001) / std::log(miss)));
+        }
+    }
+    for (int pass = 0; pass < 2 && best >= 3; ++pass) {
+        std::vector<int> idx;
+        inliersOf(bestR, &idx);
+        const Eigen::Matrix3d r = fit(idx);
+        const int count = inliersOf(r, nullptr);
+        if (count < best) {
+            break;
+        }
+        best = count;
+        bestR = r;
+    }
+    for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b) {
+            rotation(a, b) = bestR(a, b);
+        }
+    }
+    return best;
+}
+
 }  // namespace
 
 Result<RelativePose> estimateRelativePose(const std::vector<cv::Point2f>& firstPx,
@@ -292,6 +373,10 @@ Result<RelativePose> estimateRelativePose(const std::vector<cv::Point2f>& firstP
     if (out.inliers < minInliers) {
         return fail(ErrorCode::kUnavailable,
                     fmt::format("only {} RANSAC inliers (need {})", out.inliers, minInliers));
+    }
+    if (options.pureRotation) {
+        out.rotationInliers =
+            pureRotationInliers(p1, p2, thr, std::min(iters, 200), out.pureRotation);
     }
     return out;
 }
@@ -420,6 +505,15 @@ std::size_t GeometricModel::orientationDbKeypoints() const {
 
 void GeometricModel::Impl::build(std::vector<ReferenceView>& views, std::size_t cellCount) {
     cellHeadings.assign(cellCount, {});
+    cellCentreM.assign(cellCount, cv::Point2d(0, 0));
+    std::vector<int> cellViews(cellCount, 0);
+    for (std::size_t v = 0; v < views.size(); ++v) {
+        cellCentreM[viewCellIndex[v]] += cv::Point2d(views[v].pose.xEastM, views[v].pose.yNorthM);
+        ++cellViews[viewCellIndex[v]];
+    }
+    for (std::size_t c = 0; c < cellCount; ++c) {
+        cellCentreM[c] /= std::max(1, cellViews[c]);
+    }
     for (int db = 0; db < 2; ++db) {
         groups[db].clear();
     }

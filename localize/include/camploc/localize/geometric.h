@@ -203,16 +203,27 @@ enum class SearchMode { kIndexed, kLinear };
 /// synthetic two-view test (0.7-0.9 degrees).
 enum class RansacMethod { kRansac, kUsacFast, kUsacAccurate };
 
+/// How GeometricFix::cell is chosen. kVote is the dissertation's answer: the
+/// cell with most cluster-supported matches. kPose: the cell whose centre is
+/// nearest the verified continuous position, when there is one (else the
+/// vote). On a 1 ft grid the neighbouring cells see nearly the same scene, so
+/// the vote often picks a neighbour while the verification, which measures
+/// parallax, tells them apart (docs/geometric.md, grid section).
+enum class CellDecision { kVote, kPose };
+
 struct RelativePoseOptions {
     double thresholdPx = 2.0;  ///< inlier threshold in the second image's pixels
     int minInliers = 12;
     RansacMethod method = RansacMethod::kUsacFast;
     int maxIterations = 1000;
     double confidence = 0.999;
+    /// Also fit a pure rotation (RelativePose::rotationInliers, pureRotation).
+    bool pureRotation = false;
 };
 
 struct LocalizeOptions {
     SearchMode search = SearchMode::kIndexed;
+    CellDecision cellDecision = CellDecision::kPose;
     double ratio = 0.8;  ///< nearest clearly closer than the second
     ClusterOptions cluster;
     int indexNeighbours = 24;      ///< k of the one kNN query (indexed mode)
@@ -232,6 +243,14 @@ struct LocalizeOptions {
     /// needs their bearings.
     int agreeingViews = 2;
     double agreeYawDeg = 2.0;
+    /// Standpoint search (0: off, the default): verify the best-supported view
+    /// of each of this many cells (ranked by that view's cluster support; no
+    /// early exit), fit a pure rotation to each, and take the view a rotation
+    /// explains best (at least minInliers) as the query's standpoint: the
+    /// continuous position is that reference's position and the heading its
+    /// rotation's (PositionSource::kStandpoint). For grid maps, where a cell's
+    /// views share one position and the neighbouring cells look alike.
+    int standpointCells = 0;
     /// Weight of the "near the verified references" prior relative to the
     /// bearing constraints (resolves the position along a line of references).
     double interpolationPriorWeight = 0.005;
@@ -246,6 +265,7 @@ enum class PositionSource {
     kNone,          ///< no continuous position (bin answer only)
     kTriangulated,  ///< bearings and positions of two or more verified references
     kReference,     ///< one verified reference only: its position, wide covariance
+    kStandpoint,    ///< the reference a pure rotation explains best (standpoint search)
 };
 
 struct VerifiedView {
@@ -253,13 +273,18 @@ struct VerifiedView {
     int inliers = 0;
     bool rotationOnly = false;  ///< a pure rotation explained the matches
     double yawRad = 0.0;        ///< the query's yaw implied by this view
+    int rotationInliers = 0;    ///< RelativePose::rotationInliers (standpoint search only)
 };
 
 struct GeometricFix {
-    int cell = 0;                  ///< winning cell label
-    int cellClusteredMatches = 0;  ///< its cluster-supported matches
+    int cell = 0;      ///< the answer's cell label (LocalizeOptions::cellDecision)
+    int voteCell = 0;  ///< the cell with most cluster-supported matches (dissertation)
+    /// The cell whose centre is nearest the continuous position, if any.
+    std::optional<int> poseCell;
+    bool cellFromPose = false;     ///< cell == *poseCell by CellDecision::kPose
+    int cellClusteredMatches = 0;  ///< the vote cell's cluster-supported matches
     int secondCellClusteredMatches = 0;
-    std::optional<int> headingBin;  ///< winning heading bin in the cell
+    std::optional<int> headingBin;  ///< winning heading bin in the vote cell
     int headingClusteredMatches = 0;
     /// The bin answer: the cell's position (mean of its views) and the bin's
     /// yaw (or the yaw of its best view when bins carry no yaw meaning).
@@ -298,6 +323,12 @@ struct RelativePose {
     cv::Vec3d translation;
     int inliers = 0;
     bool rotationOnly = false;
+    /// With RelativePoseOptions::pureRotation: the matches a pure rotation
+    /// (no translation, fitted robustly) explains within the threshold:
+    /// nearly all of them when the second camera stands where the first
+    /// stood, fewer the farther it stands (parallax); and that rotation.
+    int rotationInliers = 0;
+    cv::Matx33d pureRotation = cv::Matx33d::eye();
 };
 Result<RelativePose> estimateRelativePose(const std::vector<cv::Point2f>& firstPx,
                                           const CameraIntrinsics& first,
