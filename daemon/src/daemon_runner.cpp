@@ -96,8 +96,13 @@ void DaemonRunner::startReload() {
         reloadDone_ = false;
         reloadResult_.reset();
     }
+    // Copies: the thread compares the new file with them while the loop runs.
     const std::filesystem::path file = config_.sourceFile;
-    reloadThread_ = std::jthread([this, file] {
+    std::string startText = startText_;
+    std::string runningText = config_.sourceText;
+    const bool workerAsStarted = config_.localizer.stage2Worker;
+    reloadThread_ = std::jthread([this, file, startText = std::move(startText),
+                                  runningText = std::move(runningText), workerAsStarted] {
         Result<Reloaded> r = fail(ErrorCode::kInternal, "reload did not run");
         try {
             Reloaded next;
@@ -110,6 +115,23 @@ void DaemonRunner::startReload() {
                 // A goal the new map cannot serve refuses the reload (it
                 // would also stop the next start).
                 next.goal = resolveGuidanceGoal(next.config.guidance, *next.map->site);
+                // The map, the localizer settings (all but stage2_worker),
+                // the log levels and a changed guidance goal apply at the
+                // swap; the devices, the protocol, the loop and the
+                // real-time settings at the next start.
+                for (std::string& section : changedSections(startText, next.config.sourceText)) {
+                    if (section != "map" && section != "localizer" && section != "log" &&
+                        section != "guidance") {
+                        next.atStart.push_back(std::move(section));
+                    }
+                }
+                if (next.config.localizer.stage2Worker != workerAsStarted) {
+                    next.atStart.emplace_back("localizer.stage2_worker");
+                }
+                const std::vector<std::string> sinceLast =
+                    changedSections(runningText, next.config.sourceText);
+                next.replaceGoal =
+                    std::find(sinceLast.begin(), sinceLast.end(), "guidance") != sinceLast.end();
                 r = std::move(next);
             }
         } catch (const ConfigError& e) {
@@ -138,34 +160,11 @@ void DaemonRunner::finishReload() {
     if (r && r->ok()) {
         Reloaded& next = r->value();
         const std::shared_ptr<const SiteMap>& m = next.map;
-        // The map, the localizer settings (all but stage2_worker), the log
-        // levels and a changed guidance goal apply now; the devices, the
-        // protocol, the loop and the real-time settings at the next start.
-        std::vector<std::string> atStart;
-        try {
-            for (const std::string& section : changedSections(startText_, next.config.sourceText)) {
-                if (section != "map" && section != "localizer" && section != "log" &&
-                    section != "guidance") {
-                    atStart.push_back(section);
-                }
-            }
-        } catch (const ConfigError&) {
-            // Both texts were parsed before; nothing to report.
-        }
         const bool workerAsStarted = config_.localizer.stage2Worker;
-        if (next.config.localizer.stage2Worker != workerAsStarted) {
-            atStart.push_back("localizer.stage2_worker");
-        }
-        std::vector<std::string> sinceLast;
-        try {
-            sinceLast = changedSections(config_.sourceText, next.config.sourceText);
-        } catch (const ConfigError&) {
-        }
         Reconfiguration settings;
         settings.localizer = next.config.localizer;
         settings.log = next.config.log;
-        settings.replaceGoal =
-            std::find(sinceLast.begin(), sinceLast.end(), "guidance") != sinceLast.end();
+        settings.replaceGoal = next.replaceGoal;
         settings.goal = next.goal;
         log_ = Logger("daemon", next.config.log);
         log_.notice(
@@ -173,7 +172,7 @@ void DaemonRunner::finishReload() {
             "file's localizer and log settings{}",
             m->path.string(), m->site->placeCount(), m->geometricPlaces(),
             settings.replaceGoal ? " and its guidance goal" : "");
-        for (const std::string& section : atStart) {
+        for (const std::string& section : next.atStart) {
             log_.warning(
                 "reload: {} changed in {}; it takes effect at the next start (the running "
                 "one is kept)",

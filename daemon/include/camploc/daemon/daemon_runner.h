@@ -26,6 +26,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <camploc/core/log.h>
 #include <camploc/daemon/config.h>
@@ -107,12 +108,15 @@ private:
     std::jthread reloadThread_;
     std::mutex reloadMutex_;
     bool reloadDone_ = false;  ///< guarded by reloadMutex_
-    /// A reload's result: the new configuration and map, and its goal on
-    /// that map's site.
+    /// A reload's result: the new configuration and map, its goal on that
+    /// map's site, and how the file differs from the running one (worked out
+    /// on the reload thread, so the loop only swaps).
     struct Reloaded {
         DaemonConfig config;
         std::shared_ptr<const SiteMap> map;
         std::optional<localize::RouteGoal> goal;
+        std::vector<std::string> atStart;  ///< changed sections that wait for a restart
+        bool replaceGoal = false;          ///< the guidance section changed since the last load
     };
     std::optional<Result<Reloaded>> reloadResult_;  ///< guarded by reloadMutex_
     /// The configuration text camplocd started with: the sections that apply
