@@ -3,6 +3,7 @@
 // SIGHUP with a good and with a corrupt map, and the watchdog that stops
 // being fed while the loop stalls. Timeouts here are generous upper bounds
 // for "it happened", never timing figures.
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <cstdlib>
@@ -125,51 +126,47 @@ std::string readAll(const std::filesystem::path& p) {
     return s.str();
 }
 
-std::vector<can::Heartbeat> heartbeats(const std::string& log) {
-    std::vector<can::Heartbeat> out;
+/// The messages of one PGN in a candump log, decoded; lines that are not
+/// frames of that PGN, or do not decode, are skipped.
+template <typename Message, typename Decode>
+std::vector<Message> decodeFrames(const std::string& log, std::uint32_t pgn, Decode decode) {
+    std::vector<Message> out;
     std::istringstream in(log);
     std::string line;
     while (std::getline(in, line)) {
         Result<hal::CandumpRecord> r = hal::parseCandumpLine(line);
-        if (r && can::parseJ1939Id(r->frame.id).pgn == can::kPgnHeartbeat) {
-            if (Result<can::Heartbeat> h = can::decodeHeartbeat(r->frame)) {
-                out.push_back(*h);
+        if (r && can::parseJ1939Id(r->frame.id).pgn == pgn) {
+            if (Result<Message> m = decode(r->frame)) {
+                out.push_back(*m);
             }
         }
     }
     return out;
 }
 
+std::vector<can::Heartbeat> heartbeats(const std::string& log) {
+    return decodeFrames<can::Heartbeat>(log, can::kPgnHeartbeat, can::decodeHeartbeat);
+}
+
+std::vector<can::LocalizationStatus> statuses(const std::string& log) {
+    return decodeFrames<can::LocalizationStatus>(log, can::kPgnLocalizationStatus,
+                                                 can::decodeLocalizationStatus);
+}
+
 /// Place ids of the LocalizationStatus frames in a log.
 std::vector<std::optional<int>> statusPlaces(const std::string& log) {
     std::vector<std::optional<int>> out;
-    std::istringstream in(log);
-    std::string line;
-    while (std::getline(in, line)) {
-        Result<hal::CandumpRecord> r = hal::parseCandumpLine(line);
-        if (r && can::parseJ1939Id(r->frame.id).pgn == can::kPgnLocalizationStatus) {
-            if (Result<can::LocalizationStatus> s = can::decodeLocalizationStatus(r->frame)) {
-                out.push_back(s->placeId);
-            }
-        }
+    for (const can::LocalizationStatus& s : statuses(log)) {
+        out.push_back(s.placeId);
     }
     return out;
 }
 
 /// LocalizationStatus frames of a log that carry an inlier count (stage 2 fixes).
 int statusesWithInliers(const std::string& log) {
-    int n = 0;
-    std::istringstream in(log);
-    std::string line;
-    while (std::getline(in, line)) {
-        Result<hal::CandumpRecord> r = hal::parseCandumpLine(line);
-        if (r && can::parseJ1939Id(r->frame.id).pgn == can::kPgnLocalizationStatus) {
-            if (Result<can::LocalizationStatus> s = can::decodeLocalizationStatus(r->frame)) {
-                n += s->inlierCount.has_value() ? 1 : 0;
-            }
-        }
-    }
-    return n;
+    const std::vector<can::LocalizationStatus> all = statuses(log);
+    return static_cast<int>(std::count_if(all.begin(), all.end(),
+                                          [](const auto& s) { return s.inlierCount.has_value(); }));
 }
 
 /// A camplocd child process replaying the fixture drive in real time, looped.
