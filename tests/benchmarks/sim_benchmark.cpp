@@ -30,14 +30,7 @@ void renderLoop(benchmark::State& state, int heightPx, bool varied) {
     o.imagesPerPlace = 8;
     o.gridImages = false;
     if (!varied) {
-        o.outdoorMix = sim::ConditionMix{.noiseFraction = 0,
-                                         .blurFraction = 0,
-                                         .blowingSnowFraction = 0,
-                                         .flatLightFraction = 0,
-                                         .lowSunFraction = 0,
-                                         .clearFraction = 0,
-                                         .exposureSpreadEv = 0};
-        o.indoorMix = o.outdoorMix;
+        o.varyNothing();
     }
     const std::vector<sim::SurveyTask> tasks = sim::planSurvey(scene, o);
     std::size_t i = 0;

@@ -163,6 +163,21 @@ TEST(SimSurvey, RandomSamplingIsStillTheDefault) {
         << "other surveys rely on random poses being the default";
 }
 
+TEST(SimSurvey, VaryNothingDrawsOnlyPlainOvercastImages) {
+    SurveyOptions o;
+    o.imagesPerPlace = 6;
+    o.gridImages = false;
+    o.varyNothing();
+    EXPECT_TRUE(o.indoorMix.indoor) << "the indoor mix must stay indoor";
+    const std::vector<SurveyTask> tasks = planSurvey(sampleCamp(), o);
+    ASSERT_FALSE(tasks.empty());
+    for (const SurveyTask& t : tasks) {
+        // Compared as text: the sun's position is drawn but unused under overcast.
+        EXPECT_EQ(formatConditions(t.conditions), formatConditions(Conditions{}))
+            << t.image.image << ": expected plain overcast conditions";
+    }
+}
+
 TEST(SimSurvey, UnknownPlaceIsRefused) {
     SurveyOptions o;
     o.places = {"no-such-place"};

@@ -123,15 +123,7 @@ const Camp& camp() {
         o.sampling = sim::PlaceSampling::kDrive;
         o.gridImages = false;
         o.seed = 1;
-        o.outdoorMix = sim::ConditionMix{.noiseFraction = 0,
-                                         .blurFraction = 0,
-                                         .blowingSnowFraction = 0,
-                                         .flatLightFraction = 0,
-                                         .lowSunFraction = 0,
-                                         .clearFraction = 0,
-                                         .exposureSpreadEv = 0};
-        o.indoorMix = o.outdoorMix;
-        o.indoorMix.indoor = true;
+        o.varyNothing();
         for (const sim::SurveyTask& t : sim::planSurvey(*out->scene, o)) {
             out->survey.push_back(renderer.render(*t.image.pose, t.conditions, t.seed));
             out->surveyPlace.push_back(static_cast<int>(*out->site->indexOfId(t.image.placeId)));

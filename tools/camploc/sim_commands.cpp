@@ -171,15 +171,7 @@ void registerSurvey(CLI::App* sim) {
         o.indoorMix.blurFraction = o.outdoorMix.blurFraction;
         o.indoorMix.exposureSpreadEv = o.outdoorMix.exposureSpreadEv;
         if (a->clean) {
-            o.outdoorMix = sim::ConditionMix{.noiseFraction = 0,
-                                             .blurFraction = 0,
-                                             .blowingSnowFraction = 0,
-                                             .flatLightFraction = 0,
-                                             .lowSunFraction = 0,
-                                             .clearFraction = 0,
-                                             .exposureSpreadEv = 0};
-            o.indoorMix = o.outdoorMix;
-            o.indoorMix.indoor = true;
+            o.varyNothing();
         }
         fmt::print("survey of scene {} ({} places) into {}\n", scene->name, scene->places.size(),
                    a->out);

@@ -130,6 +130,18 @@ void planDrivePlaceImages(const Scene& scene, const ScenePlace& sp, const Survey
 
 }  // namespace
 
+void SurveyOptions::varyNothing() {
+    outdoorMix = ConditionMix{.noiseFraction = 0,
+                              .blurFraction = 0,
+                              .blowingSnowFraction = 0,
+                              .flatLightFraction = 0,
+                              .lowSunFraction = 0,
+                              .clearFraction = 0,
+                              .exposureSpreadEv = 0};
+    indoorMix = outdoorMix;
+    indoorMix.indoor = true;
+}
+
 std::vector<SurveyTask> planSurvey(const Scene& scene, const SurveyOptions& options) {
     if (options.imageExtension != "png" && options.imageExtension != "jpg") {
         throw std::invalid_argument("image format must be png or jpg, not '" +

@@ -53,6 +53,10 @@ struct SurveyOptions {
     ConditionMix indoorMix{.indoor = true};
     std::string imageExtension = "png";  ///< png (lossless) or jpg
     int jobs = 1;                        ///< rendering threads; output does not depend on it
+
+    /// Both mixes vary nothing: overcast, no noise, blur, blowing snow, flat
+    /// light, low sun or exposure spread (the indoor mix stays indoor).
+    void varyNothing();
 };
 
 /// One image to render: its manifest row, its conditions and its seed.
