@@ -1,5 +1,6 @@
-# core: vocabulary types shared by every module (frame, pose, place belief,
-# result type, time), logging, and validating YAML access. No devices.
+# core: vocabulary types shared by every module (frame, pose, camera
+# intrinsics, place belief, result type, time), logging, and validating YAML
+# access. No devices.
 camploc_add_library(core
-    SOURCES src/files.cpp src/log.cpp src/result.cpp src/yaml.cpp
+    SOURCES src/camera_intrinsics.cpp src/files.cpp src/log.cpp src/result.cpp src/yaml.cpp
     PUBLIC_DEPS opencv_core Eigen3::Eigen fmt::fmt ${CAMPLOC_YAML_TARGET})

@@ -22,14 +22,8 @@ PipelineOptions pipelineOptions(const DaemonConfig& c, const hal::FrameSource& c
     // output as inline, on both cores).
     o.lockStepWorkers = lockStep && c.localizer.stage2Worker;
     o.log = c.log;
-    if (c.camera.intrinsics) {
-        o.queryIntrinsics =
-            localize::CameraIntrinsics{c.camera.intrinsics->fxPx, c.camera.intrinsics->fyPx,
-                                       c.camera.intrinsics->cxPx, c.camera.intrinsics->cyPx};
-    } else if (const std::optional<hal::CameraIntrinsics> k = camera.streamInfo().intrinsics) {
-        // The stream's own intrinsics (a recording's header).
-        o.queryIntrinsics = localize::CameraIntrinsics{k->fxPx, k->fyPx, k->cxPx, k->cyPx};
-    }
+    // The configured intrinsics, else the stream's own (a recording's header).
+    o.queryIntrinsics = c.camera.intrinsics ? c.camera.intrinsics : camera.streamInfo().intrinsics;
     return o;
 }
 

@@ -22,17 +22,7 @@
 namespace camploc::localize {
 
 // ---------------------------------------------------------------------------
-// Intrinsics and features
-
-CameraIntrinsics CameraIntrinsics::scaled(double factor) const {
-    // Pixel centres: a pixel at u in the original lands at (u + 0.5) * f - 0.5.
-    return CameraIntrinsics{fxPx * factor, fyPx * factor, (cxPx + 0.5) * factor - 0.5,
-                            (cyPx + 0.5) * factor - 0.5};
-}
-
-cv::Matx33d CameraIntrinsics::matrix() const {
-    return cv::Matx33d(fxPx, 0.0, cxPx, 0.0, fyPx, cyPx, 0.0, 0.0, 1.0);
-}
+// Features
 
 Result<ImageFeatures> extractFeatures(const cv::Mat& image, const FeatureOptions& options) {
     if (image.empty()) {

@@ -83,8 +83,7 @@ inline localize::SiteDescription subsetSite(const localize::SiteDescription& ful
 /// grid), one entry per place index of the fixture site (null elsewhere).
 inline std::vector<std::unique_ptr<localize::GeometricModel>> fixtureGeometricModels(
     const localize::SiteDescription& site, const localize::SurveyManifest& survey) {
-    const sim::CameraModel cam;
-    const localize::CameraIntrinsics k{cam.fxPx, cam.fyPx, cam.cxPx, cam.cyPx};
+    const localize::CameraIntrinsics k = sim::CameraModel().intrinsics();
     std::vector<std::unique_ptr<localize::GeometricModel>> out(site.placeCount());
     std::map<int, std::vector<localize::ReferenceView>> byPlace;
     int headings = 8;

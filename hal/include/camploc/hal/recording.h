@@ -23,18 +23,14 @@
 #include <string>
 #include <vector>
 
+#include <camploc/core/camera_intrinsics.h>
 #include <camploc/core/frame.h>
 #include <camploc/core/result.h>
 
 namespace camploc::hal {
 
-/// Pinhole intrinsics of the camera that made the recording, pixels.
-struct CameraIntrinsics {
-    double fxPx = 0.0;
-    double fyPx = 0.0;
-    double cxPx = 0.0;
-    double cyPx = 0.0;
-};
+/// The intrinsics of the camera that made the recording (core's type).
+using camploc::CameraIntrinsics;
 
 struct RecordingHeader {
     int version = 1;

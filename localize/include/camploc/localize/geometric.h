@@ -36,25 +36,15 @@
 
 #include <opencv2/core.hpp>
 
+#include <camploc/core/camera_intrinsics.h>
 #include <camploc/core/pose.h>
 #include <camploc/core/result.h>
 #include <camploc/core/time.h>
 
 namespace camploc::localize {
 
-/// Pinhole intrinsics of an undistorted image, pixels. (hal/recording.h has
-/// its own copy; localize must not include hal.)
-struct CameraIntrinsics {
-    double fxPx = 0.0;
-    double fyPx = 0.0;
-    double cxPx = 0.0;
-    double cyPx = 0.0;
-
-    bool valid() const { return fxPx > 0.0 && fyPx > 0.0; }
-    /// The intrinsics of the same camera after resizing the image by `factor`.
-    CameraIntrinsics scaled(double factor) const;
-    cv::Matx33d matrix() const;
-};
+/// Shared with hal (recordings carry them) through core.
+using camploc::CameraIntrinsics;
 
 /// SIFT extraction settings.
 struct FeatureOptions {

@@ -11,8 +11,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <camploc/core/camera_intrinsics.h>
 #include <camploc/core/pose.h>
-#include <camploc/hal/recording.h>
 
 namespace camploc::sim {
 
@@ -30,7 +30,7 @@ struct CameraModel {
     /// square pixels and the principal point at the image centre.
     static CameraModel withFieldOfView(int widthPx, int heightPx, double horizontalFovDeg,
                                        double heightM = 1.5, double pitchDeg = 0.0);
-    hal::CameraIntrinsics intrinsics() const { return {fxPx, fyPx, cxPx, cyPx}; }
+    CameraIntrinsics intrinsics() const { return {fxPx, fyPx, cxPx, cyPx}; }
     /// Throws std::invalid_argument for a non-positive size or focal length.
     void validate() const;
 };

@@ -1,0 +1,15 @@
+#include <camploc/core/camera_intrinsics.h>
+
+namespace camploc {
+
+CameraIntrinsics CameraIntrinsics::scaled(double factor) const {
+    // Pixel centres: a pixel at u in the original lands at (u + 0.5) * f - 0.5.
+    return CameraIntrinsics{fxPx * factor, fyPx * factor, (cxPx + 0.5) * factor - 0.5,
+                            (cyPx + 0.5) * factor - 0.5};
+}
+
+cv::Matx33d CameraIntrinsics::matrix() const {
+    return cv::Matx33d(fxPx, 0.0, cxPx, 0.0, fyPx, cyPx, 0.0, 0.0, 1.0);
+}
+
+}  // namespace camploc
