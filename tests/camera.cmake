@@ -3,8 +3,10 @@
 camploc_add_test(camera_test
     SOURCES camera/pixel_convert_test.cpp camera/camera_config_test.cpp
         camera/pattern_source_test.cpp camera/recording_source_test.cpp
-        camera/v4l2_source_test.cpp camera/libcamera_source_test.cpp
+        camera/v4l2_source_test.cpp camera/v4l2_reopen_test.cpp camera/libcamera_source_test.cpp
     DEPS camploc::hal opencv_imgcodecs opencv_imgproc opencv_videoio)
+# The V4L2 driver's opener seam (v4l2_source.h) is internal to hal.
+target_include_directories(camera_test PRIVATE ${PROJECT_SOURCE_DIR}/hal/src/camera)
 
 if(CAMPLOC_BUILD_TOOLS)
     set(_rec ${CMAKE_CURRENT_BINARY_DIR}/cli-record-pattern)

@@ -21,4 +21,8 @@ if(CAMPLOC_TSAN)
     # stage 1 on a copy of the localizer.
     camploc_add_thread_test(daemon_pipeline_workers EXECUTABLE daemon_pipeline_workers_test
         FILTER "PipelineWorkers.*" COUNT 1)
+    # The V4L2 driver's reopener thread (teardown and reopen attempts off the
+    # caller's thread) on fake captures, with status() read from a second thread.
+    camploc_add_thread_test(camera_v4l2_reopener EXECUTABLE camera_test
+        FILTER "V4l2Reopener.*:V4l2Source.MissingDevice*" COUNT 9)
 endif()

@@ -1,7 +1,9 @@
 // The V4L2 driver. Error paths run everywhere; streaming runs against the
 // kernel's vivid virtual camera when one is present (the qemu bench loads
 // it) and skips otherwise.
+#include <chrono>
 #include <optional>
+#include <thread>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -88,7 +90,16 @@ TEST(V4l2Source, MissingDeviceIsRetriedWithDoublingBackoff) {
     MonotonicNs waitMs = 100;
     for (std::size_t i = 0; i < expected.size(); i += 2) {
         clock.advance(waitMs * kNsPerMillisecond);
+        // The attempt runs on the source's reopener thread: next() reports it
+        // started, then in progress, then its result.
         Result<Frame> f = src.next(0);
+        for (int calls = 0; calls < 20'000 && !f.ok() &&
+                            (f.error().message.find("started") != std::string::npos ||
+                             f.error().message.find("in progress") != std::string::npos);
+             ++calls) {
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+            f = src.next(0);
+        }
         ASSERT_FALSE(f.ok());
         EXPECT_EQ(f.error().code, ErrorCode::kDeviceLost);
         EXPECT_THAT(f.error().message, HasSubstr(expected[i]));
