@@ -2,6 +2,7 @@
 #include "v4l2_source.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <mutex>
@@ -399,6 +400,14 @@ private:
                                 lastError(), attempts_ + 1));
     }
 
+    /// Real time for the reopener's log lines (how long the loop would have
+    /// been blocked); the backoff itself is on the injected clock.
+    static std::int64_t millisecondsSince(std::chrono::steady_clock::time_point start) {
+        return std::chrono::duration_cast<std::chrono::milliseconds>(
+                   std::chrono::steady_clock::now() - start)
+            .count();
+    }
+
     /// The reopener thread: closes lost captures, then runs the requested
     /// open attempt and leaves its result for next(). The mutex is never held
     /// while it touches the device.
@@ -410,7 +419,10 @@ private:
                 std::vector<std::unique_ptr<V4l2Capture>> closing;
                 closing.swap(toClose_);
                 lock.unlock();
+                const auto closeStart = std::chrono::steady_clock::now();
                 closing.clear();  // STREAMOFF, munmap, close: slow on some drivers
+                log_.info("{}: lost device closed in {} ms (reopener thread)", source(),
+                          millisecondsSince(closeStart));
                 lock.lock();
                 continue;
             }
@@ -419,7 +431,15 @@ private:
             }
             attemptRequested_ = false;
             lock.unlock();
+            const auto openStart = std::chrono::steady_clock::now();
             std::optional<Result<V4l2Opened>> r(opener_(config_));
+            const std::int64_t openMs = millisecondsSince(openStart);
+            if (r->ok()) {
+                log_.info("{}: reopened in {} ms (reopener thread)", source(), openMs);
+            } else {
+                log_.debug("{}: reopen attempt failed in {} ms (reopener thread): {}", source(),
+                           openMs, r->error().message);
+            }
             lock.lock();
             if (stop.stop_requested()) {
                 lock.unlock();
