@@ -186,6 +186,7 @@ struct TopoArgs {
     int pca = -1;
     double floorFraction = 1e-3;
     double likelihoodScale = 1.0;
+    double kidnapMargin = 3.0;
     unsigned seed = 1;
     int threads = 0;
 };
@@ -272,6 +273,9 @@ void registerEvalTopoCommand(CLI::App* eval) {
     topo->add_option("--likelihood-scale", a->likelihoodScale,
                      "HMM: log-likelihoods multiplied by this before the update")
         ->check(CLI::PositiveNumber);
+    topo->add_option("--kidnap-margin", a->kidnapMargin,
+                     "HMM: nats of evidence against the prediction that restart the belief "
+                     "(0 = off)");
     topo->add_option("--seed", a->seed, "random seed of folds and image draws");
     topo->add_option("--threads", a->threads, "worker threads (0 = all cores)");
     topo->callback([a] {
@@ -297,6 +301,7 @@ void registerEvalTopoCommand(CLI::App* eval) {
         o.train.gmm.floorFraction = a->floorFraction;
         o.train.pcaComponents = a->pca;
         o.localizer.filter.likelihoodScale = a->likelihoodScale;
+        o.localizer.filter.kidnapMarginNats = a->kidnapMargin;
         o.train.threads = a->threads > 0 ? a->threads : defaultThreads();
         o.folds = a->folds;
         o.minImagesPerVisit = a->minImages;
