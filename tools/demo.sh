@@ -48,10 +48,10 @@ mkdir -p "$out"
 step "camploc sim survey $scene -> $out/survey"
 sample_camp_survey "$out/survey"
 
-# The map: the topological stage (the normalised HSV histogram fused with a
-# HOG descriptor, each channel's likelihood tempered by 0.1, 3 mixture
-# components; docs/topological.md has why) and the geometric stage (SIFT
-# reference views, capped per place).
+# The map: the topological stage (the normalised HSV histogram with soft bins
+# fused with a HOG descriptor, the channels' likelihoods tempered by 0.2 and
+# 0.4, variance floor 0.02, 3 mixture components; docs/topological.md has
+# why) and the geometric stage (SIFT reference views, capped per place).
 step "camploc map build --geometric -> $out/site.map"
 sample_camp_map "$out/survey" "$out/site.map"
 "$camploc" map info "$out/site.map"
@@ -114,10 +114,10 @@ cp "$out/map.png" docs/demo-map.png
     echo "   (all 26 places, 20 posed images each along the tracks between places,"
     echo "   seed 1, overcast like the drive)."
     echo "2. \`camploc map build --geometric\` builds the map: topological stage"
-    echo "   (colour-hist-1x1-hsv-norm, the HSV histogram of the exposure-normalised,"
-    echo "   noise-averaged image, fused with hog, a HOG descriptor of the grey image;"
-    echo "   each channel's log-likelihood weighted 0.1; PCA, 3 mixture components per"
-    echo "   place) and"
+    echo "   (colour-hist-1x1-hsv-norm-soft, the HSV histogram of the exposure-normalised,"
+    echo "   noise-averaged image with smoothed bins and hue weighted by chroma, fused"
+    echo "   with hog, a HOG descriptor of the grey image; log-likelihoods weighted 0.2"
+    echo "   and 0.4; PCA, 3 mixture components per place, variance floor 0.02) and"
     echo "   geometric stage (at most 12 SIFT reference views and 1800 keypoints per"
     echo "   place)."
     echo "3. \`camploc sim drive --route-name kidnap --rate-hz 5\` records a drive:"

@@ -4,9 +4,12 @@
 # tools/demo.sh has why each option is what it is.
 
 sample_camp_scene=config/sites/sample-camp.scene.yaml
-# The demo's stage-1 map: the normalised HSV histogram fused with HOG, each
-# channel's likelihood tempered by 0.1 (docs/topological.md).
-sample_camp_stage1=(--descriptor colour-hist-1x1-hsv-norm --weight 0.1 --descriptor hog --weight 0.1)
+# The demo's stage-1 map: the normalised HSV histogram with soft bins (which
+# survives a camera's YUYV colour path) fused with HOG, the channels'
+# likelihoods weighted 0.2 and 0.4, variance floor 0.02 of the pooled variance
+# (docs/topological.md, "A spatial descriptor, -soft and the variance floor").
+sample_camp_stage1=(--descriptor colour-hist-1x1-hsv-norm-soft --weight 0.2 --descriptor hog
+                    --weight 0.4 --variance-floor 0.02)
 
 # sample_camp_survey OUT: every place, 20 posed images each along the tracks
 # (drive sampling), overcast (--clean), no geometric grids.
