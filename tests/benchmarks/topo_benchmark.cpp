@@ -99,6 +99,11 @@ BENCHMARK_CAPTURE(BM_TopoFrame, colour_hist_1x1_hsv_norm, std::string("colour-hi
     ->Arg(26)
     ->Arg(1000)
     ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_TopoFrame, colour_hist_1x1_hsv_norm_soft,
+                  std::string("colour-hist-1x1-hsv-norm-soft"))
+    ->Arg(26)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TopoFrame, hog, std::string("hog"))
     ->Arg(26)
     ->Arg(1000)
