@@ -50,8 +50,8 @@ sample_camp_survey "$out/survey"
 
 # The map: the topological stage (the normalised HSV histogram with soft bins
 # fused with a HOG descriptor, the channels' likelihoods tempered by 0.2 and
-# 0.4, variance floor 0.02, 3 mixture components; docs/topological.md has
-# why) and the geometric stage (SIFT reference views, capped per place).
+# 0.4, variance floor 0.02, 1-6 mixture components by BIC; docs/topological.md
+# has why) and the geometric stage (SIFT reference views, capped per place).
 step "camploc map build --geometric -> $out/site.map"
 sample_camp_map "$out/survey" "$out/site.map"
 "$camploc" map info "$out/site.map"
@@ -117,7 +117,8 @@ cp "$out/map.png" docs/demo-map.png
     echo "   (colour-hist-1x1-hsv-norm-soft, the HSV histogram of the exposure-normalised,"
     echo "   noise-averaged image with smoothed bins and hue weighted by chroma, fused"
     echo "   with hog, a HOG descriptor of the grey image; log-likelihoods weighted 0.2"
-    echo "   and 0.4; PCA, 3 mixture components per place, variance floor 0.02) and"
+    echo "   and 0.4; PCA, 1-6 mixture components per place by BIC, variance floor"
+    echo "   0.02) and"
     echo "   geometric stage (at most 12 SIFT reference views and 1800 keypoints per"
     echo "   place)."
     echo "3. \`camploc sim drive --route-name kidnap --rate-hz 5\` records a drive:"

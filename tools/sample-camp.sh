@@ -6,10 +6,11 @@
 sample_camp_scene=config/sites/sample-camp.scene.yaml
 # The demo's stage-1 map: the normalised HSV histogram with soft bins (which
 # survives a camera's YUYV colour path) fused with HOG, the channels'
-# likelihoods weighted 0.2 and 0.4, variance floor 0.02 of the pooled variance
-# (docs/topological.md, "A spatial descriptor, -soft and the variance floor").
+# likelihoods weighted 0.2 and 0.4, variance floor 0.02 of the pooled variance,
+# 1-6 mixture components per place by BIC (docs/topological.md, "Soft
+# histograms, the variance floor and BIC").
 sample_camp_stage1=(--descriptor colour-hist-1x1-hsv-norm-soft --weight 0.2 --descriptor hog
-                    --weight 0.4 --variance-floor 0.02)
+                    --weight 0.4 --variance-floor 0.02 --bic --max-components 6)
 
 # sample_camp_survey OUT: every place, 20 posed images each along the tracks
 # (drive sampling), overcast (--clean), no geometric grids.
