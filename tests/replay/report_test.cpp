@@ -148,8 +148,47 @@ TEST(ReplayReport, KnownAnswers) {
     EXPECT_THAT(formatReportMarkdown(r), HasSubstr("| correct place | 80.0 % (16 of 20) |"));
     const std::string csv = formatReportCsv(r);
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21) << "header + one row per frame";
-    EXPECT_THAT(csv, HasSubstr("\n15,4000000000,101.500,50.000,0.00,2,,,,,,,,,\n"))
+    EXPECT_THAT(csv, HasSubstr("\n15,4000000000,101.500,50.000,0.00,2,,,,,,,,,,,\n"))
         << "the frame without an estimate has empty estimate fields";
+}
+
+TEST(ReplayReport, CoverageCountsErrorsWithinOneAndThreeOfTheirSigmas) {
+    const std::vector<TruthFrame> t = drive();
+    std::vector<Estimate> e;
+    for (int i = 0; i < 20; ++i) {
+        if (i == 15) {
+            continue;
+        }
+        // Position error i/10 m against a sigma of 0.55 m, heading error i
+        // degrees against 2.5 degrees; frame 19 publishes no sigma.
+        Estimate x = estimateOf(t[i], 10.0, t[i].placeId, i / 10.0, static_cast<double>(i));
+        if (i != 19) {
+            x.positionSigmaM = 0.55;
+            x.headingSigmaRad = 2.5 * std::numbers::pi / 180.0;
+        }
+        e.push_back(x);
+    }
+    const ReplayReport r = computeReport(t, e, {}, ReportOptions{});
+    EXPECT_EQ(r.positionCoverage.count, 18u) << "19 poses, one without a sigma";
+    EXPECT_EQ(r.positionCoverage.within1, 6u) << "errors 0.0 .. 0.5 m are within 0.55 m";
+    EXPECT_EQ(r.positionCoverage.within3, 16u) << "errors up to 1.6 m (no frame 15) within 1.65 m";
+    EXPECT_EQ(r.headingCoverage.count, 18u);
+    EXPECT_EQ(r.headingCoverage.within1, 3u) << "0, 1, 2 deg within 2.5 deg";
+    EXPECT_EQ(r.headingCoverage.within3, 8u) << "0 .. 7 deg within 7.5 deg";
+    EXPECT_NEAR(r.positionCoverage.sigma.median, 0.55, 1e-9);
+    EXPECT_NEAR(r.headingCoverage.sigma.median, 2.5, 1e-9) << "heading sigmas in degrees";
+    ASSERT_TRUE(r.perFrame[4].positionErrorSigmas.has_value());
+    EXPECT_NEAR(*r.perFrame[4].positionErrorSigmas, 0.4 / 0.55, 1e-9);
+    EXPECT_FALSE(r.perFrame[19].positionErrorSigmas.has_value()) << "no sigma, no ratio";
+    EXPECT_THAT(formatReportText(r),
+                HasSubstr("position error vs sigma    33.3 % within 1 sigma, 88.9 % within 3 "
+                          "sigma (18 poses"));
+    EXPECT_THAT(formatReportMarkdown(r), HasSubstr("| heading error against its published sigma | "
+                                                   "16.7 % within 1 sigma, 44.4 % within 3 sigma"));
+    EXPECT_THAT(formatReportCsv(r), HasSubstr(",0.550,2.50\n")) << "the sigma columns";
+
+    const ReplayReport none = computeReport(t, {}, {}, ReportOptions{});
+    EXPECT_THAT(formatReportText(none), HasSubstr("position error vs sigma    no sigma published"));
 }
 
 TEST(ReplayReport, NeverRelocalizedIsReported) {

@@ -116,7 +116,10 @@ DecodedLog decodeLog(const std::filesystem::path& path) {
                 ++out.badCrc;
                 continue;
             }
-            byTime[t].e.yawRad = m->yawRad;
+            Partial& p = byTime[t];
+            p.e.yawRad = m->yawRad;
+            p.e.positionSigmaM = m->positionSigmaM;
+            p.e.headingSigmaRad = m->headingSigmaRad;
         } else if (pgn == can::kPgnHeartbeat) {
             Result<can::Heartbeat> m = can::decodeHeartbeat(f);
             if (!m) {

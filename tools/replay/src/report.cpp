@@ -153,8 +153,13 @@ ReplayReport computeReport(const std::vector<TruthFrame>& truth,
     }
     const std::vector<std::optional<Estimate>> matched =
         matchEstimates(truth, estimates, tol, &r.unmatchedEstimates);
-    std::vector<double> pos, head, lat;
+    std::vector<double> pos, head, lat, posSigma, headSigma;
     r.perFrame.resize(truth.size());
+    auto cover = [](Coverage& c, double sigmas) {
+        ++c.count;
+        c.within1 += sigmas <= 1.0 ? 1 : 0;
+        c.within3 += sigmas <= 3.0 ? 1 : 0;
+    };
     for (std::size_t i = 0; i < truth.size(); ++i) {
         MatchedFrame& m = r.perFrame[i];
         m.truth = truth[i];
@@ -174,10 +179,20 @@ ReplayReport computeReport(const std::vector<TruthFrame>& truth,
             m.positionErrorM =
                 std::hypot(*e.xEastM - truth[i].pose.xEastM, *e.yNorthM - truth[i].pose.yNorthM);
             pos.push_back(*m.positionErrorM);
+            if (e.positionSigmaM && *e.positionSigmaM > 0) {
+                m.positionErrorSigmas = *m.positionErrorM / *e.positionSigmaM;
+                cover(r.positionCoverage, *m.positionErrorSigmas);
+                posSigma.push_back(*e.positionSigmaM);
+            }
             if (e.yawRad) {
-                m.headingErrorDeg = std::abs(wrapAngleRad(*e.yawRad - truth[i].pose.yawRad)) *
-                                    180.0 / std::numbers::pi;
+                const double errRad = std::abs(wrapAngleRad(*e.yawRad - truth[i].pose.yawRad));
+                m.headingErrorDeg = errRad * 180.0 / std::numbers::pi;
                 head.push_back(*m.headingErrorDeg);
+                if (e.headingSigmaRad && *e.headingSigmaRad > 0) {
+                    m.headingErrorSigmas = errRad / *e.headingSigmaRad;
+                    cover(r.headingCoverage, *m.headingErrorSigmas);
+                    headSigma.push_back(*e.headingSigmaRad * 180.0 / std::numbers::pi);
+                }
             }
         }
         if (e.ageS) {
@@ -186,6 +201,8 @@ ReplayReport computeReport(const std::vector<TruthFrame>& truth,
     }
     r.positionErrorM = distribution(pos);
     r.headingErrorDeg = distribution(head);
+    r.positionCoverage.sigma = distribution(posSigma);
+    r.headingCoverage.sigma = distribution(headSigma);
     r.latencyMs = distribution(lat);
     const std::vector<std::size_t> kidnaps = findKidnappings(truth, options.kidnapJumpM);
     for (std::size_t k = 0; k < kidnaps.size(); ++k) {
@@ -232,6 +249,17 @@ std::string kidnapText(const ReplayReport& r) {
     return s;
 }
 
+std::string coverageText(const Coverage& c, const char* unit) {
+    if (c.count == 0) {
+        return "no sigma published";
+    }
+    return fmt::format(
+        "{:.1f} % within 1 sigma, {:.1f} % within 3 sigma ({} poses; sigma median "
+        "{:.3f} {}, p90 {:.3f} {})",
+        100.0 * c.within1Fraction(), 100.0 * c.within3Fraction(), c.count, c.sigma.median, unit,
+        c.sigma.p90, unit);
+}
+
 }  // namespace
 
 std::string formatReportText(const ReplayReport& r) {
@@ -246,6 +274,8 @@ std::string formatReportText(const ReplayReport& r) {
                      r.positionErrorM.median, r.positionErrorM.p90);
     s += fmt::format("heading error              median {:.2f} deg, p90 {:.2f} deg\n",
                      r.headingErrorDeg.median, r.headingErrorDeg.p90);
+    s += fmt::format("position error vs sigma    {}\n", coverageText(r.positionCoverage, "m"));
+    s += fmt::format("heading error vs sigma     {}\n", coverageText(r.headingCoverage, "deg"));
     s += fmt::format("relocalization after kidnapping: {}\n", kidnapText(r));
     // The heartbeat rate is on the daemon's clock: in lock-step replay the
     // recording's rate, not the machine's speed (tools/demo.sh times that).
@@ -276,6 +306,10 @@ std::string formatReportMarkdown(const ReplayReport& r) {
                      r.positionErrorM.median, r.positionErrorM.p90);
     s += fmt::format("| heading error median / p90 | {:.2f} deg / {:.2f} deg |\n",
                      r.headingErrorDeg.median, r.headingErrorDeg.p90);
+    s += fmt::format("| position error against its published sigma | {} |\n",
+                     coverageText(r.positionCoverage, "m"));
+    s += fmt::format("| heading error against its published sigma | {} |\n",
+                     coverageText(r.headingCoverage, "deg"));
     s += fmt::format("| relocalization after kidnapping | {} |\n", kidnapText(r));
     s += fmt::format("| frame rate (heartbeat, daemon's clock) | {} |\n",
                      r.frameRateHz ? fmt::format("{:.1f} frames/s", *r.frameRateHz)
@@ -290,27 +324,32 @@ std::string formatReportMarkdown(const ReplayReport& r) {
 std::string formatReportCsv(const ReplayReport& r) {
     std::string s =
         "sequence,capture_ns,truth_x_m,truth_y_m,truth_yaw_deg,truth_place,est_place,mode,"
-        "est_x_m,est_y_m,est_yaw_deg,place_correct,position_error_m,heading_error_deg,age_ms\n";
+        "est_x_m,est_y_m,est_yaw_deg,place_correct,position_error_m,heading_error_deg,age_ms,"
+        "position_sigma_m,heading_sigma_deg\n";
     auto opt = [](const auto& v, const char* f) {
         return v ? fmt::format(fmt::runtime(f), *v) : std::string();
     };
     for (const MatchedFrame& m : r.perFrame) {
         const std::optional<Estimate>& e = m.estimate;
-        std::optional<double> yawDeg, ageMs;
+        std::optional<double> yawDeg, ageMs, headingSigmaDeg;
         if (e && e->yawRad) {
             yawDeg = *e->yawRad * 180.0 / std::numbers::pi;
         }
         if (e && e->ageS) {
             ageMs = *e->ageS * 1000.0;
         }
-        s += fmt::format("{},{},{:.3f},{:.3f},{:.2f},{},{},{},{},{},{},{},{},{},{}\n",
+        if (e && e->headingSigmaRad) {
+            headingSigmaDeg = *e->headingSigmaRad * 180.0 / std::numbers::pi;
+        }
+        s += fmt::format("{},{},{:.3f},{:.3f},{:.2f},{},{},{},{},{},{},{},{},{},{},{},{}\n",
                          m.truth.sequence, m.truth.captureNs, m.truth.pose.xEastM,
                          m.truth.pose.yNorthM, m.truth.pose.yawRad * 180.0 / std::numbers::pi,
                          m.truth.placeId, e ? opt(e->placeId, "{}") : "",
                          e ? opt(e->mode, "{}") : "", e ? opt(e->xEastM, "{:.3f}") : "",
                          e ? opt(e->yNorthM, "{:.3f}") : "", opt(yawDeg, "{:.2f}"),
                          e ? (m.placeCorrect ? "1" : "0") : "", opt(m.positionErrorM, "{:.3f}"),
-                         opt(m.headingErrorDeg, "{:.2f}"), opt(ageMs, "{:.1f}"));
+                         opt(m.headingErrorDeg, "{:.2f}"), opt(ageMs, "{:.1f}"),
+                         e ? opt(e->positionSigmaM, "{:.3f}") : "", opt(headingSigmaDeg, "{:.2f}"));
     }
     return s;
 }

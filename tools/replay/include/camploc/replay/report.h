@@ -37,6 +37,9 @@ struct Estimate {
     std::optional<double> xEastM;  ///< SitePosition (both or neither)
     std::optional<double> yNorthM;
     std::optional<double> yawRad;  ///< SiteHeading
+    /// SiteHeading's published one-sigma uncertainties of the pose.
+    std::optional<double> positionSigmaM;
+    std::optional<double> headingSigmaRad;
 
     bool hasPosition() const { return xEastM && yNorthM; }
     std::optional<MonotonicNs> captureNs() const;
@@ -72,6 +75,11 @@ struct MatchedFrame {
     bool placeCorrect = false;
     std::optional<double> positionErrorM;
     std::optional<double> headingErrorDeg;  ///< absolute, [0, 180]
+    /// The error in units of the published sigma (error / sigma), when both
+    /// are known: the published uncertainty is honest when these are mostly
+    /// below 3.
+    std::optional<double> positionErrorSigmas;
+    std::optional<double> headingErrorSigmas;
 };
 
 struct Kidnapping {
@@ -91,6 +99,20 @@ struct Distribution {
     double max = 0;
 };
 
+/// How well the published uncertainty covers the real error: of the metric
+/// poses that carry a sigma, how many err by at most 1 and at most 3 sigma (a
+/// Gaussian: 68 % and 99.7 %; in the plane, for the position's distance
+/// error: 39 % and 99 %).
+struct Coverage {
+    std::size_t count = 0;
+    std::size_t within1 = 0;
+    std::size_t within3 = 0;
+    Distribution sigma;  ///< the published sigmas (m or deg)
+
+    double within1Fraction() const { return count ? double(within1) / double(count) : 0.0; }
+    double within3Fraction() const { return count ? double(within3) / double(count) : 0.0; }
+};
+
 struct ReplayReport {
     std::size_t frames = 0;        ///< recorded frames with ground truth
     std::size_t matched = 0;       ///< with an estimate
@@ -101,6 +123,8 @@ struct ReplayReport {
     std::size_t unmatchedEstimates = 0;
     Distribution positionErrorM;
     Distribution headingErrorDeg;
+    Coverage positionCoverage;          ///< distance error against the position sigma
+    Coverage headingCoverage;           ///< heading error against the heading sigma
     Distribution latencyMs;             ///< EstimateAge of the matched estimates
     std::optional<double> frameRateHz;  ///< median heartbeat frame rate
     std::optional<int> deadlineMissesMax;
