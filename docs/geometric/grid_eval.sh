@@ -5,11 +5,18 @@
 # Gaussian noise of variance 0.003 and with noise + smoothing before SIFT.
 # Run from the repository root after building camploc:
 #   sh docs/geometric/grid_eval.sh [images-per-cell-heading] [survey-folder]
+# Environment: GEO_EXTRA replaces the options below; GEO_GRIDS and GEO_CONDS
+# limit the runs (e.g. GEO_GRIDS=garage-1ft GEO_CONDS="clean noise"); GEO_OUT
+# writes the CSVs and the summary elsewhere (for trials that must not
+# overwrite the committed results).
 set -eu
 per=${1:-4}
 survey=${2:-build/grid-survey}
 camploc=./build/tools/camploc
-out=docs/geometric
+out=${GEO_OUT:-docs/geometric}
+grids=${GEO_GRIDS:-garage-1ft garage-3ft patio-1ft}
+conds=${GEO_CONDS:-clean noise noise+smooth}
+mkdir -p "$out"
 # Extra options for every run (default: the real-time feature configuration,
 # 300 SIFT features on the half-size image; 32 FLANN checks as these runs
 # were made; the standpoint search over 5 cells, whose answer gives the cell;
@@ -20,13 +27,14 @@ if [ ! -f "$survey/manifest.csv" ]; then
         --places garage-west-bay,garage-east-bay,snow-patio --no-places --clean \
         --grid-images "$per"
 fi
-rm -f $out/grid_summary.csv
-for grid in garage-1ft garage-3ft patio-1ft; do
-    for cond in clean noise noise+smooth; do
+rm -f "$out/grid_summary.csv"
+for grid in $grids; do
+    for cond in $conds; do
         case $cond in
             clean) extra="" ;;
             noise) extra="--noise-variance 0.003" ;;
             noise+smooth) extra="--noise-variance 0.003 --smooth-sigma-px 1.0" ;;
+            *) echo "unknown condition $cond" >&2; exit 2 ;;
         esac
         tag=$(echo "$cond" | tr '+' '-')
         # shellcheck disable=SC2086

@@ -8,7 +8,9 @@
 //                         1x / 4x / 16x reference views per (cell, heading);
 //                         continuous:0 is the search alone
 //   BM_RelativePose       the verification of one view (RANSAC method)
-//   BM_WholeStage         extraction + localization of one frame, one core
+//   BM_WholeStage         extraction + localization of one frame, one core,
+//                         1x / 4x / 16x reference views, with and without the
+//                         standpoint search
 //
 // Run on one core: taskset -c 1 ./build/tests/geo_benchmark (the program
 // calls cv::setNumThreads(1)); CPU time is the figure to read on a shared
@@ -55,7 +57,7 @@ struct Bench {
     std::vector<cv::Mat> queries;
     std::vector<std::pair<int, int>> truth;
     std::vector<ImageFeatures> queryFeatures;
-    std::map<int, std::unique_ptr<GeometricModel>> models;
+    std::map<std::pair<int, bool>, std::unique_ptr<GeometricModel>> models;
     FeatureOptions fo;
 
     Bench() {
@@ -83,28 +85,33 @@ struct Bench {
         }
     }
 
-    std::unique_ptr<GeometricModel> realTime;
-    const GeometricModel& realTimeModel() {
+    // The base views re-extracted with the real-time configuration.
+    std::vector<ReferenceView> realTimeBase;
+    const std::vector<ReferenceView>& baseViews(bool realTime) {
         if (!realTime) {
-            std::vector<ReferenceView> views = base;
-            for (std::size_t v = 0; v < views.size(); ++v) {
-                const int c = views[v].cell, h = views[v].headingBin;
-                views[v].features = extractFeatures(place.view(c, h, 0, 0, 0, 2.0, 1 + c * 8 + h),
-                                                    realTimeFeatures())
-                                        .value();
-            }
-            realTime = std::make_unique<GeometricModel>(std::move(views), k, ModelOptions{},
-                                                        HeadingBins{0.0, degToRad(45.0)});
+            return base;
         }
-        return *realTime;
+        if (realTimeBase.empty()) {
+            realTimeBase = base;
+            for (ReferenceView& v : realTimeBase) {
+                const int c = v.cell, h = v.headingBin;
+                v.features = extractFeatures(place.view(c, h, 0, 0, 0, 2.0, 1 + c * 8 + h),
+                                             realTimeFeatures())
+                                 .value();
+            }
+        }
+        return realTimeBase;
     }
 
-    const GeometricModel& model(int multiplier) {
-        auto& m = models[multiplier];
+    /// The place with `multiplier` views per (cell, heading): the base view
+    /// and jittered copies of it (features of the real-time configuration
+    /// when realTime, else 300 features at full size).
+    const GeometricModel& model(int multiplier, bool realTime = false) {
+        auto& m = models[{multiplier, realTime}];
         if (!m) {
             std::vector<ReferenceView> views;
             cv::RNG rng(static_cast<std::uint64_t>(multiplier));
-            for (const ReferenceView& v : base) {
+            for (const ReferenceView& v : baseViews(realTime)) {
                 for (int copy = 0; copy < multiplier; ++copy) {
                     ReferenceView c = v;
                     if (copy > 0) {
@@ -211,11 +218,41 @@ BENCHMARK(BM_Localize)
     ->Iterations(6);
 
 // The kNN query of the indexed search alone: a FLANN kd-tree index built
-// like the model's (4 trees) over every descriptor of the 1x place.
+// like the model's (4 trees) over every descriptor of the 1x place, on
+// float descriptors or on the same values as bytes (bytes:1; SIFT's are
+// integers in [0, 255], so the distances are the same).
+template <typename T>
+void indexKnn(benchmark::State& state, const cv::Mat& all, int k, int checks, int trees) {
+    Bench& b = bench();
+    const int depth = cv::DataType<T>::depth;
+    cv::Mat data;
+    all.convertTo(data, depth);
+    std::vector<cv::Mat> queries;
+    for (const ImageFeatures& f : b.queryFeatures) {
+        queries.emplace_back();
+        f.descriptors.convertTo(queries.back(), depth);
+    }
+    cvflann::Index<cvflann::L2<T>> index(cvflann::Matrix<T>(data.ptr<T>(), data.rows, data.cols),
+                                         cvflann::KDTreeIndexParams(trees));
+    index.buildIndex();
+    std::size_t i = 0;
+    cv::Mat idx, dist;
+    for (auto _ : state) {
+        const cv::Mat& q = queries[i++ % queries.size()];
+        idx.create(q.rows, k, CV_32S);
+        dist.create(q.rows, k, CV_32F);
+        cvflann::Matrix<int> mi(idx.ptr<int>(), q.rows, k);
+        cvflann::Matrix<float> md(dist.ptr<float>(), q.rows, k);
+        index.knnSearch(cvflann::Matrix<T>(const_cast<T*>(q.ptr<T>()), q.rows, q.cols), mi, md, k,
+                        cvflann::SearchParams(checks));
+        benchmark::DoNotOptimize(idx);
+    }
+}
+
 void BM_IndexKnn(benchmark::State& state) {
     cv::setNumThreads(1);
     Bench& b = bench();
-    const GeometricModel& model = b.model(1);
+    const GeometricModel& model = b.model(1, true);
     std::vector<cv::Mat> parts;
     for (const ReferenceView& v : model.views()) {
         parts.push_back(v.features.descriptors);
@@ -225,24 +262,25 @@ void BM_IndexKnn(benchmark::State& state) {
     const int k = static_cast<int>(state.range(0));
     const int checks = static_cast<int>(state.range(1));
     const int trees = static_cast<int>(state.range(2));
-    cv::flann::Index index(all, cv::flann::KDTreeIndexParams(trees), cvflann::FLANN_DIST_L2);
-    std::size_t i = 0;
-    for (auto _ : state) {
-        cv::Mat idx, dist;
-        index.knnSearch(b.queryFeatures[i++ % b.queries.size()].descriptors, idx, dist, k,
-                        cv::flann::SearchParams(checks));
-        benchmark::DoNotOptimize(idx);
+    if (state.range(3) != 0) {
+        indexKnn<unsigned char>(state, all, k, checks, trees);
+    } else {
+        indexKnn<float>(state, all, k, checks, trees);
     }
 }
 BENCHMARK(BM_IndexKnn)
-    ->ArgNames({"k", "checks", "trees"})
-    ->Args({24, 64, 4})
-    ->Args({24, 32, 4})
-    ->Args({24, 16, 4})
-    ->Args({24, 32, 1})
-    ->Args({24, 16, 1})
-    ->Args({24, 16, 2})
-    ->Args({8, 32, 4})
+    ->ArgNames({"k", "checks", "trees", "bytes"})
+    ->Args({24, 64, 4, 0})
+    ->Args({24, 64, 4, 1})
+    ->Args({24, 32, 4, 0})
+    ->Args({24, 32, 4, 1})
+    ->Args({24, 64, 2, 0})
+    ->Args({24, 64, 1, 0})
+    ->Args({24, 16, 4, 0})
+    ->Args({24, 32, 1, 0})
+    ->Args({24, 16, 1, 0})
+    ->Args({24, 16, 2, 0})
+    ->Args({8, 32, 4, 0})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(48);
 
@@ -297,33 +335,58 @@ BENCHMARK(BM_RelativePose)
 
 // The whole stage for one frame. realtime:1 is the real-time configuration
 // (realTimeFeatures(), a model built from the same extraction); realtime:0
-// the full-size 300-feature extraction against the benchmark's model.
+// the full-size 300-feature extraction against the benchmark's model. x: the
+// reference views per (cell, heading) as in BM_Localize; standpoint: the
+// standpoint search over that many cells (0: off, the default). Counters:
+// correct = cell (the answer, LocalizeOptions::cellDecision) and heading bin
+// right; vote_correct = the vote's cell and heading bin right; verified =
+// views verified per frame.
 void BM_WholeStage(benchmark::State& state) {
     cv::setNumThreads(1);
     Bench& b = bench();
     const bool realTime = state.range(0) != 0;
-    const GeometricModel& model = realTime ? b.realTimeModel() : b.model(1);
+    const int multiplier = static_cast<int>(state.range(2));
+    const GeometricModel& model = b.model(multiplier, realTime);
     const FeatureOptions fo = realTime ? realTimeFeatures() : b.fo;
-    LocalizeOptions o = options(true, 1);
+    LocalizeOptions o = options(true, multiplier);
     o.continuous = state.range(1) != 0;
+    o.standpointCells = static_cast<int>(state.range(3));
     std::size_t i = 0;
     for (auto _ : state) {
         auto fix = localizeGeometricImage(model, b.queries[i++ % b.queries.size()], fo, b.k, o);
         benchmark::DoNotOptimize(fix);
     }
-    int correct = 0;
+    int correct = 0, voteCorrect = 0;
+    std::size_t verified = 0;
     for (std::size_t q = 0; q < b.queries.size(); ++q) {
         const auto fix = localizeGeometricImage(model, b.queries[q], fo, b.k, o);
-        correct += fix && fix->cell == b.truth[q].first && fix->headingBin == b.truth[q].second;
+        if (!fix) {
+            continue;
+        }
+        const bool heading = fix->headingBin == b.truth[q].second;
+        correct += fix->cell == b.truth[q].first && heading;
+        voteCorrect += fix->voteCell == b.truth[q].first && heading;
+        verified += fix->verified.size();
     }
-    state.counters["correct"] = static_cast<double>(correct) / b.queries.size();
+    const double n = static_cast<double>(b.queries.size());
+    state.counters["views"] = static_cast<double>(model.views().size());
+    state.counters["correct"] = correct / n;
+    state.counters["vote_correct"] = voteCorrect / n;
+    state.counters["verified"] = static_cast<double>(verified) / n;
 }
 BENCHMARK(BM_WholeStage)
-    ->ArgNames({"realtime", "continuous"})
-    ->Args({1, 1})
-    ->Args({1, 0})
-    ->Args({0, 1})
-    ->Args({0, 0})
+    ->ArgNames({"realtime", "continuous", "x", "standpoint"})
+    ->Args({1, 1, 1, 0})
+    ->Args({1, 0, 1, 0})
+    ->Args({1, 1, 1, 5})
+    ->Args({1, 1, 4, 0})
+    ->Args({1, 0, 4, 0})
+    ->Args({1, 1, 4, 5})
+    ->Args({1, 1, 16, 0})
+    ->Args({1, 0, 16, 0})
+    ->Args({1, 1, 16, 5})
+    ->Args({0, 1, 1, 0})
+    ->Args({0, 0, 1, 0})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(24);
 
