@@ -19,9 +19,14 @@ conds=${GEO_CONDS:-clean noise noise+smooth}
 mkdir -p "$out"
 # Extra options for every run (default: the real-time feature configuration,
 # 300 SIFT features on the half-size image; 32 FLANN checks as these runs
-# were made; the standpoint search over 5 cells, whose answer gives the cell;
-# see docs/geometric.md).
-extra_all=${GEO_EXTRA:---feature-downscale 0.5 --max-features 300 --index-checks 32 --standpoint-cells 5}
+# were made; see docs/geometric.md).
+extra_all=${GEO_EXTRA:---feature-downscale 0.5 --max-features 300 --index-checks 32}
+# The standpoint search, whose answer gives the cell: over 5 cells without
+# noise, 8 with noise (5 left the 1 ft garage at 94.2% with noise, 8 reached
+# 96.7%; docs/geometric.md). GEO_STANDPOINT_CLEAN / GEO_STANDPOINT_NOISE
+# change them (0: off).
+sp_clean=${GEO_STANDPOINT_CLEAN:-5}
+sp_noise=${GEO_STANDPOINT_NOISE:-8}
 if [ ! -f "$survey/manifest.csv" ]; then
     $camploc sim survey config/sites/sample-camp.scene.yaml -o "$survey" \
         --places garage-west-bay,garage-east-bay,snow-patio --no-places --clean \
@@ -31,9 +36,9 @@ rm -f "$out/grid_summary.csv"
 for grid in $grids; do
     for cond in $conds; do
         case $cond in
-            clean) extra="" ;;
-            noise) extra="--noise-variance 0.003" ;;
-            noise+smooth) extra="--noise-variance 0.003 --smooth-sigma-px 1.0" ;;
+            clean) extra="--standpoint-cells $sp_clean" ;;
+            noise) extra="--noise-variance 0.003 --standpoint-cells $sp_noise" ;;
+            noise+smooth) extra="--noise-variance 0.003 --smooth-sigma-px 1.0 --standpoint-cells $sp_noise" ;;
             *) echo "unknown condition $cond" >&2; exit 2 ;;
         esac
         tag=$(echo "$cond" | tr '+' '-')

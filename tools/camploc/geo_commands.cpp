@@ -152,6 +152,8 @@ void runGeoEval(const GeoEvalArgs& a) {
         a.search == "linear" ? localize::SearchMode::kLinear : localize::SearchMode::kIndexed;
     lo.continuous = !a.noContinuous;
     lo.maxVerifyViews = a.verifyViews;
+    lo.cellDecision =
+        a.cellDecision == "vote" ? localize::CellDecision::kVote : localize::CellDecision::kPose;
     lo.interpolationPriorWeight = a.priorWeight;
     lo.indexNeighbours = a.indexNeighbours;
     lo.indexChecks = a.indexChecks;
@@ -465,7 +467,7 @@ void registerGeoCommands(CLI::App& app) {
         ->capture_default_str()
         ->check(CLI::Range(1, 100000));
     geo->add_option("--cell-decision", a->cellDecision,
-                    "grid mode: the cell answer: pose (the cell nearest the verified continuous "
+                    "the cell answer: pose (the cell nearest the verified continuous "
                     "position, else the vote) or vote (most cluster-supported matches, the "
                     "dissertation's)")
         ->capture_default_str()
