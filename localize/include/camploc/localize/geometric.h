@@ -184,7 +184,7 @@ private:
 
 /// Serialises a model (views with poses, labels, database flags, keypoints
 /// and descriptors; intrinsics; options) to a versioned byte string with a
-/// CRC-32 trailer, for the "geometric" section of the map file.
+/// CRC-32 trailer, for the map file's "geo.<place id>" sections (geo_map.h).
 std::string serializeGeometricModel(const GeometricModel& model);
 /// Parses serializeGeometricModel's output and rebuilds the index. Errors:
 /// kCorrupt naming what is wrong (magic, version, truncation, checksum,
