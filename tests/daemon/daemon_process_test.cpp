@@ -230,6 +230,9 @@ private:
     pid_t pid_ = -1;
 };
 
+/// Polls every 250 ms: most predicates decode the whole CAN log, which under
+/// ASan costs a good share of a core and would starve the daemon under test
+/// if polled faster.
 template <typename Pred>
 bool eventually(Pred pred, std::chrono::seconds timeout) {
     const auto end = std::chrono::steady_clock::now() + timeout;
@@ -237,7 +240,7 @@ bool eventually(Pred pred, std::chrono::seconds timeout) {
         if (pred()) {
             return true;
         }
-        std::this_thread::sleep_for(20ms);
+        std::this_thread::sleep_for(250ms);
     }
     return pred();
 }
@@ -368,8 +371,9 @@ TEST(Camplocd, SighupAppliesTheLocalizerSettingsAndNamesTheSectionsNeedingAResta
     // Stage 2 was off at start; only the reloaded setting can make it run:
     // a LocalizationStatus with an inlier count (a geometric fix) comes once
     // the looped drive passes the patio.
-    ASSERT_TRUE(eventually([&] { return statusesWithInliers(d.canLog()) > 0; }, 90s))
-        << "expected geometric fixes after the reload switched stage 2 on";
+    ASSERT_TRUE(eventually([&] { return statusesWithInliers(d.canLog()) > 0; }, 180s))
+        << "expected geometric fixes after the reload switched stage 2 on; camplocd said:\n"
+        << d.stderrText();
     d.signal(SIGTERM);
     EXPECT_EQ(d.waitExit(10s), 0) << d.stderrText();
     const std::string err = d.stderrText();
