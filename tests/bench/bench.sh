@@ -73,6 +73,7 @@ need qemu-system-x86_64
 need busybox
 need cpio
 need depmod
+need flock
 # The scenarios run the binaries of this build (shared into the guest).
 for b in tools/camploc daemon/camplocd tests/camploc-bench-probe; do
     if [[ ! -x "$build/$b" ]]; then
@@ -83,7 +84,23 @@ for b in tools/camploc daemon/camplocd tests/camploc-bench-probe; do
 done
 
 # --- 1. the kernel: Debian's linux-image package, unpacked into the cache ---
+# The cache is shared by every bench on this machine (two worktrees, CI and a
+# developer), so whatever a run writes into it happens under an exclusive
+# flock on "$cache/lock" and appears under its final name only when complete
+# (built under a temporary name in the cache, then mv, which is atomic within
+# one file system). A run that waits for the lock finds the other's result
+# and reuses it. Each run's own files live in its run folder (mktemp below).
 mkdir -p "$cache"
+cleanup=()  # temporary files and folders of this run, removed on exit
+trap 'rm -rf "${cleanup[@]}"' EXIT
+exec {cache_lock}>"$cache/lock"
+lock_cache() {
+    if ! flock -n "$cache_lock"; then
+        log "waiting for another bench to finish writing the cache $cache"
+        flock "$cache_lock"
+    fi
+}
+lock_cache
 kpkg=$(apt-cache depends linux-image-amd64 2>/dev/null | awk '/Depends: linux-image-[0-9]/ {print $2; exit}')
 if [[ -z "$kpkg" ]]; then
     log "apt has no package lists yet; running apt-get update"
@@ -93,11 +110,17 @@ fi
 kdir="$cache/$kpkg"
 if [[ ! -f "$kdir/.unpacked" ]]; then
     log "fetching kernel package $kpkg from the Debian archive"
-    rm -rf "$kdir" "$cache"/dl && mkdir -p "$cache/dl"
-    (cd "$cache/dl" && apt-get download -o APT::Sandbox::User=root "$kpkg" >/dev/null)
-    dpkg-deb -x "$cache"/dl/"$kpkg"_*.deb "$kdir"
-    rm -rf "$cache/dl"
-    touch "$kdir/.unpacked"
+    ktmp=$(mktemp -d "$cache/.unpack-$kpkg.XXXXXX")
+    cleanup+=("$ktmp")
+    mkdir "$ktmp/dl"
+    (cd "$ktmp/dl" && apt-get download -o APT::Sandbox::User=root "$kpkg" >/dev/null)
+    dpkg-deb -x "$ktmp"/dl/"$kpkg"_*.deb "$ktmp/root"
+    kver=$(ls "$ktmp/root/lib/modules" | head -n 1)
+    depmod -b "$ktmp/root" "$kver"
+    touch "$ktmp/root/.unpacked"
+    rm -rf "$kdir"  # an unfinished unpack by an older version of this script
+    mv "$ktmp/root" "$kdir"
+    rm -rf "$ktmp"
 fi
 kver=$(ls "$kdir/lib/modules" | head -n 1)
 vmlinuz="$kdir/boot/vmlinuz-$kver"
@@ -105,17 +128,26 @@ moddir="$kdir/lib/modules/$kver"
 [[ -f "$moddir/modules.dep" ]] || depmod -b "$kdir" "$kver"
 
 # --- 2. the initramfs: busybox and the virtio-9p modules ---
-initrd="$cache/initramfs-$kver.cpio.gz"
-if [[ ! -f "$initrd" || "$here/guest-init.sh" -nt "$initrd" ]]; then
+# Named by a checksum of what goes into it (the init script, the busybox
+# binary, the module list), so worktrees with different guest-init.sh each
+# keep their own instead of rebuilding one file in turn.
+initrd_modules="netfs fscache 9pnet 9p virtio_ring virtio 9pnet_virtio virtio_pci_modern_dev
+                virtio_pci_legacy_dev virtio_pci overlay"
+initrd_key=$({
+    cat "$here/guest-init.sh" "$(command -v busybox)"
+    echo $initrd_modules
+} | sha256sum | cut -c1-16)
+initrd="$cache/initramfs-$kver-$initrd_key.cpio.gz"
+if [[ ! -f "$initrd" ]]; then
     log "building the initramfs for $kver"
     ird=$(mktemp -d)
+    cleanup+=("$ird")
     mkdir -p "$ird"/{bin,dev,proc,sys,host,modules}
     cp "$(command -v busybox)" "$ird/bin/busybox"
     for app in sh mount umount insmod mkdir chroot poweroff cat echo sleep switch_root; do
         ln -s busybox "$ird/bin/$app"
     done
-    for m in netfs fscache 9pnet 9p virtio_ring virtio 9pnet_virtio virtio_pci_modern_dev \
-             virtio_pci_legacy_dev virtio_pci overlay; do
+    for m in $initrd_modules; do
         f=$(find "$moddir" -name "$m.ko" -print -quit)
         if [[ -n "$f" ]]; then
             cp "$f" "$ird/modules/"
@@ -123,14 +155,18 @@ if [[ ! -f "$initrd" || "$here/guest-init.sh" -nt "$initrd" ]]; then
     done
     cp "$here/guest-init.sh" "$ird/init"
     chmod +x "$ird/init"
-    (cd "$ird" && find . | cpio -o -H newc --quiet | gzip -1) >"$initrd"
+    initrd_tmp=$(mktemp "$initrd.XXXXXX") && chmod 644 "$initrd_tmp"
+    cleanup+=("$initrd_tmp")
+    (cd "$ird" && find . | cpio -o -H newc --quiet | gzip -1) >"$initrd_tmp"
+    mv "$initrd_tmp" "$initrd"
     rm -rf "$ird"
 fi
+flock -u "$cache_lock"
 
 # --- 3. boot the guest: once chrooted for the plain scenarios, once under
 #        systemd for those whose first line is "# bench: systemd" ---
 run=$(mktemp -d "$cache/run.XXXXXX")
-trap 'rm -rf "$run"' EXIT
+cleanup+=("$run")
 mkdir -p "$run/results"
 plain=()
 sysd=()
@@ -232,10 +268,13 @@ if ((failed)); then
     done
     # One folder per failed run (runs may overlap on one machine); the
     # newest is also linked as last-failed-run; the five newest are kept.
+    # Under the cache lock, so two failing runs do not prune each other's copy.
+    lock_cache
     keep="$cache/failed-run-$(date +%Y%m%dT%H%M%S)-$$"
     cp -r "$run" "$keep"
     ls -dt "$cache"/failed-run-* | tail -n +6 | xargs -r rm -rf
     ln -sfn "$(basename "$keep")" "$cache/last-failed-run"
+    flock -u "$cache_lock"
     echo "bench: FAILED (logs kept in $keep)"
     exit 1
 fi
