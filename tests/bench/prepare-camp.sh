@@ -9,6 +9,12 @@
 # stays quick under TCG); OUT/drive: a 20 m/s drive from the route to the
 # garage to the snow patio at 5 Hz (17 frames: every camploc process start
 # and every stage-2 run costs seconds in the guest).
+# Stage 1 is the plain normalised HSV histogram, not the demo's options
+# ($sample_camp_stage1 of tools/sample-camp.sh): on this camp (6 images per
+# place at 320x120) and its 17-frame drive the demo's options never named a
+# place (lock-step on the host: 0 of 17 frames, all "localizing" without a
+# place, no metric pose), this one 7 of 17 with 6 metric poses; scenario 40
+# needs at least 3 (docs/bench.md).
 set -euo pipefail
 out=$1
 scene="$CAMPLOC_ROOT/config/sites/sample-camp.scene.yaml"
