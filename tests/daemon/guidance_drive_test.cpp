@@ -5,7 +5,8 @@
 // GuidanceStatus frames decoded from the candump log it writes.
 //
 // The data (tests/daemon/make-guidance-drive.sh, the ctest fixture
-// daemon.guidance_drive_data) is the demo's survey and map and two drives:
+// daemon.guidance_drive_data) is the demo's survey, the map the demo built
+// before BIC (the script says why not the current one) and two drives:
 // from the far end of the camp to the fuel station, and the same start with
 // a kidnapping to the main dome after two legs. Stage 1 is imperfect (about
 // 78 % correct place on the demo's drive), so the bounds below are the

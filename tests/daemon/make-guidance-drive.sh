@@ -5,10 +5,16 @@
 #   make-guidance-drive.sh --check SCENE OUT
 # - OUT/survey, OUT/site.map: every place of the sample camp, 20 images each
 #   along the tracks between places (the demo's survey, tools/demo.sh) and its
-#   topological map as the demo builds it (the HSV histogram fused with HOG,
-#   each weighted 0.1; stage 1 only: no geometric models). Untempered
+#   topological map as the demo built it before (the HSV histogram fused with
+#   HOG, each weighted 0.1; stage 1 only: no geometric models). Untempered
 #   (weight 1), its likelihoods put the first frame at the wrong place with
-#   confidence 1.00 (a 7-nat lead; docs/topological.md);
+#   confidence 1.00 (a 7-nat lead; docs/topological.md). Not the demo's
+#   current options ($sample_camp_stage1 of tools/sample-camp.sh: soft
+#   histogram 0.2 + HOG 0.4, variance floor 0.02, BIC): with them the first
+#   frame of to-fuel is again route-dome-garage with confidence 0.992 (and
+#   1.00 for the next ticks), and the share of localized frames on route
+#   falls from 0.928 to 0.891 (to-fuel) and from 0.843 to 0.800 (kidnap,
+#   after the re-plan); docs/guidance.md;
 # - OUT/to-fuel: a drive from the far end of the camp (the place with the
 #   longest safe route to the fuel station, as `camploc route` finds it) along
 #   that route to the fuel station, 5 frames/s;
