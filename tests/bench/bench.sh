@@ -96,7 +96,7 @@ trap 'rm -rf "${cleanup[@]}"' EXIT
 exec {cache_lock}>"$cache/lock"
 lock_cache() {
     if ! flock -n "$cache_lock"; then
-        log "waiting for another bench to finish writing the cache $cache"
+        log "waiting for another bench to release the cache lock $cache/lock"
         flock "$cache_lock"
     fi
 }
