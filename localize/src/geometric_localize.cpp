@@ -271,8 +271,31 @@ std::optional<Verified> verifyView(const GeometricModel& model, int v, const Ima
         why = rel.error().message;
         return std::nullopt;
     }
+    const cv::Matx33d& r = rel->rotation;
+    // The vertical (camera y) axis of the reference in query coordinates.
+    const double tilt = std::acos(std::clamp(r(1, 1), -1.0, 1.0));
+    if (o.maxTiltDeg >= 0.0 && tilt > degToRad(o.maxTiltDeg)) {
+        why = fmt::format("relative rotation tilts the vertical by {:.0f} deg (at most {:.0f})",
+                          radToDeg(tilt), o.maxTiltDeg);
+        return std::nullopt;
+    }
+    if (o.requireFieldOverlap && rel->rotationOnly) {
+        const CameraIntrinsics& k = model.intrinsics();
+        const double halfFovs = std::atan((k.cxPx + 0.5) / k.fxPx) +
+                                std::atan((queryIntrinsics.cxPx + 0.5) / queryIntrinsics.fxPx);
+        const double turn = std::abs(yawChangeRad(r));
+        if (turn >= halfFovs) {
+            why = fmt::format(
+                "relative yaw {:.0f} deg leaves the fields of view (sum of halves "
+                "{:.0f} deg) without overlap",
+                radToDeg(turn), radToDeg(halfFovs));
+            return std::nullopt;
+        }
+    }
     Verified out;
     out.summary.view = v;
+    out.summary.matches = static_cast<int>(qPts.size());
+    out.summary.tiltRad = tilt;
     out.summary.inliers = rel->inliers;
     out.summary.rotationOnly = rel->rotationOnly;
     out.summary.rotationInliers = rel->rotationInliers;
@@ -297,7 +320,8 @@ std::optional<Verified> verifyView(const GeometricModel& model, int v, const Ima
 // leave free (references on one line, as along a road). Linear least squares
 // in information form; the covariance is the inverse information scaled by
 // the residual variance.
-SitePose solvePose(const std::vector<Verified>& ok, double priorWeight) {
+SitePose solvePose(const std::vector<Verified>& ok, double priorWeight,
+                   const Eigen::Matrix2d& aprioriCov) {
     std::vector<double> yaws, weights;
     double wSum = 0;
     double wMax = 0;
@@ -354,7 +378,14 @@ SitePose solvePose(const std::vector<Verified>& ok, double priorWeight) {
     pose.xEastM = pos.x();
     pose.yNorthM = pos.y();
     pose.yawRad = wrapAngleRad(circularMean(yaws, weights));
-    const Eigen::Matrix2d cov = sigma2 * a.inverse();
+    Eigen::Matrix2d cov = sigma2 * a.inverse();
+    // With fewer than two constraints beyond the two unknowns the residual
+    // says nothing (two bearings always meet, and wrong matches give
+    // confident wrong bearings: docs/geometric.md, survey drives), so the
+    // a-priori uncertainty of the cell answer is added.
+    if (dof - 2 < 2) {
+        cov += aprioriCov;
+    }
     pose.covariance.block<2, 2>(0, 0) = cov;
     double yawVar = 0;
     for (std::size_t i = 0; i < yaws.size(); ++i) {
@@ -623,6 +654,39 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
         }
         return fix;
     }
+    if (!standpointSearch) {
+        // Heading consensus (LocalizeOptions::consensusYawDeg).
+        const double tol = degToRad(o.consensusYawDeg);
+        std::vector<Verified> best;
+        int bestInliers = -1;
+        for (const Verified& a : ok) {
+            std::vector<Verified> agree;
+            int inliers = 0;
+            for (const Verified& b : ok) {
+                if (std::abs(wrapAngleRad(a.summary.yawRad - b.summary.yawRad)) <= tol) {
+                    agree.push_back(b);
+                    inliers += b.summary.inliers;
+                }
+            }
+            if (agree.size() > best.size() ||
+                (agree.size() == best.size() && inliers > bestInliers)) {
+                best = std::move(agree);
+                bestInliers = inliers;
+            }
+        }
+        fix.agreeingViews = static_cast<int>(best.size());
+        if (fix.agreeingViews < o.minAgreeingViews) {
+            fix.note = fmt::format(
+                "no continuous pose: {} verified view{}, at most {} agreeing on the heading within "
+                "{:.0f} deg (need {})",
+                ok.size(), ok.size() == 1 ? "" : "s", fix.agreeingViews, o.consensusYawDeg,
+                o.minAgreeingViews);
+            return fix;
+        }
+        ok = std::move(best);
+    } else {
+        fix.agreeingViews = static_cast<int>(ok.size());
+    }
     const Verified* standpoint = nullptr;
     if (standpointSearch) {
         for (const Verified& v : ok) {
@@ -645,7 +709,7 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
         pose.covariance(2, 2) = std::pow(degToRad(0.5), 2);
         fix.positionSource = PositionSource::kStandpoint;
     } else {
-        pose = solvePose(ok, o.interpolationPriorWeight);
+        pose = solvePose(ok, o.interpolationPriorWeight, fix.binPose.covariance.block<2, 2>(0, 0));
         if (ok.size() >= 2) {
             fix.positionSource = PositionSource::kTriangulated;
         } else {

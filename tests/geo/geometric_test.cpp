@@ -439,6 +439,96 @@ TEST(GeoLocalize, EarlyExitVerifiesTwoAgreeingViewsAndKeepsTheHeading) {
         << "all-views heading: 96 degrees expected, got " << radToDeg(b->pose->yawRad);
 }
 
+// The reference image warped by a real camera rotation (K R K^-1).
+cv::Mat rotatedView(const cv::Mat& image, const CameraIntrinsics& k, const cv::Matx33d& r) {
+    const cv::Matx33d kk = k.matrix();
+    cv::Mat out;
+    cv::warpPerspective(image, out, cv::Mat(kk * r * kk.inv()), image.size(), cv::INTER_LINEAR,
+                        cv::BORDER_REFLECT);
+    return out;
+}
+
+cv::Matx33d yawRotation(double yawDeg) {
+    const double y = degToRad(yawDeg);
+    return {std::cos(y), 0, std::sin(y), 0, 1, 0, -std::sin(y), 0, std::cos(y)};
+}
+
+TEST(GeoLocalize, RelativeRotationThatTiltsTheVerticalIsRefused) {
+    // The query is the reference rolled 25 degrees about the optical axis:
+    // SIFT matches it and RANSAC verifies it, but a camera level on the
+    // vehicle cannot see the scene so, so the view is refused.
+    PlaceFixture fx(1, 1, 1);
+    const cv::Mat ref = fx.place.view(0, 0, 0, 0, 0, 0, 1);
+    const double roll = degToRad(25.0);
+    const cv::Matx33d rz(std::cos(roll), -std::sin(roll), 0, std::sin(roll), std::cos(roll), 0, 0,
+                         0, 1);
+    ReferenceView v;
+    v.pose.yawRad = degToRad(90.0);
+    v.features = extractFeatures(ref, FeatureOptions{}).value();
+    const GeometricModel model({v}, fx.k, ModelOptions{});
+    const cv::Mat query = rotatedView(ref, fx.k, rz);
+    LocalizeOptions level;  // maxTiltDeg 15 by default
+    const auto refused = localizeGeometricImage(model, query, FeatureOptions{}, fx.k, level);
+    ASSERT_TRUE(refused) << refused.error().message;
+    EXPECT_FALSE(refused->pose) << "a 25 degree tilt must not give a continuous pose";
+    EXPECT_NE(refused->note.find("tilts the vertical by 25 deg"), std::string::npos)
+        << "the note must name the tilt, got: " << refused->note;
+    LocalizeOptions anyTilt;
+    anyTilt.maxTiltDeg = -1.0;
+    const auto accepted = localizeGeometricImage(model, query, FeatureOptions{}, fx.k, anyTilt);
+    ASSERT_TRUE(accepted) << accepted.error().message;
+    ASSERT_TRUE(accepted->pose) << "with the tilt check off the view verifies: " << accepted->note;
+    ASSERT_EQ(accepted->verified.size(), 1u);
+    EXPECT_NEAR(radToDeg(accepted->verified[0].tiltRad), 25.0, 1.0)
+        << "the verified view reports the 25 degree tilt";
+}
+
+TEST(GeoLocalize, HeadingConsensusDropsAViewThatDisagrees) {
+    // Three references at one position, each its own cell. Two are honest
+    // (the base image and the base turned 2 degrees, posed at yaw 90 and 92);
+    // the third holds the base image but claims yaw 130, as a view verified
+    // through a wrong match of a repeated structure would. Each verifies and
+    // implies a query yaw: 96, 96 and 136 degrees for a query turned 6.
+    PlaceFixture fx(1, 1, 1);
+    const cv::Mat base = fx.place.view(0, 0, 0, 0, 0, 0, 1);
+    std::vector<ReferenceView> views;
+    const double turns[] = {0.0, 2.0, 0.0};
+    const double claimed[] = {90.0, 92.0, 130.0};
+    for (int i = 0; i < 3; ++i) {
+        ReferenceView v;
+        v.cell = i;
+        v.pose.yawRad = degToRad(claimed[i]);
+        v.features =
+            extractFeatures(rotatedView(base, fx.k, yawRotation(turns[i])), FeatureOptions{})
+                .value();
+        views.push_back(std::move(v));
+    }
+    const GeometricModel model(std::move(views), fx.k, ModelOptions{});
+    const cv::Mat query = rotatedView(base, fx.k, yawRotation(6.0));
+    LocalizeOptions o;
+    o.agreeingViews = 0;  // verify all three
+    const auto fix = localizeGeometricImage(model, query, FeatureOptions{}, fx.k, o);
+    ASSERT_TRUE(fix) << fix.error().message;
+    ASSERT_TRUE(fix->pose) << fix->note;
+    ASSERT_EQ(fix->verified.size(), 3u) << "all three views verify";
+    EXPECT_EQ(fix->agreeingViews, 2) << "two views agree on the heading";
+    EXPECT_LT(std::abs(radToDeg(fix->pose->yawRad) - 96.0), 0.5)
+        << "the consensus heading is 96 degrees, got " << radToDeg(fix->pose->yawRad);
+    LocalizeOptions noConsensus = o;
+    noConsensus.consensusYawDeg = 180.0;
+    const auto mixed = localizeGeometricImage(model, query, FeatureOptions{}, fx.k, noConsensus);
+    ASSERT_TRUE(mixed && mixed->pose);
+    EXPECT_GT(radToDeg(mixed->pose->yawRad), 100.0)
+        << "without the consensus the lying view pulls the heading off 96 degrees";
+    LocalizeOptions needThree = o;
+    needThree.minAgreeingViews = 3;
+    const auto refused = localizeGeometricImage(model, query, FeatureOptions{}, fx.k, needThree);
+    ASSERT_TRUE(refused);
+    EXPECT_FALSE(refused->pose) << "three agreeing views are required, only two agree";
+    EXPECT_NE(refused->note.find("at most 2 agreeing on the heading"), std::string::npos)
+        << "the note must say how many agreed, got: " << refused->note;
+}
+
 TEST(GeoLocalize, TimeBudgetStopsWithBestAnswerSoFar) {
     PlaceFixture fx(3, 2, 1);
     const GeometricModel model(fx.views, fx.k, ModelOptions{});

@@ -227,6 +227,27 @@ struct LocalizeOptions {
     RansacMethod ransac = RansacMethod::kUsacFast;
     int ransacMaxIterations = 1000;
     double ransacConfidence = 0.999;
+    /// Plausibility of a verified view's relative rotation for a camera level
+    /// on the vehicle, as in the survey (negative: off). A rotation that tilts
+    /// the vertical axis by more than this is refused: the matches that
+    /// support it are wrong (repeated structures; docs/geometric.md).
+    double maxTiltDeg = 15.0;
+    /// Refuse a rotation-only verified view whose relative yaw leaves the two
+    /// fields of view without overlap (|yaw change| at least half the sum of
+    /// both horizontal fields of view): from one standpoint the views cannot
+    /// have seen the same points. (With a baseline they can: cameras around
+    /// an object, as on the Strecha fountain.)
+    bool requireFieldOverlap = true;
+    /// Heading consensus: of the verified views, only the largest set whose
+    /// implied query yaws agree within consensusYawDeg (ties: more inliers)
+    /// gives the continuous pose; views outside it are dropped. Repeated
+    /// structures (a striped fence, a row of flags) let wrong views pass the
+    /// RANSAC test with a wrong rotation, and they rarely agree with each
+    /// other (docs/geometric.md, survey drives).
+    double consensusYawDeg = 10.0;
+    /// A continuous pose needs at least this many verified views in that
+    /// consensus (1: one verified view suffices). The daemon asks for 2.
+    int minAgreeingViews = 1;
     /// Early exit: stop verifying once this many verified rotation-only views
     /// agree on the heading within agreeYawDeg (0: always verify
     /// maxVerifyViews). Views with a baseline never stop it: the position
@@ -260,9 +281,11 @@ enum class PositionSource {
 
 struct VerifiedView {
     int view = 0;
+    int matches = 0;  ///< ratio-test matches the verification started from
     int inliers = 0;
     bool rotationOnly = false;  ///< a pure rotation explained the matches
     double yawRad = 0.0;        ///< the query's yaw implied by this view
+    double tiltRad = 0.0;       ///< the relative rotation's tilt of the vertical axis
     int rotationInliers = 0;    ///< RelativePose::rotationInliers (standpoint search only)
 };
 
@@ -283,6 +306,7 @@ struct GeometricFix {
     std::optional<SitePose> pose;
     PositionSource positionSource = PositionSource::kNone;
     std::vector<VerifiedView> verified;
+    int agreeingViews = 0;  ///< verified views in the heading consensus (used for the pose)
     int queryKeypoints = 0;
     bool budgetExhausted = false;  ///< stopped at the deadline: answer is partial
     std::string note;              ///< what was skipped and why (budget, too few inliers)
