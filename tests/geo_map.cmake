@@ -7,3 +7,12 @@ if(CAMPLOC_BUILD_TOOLS)
     set_tests_properties(cli.map_build_geometric_help PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "--geometric.*--camera.*--geo-max-views")
 endif()
+if(CAMPLOC_BUILD_TOOLS)
+    # camploc eval geo-drive on a two-place camp made by the test itself.
+    add_test(NAME cli.geo_drive
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/geo/geo_drive_cli.sh $<TARGET_FILE:camploc>
+            ${PROJECT_SOURCE_DIR}/config/sites/sample-camp.scene.yaml
+            ${CMAKE_CURRENT_BINARY_DIR}/geo-drive-cli)
+    set_tests_properties(cli.geo_drive PROPERTIES LABELS cli TIMEOUT 600
+        PASS_REGULAR_EXPRESSION "ok: [0-9]+ frames")
+endif()

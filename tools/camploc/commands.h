@@ -31,6 +31,8 @@ void registerSimCommands(CLI::App& app);
 void registerCanCommands(CLI::App& app);
 void registerCameraCommands(CLI::App& app);  // record, cameras
 void registerGeoCommands(CLI::App& app);
+/// camploc eval geo-drive: stage 2 alone on a recorded drive against a map.
+void registerGeoDriveCommands(CLI::App& app);
 void registerRouteCommands(CLI::App& app);
 void registerReplayCommands(CLI::App& app);  // replay report
 

@@ -39,6 +39,8 @@ struct GeoEvalArgs {
     int agreeViews = 2;
     int standpointCells = 0;
     double priorWeight = 0.005;
+    double maxTiltDeg = localize::LocalizeOptions{}.maxTiltDeg;
+    double consensusYawDeg = localize::LocalizeOptions{}.consensusYawDeg;
     double featureDownscale = 1.0;
     int indexNeighbours = 24;
     int indexChecks = 64;
@@ -155,6 +157,8 @@ void runGeoEval(const GeoEvalArgs& a) {
     lo.cellDecision =
         a.cellDecision == "vote" ? localize::CellDecision::kVote : localize::CellDecision::kPose;
     lo.interpolationPriorWeight = a.priorWeight;
+    lo.maxTiltDeg = a.maxTiltDeg;
+    lo.consensusYawDeg = a.consensusYawDeg;
     lo.indexNeighbours = a.indexNeighbours;
     lo.indexChecks = a.indexChecks;
     std::cerr << fmt::format(
@@ -491,6 +495,14 @@ void registerGeoCommands(CLI::App& app) {
     geo->add_option("--prior-weight", a->priorWeight,
                     "weight of the near-the-references prior in the position solve")
         ->check(CLI::Range(0.0, 10.0));
+    geo->add_option("--max-tilt-deg", a->maxTiltDeg,
+                    "datasets: refuse a verified view whose relative rotation tilts the "
+                    "vertical by more (negative: off)")
+        ->capture_default_str();
+    geo->add_option("--consensus-yaw-deg", a->consensusYawDeg,
+                    "datasets: verified views agreeing on the heading within this give the pose")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 180.0));
     geo->add_flag("--no-continuous", a->noContinuous, "bin (nearest reference) answer only");
     geo->callback([a, geo] {
         if (a->grid.empty() && a->dataset.empty()) {

@@ -31,6 +31,7 @@ int main(int argc, char** argv) {
     tools::registerCanCommands(app);
     tools::registerCameraCommands(app);
     tools::registerGeoCommands(app);
+    tools::registerGeoDriveCommands(app);
     tools::registerRouteCommands(app);
     tools::registerReplayCommands(app);
     try {
