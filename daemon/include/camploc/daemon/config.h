@@ -41,6 +41,11 @@ struct LocalizerConfig {
     /// doubles its input first, so 0.5 detects on a base of the frame's own
     /// size: about a third of the full-size cost (docs/geometric.md, Speed).
     double stage2FeatureDownscale = 0.5;
+    /// Verified reference views that must agree on the heading before stage 2
+    /// publishes a metric pose, [1, 8] (localize::LocalizeOptions::minAgreeingViews;
+    /// one view alone was wrong by more than 20 degrees in half the demo's
+    /// frames, docs/geometric.md).
+    int stage2MinAgreeingViews = 2;
     ModeThresholds mode;  ///< confidence thresholds of the mode machine
 };
 
