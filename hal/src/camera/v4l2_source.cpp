@@ -2,18 +2,15 @@
 #include "v4l2_source.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <mutex>
-#include <stop_token>
-#include <thread>
 
 #include <fmt/format.h>
 
 #include <camploc/core/log.h>
 #include <camploc/hal/pixel_convert.h>
 
+#include "camera_reopener.h"
 #include "drivers.h"
 
 namespace camploc::hal {
@@ -141,13 +138,20 @@ private:
 
 /// Streams from a V4l2Capture. Everything that can block on the device
 /// besides the frame wait itself (the teardown of a lost capture, the reopen
-/// attempts) runs on the reopener thread; next() only schedules them on the
-/// injected clock's backoff and picks up a capture the reopener made, so a
-/// slow or half-present device never stalls the caller's loop.
+/// attempts) runs on the reopener thread (camera_reopener.h); next() only
+/// steps its backoff on the injected clock and picks up a capture it made, so
+/// a slow or half-present device never stalls the caller's loop.
 class V4l2Source final : public FrameSource {
 public:
     V4l2Source(const CameraConfig& config, Clock& clock, V4l2Opener opener)
-        : config_(config), clock_(clock), opener_(std::move(opener)), log_("camera") {}
+        : config_(config),
+          clock_(clock),
+          opener_(std::move(opener)),
+          log_("camera"),
+          // Every failed reopen is retried: a node that comes back half
+          // enumerated answers ENUM_FMT or S_FMT with odd errors for a while.
+          reopener_("v4l2:" + config_.v4l2.device, config_.v4l2.reopenInitialMs,
+                    config_.v4l2.reopenMaxMs, clock_, [this] { return opener_(config_); }) {}
     ~V4l2Source() override { stop(); }
     V4l2Source(const V4l2Source&) = delete;
     V4l2Source& operator=(const V4l2Source&) = delete;
@@ -161,22 +165,17 @@ public:
     /// kFailed.
     Status start() override {
         stop();
-        reopener_ = std::jthread([this](std::stop_token stop) { runReopener(stop); });
+        reopener_.start();
         Result<V4l2Opened> opened = opener_(config_);
         if (!opened) {
             const Error& e = opened.error();
-            const bool permanent =
-                e.code == ErrorCode::kUnsupported || e.code == ErrorCode::kInvalidArgument;
+            const bool permanent = detail::isConfigurationError(e);
+            if (!permanent) {
+                reopener_.missing();
+            }
             std::lock_guard lock(mutex_);
             status_.lastError = e.message;
-            if (permanent) {
-                status_.state = SourceState::kFailed;
-            } else {
-                status_.state = SourceState::kLost;
-                attempts_ = 0;
-                backoffMs_ = config_.v4l2.reopenInitialMs;
-                nextReopenNs_ = clock_.nowNs() + backoffMs_ * kNsPerMillisecond;
-            }
+            status_.state = permanent ? SourceState::kFailed : SourceState::kLost;
             return e;
         }
         adopt(std::move(*opened));
@@ -225,21 +224,10 @@ public:
     /// running open or teardown returns otherwise (a blocked ioctl cannot be
     /// interrupted). Releases the device.
     void stop() override {
-        if (reopener_.joinable()) {
-            reopener_.request_stop();  // wakes its wait
-            reopener_.join();
-        }
-        std::vector<std::unique_ptr<V4l2Capture>> closing;
-        std::optional<Result<V4l2Opened>> unused;
-        {
-            std::lock_guard lock(mutex_);
-            closing.swap(toClose_);
-            unused.swap(result_);
-            attemptRequested_ = false;
-            status_.state = SourceState::kStopped;
-        }
+        reopener_.stop();
         capture_.reset();
-        attemptInFlight_ = false;
+        std::lock_guard lock(mutex_);
+        status_.state = SourceState::kStopped;
     }
 
     FrameSourceStatus status() const override {
@@ -252,7 +240,7 @@ public:
     }
 
 private:
-    std::string source() const { return "v4l2:" + config_.v4l2.device; }
+    const std::string& source() const { return reopener_.source(); }
 
     std::string lastError() const {
         std::lock_guard lock(mutex_);
@@ -265,6 +253,8 @@ private:
         format_ = o.format;
         pixelFormat_ = formatOf(o.format.fourcc);
         gaps_.reset();
+        haveSequence_ = false;
+        sequenceHigh_ = 0;
         StreamInfo info;
         info.source = source();
         info.widthPx = format_.widthPx;
@@ -326,129 +316,31 @@ private:
     Error lost(const Error& e) {
         {
             std::lock_guard lock(mutex_);
-            toClose_.push_back(std::move(capture_));
             status_.state = SourceState::kLost;
             status_.lastError = e.message;
         }
-        cv_.notify_one();
-        capture_.reset();
-        attempts_ = 0;
-        backoffMs_ = config_.v4l2.reopenInitialMs;
-        nextReopenNs_ = clock_.nowNs() + backoffMs_ * kNsPerMillisecond;
-        log_.warning("{}: camera lost ({}); reopening in {} ms", source(), e.message, backoffMs_);
-        return fail(ErrorCode::kDeviceLost,
-                    fmt::format("{}: camera lost: {}", source(), e.message));
+        return reopener_.lost(std::move(capture_), e.message);
     }
 
-    /// One step of the reopen state machine, never waiting on the reopener:
-    /// takes the result of a finished attempt (success: streaming again;
-    /// failure: the backoff doubles), or starts an attempt once the backoff
-    /// has passed. Returns kDeviceLost while there is no capture.
+    /// One step of the reopen state machine (CameraReopener::step), never
+    /// waiting on the reopener. Returns kDeviceLost while there is no capture.
     Status reopenStep() {
-        if (attemptInFlight_) {
-            std::optional<Result<V4l2Opened>> done;
-            {
-                std::lock_guard lock(mutex_);
-                done.swap(result_);
-            }
-            if (!done) {
-                return fail(ErrorCode::kDeviceLost,
-                            fmt::format("{}: camera lost ({}); reopen attempt {} in progress",
-                                        source(), lastError(), attempts_ + 1));
-            }
-            attemptInFlight_ = false;
-            if (*done) {
-                adopt(std::move(**done));
-                {
-                    std::lock_guard lock(mutex_);
-                    ++status_.reopenCount;
-                }
-                haveSequence_ = false;
-                sequenceHigh_ = 0;
-                log_.notice("{}: camera back after {} reopen attempt(s)", source(), attempts_ + 1);
-                attempts_ = 0;
-                return {};
-            }
-            ++attempts_;
-            backoffMs_ = std::min(backoffMs_ * 2, config_.v4l2.reopenMaxMs);
-            nextReopenNs_ = clock_.nowNs() + backoffMs_ * kNsPerMillisecond;
-            const std::string why = done->error().message;
-            {
-                std::lock_guard lock(mutex_);
-                status_.state = SourceState::kLost;
-                status_.lastError = why;
-            }
-            return fail(ErrorCode::kDeviceLost,
-                        fmt::format("{}: camera lost; reopen attempt {} failed ({}); next in {} ms",
-                                    source(), attempts_, why, backoffMs_));
-        }
-        const MonotonicNs now = clock_.nowNs();
-        if (now < nextReopenNs_) {
-            return fail(ErrorCode::kDeviceLost,
-                        fmt::format("{}: camera lost ({}); next reopen in {} ms", source(),
-                                    lastError(), (nextReopenNs_ - now) / kNsPerMillisecond));
-        }
-        {
+        Reopener::Step s = reopener_.step(lastError());
+        if (s.opened) {
+            adopt(std::move(*s.opened));
             std::lock_guard lock(mutex_);
-            attemptRequested_ = true;
-            status_.state = SourceState::kReopening;
+            ++status_.reopenCount;
+            return {};
         }
-        cv_.notify_one();
-        attemptInFlight_ = true;
-        return fail(ErrorCode::kDeviceLost,
-                    fmt::format("{}: camera lost ({}); reopen attempt {} started", source(),
-                                lastError(), attempts_ + 1));
+        std::lock_guard lock(mutex_);
+        status_.state = s.state;
+        if (!s.failure.empty()) {
+            status_.lastError = s.failure;
+        }
+        return s.error;
     }
 
-    /// Real time for the reopener's log lines (how long the loop would have
-    /// been blocked); the backoff itself is on the injected clock.
-    static std::int64_t millisecondsSince(std::chrono::steady_clock::time_point start) {
-        return std::chrono::duration_cast<std::chrono::milliseconds>(
-                   std::chrono::steady_clock::now() - start)
-            .count();
-    }
-
-    /// The reopener thread: closes lost captures, then runs the requested
-    /// open attempt and leaves its result for next(). The mutex is never held
-    /// while it touches the device.
-    void runReopener(const std::stop_token& stop) {
-        std::unique_lock lock(mutex_);
-        for (;;) {
-            cv_.wait(lock, stop, [&] { return !toClose_.empty() || attemptRequested_; });
-            if (!toClose_.empty()) {
-                std::vector<std::unique_ptr<V4l2Capture>> closing;
-                closing.swap(toClose_);
-                lock.unlock();
-                const auto closeStart = std::chrono::steady_clock::now();
-                closing.clear();  // STREAMOFF, munmap, close: slow on some drivers
-                log_.info("{}: lost device closed in {} ms (reopener thread)", source(),
-                          millisecondsSince(closeStart));
-                lock.lock();
-                continue;
-            }
-            if (stop.stop_requested()) {
-                return;
-            }
-            attemptRequested_ = false;
-            lock.unlock();
-            const auto openStart = std::chrono::steady_clock::now();
-            std::optional<Result<V4l2Opened>> r(opener_(config_));
-            const std::int64_t openMs = millisecondsSince(openStart);
-            if (r->ok()) {
-                log_.info("{}: reopened in {} ms (reopener thread)", source(), openMs);
-            } else {
-                log_.debug("{}: reopen attempt failed in {} ms (reopener thread): {}", source(),
-                           openMs, r->error().message);
-            }
-            lock.lock();
-            if (stop.stop_requested()) {
-                lock.unlock();
-                r.reset();  // a capture opened too late is closed here, not under the lock
-                return;
-            }
-            result_ = std::move(r);
-        }
-    }
+    using Reopener = detail::CameraReopener<V4l2Opened, V4l2Capture>;
 
     const CameraConfig config_;
     Clock& clock_;
@@ -463,23 +355,15 @@ private:
     std::uint64_t sequenceHigh_ = 0;
     std::uint32_t lastRawSequence_ = 0;
     bool haveSequence_ = false;
-    std::int64_t backoffMs_ = 0;
-    MonotonicNs nextReopenNs_ = 0;
-    int attempts_ = 0;              ///< failed attempts since the loss
-    bool attemptInFlight_ = false;  ///< an attempt was requested and its result not yet taken
 
-    // Shared with the reopener and status() readers, under mutex_. status_
-    // and info_ are written only by the caller's thread.
+    // Read by status() and streamInfo() from any thread, under mutex_;
+    // written only by the caller's thread.
     mutable std::mutex mutex_;
-    std::condition_variable_any cv_;
     FrameSourceStatus status_;
     StreamInfo info_;
-    std::vector<std::unique_ptr<V4l2Capture>> toClose_;  ///< lost captures the reopener closes
-    bool attemptRequested_ = false;
-    std::optional<Result<V4l2Opened>> result_;  ///< a finished attempt, for next()
 
-    // Last: joined (stop()) before anything it uses is destroyed.
-    std::jthread reopener_;
+    // Last: its thread is joined before anything it uses is destroyed.
+    Reopener reopener_;
 };
 
 std::vector<std::string> describeFormats(const V4l2DeviceInfo& d) {
