@@ -41,7 +41,7 @@ camera:
     buffers: 3
     reopen_initial_ms: 100
     reopen_max_ms: 2000
-  libcamera: {camera: "1", role: video, buffers: 6}
+  libcamera: {camera: "1", role: video, buffers: 6, reopen_initial_ms: 300, reopen_max_ms: 9000}
   recording: {path: drives/a, mode: realtime, frame_rate_hz: 5, loop: true}
   pattern: {kind: checker}
 )");
@@ -62,6 +62,9 @@ camera:
     EXPECT_EQ(c.v4l2.reopenMaxMs, 2000);
     EXPECT_EQ(c.libcamera.camera, "1");
     EXPECT_EQ(c.libcamera.role, LibcameraRole::kVideoRecording);
+    EXPECT_EQ(c.libcamera.bufferCount, 6);
+    EXPECT_EQ(c.libcamera.reopenInitialMs, 300);
+    EXPECT_EQ(c.libcamera.reopenMaxMs, 9000);
     EXPECT_EQ(c.recording.path, std::filesystem::path("/base/drives/a"))
         << "relative paths are relative to the configuration file's folder";
     EXPECT_EQ(c.recording.mode, ReplayMode::kRealTime);
@@ -74,6 +77,9 @@ TEST(CameraConfig, DefaultsNeedOnlyTheDriver) {
     EXPECT_EQ(c.widthPx, 640);
     EXPECT_EQ(c.output, OutputFormat::kBgr8);
     EXPECT_EQ(c.v4l2.pixelFormat, V4l2PixelFormat::kAuto);
+    EXPECT_EQ(c.libcamera.reopenInitialMs, c.v4l2.reopenInitialMs)
+        << "both drivers back off the same way by default";
+    EXPECT_EQ(c.libcamera.reopenMaxMs, c.v4l2.reopenMaxMs);
     EXPECT_FALSE(c.controls.exposureUs.has_value());
 }
 
@@ -93,6 +99,11 @@ TEST(CameraConfig, BadValuesAreNamed) {
     EXPECT_THAT(errorOf("camera:\n  driver: v4l2\n  v4l2: {reopen_initial_ms: 500, "
                         "reopen_max_ms: 100}\n"),
                 HasSubstr("reopen_max_ms must not be smaller"));
+    EXPECT_THAT(errorOf("camera:\n  driver: libcamera\n  libcamera: {reopen_initial_ms: 500, "
+                        "reopen_max_ms: 100}\n"),
+                HasSubstr("reopen_max_ms must not be smaller"));
+    EXPECT_THAT(errorOf("camera:\n  driver: libcamera\n  libcamera: {reopen_initial_ms: 5}\n"),
+                HasSubstr("camera.libcamera.reopen_initial_ms"));
 }
 
 TEST(FrameSourceRegistry, BuiltinDriversAreRegistered) {

@@ -78,6 +78,20 @@ CameraControls parseControls(YamlMap m) {
     return c;
 }
 
+/// reopen_initial_ms and reopen_max_ms of a driver section (v4l2, libcamera).
+void parseReopen(YamlMap& section, const YamlValue& where, std::int64_t& initialMs,
+                 std::int64_t& maxMs) {
+    if (auto d = section.optional("reopen_initial_ms")) {
+        initialMs = d->asInt(10, 60'000);
+    }
+    if (auto d = section.optional("reopen_max_ms")) {
+        maxMs = d->asInt(10, 600'000);
+    }
+    if (maxMs < initialMs) {
+        where.failMessage("reopen_max_ms must not be smaller than reopen_initial_ms");
+    }
+}
+
 std::filesystem::path resolve(const std::filesystem::path& p, const std::filesystem::path& base) {
     return p.is_relative() && !base.empty() ? base / p : p;
 }
@@ -129,15 +143,7 @@ CameraConfig parseCameraConfig(YamlMap m, const std::filesystem::path& baseDir) 
         if (auto d = s.optional("buffers")) {
             c.v4l2.bufferCount = static_cast<int>(d->asInt(2, 16));
         }
-        if (auto d = s.optional("reopen_initial_ms")) {
-            c.v4l2.reopenInitialMs = d->asInt(10, 60'000);
-        }
-        if (auto d = s.optional("reopen_max_ms")) {
-            c.v4l2.reopenMaxMs = d->asInt(10, 600'000);
-        }
-        if (c.v4l2.reopenMaxMs < c.v4l2.reopenInitialMs) {
-            v->failMessage("reopen_max_ms must not be smaller than reopen_initial_ms");
-        }
+        parseReopen(s, *v, c.v4l2.reopenInitialMs, c.v4l2.reopenMaxMs);
         s.finish();
     }
     if (auto v = m.optional("libcamera")) {
@@ -153,6 +159,7 @@ CameraConfig parseCameraConfig(YamlMap m, const std::filesystem::path& baseDir) 
         if (auto d = s.optional("buffers")) {
             c.libcamera.bufferCount = static_cast<int>(d->asInt(2, 16));
         }
+        parseReopen(s, *v, c.libcamera.reopenInitialMs, c.libcamera.reopenMaxMs);
         s.finish();
     }
     if (auto v = m.optional("recording")) {

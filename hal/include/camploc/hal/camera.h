@@ -13,7 +13,8 @@
 //
 // Threading: a FrameSource is used from one thread (the daemon loop). The
 // libcamera driver completes requests on libcamera's thread and synchronises
-// internally.
+// internally; the v4l2 and libcamera drivers release a lost camera and reopen
+// it on a thread of their own.
 #pragma once
 
 #include <cstdint>
@@ -69,6 +70,8 @@ struct LibcameraConfig {
     std::string camera = "0";
     LibcameraRole role = LibcameraRole::kViewfinder;
     int bufferCount = 4;
+    std::int64_t reopenInitialMs = 200;  ///< first reopen delay after a disconnect
+    std::int64_t reopenMaxMs = 5000;     ///< backoff doubles up to this
 };
 
 /// Replay pacing (docs/camera.md "Lock-step and real-time replay").
