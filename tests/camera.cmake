@@ -5,8 +5,13 @@ camploc_add_test(camera_test
         camera/pattern_source_test.cpp camera/recording_source_test.cpp
         camera/v4l2_source_test.cpp camera/v4l2_reopen_test.cpp camera/libcamera_source_test.cpp
     DEPS camploc::hal opencv_imgcodecs opencv_imgproc opencv_videoio)
-# The V4L2 driver's opener seam (v4l2_source.h) is internal to hal.
+# The V4L2 and libcamera drivers' seams (v4l2_source.h, libcamera_source.h)
+# are internal to hal.
 target_include_directories(camera_test PRIVATE ${PROJECT_SOURCE_DIR}/hal/src/camera)
+if(CAMPLOC_HAVE_LIBCAMERA)
+    # The libcamera driver's reopen handling on fake cameras (no hardware).
+    target_sources(camera_test PRIVATE camera/libcamera_reopen_test.cpp)
+endif()
 
 if(CAMPLOC_BUILD_TOOLS)
     set(_rec ${CMAKE_CURRENT_BINARY_DIR}/cli-record-pattern)

@@ -25,4 +25,10 @@ if(CAMPLOC_TSAN)
     # caller's thread) on fake captures, with status() read from a second thread.
     camploc_add_thread_test(camera_v4l2_reopener EXECUTABLE camera_test
         FILTER "V4l2Reopener.*:V4l2Source.MissingDevice*" COUNT 9)
+    # The same for the libcamera driver, on fake cameras whose frames and
+    # disconnects come from other threads, as libcamera's do.
+    if(CAMPLOC_HAVE_LIBCAMERA)
+        camploc_add_thread_test(camera_libcamera_reopener EXECUTABLE camera_test
+            FILTER "LibcameraReopener.*" COUNT 10)
+    endif()
 endif()

@@ -1,5 +1,7 @@
-// The libcamera driver's no-camera path: a clear message listing what
-// libcamera found. Runs whenever the build has libcamera.
+// The libcamera driver's no-camera path on the real camera manager: a clear
+// message listing what libcamera found. Runs whenever the build has
+// libcamera; the loss and reopen handling is tested on fakes in
+// libcamera_reopen_test.cpp.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -27,9 +29,12 @@ TEST(LibcameraSource, UnknownCameraFailsListingWhatWasFound) {
     EXPECT_THAT(st.error().message, HasSubstr("camera 'camploc-test-no-such-camera' not found"));
     EXPECT_THAT(st.error().message, HasSubstr("libcamera found "));
     EXPECT_EQ((*s)->status().lastError, st.error().message);
+    EXPECT_EQ((*s)->status().state, SourceState::kLost)
+        << "a camera that is not there yet is looked up again with backoff";
     Result<Frame> f = (*s)->next(1'000'000);
     ASSERT_FALSE(f.ok()) << "no frames from a camera that did not start";
-    EXPECT_EQ(f.error().code, ErrorCode::kUnavailable);
+    EXPECT_EQ(f.error().code, ErrorCode::kDeviceLost);
+    EXPECT_THAT(f.error().message, HasSubstr("next reopen in"));
 }
 
 TEST(LibcameraSource, EnumerationAgreesWithTheNoCameraMessage) {

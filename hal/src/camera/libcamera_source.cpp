@@ -8,10 +8,19 @@
 // MJPEG; R8). Requests complete on libcamera's thread: the handler converts
 // the buffer into an owned cv::Mat, keeps only the newest, and requeues the
 // request at once, so latency never builds up; next() waits for it.
+//
+// A disconnect (Camera::disconnected) hands the capture to the reopener
+// thread (camera_reopener.h), which releases it and, with backoff, looks the
+// camera up again in the same manager and opens it anew; a hot-plugged
+// camera (CameraManager::cameraAdded) makes the next attempt start at once.
+#include "libcamera_source.h"
+
 #include <algorithm>
 #include <chrono>
 #include <condition_variable>
+#include <map>
 #include <mutex>
+#include <optional>
 
 #include <fmt/format.h>
 #include <libcamera/libcamera.h>
@@ -20,6 +29,7 @@
 #include <camploc/core/log.h>
 #include <camploc/hal/pixel_convert.h>
 
+#include "camera_reopener.h"
 #include "drivers.h"
 
 namespace camploc::hal {
@@ -27,6 +37,10 @@ namespace camploc::hal {
 namespace {
 
 namespace lc = libcamera;
+
+using detail::LibcameraCapture;
+using detail::LibcameraOpened;
+using detail::LibcameraSink;
 
 struct Mapped {
     void* address = nullptr;
@@ -45,14 +59,19 @@ std::string describeCameras(const lc::CameraManager& cm) {
                        ids.empty() ? "" : fmt::format(": {}", fmt::join(ids, ", ")));
 }
 
+/// True when the configured camera is an index in the manager's list.
+bool isIndexSelector(const std::string& selector) {
+    return !selector.empty() && std::all_of(selector.begin(), selector.end(),
+                                            [](char ch) { return ch >= '0' && ch <= '9'; });
+}
+
 /// Finds a camera by id, or by index when `selector` is a number.
 std::shared_ptr<lc::Camera> findCamera(lc::CameraManager& cm, const std::string& selector) {
     if (auto c = cm.get(selector)) {
         return c;
     }
     const auto cameras = cm.cameras();
-    if (!selector.empty() && std::all_of(selector.begin(), selector.end(),
-                                         [](char ch) { return ch >= '0' && ch <= '9'; })) {
+    if (isIndexSelector(selector)) {
         const std::size_t i = std::stoul(selector);
         if (i < cameras.size()) {
             return cameras[i];
@@ -61,175 +80,25 @@ std::shared_ptr<lc::Camera> findCamera(lc::CameraManager& cm, const std::string&
     return nullptr;
 }
 
-class LibcameraSource final : public FrameSource {
+/// A started camera: acquired, configured, buffers allocated and mapped,
+/// requests queued. Built step by step by open(); whatever a failed open got
+/// to is released by the destructor.
+class RealLibcameraCapture final : public LibcameraCapture {
 public:
-    LibcameraSource(const CameraConfig& config, Clock& clock)
-        : config_(config), clock_(clock), log_("camera") {}
-    ~LibcameraSource() override { stop(); }
-    LibcameraSource(const LibcameraSource&) = delete;
-    LibcameraSource& operator=(const LibcameraSource&) = delete;
+    RealLibcameraCapture(std::shared_ptr<lc::Camera> camera, const CameraConfig& config,
+                         LibcameraSink& sink, Clock& clock)
+        : camera_(std::move(camera)), config_(config), sink_(sink), clock_(clock) {}
+    RealLibcameraCapture(const RealLibcameraCapture&) = delete;
+    RealLibcameraCapture& operator=(const RealLibcameraCapture&) = delete;
 
-    std::string_view driver() const override { return "libcamera"; }
-
-    Status start() override {
-        stop();
-        manager_ = std::make_unique<lc::CameraManager>();
-        if (const int r = manager_->start(); r < 0) {
-            manager_.reset();
-            return setFailed(fail(ErrorCode::kIo, fmt::format("libcamera: the camera manager "
-                                                              "did not start ({})",
-                                                              std::strerror(-r))));
+    /// Releases the camera: stop, the requests, munmap, free, release. On a
+    /// disconnected camera libcamera refuses stop() and release() (-ENODEV)
+    /// and drops the pipeline's side itself; the rest is ours to free.
+    ~RealLibcameraCapture() override {
+        if (started_) {
+            camera_->stop();  // cancels the queued requests; none completes after it
         }
-        camera_ = findCamera(*manager_, config_.libcamera.camera);
-        if (!camera_) {
-            Error e = fail(ErrorCode::kNotFound,
-                           fmt::format("libcamera: camera '{}' not found; {}",
-                                       config_.libcamera.camera, describeCameras(*manager_)));
-            camera_.reset();
-            manager_.reset();
-            return setFailed(std::move(e));
-        }
-        if (camera_->acquire() < 0) {
-            return abort(fail(ErrorCode::kBusy, fmt::format("libcamera: camera {} is in use by "
-                                                            "another process",
-                                                            camera_->id())));
-        }
-        acquired_ = true;
-        const lc::StreamRole role = config_.libcamera.role == LibcameraRole::kViewfinder
-                                        ? lc::StreamRole::Viewfinder
-                                        : lc::StreamRole::VideoRecording;
-        cameraConfig_ = camera_->generateConfiguration({role});
-        if (!cameraConfig_ || cameraConfig_->size() != 1) {
-            return abort(
-                fail(ErrorCode::kUnsupported,
-                     fmt::format(
-                         "libcamera: camera {} cannot make a {} stream", camera_->id(),
-                         role == lc::StreamRole::Viewfinder ? "viewfinder" : "video-recording")));
-        }
-        lc::StreamConfiguration& sc = cameraConfig_->at(0);
-        const std::vector<lc::PixelFormat> offered = sc.formats().pixelformats();
-        const std::vector<lc::PixelFormat> wanted = {lc::formats::RGB888, lc::formats::YUYV,
-                                                     lc::formats::MJPEG, lc::formats::R8};
-        auto pick =
-            std::find_first_of(wanted.begin(), wanted.end(), offered.begin(), offered.end());
-        if (pick == wanted.end()) {
-            std::vector<std::string> names;
-            for (const auto& f : offered) {
-                names.push_back(f.toString());
-            }
-            return abort(fail(ErrorCode::kUnsupported,
-                              fmt::format("libcamera: camera {} offers {}; camploc converts "
-                                          "RGB888, YUYV, MJPEG or R8",
-                                          camera_->id(), fmt::join(names, ", "))));
-        }
-        sc.pixelFormat = *pick;
-        sc.size = lc::Size(static_cast<unsigned>(config_.widthPx),
-                           static_cast<unsigned>(config_.heightPx));
-        sc.bufferCount = static_cast<unsigned>(config_.libcamera.bufferCount);
-        if (cameraConfig_->validate() == lc::CameraConfiguration::Invalid) {
-            return abort(fail(ErrorCode::kUnsupported,
-                              fmt::format("libcamera: camera {} rejects {} {}", camera_->id(),
-                                          pick->toString(), sc.size.toString())));
-        }
-        if (camera_->configure(cameraConfig_.get()) < 0) {
-            return abort(fail(ErrorCode::kIo, fmt::format("libcamera: configuring camera {} "
-                                                          "failed",
-                                                          camera_->id())));
-        }
-        stream_ = sc.stream();
-        pixelFormat_ = sc.pixelFormat;
-        widthPx_ = static_cast<int>(sc.size.width);
-        heightPx_ = static_cast<int>(sc.size.height);
-        stride_ = sc.stride;
-        allocator_ = std::make_unique<lc::FrameBufferAllocator>(camera_);
-        if (allocator_->allocate(stream_) < 0) {
-            return abort(fail(ErrorCode::kIo, "libcamera: cannot allocate frame buffers"));
-        }
-        for (const std::unique_ptr<lc::FrameBuffer>& buffer : allocator_->buffers(stream_)) {
-            const lc::FrameBuffer::Plane& plane = buffer->planes().front();
-            void* addr = ::mmap(nullptr, plane.length, PROT_READ, MAP_SHARED, plane.fd.get(),
-                                static_cast<off_t>(plane.offset));
-            if (addr == MAP_FAILED) {
-                return abort(fail(ErrorCode::kIo, "libcamera: cannot map a frame buffer"));
-            }
-            mapped_[buffer.get()] = Mapped{addr, plane.length};
-            std::unique_ptr<lc::Request> request = camera_->createRequest();
-            if (!request || request->addBuffer(stream_, buffer.get()) < 0) {
-                return abort(fail(ErrorCode::kIo, "libcamera: cannot create a request"));
-            }
-            requests_.push_back(std::move(request));
-        }
-        {
-            // Everything the completion handler reads is set before the first
-            // request can complete.
-            std::lock_guard lock(mutex_);
-            controlsReadBack_ = false;
-            latest_.reset();
-            info_ = StreamInfo{};
-            info_.source = "libcamera:" + camera_->id();
-            info_.widthPx = widthPx_;
-            info_.heightPx = heightPx_;
-            info_.output = config_.output;
-            info_.frameRateHz = config_.frameRateHz;
-            info_.deviceFormat = fmt::format("{} {} ({} buffers)", pixelFormat_.toString(),
-                                             sc.size.toString(), requests_.size());
-            info_.intrinsics = config_.intrinsics;
-            sourceName_ = info_.source;
-        }
-        camera_->requestCompleted.connect(this, &LibcameraSource::onRequestCompleted);
-        camera_->disconnected.connect(this, &LibcameraSource::onDisconnected);
-        lc::ControlList controls = startControls();
-        if (camera_->start(&controls) < 0) {
-            return abort(fail(ErrorCode::kIo,
-                              fmt::format("libcamera: camera {} did not start", camera_->id())));
-        }
-        started_ = true;
-        {
-            std::lock_guard lock(mutex_);
-            status_.state = SourceState::kStreaming;
-        }
-        for (const auto& r : requests_) {
-            camera_->queueRequest(r.get());
-        }
-        return {};
-    }
-
-    Result<Frame> next(MonotonicNs timeoutNs) override {
-        std::unique_lock lock(mutex_);
-        if (status_.state != SourceState::kStreaming) {
-            return fail(status_.state == SourceState::kLost ? ErrorCode::kDeviceLost
-                                                            : ErrorCode::kUnavailable,
-                        fmt::format("libcamera: not streaming ({})", status_.lastError));
-        }
-        // Completion happens on libcamera's thread, so this waits on real time.
-        const bool ready = cv_.wait_for(lock, std::chrono::nanoseconds(timeoutNs), [&] {
-            return latest_.has_value() || status_.state != SourceState::kStreaming;
-        });
-        if (status_.state == SourceState::kLost) {
-            return fail(ErrorCode::kDeviceLost,
-                        fmt::format("libcamera: camera lost: {}", status_.lastError));
-        }
-        if (!ready || !latest_) {
-            return fail(ErrorCode::kUnavailable, "libcamera: no frame within the timeout");
-        }
-        Result<Frame> f = std::move(*latest_);
-        latest_.reset();
-        if (f) {
-            status_.framesDropped += gaps_.observe(f->sequence);
-            ++status_.framesDelivered;
-            status_.lastCaptureNs = f->captureNs;
-        } else {
-            status_.lastError = f.error().message;
-        }
-        return f;
-    }
-
-    void stop() override {
-        if (camera_) {
-            if (started_) {
-                camera_->stop();
-                started_ = false;
-            }
+        if (connected_) {
             camera_->requestCompleted.disconnect(this);
             camera_->disconnected.disconnect(this);
         }
@@ -243,43 +112,105 @@ public:
         }
         allocator_.reset();
         cameraConfig_.reset();
-        if (camera_ && acquired_) {
+        if (acquired_) {
             camera_->release();
-        }
-        acquired_ = false;
-        camera_.reset();
-        manager_.reset();  // its destructor stops it
-        std::lock_guard lock(mutex_);
-        latest_.reset();
-        if (status_.state == SourceState::kStreaming) {
-            status_.state = SourceState::kStopped;
         }
     }
 
-    FrameSourceStatus status() const override {
-        std::lock_guard lock(mutex_);
-        return status_;
-    }
-    StreamInfo streamInfo() const override {
-        std::lock_guard lock(mutex_);
-        return info_;
+    /// Everything from acquire() to start(); `opened` gets the stream's
+    /// description.
+    Status open(LibcameraOpened& opened) {
+        if (camera_->acquire() < 0) {
+            return fail(
+                ErrorCode::kBusy,
+                fmt::format("libcamera: camera {} is in use by another process", camera_->id()));
+        }
+        acquired_ = true;
+        const lc::StreamRole role = config_.libcamera.role == LibcameraRole::kViewfinder
+                                        ? lc::StreamRole::Viewfinder
+                                        : lc::StreamRole::VideoRecording;
+        cameraConfig_ = camera_->generateConfiguration({role});
+        if (!cameraConfig_ || cameraConfig_->size() != 1) {
+            return fail(
+                ErrorCode::kUnsupported,
+                fmt::format("libcamera: camera {} cannot make a {} stream", camera_->id(),
+                            role == lc::StreamRole::Viewfinder ? "viewfinder" : "video-recording"));
+        }
+        lc::StreamConfiguration& sc = cameraConfig_->at(0);
+        const std::vector<lc::PixelFormat> offered = sc.formats().pixelformats();
+        const std::vector<lc::PixelFormat> wanted = {lc::formats::RGB888, lc::formats::YUYV,
+                                                     lc::formats::MJPEG, lc::formats::R8};
+        auto pick =
+            std::find_first_of(wanted.begin(), wanted.end(), offered.begin(), offered.end());
+        if (pick == wanted.end()) {
+            std::vector<std::string> names;
+            for (const auto& f : offered) {
+                names.push_back(f.toString());
+            }
+            return fail(ErrorCode::kUnsupported,
+                        fmt::format("libcamera: camera {} offers {}; camploc converts "
+                                    "RGB888, YUYV, MJPEG or R8",
+                                    camera_->id(), fmt::join(names, ", ")));
+        }
+        sc.pixelFormat = *pick;
+        sc.size = lc::Size(static_cast<unsigned>(config_.widthPx),
+                           static_cast<unsigned>(config_.heightPx));
+        sc.bufferCount = static_cast<unsigned>(config_.libcamera.bufferCount);
+        if (cameraConfig_->validate() == lc::CameraConfiguration::Invalid) {
+            return fail(ErrorCode::kUnsupported,
+                        fmt::format("libcamera: camera {} rejects {} {}", camera_->id(),
+                                    pick->toString(), sc.size.toString()));
+        }
+        if (camera_->configure(cameraConfig_.get()) < 0) {
+            return fail(ErrorCode::kIo,
+                        fmt::format("libcamera: configuring camera {} failed", camera_->id()));
+        }
+        stream_ = sc.stream();
+        pixelFormat_ = sc.pixelFormat;
+        widthPx_ = static_cast<int>(sc.size.width);
+        heightPx_ = static_cast<int>(sc.size.height);
+        stride_ = sc.stride;
+        sourceName_ = "libcamera:" + camera_->id();
+        allocator_ = std::make_unique<lc::FrameBufferAllocator>(camera_);
+        if (allocator_->allocate(stream_) < 0) {
+            return fail(ErrorCode::kIo, "libcamera: cannot allocate frame buffers");
+        }
+        for (const std::unique_ptr<lc::FrameBuffer>& buffer : allocator_->buffers(stream_)) {
+            const lc::FrameBuffer::Plane& plane = buffer->planes().front();
+            void* addr = ::mmap(nullptr, plane.length, PROT_READ, MAP_SHARED, plane.fd.get(),
+                                static_cast<off_t>(plane.offset));
+            if (addr == MAP_FAILED) {
+                return fail(ErrorCode::kIo, "libcamera: cannot map a frame buffer");
+            }
+            mapped_[buffer.get()] = Mapped{addr, plane.length};
+            std::unique_ptr<lc::Request> request = camera_->createRequest();
+            if (!request || request->addBuffer(stream_, buffer.get()) < 0) {
+                return fail(ErrorCode::kIo, "libcamera: cannot create a request");
+            }
+            requests_.push_back(std::move(request));
+        }
+        // Everything the handlers read is set before they are connected.
+        camera_->requestCompleted.connect(this, &RealLibcameraCapture::onRequestCompleted);
+        camera_->disconnected.connect(this, &RealLibcameraCapture::onDisconnected);
+        connected_ = true;
+        lc::ControlList controls = startControls();
+        if (camera_->start(&controls) < 0) {
+            return fail(ErrorCode::kIo,
+                        fmt::format("libcamera: camera {} did not start", camera_->id()));
+        }
+        started_ = true;
+        for (const auto& r : requests_) {
+            camera_->queueRequest(r.get());
+        }
+        opened.cameraId = camera_->id();
+        opened.widthPx = widthPx_;
+        opened.heightPx = heightPx_;
+        opened.deviceFormat = fmt::format("{} {} ({} buffers)", pixelFormat_.toString(),
+                                          sc.size.toString(), requests_.size());
+        return {};
     }
 
 private:
-    Status setFailed(Error e) {
-        std::lock_guard lock(mutex_);
-        status_.state =
-            e.code == ErrorCode::kNotFound ? SourceState::kStopped : SourceState::kFailed;
-        status_.lastError = e.message;
-        log_.error("{}", e.message);
-        return e;
-    }
-
-    Status abort(Error e) {
-        stop();
-        return setFailed(std::move(e));
-    }
-
     lc::ControlList startControls() {
         lc::ControlList c(camera_->controls());
         const auto& known = camera_->controls();
@@ -312,17 +243,17 @@ private:
         const auto it = buffers.find(stream_);
         if (it != buffers.end()) {
             lc::FrameBuffer* buffer = it->second;
-            const lc::FrameMetadata& meta = buffer->metadata();
-            Result<Frame> frame = convert(buffer, meta, request);
-            std::lock_guard lock(mutex_);
             if (!controlsReadBack_) {
-                readBackControls(request->metadata());
+                controlsReadBack_ = true;
+                std::vector<std::string> applied = readBackControls(request->metadata());
+                if (!applied.empty()) {
+                    sink_.controlsApplied(std::move(applied));
+                }
             }
-            latest_ = std::move(frame);
+            sink_.frame(convert(buffer, buffer->metadata(), request));
         }
         request->reuse(lc::Request::ReuseBuffers);
         camera_->queueRequest(request);
-        cv_.notify_one();
     }
 
     Result<Frame> convert(lc::FrameBuffer* buffer, const lc::FrameMetadata& meta,
@@ -368,45 +299,36 @@ private:
         return f;
     }
 
-    /// Records what the pipeline applied, from the first completed request's
-    /// metadata, next to what the configuration asked for. Caller holds mutex_.
-    void readBackControls(const lc::ControlList& metadata) {
-        controlsReadBack_ = true;
+    /// What the pipeline applied, from the first completed request's
+    /// metadata, next to what the configuration asked for.
+    std::vector<std::string> readBackControls(const lc::ControlList& metadata) const {
+        std::vector<std::string> out;
         const CameraControls& want = config_.controls;
         if (want.exposureUs) {
             const auto v = metadata.get(lc::controls::ExposureTime);
-            info_.controls.push_back(fmt::format("exposure {} us (read back {})", *want.exposureUs,
-                                                 v ? fmt::format("{} us", *v) : "none"));
+            out.push_back(fmt::format("exposure {} us (read back {})", *want.exposureUs,
+                                      v ? fmt::format("{} us", *v) : "none"));
         }
         if (want.gain) {
             const auto v = metadata.get(lc::controls::AnalogueGain);
-            info_.controls.push_back(fmt::format("analogue_gain {} (read back {})", *want.gain,
-                                                 v ? fmt::format("{}", *v) : "none"));
+            out.push_back(fmt::format("analogue_gain {} (read back {})", *want.gain,
+                                      v ? fmt::format("{}", *v) : "none"));
         }
         if (want.whiteBalanceK) {
             const auto v = metadata.get(lc::controls::ColourTemperature);
-            info_.controls.push_back(fmt::format("colour_temperature {} K (read back {})",
-                                                 *want.whiteBalanceK,
-                                                 v ? fmt::format("{} K", *v) : "none"));
+            out.push_back(fmt::format("colour_temperature {} K (read back {})", *want.whiteBalanceK,
+                                      v ? fmt::format("{} K", *v) : "none"));
         }
-        if (!info_.controls.empty()) {
-            log_.info("{}: controls {}", info_.source, fmt::join(info_.controls, ", "));
-        }
+        return out;
     }
 
-    // libcamera's thread.
-    void onDisconnected() {
-        std::lock_guard lock(mutex_);
-        status_.state = SourceState::kLost;
-        status_.lastError = "libcamera: the camera was disconnected";
-        cv_.notify_one();
-    }
+    // libcamera's thread (the manager's hot-plug handling).
+    void onDisconnected() { sink_.disconnected("libcamera: the camera was disconnected"); }
 
-    CameraConfig config_;
-    Clock& clock_;
-    Logger log_;
-    std::unique_ptr<lc::CameraManager> manager_;
     std::shared_ptr<lc::Camera> camera_;
+    const CameraConfig& config_;  // the source's, which outlives its captures
+    LibcameraSink& sink_;
+    Clock& clock_;
     std::unique_ptr<lc::CameraConfiguration> cameraConfig_;
     std::unique_ptr<lc::FrameBufferAllocator> allocator_;
     std::vector<std::unique_ptr<lc::Request>> requests_;
@@ -416,22 +338,326 @@ private:
     int widthPx_ = 0;
     int heightPx_ = 0;
     std::size_t stride_ = 0;
+    std::string sourceName_;
     bool acquired_ = false;
+    bool connected_ = false;
     bool started_ = false;
-    bool controlsReadBack_ = false;  // guarded by mutex_
-    std::string sourceName_;         // set before streaming, then read only
+    bool controlsReadBack_ = false;  // libcamera's thread only, after start
+};
 
+/// libcamera's CameraManager. Lookups (cameras(), get()) are thread-safe in
+/// libcamera, so open() may run on the source's reopener thread.
+class RealLibcameraCameras final : public detail::LibcameraCameras {
+public:
+    explicit RealLibcameraCameras(Clock& clock) : clock_(clock) {}
+    ~RealLibcameraCameras() override { stop(); }
+    RealLibcameraCameras(const RealLibcameraCameras&) = delete;
+    RealLibcameraCameras& operator=(const RealLibcameraCameras&) = delete;
+
+    Status start(std::function<void(const std::string& id)> cameraAdded) override {
+        stop();
+        cameraAdded_ = std::move(cameraAdded);
+        manager_ = std::make_unique<lc::CameraManager>();
+        // Connected before the manager's thread runs; the manager's
+        // destructor (stop()) joins that thread before the slot goes away.
+        manager_->cameraAdded.connect(this, &RealLibcameraCameras::onCameraAdded);
+        if (const int r = manager_->start(); r < 0) {
+            manager_.reset();
+            return fail(ErrorCode::kIo, fmt::format("libcamera: the camera manager did not "
+                                                    "start ({})",
+                                                    std::strerror(-r)));
+        }
+        return {};
+    }
+
+    Result<LibcameraOpened> open(const CameraConfig& config, LibcameraSink& sink) override {
+        if (!manager_) {
+            return fail(ErrorCode::kInternal, "libcamera: the camera manager is not started");
+        }
+        std::shared_ptr<lc::Camera> camera = findCamera(*manager_, config.libcamera.camera);
+        if (!camera) {
+            return fail(ErrorCode::kNotFound,
+                        fmt::format("libcamera: camera '{}' not found; {}", config.libcamera.camera,
+                                    describeCameras(*manager_)));
+        }
+        auto capture =
+            std::make_unique<RealLibcameraCapture>(std::move(camera), config, sink, clock_);
+        LibcameraOpened opened;
+        if (Status s = capture->open(opened); !s) {
+            return s.error();  // the capture's destructor releases what open() got to
+        }
+        opened.capture = std::move(capture);
+        return opened;
+    }
+
+    void stop() override { manager_.reset(); }  // its destructor stops it
+
+private:
+    // The manager's thread.
+    void onCameraAdded(std::shared_ptr<lc::Camera> camera) {
+        if (cameraAdded_) {
+            cameraAdded_(camera->id());
+        }
+    }
+
+    Clock& clock_;
+    std::function<void(const std::string&)> cameraAdded_;
+    std::unique_ptr<lc::CameraManager> manager_;
+};
+
+/// Streams from a LibcameraCapture. The capture delivers frames to the sink
+/// on libcamera's thread; next() waits for the newest. A disconnect is seen
+/// by next(), which hands the capture to the reopener (camera_reopener.h):
+/// its release and the open attempts run on the reopener thread, so a slow
+/// libcamera call never stalls the caller's loop.
+class LibcameraSource final : public FrameSource, private LibcameraSink {
+public:
+    LibcameraSource(const CameraConfig& config, Clock& clock,
+                    std::unique_ptr<detail::LibcameraCameras> cameras)
+        : config_(config),
+          cameras_(std::move(cameras)),
+          log_("camera"),
+          reopener_(
+              "libcamera:" + config_.libcamera.camera, config_.libcamera.reopenInitialMs,
+              config_.libcamera.reopenMaxMs, clock, [this] { return open(); },
+              detail::isConfigurationError) {}
+    ~LibcameraSource() override { stop(); }
+    LibcameraSource(const LibcameraSource&) = delete;
+    LibcameraSource& operator=(const LibcameraSource&) = delete;
+
+    std::string_view driver() const override { return "libcamera"; }
+
+    /// A camera that is not there or fails to open is reported and then
+    /// retried with backoff, as after a loss. A stream or format it does not
+    /// offer, or a manager that does not start, is kFailed.
+    Status start() override {
+        stop();
+        if (Status s = cameras_->start([this](const std::string& id) { onCameraAdded(id); }); !s) {
+            return setFailed(s.error());
+        }
+        managerStarted_ = true;
+        reopener_.start();
+        Result<LibcameraOpened> opened = open();
+        if (!opened) {
+            const Error& e = opened.error();
+            if (detail::isConfigurationError(e)) {
+                return setFailed(e);
+            }
+            reopener_.missing();
+            log_.warning("{}", e.message);
+            std::lock_guard lock(mutex_);
+            status_.state = SourceState::kLost;
+            status_.lastError = e.message;
+            return e;
+        }
+        adopt(std::move(*opened));
+        return {};
+    }
+
+    Result<Frame> next(MonotonicNs timeoutNs) override {
+        if (!capture_) {
+            const FrameSourceStatus st = status();
+            if (st.state != SourceState::kLost && st.state != SourceState::kReopening) {
+                return fail(ErrorCode::kUnavailable,
+                            fmt::format("libcamera: not streaming ({})", st.lastError));
+            }
+            if (Status s = reopenStep(); !s) {
+                return s.error();
+            }
+        }
+        std::unique_lock lock(mutex_);
+        // Completion happens on libcamera's thread, so this waits on real time.
+        cv_.wait_for(lock, std::chrono::nanoseconds(timeoutNs),
+                     [&] { return latest_.has_value() || disconnected_.has_value(); });
+        if (disconnected_) {
+            const std::string why = *disconnected_;
+            lock.unlock();
+            return lost(why);
+        }
+        if (!latest_) {
+            return fail(ErrorCode::kUnavailable, "libcamera: no frame within the timeout");
+        }
+        Result<Frame> f = std::move(*latest_);
+        latest_.reset();
+        if (f) {
+            status_.framesDropped += gaps_.observe(f->sequence);
+            ++status_.framesDelivered;
+            status_.lastCaptureNs = f->captureNs;
+        } else {
+            status_.lastError = f.error().message;
+        }
+        return f;
+    }
+
+    /// Joins the reopener (at once, or after a running libcamera call
+    /// returns), releases the camera and stops the manager.
+    void stop() override {
+        reopener_.stop();
+        capture_.reset();
+        if (managerStarted_) {
+            cameras_->stop();
+            managerStarted_ = false;
+        }
+        std::lock_guard lock(mutex_);
+        latest_.reset();
+        disconnected_.reset();
+        status_.state = SourceState::kStopped;
+    }
+
+    FrameSourceStatus status() const override {
+        std::lock_guard lock(mutex_);
+        return status_;
+    }
+    StreamInfo streamInfo() const override {
+        std::lock_guard lock(mutex_);
+        StreamInfo info = info_;
+        info.controls = controls_;
+        return info;
+    }
+
+private:
+    using Reopener = detail::CameraReopener<LibcameraOpened, LibcameraCapture>;
+
+    /// One open, from start() or on the reopener thread. Every older capture
+    /// is destroyed by now (the reopener releases lost captures before it
+    /// opens; stop() releases the current one before start() opens), so a
+    /// frame or disconnect one left behind is stale, and whatever reaches the
+    /// sink from here on is the new camera's.
+    Result<LibcameraOpened> open() {
+        {
+            std::lock_guard lock(mutex_);
+            latest_.reset();
+            disconnected_.reset();
+            controls_.clear();
+        }
+        return cameras_->open(config_, *this);
+    }
+
+    Status setFailed(const Error& e) {
+        log_.error("{}", e.message);
+        std::lock_guard lock(mutex_);
+        status_.state = SourceState::kFailed;
+        status_.lastError = e.message;
+        return e;
+    }
+
+    /// Takes over a capture open() made.
+    void adopt(LibcameraOpened o) {
+        capture_ = std::move(o.capture);
+        StreamInfo info;
+        info.source = "libcamera:" + o.cameraId;
+        info.widthPx = o.widthPx;
+        info.heightPx = o.heightPx;
+        info.output = config_.output;
+        info.frameRateHz = config_.frameRateHz;
+        info.deviceFormat = o.deviceFormat;
+        info.intrinsics = config_.intrinsics;
+        {
+            std::lock_guard lock(mutex_);
+            info_ = info;
+            gaps_.reset();  // a reopened camera starts its sequence over
+            status_.state = SourceState::kStreaming;
+        }
+        log_.info("{}: streaming {}", info.source, info.deviceFormat);
+    }
+
+    /// Hands the disconnected capture to the reopener to release.
+    Error lost(const std::string& why) {
+        {
+            std::lock_guard lock(mutex_);
+            latest_.reset();
+            disconnected_.reset();
+            status_.state = SourceState::kLost;
+            status_.lastError = why;
+        }
+        return reopener_.lost(std::move(capture_), why);
+    }
+
+    /// One step of the reopen state machine, never waiting on the reopener.
+    Status reopenStep() {
+        Reopener::Step s = reopener_.step(status().lastError);
+        if (s.opened) {
+            adopt(std::move(*s.opened));
+            std::lock_guard lock(mutex_);
+            ++status_.reopenCount;
+            return {};
+        }
+        std::lock_guard lock(mutex_);
+        status_.state = s.state;
+        if (!s.failure.empty()) {
+            status_.lastError = s.failure;
+        }
+        return s.error;
+    }
+
+    /// The manager's thread: a hot-plugged camera that may be ours wakes the
+    /// backoff (an index selector matches any camera).
+    void onCameraAdded(const std::string& id) {
+        const std::string& selector = config_.libcamera.camera;
+        if (isIndexSelector(selector) || id == selector) {
+            reopener_.wake();
+        }
+    }
+
+    // LibcameraSink, on the camera's thread.
+    void frame(Result<Frame> f) override {
+        {
+            std::lock_guard lock(mutex_);
+            latest_ = std::move(f);
+        }
+        cv_.notify_one();
+    }
+    void controlsApplied(std::vector<std::string> controls) override {
+        const std::string text = fmt::format("{}", fmt::join(controls, ", "));
+        {
+            std::lock_guard lock(mutex_);
+            controls_ = std::move(controls);
+        }
+        log_.info("{}: controls {}", reopener_.source(), text);
+    }
+    void disconnected(std::string why) override {
+        {
+            std::lock_guard lock(mutex_);
+            disconnected_ = std::move(why);
+        }
+        cv_.notify_one();
+    }
+
+    const CameraConfig config_;
+    const std::unique_ptr<detail::LibcameraCameras> cameras_;
+    Logger log_;
+
+    // The caller's thread only.
+    std::unique_ptr<LibcameraCapture> capture_;
+    bool managerStarted_ = false;
+
+    // Shared with the camera's thread, status() readers and the reopener
+    // thread's open(), under mutex_.
     mutable std::mutex mutex_;
     std::condition_variable cv_;
     std::optional<Result<Frame>> latest_;
+    std::optional<std::string> disconnected_;  ///< why, once the camera went away
+    std::vector<std::string> controls_;        ///< read back from the first request
     FrameSourceStatus status_;
     StreamInfo info_;
     SequenceGapCounter gaps_;
+
+    // Last: its thread is joined before anything it uses is destroyed.
+    Reopener reopener_;
 };
 
 }  // namespace
 
 namespace detail {
+
+std::unique_ptr<LibcameraCameras> makeRealLibcameraCameras(Clock& clock) {
+    return std::make_unique<RealLibcameraCameras>(clock);
+}
+
+std::unique_ptr<FrameSource> makeLibcameraSource(const CameraConfig& config, Clock& clock,
+                                                 std::unique_ptr<LibcameraCameras> cameras) {
+    return std::make_unique<LibcameraSource>(config, clock, std::move(cameras));
+}
 
 DriverEntry libcameraDriverEntry() {
     DriverEntry e;
@@ -439,7 +665,7 @@ DriverEntry libcameraDriverEntry() {
     e.summary = "camera through libcamera's camera manager (viewfinder or video stream)";
     e.create = [](const CameraConfig& config,
                   Clock& clock) -> Result<std::unique_ptr<FrameSource>> {
-        return std::unique_ptr<FrameSource>(std::make_unique<LibcameraSource>(config, clock));
+        return makeLibcameraSource(config, clock, makeRealLibcameraCameras(clock));
     };
     e.enumerate = []() -> Result<std::vector<CameraDescription>> {
         lc::CameraManager cm;
