@@ -91,9 +91,9 @@ public:
     RealLibcameraCapture(const RealLibcameraCapture&) = delete;
     RealLibcameraCapture& operator=(const RealLibcameraCapture&) = delete;
 
-    /// Releases the camera: stop, the requests, munmap, free, release. On a
-    /// disconnected camera libcamera refuses stop() and release() (-ENODEV)
-    /// and drops the pipeline's side itself; the rest is ours to free.
+    /// Releases the camera: stop, the requests, munmap, free, release.
+    /// libcamera may refuse calls on a disconnected camera (-ENODEV); what
+    /// is ours is freed anyway.
     ~RealLibcameraCapture() override {
         if (started_) {
             camera_->stop();  // cancels the queued requests; none completes after it
