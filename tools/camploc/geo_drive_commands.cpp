@@ -23,6 +23,7 @@
 #include <camploc/localize/geometric.h>
 #include <camploc/localize/map_file.h>
 #include <camploc/localize/topo_map.h>
+#include <camploc/replay/report.h>
 
 #include "commands.h"
 
@@ -78,17 +79,6 @@ const char* sourceName(localize::PositionSource s) {
     return "none";
 }
 
-double percentile(std::vector<double> v, double q) {
-    if (v.empty()) {
-        return std::nan("");
-    }
-    std::sort(v.begin(), v.end());
-    const double k = (static_cast<double>(v.size()) - 1.0) * q;
-    const std::size_t f = static_cast<std::size_t>(k);
-    const std::size_t c = std::min(f + 1, v.size() - 1);
-    return v[f] + (v[c] - v[f]) * (k - static_cast<double>(f));
-}
-
 std::string summaryRow(const std::string& name, const std::vector<const DriveSample*>& rows) {
     if (rows.empty()) {
         return fmt::format("| {} | 0 | - | - | - | - | - |", name);
@@ -107,8 +97,9 @@ std::string summaryRow(const std::string& name, const std::vector<const DriveSam
     return fmt::format(
         "| {} | {} | {:.2f} / {:.2f} m | {:.2f} m | {:.1f} % / {:.1f} % | "
         "{:.2f} / {:.2f} deg | {:.1f} % |",
-        name, rows.size(), percentile(pe, 0.5), percentile(pe, 0.9), percentile(ps, 0.5),
-        100.0 * p1 / n, 100.0 * p3 / n, percentile(he, 0.5), percentile(he, 0.9), 100.0 * h3 / n);
+        name, rows.size(), replay::percentile(pe, 50), replay::percentile(pe, 90),
+        replay::percentile(ps, 50), 100.0 * p1 / n, 100.0 * p3 / n, replay::percentile(he, 50),
+        replay::percentile(he, 90), 100.0 * h3 / n);
 }
 
 void runGeoDrive(const GeoDriveArgs& a) {
