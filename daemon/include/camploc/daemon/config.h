@@ -42,9 +42,10 @@ struct LocalizerConfig {
     /// size: about a third of the full-size cost (docs/geometric.md, Speed).
     double stage2FeatureDownscale = 0.5;
     /// Verified reference views that must agree on the heading before stage 2
-    /// publishes a metric pose, [1, 8] (localize::LocalizeOptions::minAgreeingViews;
-    /// one view alone was wrong by more than 20 degrees in half the demo's
-    /// frames, docs/geometric.md).
+    /// gives a continuous pose, [1, 8] (localize::LocalizeOptions::minAgreeingViews);
+    /// otherwise the fix's cell answer is published, heading unknown. On the
+    /// demo drive one view alone was 12.1 deg median / 104 deg p90 off in
+    /// heading, two agreeing views 3.0 / 16.2 deg (docs/geometric.md).
     int stage2MinAgreeingViews = 2;
     ModeThresholds mode;  ///< confidence thresholds of the mode machine
 };
