@@ -74,6 +74,9 @@ LocalizerConfig readLocalizer(YamlMap m) {
     if (auto v = m.optional("stage2_min_agreeing_views")) {
         c.stage2MinAgreeingViews = static_cast<int>(v->asInt(1, 8));
     }
+    if (auto v = m.optional("stage2_resection")) {
+        c.stage2Resection = v->asBool();
+    }
     if (auto v = m.optional("confident_above")) {
         c.mode.confidentAbove = v->asDouble(0.0, 1.0);
     }

@@ -355,10 +355,12 @@ Result<RelativePose> estimateRelativePose(const std::vector<cv::Point2f>& firstP
         out.translation = cv::Vec3d(0, 0, 0);
         out.inliers = hInliers;
         out.rotationOnly = true;
+        maskH.reshape(1, 1).copyTo(out.inlierMask);
     } else {
         out.rotation = cv::Matx33d(rMat);
         out.translation = cv::Vec3d(tMat);
         out.inliers = poseInliers;
+        maskPose.reshape(1, 1).copyTo(out.inlierMask);
     }
     if (out.inliers < minInliers) {
         return fail(ErrorCode::kUnavailable,

@@ -162,6 +162,7 @@ PosedDataset loadStrechaFountain(const std::filesystem::path& folder, double dow
 PosedDataset loadKittiSequence(const std::filesystem::path& folder) {
     PosedDataset d;
     d.name = "kitti-" + folder.filename().string();
+    d.levelCameras = true;
     const std::vector<double> calib = readNumbers(folder / "calib.txt");
     if (calib.size() < 12) {
         throw std::runtime_error(

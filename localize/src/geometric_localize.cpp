@@ -238,6 +238,7 @@ struct Verified {
     double standpointYawRad = 0.0;  ///< the query's yaw by the pure rotation
     Eigen::Vector2d refPos;
     std::optional<Eigen::Vector2d> bearing;  ///< unit, site frame, reference -> query
+    PosedMatches posed;                      ///< the reference's pose and inlier matches
 };
 
 std::optional<Verified> verifyView(const GeometricModel& model, int v, const ImageFeatures& query,
@@ -252,8 +253,11 @@ std::optional<Verified> verifyView(const GeometricModel& model, int v, const Ima
     std::vector<std::vector<cv::DMatch>> knn;
     matcher.knnMatch(query.descriptors, view.features.descriptors, knn, 2);
     std::vector<cv::Point2f> refPts, qPts;
+    std::vector<int> qIdx, rIdx;
     for (const auto& m : knn) {
         if (m.size() == 2 && m[0].distance < o.ratio * m[1].distance) {
+            qIdx.push_back(m[0].queryIdx);
+            rIdx.push_back(m[0].trainIdx);
             qPts.push_back(query.keypoints[m[0].queryIdx].pt);
             refPts.push_back(view.features.keypoints[m[0].trainIdx].pt);
         }
@@ -302,6 +306,11 @@ std::optional<Verified> verifyView(const GeometricModel& model, int v, const Ima
     out.standpointYawRad = wrapAngleRad(view.pose.yawRad + yawChangeRad(rel->pureRotation));
     out.summary.yawRad = wrapAngleRad(view.pose.yawRad + yawChangeRad(rel->rotation));
     out.refPos = Eigen::Vector2d(view.pose.xEastM, view.pose.yNorthM);
+    out.posed.pose = view.pose;
+    out.posed.features = &view.features;
+    for (std::size_t i = 0; i < qIdx.size(); ++i) {
+        out.posed.matches.emplace_back(qIdx[i], rIdx[i]);
+    }
     if (!rel->rotationOnly) {
         const cv::Vec3d c = -(rel->rotation.t() * rel->translation);  // query centre, ref camera
         const double horiz = std::hypot(c[0], c[2]);
@@ -395,6 +404,87 @@ SitePose solvePose(const std::vector<Verified>& ok, double priorWeight,
     pose.covariance(2, 2) =
         std::max(yawVar / static_cast<double>(yaws.size()), std::pow(degToRad(0.5), 2));
     return pose;
+}
+
+// The cell nearest the continuous position; with CellDecision::kPose it is
+// the answer (the bin answer moves to its centre; the heading bin stays the
+// vote cell's, from its orientation database).
+GeometricFix finishPose(GeometricFix fix, const GeometricModel& model, const LocalizeOptions& o) {
+    const Impl& im = model.impl();
+    const std::size_t cellCount = model.cells().size();
+    const SitePose& pose = *fix.pose;
+    std::size_t nearest = 0;
+    for (std::size_t c = 1; c < cellCount; ++c) {
+        const cv::Point2d p(pose.xEastM, pose.yNorthM);
+        if (cv::norm(im.cellCentreM[c] - p) < cv::norm(im.cellCentreM[nearest] - p)) {
+            nearest = c;
+        }
+    }
+    fix.poseCell = model.cells()[nearest];
+    if (o.cellDecision == CellDecision::kPose) {
+        fix.cell = *fix.poseCell;
+        fix.cellFromPose = true;
+        fix.binPose.xEastM = im.cellCentreM[nearest].x;
+        fix.binPose.yNorthM = im.cellCentreM[nearest].y;
+    }
+    return fix;
+}
+
+// The resected pose of the agreeing views (LocalizeOptions::resection), if
+// it exists and agrees with their heading. Each verified view is paired with
+// the place's views nearest to it that look the same way (the survey's
+// neighbours), which triangulate its keypoints without the query.
+std::optional<SitePose> resectAgreeing(const std::vector<Verified>& ok, const GeometricModel& model,
+                                       const ImageFeatures& query,
+                                       const CameraIntrinsics& queryIntrinsics,
+                                       const LocalizeOptions& o) {
+    if (!o.resection || ok.empty()) {
+        return std::nullopt;
+    }
+    const auto& views = model.views();
+    std::vector<PosedMatches> refs;
+    std::vector<double> yaws, weights;
+    std::vector<char> used(views.size(), 0);
+    for (const Verified& v : ok) {
+        refs.push_back(v.posed);
+        used[v.summary.view] = 1;
+        yaws.push_back(v.summary.yawRad);
+        weights.push_back(v.summary.inliers);
+    }
+    for (const Verified& v : ok) {
+        std::vector<std::pair<double, int>> near;
+        for (std::size_t w = 0; w < views.size(); ++w) {
+            const SitePose& p = views[w].pose;
+            const double d =
+                std::hypot(p.xEastM - v.posed.pose.xEastM, p.yNorthM - v.posed.pose.yNorthM);
+            if (!used[w] && d >= o.resect.minBaselineM && d <= o.resect.maxPartnerDistanceM &&
+                std::abs(wrapAngleRad(p.yawRad - v.posed.pose.yawRad)) <=
+                    degToRad(o.resect.maxPartnerYawDeg)) {
+                near.emplace_back(d, static_cast<int>(w));
+            }
+        }
+        std::sort(near.begin(), near.end());
+        for (std::size_t i = 0; i < near.size() && static_cast<int>(i) < o.resect.partners; ++i) {
+            const int w = near[i].second;
+            used[w] = 1;
+            PosedMatches pm;
+            pm.pose = views[w].pose;
+            pm.features = &views[w].features;
+            refs.push_back(std::move(pm));
+        }
+    }
+    std::vector<cv::Point2f> px;
+    px.reserve(query.keypoints.size());
+    for (const cv::KeyPoint& k : query.keypoints) {
+        px.push_back(k.pt);
+    }
+    Result<Resection> r =
+        resectFromPosedViews(refs, model.intrinsics(), px, queryIntrinsics, o.resect);
+    if (!r || std::abs(wrapAngleRad(r->pose.yawRad - circularMean(yaws, weights))) >
+                  degToRad(o.consensusYawDeg)) {
+        return std::nullopt;
+    }
+    return r->pose;
 }
 
 }  // namespace
@@ -675,6 +765,14 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
             }
         }
         fix.agreeingViews = static_cast<int>(best.size());
+        // A resected pose carries its own check (the points triangulated
+        // between references agree with the query's pixels), so it does not
+        // need minAgreeingViews.
+        if (auto resected = resectAgreeing(best, model, query, queryIntrinsics, o)) {
+            fix.pose = *resected;
+            fix.positionSource = PositionSource::kResected;
+            return finishPose(std::move(fix), model, o);
+        }
         if (fix.agreeingViews < o.minAgreeingViews) {
             fix.note = fmt::format(
                 "no continuous pose: {} verified view{}, at most {} agreeing on the heading within "
@@ -718,24 +816,7 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
         }
     }
     fix.pose = pose;
-    // The cell nearest the continuous position; with CellDecision::kPose it
-    // is the answer (the bin answer moves to its centre; the heading bin
-    // stays the vote cell's, from its orientation database).
-    std::size_t nearest = 0;
-    for (std::size_t c = 1; c < cellCount; ++c) {
-        const cv::Point2d p(pose.xEastM, pose.yNorthM);
-        if (cv::norm(im.cellCentreM[c] - p) < cv::norm(im.cellCentreM[nearest] - p)) {
-            nearest = c;
-        }
-    }
-    fix.poseCell = model.cells()[nearest];
-    if (o.cellDecision == CellDecision::kPose) {
-        fix.cell = *fix.poseCell;
-        fix.cellFromPose = true;
-        fix.binPose.xEastM = im.cellCentreM[nearest].x;
-        fix.binPose.yNorthM = im.cellCentreM[nearest].y;
-    }
-    return fix;
+    return finishPose(std::move(fix), model, o);
 }
 
 Result<GeometricFix> localizeGeometricImage(const GeometricModel& model, const cv::Mat& image,

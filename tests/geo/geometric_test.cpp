@@ -4,6 +4,7 @@
 #include <numbers>
 #include <tuple>
 
+#include <Eigen/Dense>
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/features2d.hpp>
@@ -527,6 +528,128 @@ TEST(GeoLocalize, HeadingConsensusDropsAViewThatDisagrees) {
     EXPECT_FALSE(refused->pose) << "three agreeing views are required, only two agree";
     EXPECT_NE(refused->note.find("at most 2 agreeing on the heading"), std::string::npos)
         << "the note must say how many agreed, got: " << refused->note;
+}
+
+// --- resection from posed references ---------------------------------------
+
+// A scene of points east of the origin seen by level cameras at height 0
+// looking east: references at x = 0 and x = 6 m, the query between them on
+// the same line, where bearings from the references cannot place it.
+struct ResectionScene {
+    CameraIntrinsics k{300.0, 300.0, 320.0, 120.0};
+    std::vector<cv::Point3d> points;
+    ImageFeatures a, b;
+    std::vector<cv::Point2f> query;
+    SitePose poseA, poseB, truth;
+
+    static bool project(const CameraIntrinsics& k, const SitePose& p, const cv::Point3d& x,
+                        cv::Point2f& px) {
+        const double c = std::cos(p.yawRad), s = std::sin(p.yawRad);
+        const double dx = x.x - p.xEastM, dy = x.y - p.yNorthM;
+        const double right = s * dx - c * dy, down = -x.z, fwd = c * dx + s * dy;
+        if (fwd <= 0.1) {
+            return false;
+        }
+        px = cv::Point2f(static_cast<float>(k.fxPx * right / fwd + k.cxPx),
+                         static_cast<float>(k.fyPx * down / fwd + k.cyPx));
+        return px.x >= 0 && px.x < 640 && px.y >= 0 && px.y < 240;
+    }
+
+    explicit ResectionScene(int n = 60) {
+        poseA.yawRad = 0.0;
+        poseB.xEastM = 6.0;
+        poseB.yawRad = degToRad(2.0);
+        truth.xEastM = 2.7;
+        truth.yNorthM = 0.1;
+        truth.yawRad = degToRad(4.0);
+        cv::RNG rng(7);
+        cv::Mat descriptors;
+        while (static_cast<int>(points.size()) < n) {
+            const cv::Point3d x(rng.uniform(15.0, 40.0), rng.uniform(-12.0, 12.0),
+                                rng.uniform(-1.5, 4.0));
+            cv::Point2f pa, pb, pq;
+            if (!project(k, poseA, x, pa) || !project(k, poseB, x, pb) ||
+                !project(k, truth, x, pq)) {
+                continue;
+            }
+            points.push_back(x);
+            a.keypoints.emplace_back(pa, 4.0f);
+            b.keypoints.emplace_back(pb, 4.0f);
+            query.push_back(pq);
+            cv::Mat d(1, 128, CV_32F);
+            rng.fill(d, cv::RNG::UNIFORM, 0.0, 1.0);
+            descriptors.push_back(d);
+        }
+        a.descriptors = descriptors.clone();
+        b.descriptors = descriptors.clone();
+        a.widthPx = b.widthPx = 640;
+        a.heightPx = b.heightPx = 240;
+    }
+};
+
+TEST(GeoResection, QueryOnTheLineOfTheReferencesFromOneMatchedView) {
+    const ResectionScene scene;
+    // The query is matched to reference A only; B is A's survey neighbour.
+    PosedMatches a{scene.poseA, &scene.a, {}};
+    for (int i = 0; i < static_cast<int>(scene.query.size()); ++i) {
+        a.matches.emplace_back(i, i);
+    }
+    // Five wrong matches, which the resection must reject.
+    for (int i = 0; i < 5; ++i) {
+        a.matches[i].second = (i + 20) % static_cast<int>(scene.query.size());
+    }
+    const PosedMatches b{scene.poseB, &scene.b, {}};
+    const auto r = resectFromPosedViews({a, b}, scene.k, scene.query, scene.k, ResectionOptions{});
+    ASSERT_TRUE(r) << r.error().message;
+    EXPECT_NEAR(r->pose.xEastM, scene.truth.xEastM, 0.02) << "along the line of the references";
+    EXPECT_NEAR(r->pose.yNorthM, scene.truth.yNorthM, 0.02);
+    EXPECT_NEAR(radToDeg(wrapAngleRad(r->pose.yawRad - scene.truth.yawRad)), 0.0, 0.05);
+    // Points nearly straight ahead of both references have under 1 degree
+    // of parallax and are not triangulated, so fewer than 55 are offered.
+    EXPECT_GE(r->inliers, 40) << "most of the 55 right matches";
+    EXPECT_LE(r->points - r->inliers, 5) << "at most the five wrong matches are rejected";
+    EXPECT_GT(r->pose.covariance(0, 0), 0.0);
+    EXPECT_LT(r->pose.positionSigmaM(), 0.1) << "sixty points at 15-40 m fix it to centimetres";
+}
+
+TEST(GeoResection, PixelNoiseGivesAnErrorTheCovarianceCovers) {
+    ResectionScene scene;
+    cv::RNG rng(11);
+    for (cv::Point2f& p : scene.query) {
+        p.x += static_cast<float>(rng.gaussian(0.7));
+        p.y += static_cast<float>(rng.gaussian(0.7));
+    }
+    PosedMatches a{scene.poseA, &scene.a, {}};
+    for (int i = 0; i < static_cast<int>(scene.query.size()); ++i) {
+        a.matches.emplace_back(i, i);
+    }
+    const auto r = resectFromPosedViews({a, PosedMatches{scene.poseB, &scene.b, {}}}, scene.k,
+                                        scene.query, scene.k, ResectionOptions{});
+    ASSERT_TRUE(r) << r.error().message;
+    const Eigen::Vector2d e(r->pose.xEastM - scene.truth.xEastM,
+                            r->pose.yNorthM - scene.truth.yNorthM);
+    const Eigen::Matrix2d cov = r->pose.covariance.block<2, 2>(0, 0);
+    const double mahalanobis2 = e.dot(cov.inverse() * e);
+    EXPECT_LT(mahalanobis2, 13.8) << "error within the 99.9 % ellipse of the covariance; error "
+                                  << e.norm() << " m, sigma " << r->pose.positionSigmaM() << " m";
+    EXPECT_LT(e.norm(), 0.3) << "0.7 px noise at 15-40 m";
+}
+
+TEST(GeoResection, ReferencesWithoutABaselineOrPointsAreRefused) {
+    const ResectionScene scene;
+    PosedMatches a{scene.poseA, &scene.a, {{0, 0}, {1, 1}}};
+    SitePose beside = scene.poseA;
+    beside.xEastM += 0.2;
+    const auto close = resectFromPosedViews({a, PosedMatches{beside, &scene.b, {}}}, scene.k,
+                                            scene.query, scene.k, ResectionOptions{});
+    ASSERT_FALSE(close);
+    EXPECT_NE(close.error().message.find("no two references"), std::string::npos)
+        << "0.2 m apart is below the 0.5 m baseline, got: " << close.error().message;
+    const auto few = resectFromPosedViews({a, PosedMatches{scene.poseB, &scene.b, {}}}, scene.k,
+                                          scene.query, scene.k, ResectionOptions{});
+    ASSERT_FALSE(few);
+    EXPECT_NE(few.error().message.find("2 2D-3D correspondences (need 6)"), std::string::npos)
+        << "two matches cannot resect, got: " << few.error().message;
 }
 
 TEST(GeoLocalize, TimeBudgetStopsWithBestAnswerSoFar) {

@@ -1,4 +1,4 @@
-// Regression test of stage 2 on the Strecha fountain-P11 (each image
+// Regression tests of stage 2 on real data. The Strecha fountain-P11 (each image
 // localized against the other ten, images downscaled to 768x512). The
 // ceilings are about twice the errors measured when this test was written
 // (docs/geometric.md: position median 0.022 m, p90 0.081 m; heading median
@@ -37,6 +37,33 @@ TEST(GeoStrecha, FountainLeaveOneOutWithinMeasuredCeilings) {
     EXPECT_LE(s.p90PositionErrorM, 0.20) << "90th percentile position error, metres";
     EXPECT_LE(s.medianHeadingErrorDeg, 0.2) << "median heading error, degrees";
     EXPECT_LE(s.p90HeadingErrorDeg, 1.0) << "90th percentile heading error, degrees";
+}
+
+// KITTI sequence 1, odd frames against even ones, with resection from the
+// posed references (the car's camera is level at one height). Measured when
+// this test was written (docs/geometric.md): position median 0.012 m, p90
+// 0.052 m; heading median 0.02 deg, p90 0.08 deg; bearings alone gave 0.080
+// / 0.188 m. The ceilings are about twice the measured figures and below the
+// bearings' median.
+TEST(GeoKitti, ResectionAlongTheRoadWithinMeasuredCeilings) {
+    const auto folder = datasetsRoot() / "kitti" / "KITTI_sequence_1";
+    if (!std::filesystem::is_directory(folder)) {
+        GTEST_SKIP() << "dataset folder " << folder.string() << " is absent";
+    }
+    const PosedDataset data = loadKittiSequence(folder);
+    ASSERT_TRUE(data.levelCameras) << "KITTI's camera is level on the car";
+    FeatureOptions fo;
+    fo.maxFeatures = 1500;
+    LocalizeOptions lo;
+    lo.resection = true;
+    const auto samples =
+        evaluatePosedDataset(data, alternateFolds(static_cast<int>(data.images.size())), fo, lo);
+    const EvalSummary s = summarize(samples);
+    EXPECT_EQ(s.continuous, 25) << "every odd frame should get a continuous pose";
+    EXPECT_LE(s.medianPositionErrorM, 0.03) << "median position error, metres (bearings: 0.080)";
+    EXPECT_LE(s.p90PositionErrorM, 0.12) << "90th percentile position error, metres";
+    EXPECT_LE(s.medianHeadingErrorDeg, 0.1) << "median heading error, degrees";
+    EXPECT_LE(s.p90HeadingErrorDeg, 0.3) << "90th percentile heading error, degrees";
 }
 
 }  // namespace

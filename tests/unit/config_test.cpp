@@ -83,6 +83,10 @@ TEST(DaemonConfig, DefaultsWithoutDeviceSections) {
     EXPECT_EQ(c.camera.driver, "v4l2") << "a rover camera by default";
     EXPECT_EQ(c.can.transport, hal::CanTransport::kSocketCan);
     EXPECT_TRUE(c.localizer.stage2Worker);
+    EXPECT_TRUE(c.localizer.stage2Resection) << "the rover's camera is level, as the survey's";
+    EXPECT_FALSE(parseDaemonConfig("map: m\nlocalizer: {stage2_resection: false}\n",
+                                   "/etc/camploc/camplocd.yaml")
+                     .localizer.stage2Resection);
 }
 
 TEST(DaemonConfig, ChangedSectionsCompareContentNotLayout) {

@@ -35,6 +35,7 @@ struct GeoEvalArgs {
     std::string csv;
     std::string plot;
     bool noContinuous = false;
+    std::string resection = "auto";  ///< auto (the dataset's cameras decide), on, off
     int verifyViews = 4;
     int agreeViews = 2;
     int standpointCells = 0;
@@ -159,6 +160,7 @@ void runGeoEval(const GeoEvalArgs& a) {
     lo.interpolationPriorWeight = a.priorWeight;
     lo.maxTiltDeg = a.maxTiltDeg;
     lo.consensusYawDeg = a.consensusYawDeg;
+    lo.resection = a.resection == "on" || (a.resection == "auto" && data.levelCameras);
     lo.indexNeighbours = a.indexNeighbours;
     lo.indexChecks = a.indexChecks;
     std::cerr << fmt::format(
@@ -504,6 +506,11 @@ void registerGeoCommands(CLI::App& app) {
         ->capture_default_str()
         ->check(CLI::Range(0.0, 180.0));
     geo->add_flag("--no-continuous", a->noContinuous, "bin (nearest reference) answer only");
+    geo->add_option("--resection", a->resection,
+                    "datasets: resect from points triangulated between posed references; auto: "
+                    "when the cameras are level at one height (KITTI, not Strecha)")
+        ->capture_default_str()
+        ->check(CLI::IsMember({"auto", "on", "off"}));
     geo->callback([a, geo] {
         if (a->grid.empty() && a->dataset.empty()) {
             throw CLI::ValidationError("eval geo: give --dataset or --grid (with --survey)");

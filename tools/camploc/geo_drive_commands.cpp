@@ -44,6 +44,7 @@ struct GeoDriveArgs {
     double ratio = localize::LocalizeOptions{}.ratio;
     int minAgreeingViews = daemon::LocalizerConfig{}.stage2MinAgreeingViews;
     double consensusYawDeg = localize::LocalizeOptions{}.consensusYawDeg;
+    bool noResection = !daemon::LocalizerConfig{}.stage2Resection;
 };
 
 struct DriveSample {
@@ -73,6 +74,8 @@ const char* sourceName(localize::PositionSource s) {
             return "reference";
         case localize::PositionSource::kStandpoint:
             return "standpoint";
+        case localize::PositionSource::kResected:
+            return "resected";
         case localize::PositionSource::kNone:
             break;
     }
@@ -134,6 +137,7 @@ void runGeoDrive(const GeoDriveArgs& a) {
     lo.ratio = a.ratio;
     lo.minAgreeingViews = a.minAgreeingViews;
     lo.consensusYawDeg = a.consensusYawDeg;
+    lo.resection = !a.noResection;
     std::vector<DriveSample> samples;
     std::size_t skipped = 0;
     const std::size_t total = rec->entries().size();
@@ -198,7 +202,9 @@ void runGeoDrive(const GeoDriveArgs& a) {
         samples.push_back(std::move(s));
     }
     std::cerr << "\n";
-    std::vector<const DriveSample*> all, bySource[4], near, far;
+    // One list per PositionSource value (kResected is the last).
+    constexpr int kSources = static_cast<int>(localize::PositionSource::kResected) + 1;
+    std::vector<const DriveSample*> all, bySource[kSources], near, far;
     int refused = 0;
     for (const DriveSample& s : samples) {
         if (!s.fix) {
@@ -218,7 +224,7 @@ void runGeoDrive(const GeoDriveArgs& a) {
         "within 1 / 3 sigma | heading error median / p90 | heading within 3 sigma |\n");
     fmt::print("|---|---|---|---|---|---|---|\n");
     fmt::print("{}\n", summaryRow("all", all));
-    for (int k = 1; k < 4; ++k) {
+    for (int k = 1; k < kSources; ++k) {
         if (!bySource[k].empty()) {
             fmt::print("{}\n", summaryRow(sourceName(static_cast<localize::PositionSource>(k)),
                                           bySource[k]));
@@ -302,6 +308,8 @@ void registerGeoDriveCommands(CLI::App& app) {
                     "all of them)")
         ->capture_default_str()
         ->check(CLI::Range(0.0, 180.0));
+    cmd->add_flag("--no-resection", a->noResection,
+                  "bearings only: no resection from points triangulated between survey views");
     cmd->callback([a] { runGeoDrive(*a); });
 }
 

@@ -47,6 +47,11 @@ struct LocalizerConfig {
     /// demo drive one view alone was 12.1 deg median / 104 deg p90 off in
     /// heading, two agreeing views 3.0 / 16.2 deg (docs/geometric.md).
     int stage2MinAgreeingViews = 2;
+    /// Resect the query from scene points triangulated between the survey's
+    /// posed views (localize::LocalizeOptions::resection): the rover's camera
+    /// is level at one height, as the survey's was. A resected pose does not
+    /// need stage2MinAgreeingViews.
+    bool stage2Resection = true;
     ModeThresholds mode;  ///< confidence thresholds of the mode machine
 };
 

@@ -32,6 +32,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -211,6 +212,33 @@ struct RelativePoseOptions {
     bool pureRotation = false;
 };
 
+/// Resection of the query from points triangulated between posed references
+/// (resectFromPosedViews).
+struct ResectionOptions {
+    double minBaselineM = 0.5;  ///< reference pairs closer than this are skipped
+    /// Ratio test of the reference-to-reference matches (looser than the
+    /// query's: the known poses reject wrong ones by reprojection).
+    double ratio = 0.9;
+    /// Each verified view is also paired with up to `partners` other views of
+    /// the place within maxPartnerDistanceM whose yaw differs by at most
+    /// maxPartnerYawDeg, nearest first (survey neighbours).
+    int partners = 4;
+    /// A matched reference is triangulated against its pairedWith nearest
+    /// other references (verified or partners) at least minBaselineM away.
+    int pairedWith = 4;
+    double maxPartnerDistanceM = 20.0;
+    double maxPartnerYawDeg = 45.0;
+    double minParallaxDeg = 1.0;  ///< a point's rays from the two references
+    double thresholdPx = 2.0;     ///< reprojection error of a triangulated or resected point
+    int minPoints = 6;            ///< resection inliers needed (at least 6)
+    double maxTiltDeg = 15.0;     ///< the free (6-DoF) resection's tilt of the vertical
+    /// Keypoint position noise (pixels, one sigma) in the references and the
+    /// query: the triangulated points' uncertainty and the weights of the
+    /// planar fit follow from it; the covariance is scaled up by the fit's
+    /// chi-square per degree of freedom when that exceeds one.
+    double pixelSigmaPx = 1.0;
+};
+
 struct LocalizeOptions {
     SearchMode search = SearchMode::kIndexed;
     CellDecision cellDecision = CellDecision::kPose;
@@ -265,6 +293,16 @@ struct LocalizeOptions {
     /// Weight of the "near the verified references" prior relative to the
     /// bearing constraints (resolves the position along a line of references).
     double interpolationPriorWeight = 0.005;
+    /// Resection (PositionSource::kResected, resectFromPosedViews): the
+    /// agreeing verified views and their survey neighbours triangulate scene
+    /// points from the references' known poses, and the query is resected
+    /// from its matches to them; its own check (resection inliers) replaces
+    /// minAgreeingViews, and the bearings' solve is the fallback. Only for
+    /// maps whose reference cameras are level at one height (a survey from
+    /// the vehicle, KITTI), not hand-held ones (Strecha), so off by default.
+    /// Not used by the standpoint search.
+    bool resection = false;
+    ResectionOptions resect;
     /// Time budget: when set, the stage checks now() between steps and stops
     /// once now() >= deadlineNs, returning the best answer so far.
     std::optional<MonotonicNs> deadlineNs;
@@ -277,6 +315,10 @@ enum class PositionSource {
     kTriangulated,  ///< bearings and positions of two or more verified references
     kReference,     ///< one verified reference only: its position, wide covariance
     kStandpoint,    ///< the reference a pure rotation explains best (standpoint search)
+    /// Resected from scene points triangulated between two or more verified
+    /// references with known poses (resectFromPosedViews): metric along the
+    /// line of the references, where bearings are not.
+    kResected,
 };
 
 struct VerifiedView {
@@ -343,6 +385,10 @@ struct RelativePose {
     /// stood, fewer the farther it stands (parallax); and that rotation.
     int rotationInliers = 0;
     cv::Matx33d pureRotation = cv::Matx33d::eye();
+    /// Per input match: nonzero when it is an inlier of the returned model
+    /// (the essential matrix after the cheirality check, or the rotation's
+    /// homography when rotationOnly).
+    std::vector<unsigned char> inlierMask;
 };
 Result<RelativePose> estimateRelativePose(const std::vector<cv::Point2f>& firstPx,
                                           const CameraIntrinsics& first,
@@ -355,6 +401,41 @@ Result<RelativePose> estimateRelativePose(const std::vector<cv::Point2f>& firstP
                                           const std::vector<cv::Point2f>& secondPx,
                                           const CameraIntrinsics& second, double thresholdPx,
                                           int minInliers);
+
+/// One verified reference view as resection input: its pose in the site
+/// frame (the camera level at the height of every other reference), its
+/// features (not owned; they outlive the call) and the query's matches to it
+/// as (query keypoint index, reference keypoint index).
+struct PosedMatches {
+    SitePose pose;
+    const ImageFeatures* features = nullptr;
+    std::vector<std::pair<int, int>> matches;
+};
+
+/// The query's planar pose (x, y, yaw; level camera at the references'
+/// height) from scene points triangulated between posed references: every
+/// pair of references at least minBaselineM apart is matched (ratio test)
+/// and its matches triangulated from the known poses, kept when in front of
+/// both, within thresholdPx of both and with at least minParallaxDeg between
+/// the rays. A query match to a reference keypoint with a point gives a 2D-3D
+/// correspondence; RANSAC resection (cv::solvePnPRansac) finds the consistent
+/// ones, and a Levenberg-Marquardt fit of x, y and yaw on them, each point
+/// weighted by its pixel covariance (keypoint noise plus the point's
+/// triangulation uncertainty seen from the query), gives the pose and its
+/// covariance.
+/// Errors (kUnavailable): no pair with a baseline, too few correspondences or
+/// resection inliers, a tilted free resection.
+struct Resection {
+    SitePose pose;
+    int points = 0;   ///< 2D-3D correspondences offered to the resection
+    int inliers = 0;  ///< of them, consistent with the pose
+    double rmsPx = 0.0;
+};
+Result<Resection> resectFromPosedViews(const std::vector<PosedMatches>& references,
+                                       const CameraIntrinsics& referenceIntrinsics,
+                                       const std::vector<cv::Point2f>& queryPx,
+                                       const CameraIntrinsics& queryIntrinsics,
+                                       const ResectionOptions& options);
 
 /// The yaw change (radians, CCW positive seen from above) of the second camera
 /// relative to the first for a camera with x right, y down, z forward.

@@ -30,6 +30,9 @@ struct PosedDataset {
     std::vector<PosedImage> images;
     CameraIntrinsics intrinsics;  ///< of the images after `downscale`
     double downscale = 1.0;       ///< images are resized by this before extraction
+    /// Every camera level at one height (a vehicle's), so resection applies
+    /// (LocalizeOptions::resection): KITTI yes, Strecha's hand-held no.
+    bool levelCameras = false;
 };
 
 /// Strecha fountain-P11: images/NNNN.jpg and gt_dense_cameras/NNNN.jpg.camera
