@@ -59,9 +59,11 @@ localizer:
                                # (lock-step replay: overlapped with the next frame, same output)
   stage2_max_features: 500     # SIFT keypoints of a query image
   stage2_feature_downscale: 0.5  # SIFT on the frame resized by this: 0.5 costs half of 1.0 (docs/daemon.md)
-  stage2_min_agreeing_views: 2 # verified views agreeing on the heading for a continuous pose
-  stage2_resection: true       # resect from points triangulated between survey views
-                               # (camera level at the survey's height; docs/geometric.md)
+  stage2_min_agreeing_views: 2 # with stage2_resection false: verified views agreeing on the
+                               # heading for a continuous pose
+  stage2_resection: true       # continuous pose by resection on points triangulated between
+                               # survey views (camera level at the survey's height); false:
+                               # from the bearings of the agreeing views (docs/geometric.md)
   # The mode machine (daemon/mode_machine.h).
   confident_above: 0.8         # best-place posterior that counts as confident
   unconfident_below: 0.5       # below this counts towards "lost"

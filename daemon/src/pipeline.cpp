@@ -232,6 +232,7 @@ std::optional<Pipeline::Stage2Result> Pipeline::runStage2(const Stage2Job& job) 
     localize::LocalizeOptions lo;
     lo.minAgreeingViews = options_.localizer.stage2MinAgreeingViews;
     lo.resection = options_.localizer.stage2Resection;
+    lo.bearingsFallback = !options_.localizer.stage2Resection;
     const MonotonicNs t0 = steadyNowNs();
     if (!options_.lockStep) {
         lo.deadlineNs = t0 + static_cast<MonotonicNs>(job.budgetMs * kNsPerMillisecond);

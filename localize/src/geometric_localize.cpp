@@ -434,12 +434,11 @@ GeometricFix finishPose(GeometricFix fix, const GeometricModel& model, const Loc
 // it exists and agrees with their heading. Each verified view is paired with
 // the place's views nearest to it that look the same way (the survey's
 // neighbours), which triangulate its keypoints without the query.
-std::optional<SitePose> resectAgreeing(const std::vector<Verified>& ok, const GeometricModel& model,
-                                       const ImageFeatures& query,
-                                       const CameraIntrinsics& queryIntrinsics,
-                                       const LocalizeOptions& o) {
+Result<SitePose> resectAgreeing(const std::vector<Verified>& ok, const GeometricModel& model,
+                                const ImageFeatures& query, const CameraIntrinsics& queryIntrinsics,
+                                const LocalizeOptions& o) {
     if (!o.resection || ok.empty()) {
-        return std::nullopt;
+        return fail(ErrorCode::kUnavailable, "resection off");
     }
     const auto& views = model.views();
     std::vector<PosedMatches> refs;
@@ -480,9 +479,15 @@ std::optional<SitePose> resectAgreeing(const std::vector<Verified>& ok, const Ge
     }
     Result<Resection> r =
         resectFromPosedViews(refs, model.intrinsics(), px, queryIntrinsics, o.resect);
-    if (!r || std::abs(wrapAngleRad(r->pose.yawRad - circularMean(yaws, weights))) >
-                  degToRad(o.consensusYawDeg)) {
-        return std::nullopt;
+    if (!r) {
+        return r.error();
+    }
+    const double off = std::abs(wrapAngleRad(r->pose.yawRad - circularMean(yaws, weights)));
+    if (off > degToRad(o.consensusYawDeg)) {
+        return fail(ErrorCode::kUnavailable,
+                    fmt::format("resection: heading {:.0f} deg off the verified views' (at most "
+                                "{:.0f})",
+                                radToDeg(off), o.consensusYawDeg));
     }
     return r->pose;
 }
@@ -768,17 +773,22 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
         // A resected pose carries its own check (the points triangulated
         // between references agree with the query's pixels), so it does not
         // need minAgreeingViews.
-        if (auto resected = resectAgreeing(best, model, query, queryIntrinsics, o)) {
+        Result<SitePose> resected = resectAgreeing(best, model, query, queryIntrinsics, o);
+        if (resected) {
             fix.pose = *resected;
             fix.positionSource = PositionSource::kResected;
             return finishPose(std::move(fix), model, o);
         }
+        if (o.resection && !o.bearingsFallback) {
+            fix.note = "no continuous pose: " + resected.error().message;
+            return fix;
+        }
         if (fix.agreeingViews < o.minAgreeingViews) {
             fix.note = fmt::format(
                 "no continuous pose: {} verified view{}, at most {} agreeing on the heading within "
-                "{:.0f} deg (need {})",
+                "{:.0f} deg (need {}){}",
                 ok.size(), ok.size() == 1 ? "" : "s", fix.agreeingViews, o.consensusYawDeg,
-                o.minAgreeingViews);
+                o.minAgreeingViews, o.resection ? "; " + resected.error().message : "");
             return fix;
         }
         ok = std::move(best);

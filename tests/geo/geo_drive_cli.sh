@@ -18,7 +18,7 @@ places=route-dome-garage,garage-apron
 "$camploc" sim drive "$scene" -o "$out/drive" --route "$places" --speed-mps 10 --rate-hz 2 \
     --seed 1 --width 320 --height 120 >/dev/null
 "$camploc" eval geo-drive --map "$out/site.map" --drive "$out/drive" --csv "$out/frames.csv" \
-    --min-agreeing-views 1 | tee "$out/table.md"
+    --no-resection --min-agreeing-views 1 | tee "$out/table.md"
 frames=$(($(wc -l <"$out/drive/index.tsv") - 1))
 rows=$(($(wc -l <"$out/frames.csv") - 1))
 localized=$(sed -n 's/^eval geo-drive: \([0-9]*\) frames of .*/\1/p' "$out/table.md")

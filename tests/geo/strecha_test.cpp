@@ -41,10 +41,10 @@ TEST(GeoStrecha, FountainLeaveOneOutWithinMeasuredCeilings) {
 
 // KITTI sequence 1, odd frames against even ones, with resection from the
 // posed references (the car's camera is level at one height). Measured when
-// this test was written (docs/geometric.md): position median 0.012 m, p90
-// 0.052 m; heading median 0.02 deg, p90 0.08 deg; bearings alone gave 0.080
-// / 0.188 m. The ceilings are about twice the measured figures and below the
-// bearings' median.
+// this test was written (docs/geometric.md): position median 0.011 m, p90
+// 0.041 m; heading median 0.01 deg, p90 0.05 deg; bearings alone gave 0.080
+// / 0.188 m. The ceilings are two to six times the measured figures and
+// below the bearings' median.
 TEST(GeoKitti, ResectionAlongTheRoadWithinMeasuredCeilings) {
     const auto folder = datasetsRoot() / "kitti" / "KITTI_sequence_1";
     if (!std::filesystem::is_directory(folder)) {

@@ -138,6 +138,7 @@ void runGeoDrive(const GeoDriveArgs& a) {
     lo.minAgreeingViews = a.minAgreeingViews;
     lo.consensusYawDeg = a.consensusYawDeg;
     lo.resection = !a.noResection;
+    lo.bearingsFallback = a.noResection;  // as the daemon: one or the other
     std::vector<DriveSample> samples;
     std::size_t skipped = 0;
     const std::size_t total = rec->entries().size();

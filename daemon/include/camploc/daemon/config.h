@@ -41,16 +41,18 @@ struct LocalizerConfig {
     /// doubles its input first, so 0.5 detects on a base of the frame's own
     /// size: about a third of the full-size cost (docs/geometric.md, Speed).
     double stage2FeatureDownscale = 0.5;
-    /// Verified reference views that must agree on the heading before stage 2
-    /// gives a continuous pose, [1, 8] (localize::LocalizeOptions::minAgreeingViews);
+    /// With stage2Resection off: verified reference views that must agree on the heading before
+    /// stage 2 gives a continuous pose, [1, 8] (localize::LocalizeOptions::minAgreeingViews);
     /// otherwise the fix's cell answer is published, heading unknown. On the
     /// demo drive one view alone was 12.1 deg median / 104 deg p90 off in
     /// heading, two agreeing views 3.0 / 16.2 deg (docs/geometric.md).
     int stage2MinAgreeingViews = 2;
-    /// Resect the query from scene points triangulated between the survey's
-    /// posed views (localize::LocalizeOptions::resection): the rover's camera
-    /// is level at one height, as the survey's was. A resected pose does not
-    /// need stage2MinAgreeingViews.
+    /// The continuous pose from resection on scene points triangulated
+    /// between the survey's posed views (localize::LocalizeOptions::resection,
+    /// no bearings fallback): the rover's camera is level at one height, as
+    /// the survey's was. Off: from the bearings of stage2MinAgreeingViews
+    /// agreeing views. On the demo drive, stage 2 alone: 132 poses 0.23 / 1.09
+    /// m off (median / p90), against 53 poses 4.95 / 11.8 m (docs/geometric.md).
     bool stage2Resection = true;
     ModeThresholds mode;  ///< confidence thresholds of the mode machine
 };

@@ -228,10 +228,14 @@ struct ResectionOptions {
     int pairedWith = 4;
     double maxPartnerDistanceM = 20.0;
     double maxPartnerYawDeg = 45.0;
-    double minParallaxDeg = 1.0;  ///< a point's rays from the two references
-    double thresholdPx = 2.0;     ///< reprojection error of a triangulated or resected point
-    int minPoints = 6;            ///< resection inliers needed (at least 6)
-    double maxTiltDeg = 15.0;     ///< the free (6-DoF) resection's tilt of the vertical
+    /// Angle between a point's rays from the two references. Small: the
+    /// covariance already weighs a weakly triangulated point down, and on
+    /// the demo drive 0.25 resected 132 frames (1.0: 83) with the error
+    /// median 0.23 m (1.0: 0.42 m).
+    double minParallaxDeg = 0.25;
+    double thresholdPx = 2.0;  ///< reprojection error of a triangulated or resected point
+    int minPoints = 6;         ///< resection inliers needed (at least 6)
+    double maxTiltDeg = 15.0;  ///< the free (6-DoF) resection's tilt of the vertical
     /// Keypoint position noise (pixels, one sigma) in the references and the
     /// query: the triangulated points' uncertainty and the weights of the
     /// planar fit follow from it; the covariance is scaled up by the fit's
@@ -302,6 +306,10 @@ struct LocalizeOptions {
     /// the vehicle, KITTI), not hand-held ones (Strecha), so off by default.
     /// Not used by the standpoint search.
     bool resection = false;
+    /// With resection on: when it fails, solve from the bearings (true) or
+    /// give no continuous pose (false; on the demo drive the bearings'
+    /// answers left after resection were 9.2 m median off with a 1.1 m sigma).
+    bool bearingsFallback = true;
     ResectionOptions resect;
     /// Time budget: when set, the stage checks now() between steps and stops
     /// once now() >= deadlineNs, returning the best answer so far.
