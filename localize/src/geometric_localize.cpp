@@ -610,7 +610,25 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
                     (Eigen::Vector2d(views[v].pose.xEastM, views[v].pose.yNorthM) - centre).norm());
             }
         }
-        const double var = std::isfinite(nearest) ? nearest * nearest / 12.0 : 1.0;
+        double var = std::isfinite(nearest) ? nearest * nearest / 12.0 : 1.0;
+        if (model.cells().size() == views.size() && views.size() > 1) {
+            // Free posed views (a survey drive): each view is its own cell and
+            // a camera sees its scene from anywhere along the tracks, so the
+            // winning view says little more than "in this place" (on the demo
+            // drive the cell answers were 9.4 m median off with the
+            // nearest-view variance's sigma of about 1 m). The variance is at
+            // least the spread of the place's views about their mean.
+            Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+            for (const ReferenceView& v : views) {
+                mean += Eigen::Vector2d(v.pose.xEastM, v.pose.yNorthM);
+            }
+            mean /= static_cast<double>(views.size());
+            double spread = 0.0;
+            for (const ReferenceView& v : views) {
+                spread += (Eigen::Vector2d(v.pose.xEastM, v.pose.yNorthM) - mean).squaredNorm();
+            }
+            var = std::max(var, spread / (2.0 * static_cast<double>(views.size())));
+        }
         fix.binPose.covariance(0, 0) = var;
         fix.binPose.covariance(1, 1) = var;
     }
