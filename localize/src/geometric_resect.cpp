@@ -73,12 +73,9 @@ Eigen::Matrix<double, 2, 3> projectionJacobian(const CameraIntrinsics& k, double
 // position better conditioned along the line of the references.
 class PlanarReprojection : public cv::LMSolver::Callback {
 public:
-    /// whiten: per point, the inverse Cholesky factor of its pixel
-    /// covariance, so the residuals are in standard deviations.
     PlanarReprojection(const CameraIntrinsics& k, const std::vector<cv::Point3d>& world,
-                       const std::vector<cv::Point2d>& px,
-                       const std::vector<Eigen::Matrix2d>& whiten)
-        : k_(k), world_(world), px_(px), whiten_(whiten) {}
+                       const std::vector<cv::Point2d>& px)
+        : k_(k), world_(world), px_(px) {}
 
     bool residuals(const double* p, double* out) const {
         for (std::size_t i = 0; i < world_.size(); ++i) {
@@ -86,9 +83,8 @@ public:
             if (!projectLevel(k_, p[0], p[1], p[2], world_[i], q)) {
                 return false;
             }
-            const Eigen::Vector2d e = whiten_[i] * Eigen::Vector2d(q.x - px_[i].x, q.y - px_[i].y);
-            out[2 * i] = e.x();
-            out[2 * i + 1] = e.y();
+            out[2 * i] = q.x - px_[i].x;
+            out[2 * i + 1] = q.y - px_[i].y;
         }
         return true;
     }
@@ -126,7 +122,6 @@ private:
     const CameraIntrinsics& k_;
     const std::vector<cv::Point3d>& world_;
     const std::vector<cv::Point2d>& px_;
-    const std::vector<Eigen::Matrix2d>& whiten_;
 };
 
 struct Triangulated {
@@ -318,8 +313,7 @@ Result<Resection> resectFromPosedViews(const std::vector<PosedMatches>& referenc
     // made the estimate worse on both the demo (0.42 -> 0.48 m median) and
     // KITTI (0.012 -> 0.023 m), so that covariance is used only for the
     // pose's uncertainty (a sandwich estimate).
-    const std::vector<Eigen::Matrix2d> unit(w.size(), Eigen::Matrix2d::Identity());
-    auto callback = cv::makePtr<PlanarReprojection>(queryIntrinsics, w, p, unit);
+    auto callback = cv::makePtr<PlanarReprojection>(queryIntrinsics, w, p);
     cv::Ptr<cv::LMSolver> lm = cv::LMSolver::create(callback, 50);
     lm->run(param);
     cv::Mat err, jac;
@@ -357,12 +351,20 @@ Result<Resection> resectFromPosedViews(const std::vector<PosedMatches>& referenc
     // scatter exceeds the model, never down.
     const int m = err.rows;
     const double scale = std::max(chi2 / std::max(1, m - 3), 1.0);
-    const Eigen::Matrix3d hInv = h.inverse();
+    const Eigen::FullPivLU<Eigen::Matrix3d> lu(h);
+    if (lu.rank() < 3) {
+        return fail(ErrorCode::kUnavailable, "resection: the points do not fix x, y and yaw");
+    }
+    const Eigen::Matrix3d hInv = lu.inverse();
     Resection out;
     out.pose.xEastM = param.at<double>(0);
     out.pose.yNorthM = param.at<double>(1);
     out.pose.yawRad = wrapAngleRad(yaw);
     out.pose.covariance = scale * hInv * mid * hInv;
+    if (!out.pose.covariance.allFinite() || !std::isfinite(out.pose.xEastM) ||
+        !std::isfinite(out.pose.yNorthM) || !std::isfinite(out.pose.yawRad)) {
+        return fail(ErrorCode::kUnavailable, "resection: the fit did not converge");
+    }
     out.points = static_cast<int>(world.size());
     out.inliers = static_cast<int>(inl.size());
     out.rmsPx = std::sqrt(sse / std::max<std::size_t>(1, w.size()));
