@@ -16,3 +16,11 @@ if(CAMPLOC_BUILD_TOOLS)
     set_tests_properties(cli.geo_drive PROPERTIES LABELS cli TIMEOUT 600
         PASS_REGULAR_EXPRESSION "ok: [0-9]+ frames")
 endif()
+if(CAMPLOC_BUILD_TOOLS)
+    # Stage 2 on the demo's survey-drive map: resected poses within measured bounds.
+    add_test(NAME geo.survey_drive_resection
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/geo/geo_drive_resection.sh $<TARGET_FILE:camploc>
+            ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/geo-drive-resection)
+    set_tests_properties(geo.survey_drive_resection PROPERTIES LABELS cli TIMEOUT 900
+        PASS_REGULAR_EXPRESSION "ok: resected poses within the measured bounds")
+endif()
