@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numeric>
 #include <set>
@@ -505,6 +506,40 @@ void GeometricModel::Impl::build(std::vector<ReferenceView>& views, std::size_t 
     }
     for (std::size_t c = 0; c < cellCount; ++c) {
         cellCentreM[c] /= std::max(1, cellViews[c]);
+    }
+    // A cell answer's position is uniform over the distance to the nearest
+    // view of another cell. With free posed views (a survey drive) each view
+    // is its own cell and a camera sees its scene from anywhere along the
+    // tracks, so the winning view says little more than "in this place" (on
+    // the demo drive the cell answers were 9.4 m median off with the
+    // nearest-view variance's sigma of about 1 m): there the variance is at
+    // least the spread of the place's views about their mean.
+    double spreadVar = 0.0;
+    if (cellCount == views.size() && views.size() > 1) {
+        Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+        for (const ReferenceView& v : views) {
+            mean += Eigen::Vector2d(v.pose.xEastM, v.pose.yNorthM);
+        }
+        mean /= static_cast<double>(views.size());
+        double spread = 0.0;
+        for (const ReferenceView& v : views) {
+            spread += (Eigen::Vector2d(v.pose.xEastM, v.pose.yNorthM) - mean).squaredNorm();
+        }
+        spreadVar = spread / (2.0 * static_cast<double>(views.size()));
+    }
+    cellAnswerVar.assign(cellCount, 1.0);
+    for (std::size_t c = 0; c < cellCount; ++c) {
+        const Eigen::Vector2d centre(cellCentreM[c].x, cellCentreM[c].y);
+        double nearest = std::numeric_limits<double>::infinity();
+        for (std::size_t v = 0; v < views.size(); ++v) {
+            if (static_cast<std::size_t>(viewCellIndex[v]) != c) {
+                nearest = std::min(
+                    nearest,
+                    (Eigen::Vector2d(views[v].pose.xEastM, views[v].pose.yNorthM) - centre).norm());
+            }
+        }
+        const double var = std::isfinite(nearest) ? nearest * nearest / 12.0 : 1.0;
+        cellAnswerVar[c] = std::max(var, spreadVar);
     }
     for (int db = 0; db < 2; ++db) {
         groups[db].clear();

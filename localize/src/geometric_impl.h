@@ -30,8 +30,11 @@ struct GeometricModel::Impl {
     /// when the entries are consecutive (a view's rows are), else a copy.
     cv::Mat descriptors(const Group& g) const;
 
-    std::vector<int> viewCellIndex;              ///< per view: index into cells()
-    std::vector<cv::Point2d> cellCentreM;        ///< per cell index: mean of its views' positions
+    std::vector<int> viewCellIndex;        ///< per view: index into cells()
+    std::vector<cv::Point2d> cellCentreM;  ///< per cell index: mean of its views' positions
+    /// Per cell index: the position variance (each axis) of that cell's
+    /// answer, from the cell layout alone (build()).
+    std::vector<double> cellAnswerVar;
     std::vector<std::vector<int>> cellHeadings;  ///< per cell index: heading bins, ascending
     /// groups[0]: location database, groups[1]: orientation database, keyed
     /// by (cell index, heading bin).

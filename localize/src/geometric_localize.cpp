@@ -235,10 +235,11 @@ double circularMean(const std::vector<double>& anglesRad, const std::vector<doub
 
 struct Verified {
     VerifiedView summary;
-    double standpointYawRad = 0.0;  ///< the query's yaw by the pure rotation
-    Eigen::Vector2d refPos;
+    double standpointYawRad = 0.0;           ///< the query's yaw by the pure rotation
     std::optional<Eigen::Vector2d> bearing;  ///< unit, site frame, reference -> query
-    PosedMatches posed;                      ///< the reference's pose and inlier matches
+    PosedMatches posed;  ///< the reference's pose and the query's ratio-test matches to it
+
+    Eigen::Vector2d refPos() const { return {posed.pose.xEastM, posed.pose.yNorthM}; }
 };
 
 std::optional<Verified> verifyView(const GeometricModel& model, int v, const ImageFeatures& query,
@@ -253,11 +254,10 @@ std::optional<Verified> verifyView(const GeometricModel& model, int v, const Ima
     std::vector<std::vector<cv::DMatch>> knn;
     matcher.knnMatch(query.descriptors, view.features.descriptors, knn, 2);
     std::vector<cv::Point2f> refPts, qPts;
-    std::vector<int> qIdx, rIdx;
+    std::vector<std::pair<int, int>> matched;  // (query keypoint, reference keypoint)
     for (const auto& m : knn) {
         if (m.size() == 2 && m[0].distance < o.ratio * m[1].distance) {
-            qIdx.push_back(m[0].queryIdx);
-            rIdx.push_back(m[0].trainIdx);
+            matched.emplace_back(m[0].queryIdx, m[0].trainIdx);
             qPts.push_back(query.keypoints[m[0].queryIdx].pt);
             refPts.push_back(view.features.keypoints[m[0].trainIdx].pt);
         }
@@ -305,12 +305,9 @@ std::optional<Verified> verifyView(const GeometricModel& model, int v, const Ima
     out.summary.rotationInliers = rel->rotationInliers;
     out.standpointYawRad = wrapAngleRad(view.pose.yawRad + yawChangeRad(rel->pureRotation));
     out.summary.yawRad = wrapAngleRad(view.pose.yawRad + yawChangeRad(rel->rotation));
-    out.refPos = Eigen::Vector2d(view.pose.xEastM, view.pose.yNorthM);
     out.posed.pose = view.pose;
     out.posed.features = &view.features;
-    for (std::size_t i = 0; i < qIdx.size(); ++i) {
-        out.posed.matches.emplace_back(qIdx[i], rIdx[i]);
-    }
+    out.posed.matches = std::move(matched);
     if (!rel->rotationOnly) {
         const cv::Vec3d c = -(rel->rotation.t() * rel->translation);  // query centre, ref camera
         const double horiz = std::hypot(c[0], c[2]);
@@ -342,7 +339,7 @@ SitePose solvePose(const std::vector<Verified>& ok, double priorWeight,
         const double w = v.summary.inliers / wMax;
         yaws.push_back(v.summary.yawRad);
         weights.push_back(w);
-        mean += w * v.refPos;
+        mean += w * v.refPos();
         wSum += w;
     }
     mean /= wSum;
@@ -360,7 +357,7 @@ SitePose solvePose(const std::vector<Verified>& ok, double priorWeight,
         }
         projectors.push_back(p);
         a += weights[i] * p;
-        b += weights[i] * p * ok[i].refPos;
+        b += weights[i] * p * ok[i].refPos();
     }
     // The prior acts only along directions the bearings leave weak (an
     // eigenvalue of the bearing information below priorWeight * total
@@ -380,7 +377,7 @@ SitePose solvePose(const std::vector<Verified>& ok, double priorWeight,
     const Eigen::Vector2d pos = a.ldlt().solve(b);
     double resid = (pos - mean).dot(prior * (pos - mean));
     for (std::size_t i = 0; i < ok.size(); ++i) {
-        resid += weights[i] * (projectors[i] * (pos - ok[i].refPos)).squaredNorm();
+        resid += weights[i] * (projectors[i] * (pos - ok[i].refPos())).squaredNorm();
     }
     const double sigma2 = std::max(resid / std::max(1, dof - 2), 0.02 * 0.02);
     SitePose pose;
@@ -588,50 +585,11 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
     fix.voteCell = fix.cell;
     fix.cellClusteredMatches = bestScore;
     fix.secondCellClusteredMatches = secondScore;
-    {
-        Eigen::Vector2d centre = Eigen::Vector2d::Zero();
-        int n = 0;
-        for (std::size_t v = 0; v < views.size(); ++v) {
-            if (im.viewCellIndex[v] == bestCell) {
-                centre += Eigen::Vector2d(views[v].pose.xEastM, views[v].pose.yNorthM);
-                ++n;
-            }
-        }
-        centre /= std::max(1, n);
-        fix.binPose.xEastM = centre.x();
-        fix.binPose.yNorthM = centre.y();
-        // Position uncertainty of a cell answer: uniform over the distance to
-        // the nearest other cell.
-        double nearest = std::numeric_limits<double>::infinity();
-        for (std::size_t v = 0; v < views.size(); ++v) {
-            if (im.viewCellIndex[v] != bestCell) {
-                nearest = std::min(
-                    nearest,
-                    (Eigen::Vector2d(views[v].pose.xEastM, views[v].pose.yNorthM) - centre).norm());
-            }
-        }
-        double var = std::isfinite(nearest) ? nearest * nearest / 12.0 : 1.0;
-        if (model.cells().size() == views.size() && views.size() > 1) {
-            // Free posed views (a survey drive): each view is its own cell and
-            // a camera sees its scene from anywhere along the tracks, so the
-            // winning view says little more than "in this place" (on the demo
-            // drive the cell answers were 9.4 m median off with the
-            // nearest-view variance's sigma of about 1 m). The variance is at
-            // least the spread of the place's views about their mean.
-            Eigen::Vector2d mean = Eigen::Vector2d::Zero();
-            for (const ReferenceView& v : views) {
-                mean += Eigen::Vector2d(v.pose.xEastM, v.pose.yNorthM);
-            }
-            mean /= static_cast<double>(views.size());
-            double spread = 0.0;
-            for (const ReferenceView& v : views) {
-                spread += (Eigen::Vector2d(v.pose.xEastM, v.pose.yNorthM) - mean).squaredNorm();
-            }
-            var = std::max(var, spread / (2.0 * static_cast<double>(views.size())));
-        }
-        fix.binPose.covariance(0, 0) = var;
-        fix.binPose.covariance(1, 1) = var;
-    }
+    // The cell answer: the cell's centre, its precomputed variance.
+    fix.binPose.xEastM = im.cellCentreM[bestCell].x;
+    fix.binPose.yNorthM = im.cellCentreM[bestCell].y;
+    fix.binPose.covariance(0, 0) = im.cellAnswerVar[bestCell];
+    fix.binPose.covariance(1, 1) = im.cellAnswerVar[bestCell];
     auto yawOfBestView = [&](std::optional<int> heading) {
         int bestView = -1, bestN = -1;
         for (const auto& [v, n] : cellScores[bestCell].perView) {
@@ -828,8 +786,8 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
         // The query stands where that reference stood: its position (with the
         // cell answer's uncertainty, uniform over the distance to the nearest
         // other cell) and the heading of its pure rotation.
-        pose.xEastM = standpoint->refPos.x();
-        pose.yNorthM = standpoint->refPos.y();
+        pose.xEastM = standpoint->refPos().x();
+        pose.yNorthM = standpoint->refPos().y();
         pose.yawRad = standpoint->standpointYawRad;
         pose.covariance.block<2, 2>(0, 0) = fix.binPose.covariance.block<2, 2>(0, 0);
         pose.covariance(2, 2) = std::pow(degToRad(0.5), 2);
