@@ -53,9 +53,11 @@ constexpr SignalSpec kLsPlace{"PlaceId", 8, 8, 1, 0, false, ""};
 constexpr SignalSpec kLsConfidence{"Confidence", 16, 8, 0.4, 0, false, "%"};
 constexpr SignalSpec kLsRestricted{"Restricted", 24, 2, 1, 0, false, ""};
 constexpr SignalSpec kLsAge{"EstimateAge", 32, 16, 0.001, 0, false, "s"};
+constexpr SignalSpec kLsPoseSource{"PoseSource", 26, 2, 1, 0, false, ""};
 constexpr SignalSpec kLsInliers{"InlierCount", 48, 8, 1, 0, false, ""};
-constexpr std::array kLocalizationStatus = {kCounter,      kLsMode, kLsPlace,   kLsConfidence,
-                                            kLsRestricted, kLsAge,  kLsInliers, kCrc};
+constexpr std::array kLocalizationStatus = {kCounter,      kLsMode,       kLsPlace,
+                                            kLsConfidence, kLsRestricted, kLsPoseSource,
+                                            kLsAge,        kLsInliers,    kCrc};
 
 // 0xFF53 Heartbeat.
 constexpr SignalSpec kHbState{"DaemonState", 4, 4, 1, 0, false, ""};
@@ -693,6 +695,7 @@ Result<hal::CanFrame> encode(const LocalizationStatus& m, const ProtocolConfig& 
         .set(kLsPlace, opt(m.placeId))
         .set(kLsConfidence, confidencePct)
         .set(kLsRestricted, restricted)
+        .set(kLsPoseSource, optEnum(m.poseSource))
         .set(kLsAge, m.estimateAgeS, Range::kSaturate)
         .set(kLsInliers, opt(m.inlierCount), Range::kSaturate)
         .finish(true);
@@ -850,6 +853,7 @@ Result<LocalizationStatus> decodeLocalizationStatus(const hal::CanFrame& f) {
     }
     m.estimateAgeS = r->get(kLsAge);
     m.inlierCount = r->getInt<int>(kLsInliers);
+    m.poseSource = r->getEnum<PoseSource>(kLsPoseSource, 1);
     return m;
 }
 

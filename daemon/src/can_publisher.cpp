@@ -66,6 +66,9 @@ std::vector<hal::CanFrame> CanPublisher::poseFrames(const PoseReport& r, Monoton
     status.confidence = r.confidence;
     status.nearRestricted = r.nearRestricted;
     status.inlierCount = r.inlierCount;
+    if (r.pose) {
+        status.poseSource = r.poseSource;
+    }
     if (r.captureNs > 0 && nowNs >= r.captureNs) {
         status.estimateAgeS = nsToSeconds(nowNs - r.captureNs);
     }

@@ -524,6 +524,7 @@ void Pipeline::completeTick(TickState& st, std::optional<Stage2Result> done) {
     const std::optional<PlaceBelief>& belief = st.belief;
     ModeInputs& mi = st.mi;
     std::optional<SitePose> pose;
+    can::PoseSource poseSource = can::PoseSource::kCell;
     MonotonicNs poseCaptureNs = 0;
     std::optional<int> inliers;
     bool late = false;
@@ -541,6 +542,7 @@ void Pipeline::completeTick(TickState& st, std::optional<Stage2Result> done) {
             ++stats_.stage2Fixes;
             const localize::GeometricFix& f = *done->fix;
             pose = f.pose ? *f.pose : f.binPose;
+            poseSource = f.pose ? can::PoseSource::kContinuous : can::PoseSource::kCell;
             poseCaptureNs = done->captureNs;
             int best = 0;
             for (const localize::VerifiedView& v : f.verified) {
@@ -582,6 +584,7 @@ void Pipeline::completeTick(TickState& st, std::optional<Stage2Result> done) {
     }
     if (pose) {
         report.pose = pose;
+        report.poseSource = poseSource;
         report.captureNs = poseCaptureNs;  // the pose's true age, never fresh
         report.inlierCount = inliers;
         Result<localize::GeodeticFix> g = map_->geodesy->toGeodetic(*pose);

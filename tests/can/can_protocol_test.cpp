@@ -169,6 +169,7 @@ TEST(Codec, LocalizationStatusEveryMode) {
         m.nearRestricted = mode % 2 == 0;
         m.estimateAgeS = 0.0876;
         m.inlierCount = 400;  // saturates
+        m.poseSource = mode % 2 == 0 ? PoseSource::kContinuous : PoseSource::kCell;
         const Result<hal::CanFrame> f = encode(m, kConfig);
         ASSERT_TRUE(f.ok()) << f.error().message;
         const Result<LocalizationStatus> d = decodeLocalizationStatus(*f);
@@ -179,13 +180,16 @@ TEST(Codec, LocalizationStatusEveryMode) {
         EXPECT_EQ(d->nearRestricted, m.nearRestricted);
         EXPECT_NEAR(*d->estimateAgeS, 0.088, 1e-9) << "1 ms steps";
         EXPECT_EQ(d->inlierCount, 250) << "saturates at 250";
+        EXPECT_EQ(d->poseSource, m.poseSource);
     }
     const Result<LocalizationStatus> n =
         decodeLocalizationStatus(*encode(LocalizationStatus{}, kConfig));
     ASSERT_TRUE(n.ok());
     EXPECT_FALSE(n->mode || n->placeId || n->confidence || n->nearRestricted || n->estimateAgeS ||
-                 n->inlierCount)
+                 n->inlierCount || n->poseSource)
         << "every unknown field decodes as not available";
+    EXPECT_EQ(encode(LocalizationStatus{}, kConfig)->data[3] & 0x0C, 0x0C)
+        << "PoseSource not available: bits 26-27 all ones";
     LocalizationStatus bad;
     bad.placeId = 251;
     EXPECT_FALSE(encode(bad, kConfig).ok()) << "place id 251";

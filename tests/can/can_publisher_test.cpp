@@ -33,6 +33,7 @@ PoseReport trackingAt(const localize::SiteGeodesy& geo, double x, double y, doub
     r.confidence = 0.9;
     r.nearRestricted = false;
     r.inlierCount = 57;
+    r.poseSource = PoseSource::kContinuous;
     return r;
 }
 
@@ -66,6 +67,7 @@ TEST(CanPublisher, TrackingEstimateBecomesFiveConsistentFrames) {
     EXPECT_EQ(st->placeId, 7);
     EXPECT_NEAR(*st->estimateAgeS, 0.087, 1e-9) << "capture to send";
     EXPECT_EQ(st->inlierCount, 57);
+    EXPECT_EQ(st->poseSource, PoseSource::kContinuous);
 
     const std::vector<hal::CanFrame> g = pub.poseFrames(r, r.captureNs + 187'000'000);
     EXPECT_EQ(decodeSitePosition(g[2])->counter, 1) << "counters roll per message";
@@ -87,6 +89,7 @@ TEST(CanPublisher, LostMeansNotAvailableNeverAStaleNumber) {
     EXPECT_EQ(st->mode, LocalizationMode::kLost);
     EXPECT_FALSE(st->placeId.has_value());
     EXPECT_FALSE(st->estimateAgeS.has_value()) << "no capture time, no age";
+    EXPECT_FALSE(st->poseSource.has_value()) << "no position, no pose source";
 
     // A fix without a pose (inconsistent input) is not published either.
     PoseReport odd;

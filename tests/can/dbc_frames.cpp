@@ -107,6 +107,9 @@ int main(int argc, char** argv) {
             s.nearRestricted = mode == 3;
             s.estimateAgeS = 0.031 * (mode + 1);
             s.inlierCount = 37 * mode;
+            if (mode >= 2) {
+                s.poseSource = mode % 2 == 0 ? PoseSource::kContinuous : PoseSource::kCell;
+            }
             add(frames, fmt::format("status mode {}", mode), s, c);
         }
         add(frames, "status NA", LocalizationStatus{}, c);

@@ -182,7 +182,7 @@ TEST(DaemonPipeline, LockStepStage2OnThePatioGivesPosesWithinMeasuredBounds) {
     const DecodedLog decoded = decodeLog(run.log);
     ASSERT_EQ(decoded.ticks.size(), truth.size() + 1);
     const int patioId = 24;
-    int patioFrames = 0, poses = 0;
+    int patioFrames = 0, poses = 0, continuous = 0, unsourced = 0;
     std::vector<double> posErr, yawErr;
     for (std::size_t i = 0; i < truth.size(); ++i) {
         const DecodedTick& t = decoded.ticks[i];
@@ -196,16 +196,30 @@ TEST(DaemonPipeline, LockStepStage2OnThePatioGivesPosesWithinMeasuredBounds) {
             posErr.push_back(
                 std::hypot(*t.position->xEastM - g.xEastM, *t.position->yNorthM - g.yNorthM));
             yawErr.push_back(headingErrorDeg(*t.heading->yawRad, g.yawRad));
+            if (!t.status || !t.status->poseSource) {
+                ++unsourced;
+            } else if (*t.status->poseSource == can::PoseSource::kContinuous) {
+                ++continuous;
+            }
+        }
+    }
+    EXPECT_EQ(unsourced, 0) << "every published position says whether it is a continuous pose";
+    EXPECT_GT(continuous, 0) << "continuous poses (PoseSource 0) among the " << poses;
+    for (const DecodedTick& t : decoded.ticks) {
+        if (t.status && t.status->poseSource) {
+            EXPECT_TRUE(t.position && t.position->xEastM)
+                << "a pose source without a position: expected not available";
         }
     }
     const double p50 = quantile(posErr, 0.5), p90 = quantile(posErr, 0.9);
     const double y50 = quantile(yawErr, 0.5), y90 = quantile(yawErr, 0.9);
     fmt::print(
-        "patio map: {} patio frames, {} metric poses; position error p50 {:.2f} m p90 {:.2f} m, "
+        "patio map: {} patio frames, {} metric poses ({} continuous); position error p50 {:.2f} m "
+        "p90 {:.2f} m, "
         "heading error p50 {:.1f} deg p90 {:.1f} deg; stage 2 runs {} fixes {} refusals {} "
         "({})\n",
-        patioFrames, poses, p50, p90, y50, y90, run.stats.stage2Runs, run.stats.stage2Fixes,
-        run.stats.stage2Refusals, run.stats.stage2.summary());
+        patioFrames, poses, continuous, p50, p90, y50, y90, run.stats.stage2Runs,
+        run.stats.stage2Fixes, run.stats.stage2Refusals, run.stats.stage2.summary());
     EXPECT_GT(run.stats.stage2Runs, 0u) << "stage 2 runs where stage 1 is sure of the place";
     EXPECT_GT(poses, 0) << "stage 2 gives metric poses on the snow-patio grid";
     // Bounds a little beyond the values measured on this fixture (printed

@@ -187,6 +187,16 @@ enum class LocalizationMode : std::uint8_t {
 };
 std::string_view toString(LocalizationMode mode);
 
+/// Where a published site position comes from (LocalizationStatus
+/// PoseSource): a continuous pose from verified reference views (resected
+/// or from their bearings; metric, its sigma about a metre or less), or a
+/// cell answer (the best cell of the place's geometric model or its centre:
+/// "somewhere here", its sigma the cell's or the place's extent).
+enum class PoseSource : std::uint8_t {
+    kContinuous = 0,
+    kCell = 1,
+};
+
 enum class DaemonState : std::uint8_t {
     kStarting = 0,
     kRunning = 1,
@@ -250,8 +260,9 @@ struct LocalizationStatus {
     std::optional<double> confidence;  ///< [0, 1], sent at 0.4 % steps
     /// In, or next to, a place tagged "restricted".
     std::optional<bool> nearRestricted;
-    std::optional<double> estimateAgeS;  ///< capture to send; 1 ms, saturates at 64.255 s
-    std::optional<int> inlierCount;      ///< saturates at 250
+    std::optional<double> estimateAgeS;    ///< capture to send; 1 ms, saturates at 64.255 s
+    std::optional<int> inlierCount;        ///< saturates at 250
+    std::optional<PoseSource> poseSource;  ///< of SitePosition; not available without one
 };
 
 struct Heartbeat {

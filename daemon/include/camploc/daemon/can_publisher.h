@@ -34,6 +34,7 @@ struct PoseReport {
     std::optional<double> confidence;  ///< [0, 1]
     std::optional<bool> nearRestricted;
     std::optional<int> inlierCount;
+    PoseSource poseSource = PoseSource::kCell;  ///< of `pose`, when there is one
 };
 
 struct HealthReport {
