@@ -6,5 +6,5 @@ camploc_add_library(replay
     PRIVATE_DEPS fmt::fmt)
 target_include_directories(camploc_replay PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/replay/include>)
-target_sources(camploc PRIVATE camploc/replay_commands.cpp)
+target_sources(camploc PRIVATE camploc/replay_commands.cpp camploc/replay_can_log.cpp)
 target_link_libraries(camploc PRIVATE camploc::replay camploc::hal opencv_imgcodecs opencv_imgproc)

@@ -97,6 +97,32 @@ TEST(ReplayMatch, MatchesByCaptureTimeNotSendTime) {
     EXPECT_EQ(unmatched, 2u) << "the off-time and the age-less estimates";
 }
 
+TEST(ReplayMatch, ALateStagePosePublishedWithItsFramesCaptureCompletesThatFrame) {
+    const std::vector<TruthFrame> t = drive();
+    std::vector<Estimate> e;
+    // Frame 3's own tick: place, no position.
+    Estimate own = estimateOf(t[3], 20, 1, 0, 0);
+    own.xEastM.reset();
+    own.yNorthM.reset();
+    own.yawRad.reset();
+    e.push_back(own);
+    // Its stage-2 pose, 1.3 s later in another tick (whose belief names place
+    // 2), with frame 3's capture time 0.4 ms off (EstimateAge's milliseconds).
+    Estimate late = estimateOf(t[3], 1300.4, 2, 0.25, 1.0);
+    late.ageS = 1.300;  // as decoded: send - age is 0.4 ms after the capture
+    late.positionSigmaM = 0.5;
+    e.push_back(late);
+    // A later third estimate for frame 3 with another position changes nothing.
+    e.push_back(estimateOf(t[3], 2000, 2, 9.0, 9.0));
+    const auto m = matchEstimates(t, e, 50 * kNsPerMillisecond, nullptr);
+    ASSERT_TRUE(m[3].has_value());
+    EXPECT_EQ(m[3]->placeId, 1) << "expected the place of the frame's own, first estimate";
+    EXPECT_EQ(m[3]->sendNs, t[3].captureNs + 20 * kNsPerMillisecond);
+    ASSERT_TRUE(m[3]->hasPosition()) << "expected the late pose's position";
+    EXPECT_NEAR(*m[3]->xEastM, t[3].pose.xEastM + 0.25, 1e-9);
+    EXPECT_EQ(m[3]->positionSigmaM, std::optional<double>(0.5));
+}
+
 TEST(ReplayReport, KnownAnswers) {
     const std::vector<TruthFrame> t = drive();
     std::vector<Estimate> e;
@@ -126,11 +152,12 @@ TEST(ReplayReport, KnownAnswers) {
             heads.push_back(i);
         }
     }
-    EXPECT_NEAR(r.positionErrorM.median, percentile(errs, 50), 1e-9);
-    EXPECT_NEAR(r.positionErrorM.median, 0.9, 1e-9);
-    EXPECT_NEAR(r.positionErrorM.p90, 1.72, 1e-9);  // 19 values: position 16.2 -> 1.7 + 0.2*0.1
-    EXPECT_NEAR(r.headingErrorDeg.median, 9.0, 1e-6);
-    EXPECT_NEAR(r.headingErrorDeg.p90, 17.2, 1e-6);
+    EXPECT_NEAR(r.poses.positionErrorM.median, percentile(errs, 50), 1e-9);
+    EXPECT_NEAR(r.poses.positionErrorM.median, 0.9, 1e-9);
+    EXPECT_NEAR(r.poses.positionErrorM.p90, 1.72,
+                1e-9);  // 19 values: position 16.2 -> 1.7 + 0.2*0.1
+    EXPECT_NEAR(r.poses.headingErrorDeg.median, 9.0, 1e-6);
+    EXPECT_NEAR(r.poses.headingErrorDeg.p90, 17.2, 1e-6);
     ASSERT_EQ(r.kidnappings.size(), 1u);
     EXPECT_EQ(r.kidnappings[0].frame, 10u);
     EXPECT_EQ(r.kidnappings[0].toPlaceId, 2);
@@ -148,7 +175,7 @@ TEST(ReplayReport, KnownAnswers) {
     EXPECT_THAT(formatReportMarkdown(r), HasSubstr("| correct place | 80.0 % (16 of 20) |"));
     const std::string csv = formatReportCsv(r);
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21) << "header + one row per frame";
-    EXPECT_THAT(csv, HasSubstr("\n15,4000000000,101.500,50.000,0.00,2,,,,,,,,,,,\n"))
+    EXPECT_THAT(csv, HasSubstr("\n15,4000000000,101.500,50.000,0.00,2,,,,,,,,,,,,\n"))
         << "the frame without an estimate has empty estimate fields";
 }
 
@@ -169,14 +196,15 @@ TEST(ReplayReport, CoverageCountsErrorsWithinOneAndThreeOfTheirSigmas) {
         e.push_back(x);
     }
     const ReplayReport r = computeReport(t, e, {}, ReportOptions{});
-    EXPECT_EQ(r.positionCoverage.count, 18u) << "19 poses, one without a sigma";
-    EXPECT_EQ(r.positionCoverage.within1, 6u) << "errors 0.0 .. 0.5 m are within 0.55 m";
-    EXPECT_EQ(r.positionCoverage.within3, 16u) << "errors up to 1.6 m (no frame 15) within 1.65 m";
-    EXPECT_EQ(r.headingCoverage.count, 18u);
-    EXPECT_EQ(r.headingCoverage.within1, 3u) << "0, 1, 2 deg within 2.5 deg";
-    EXPECT_EQ(r.headingCoverage.within3, 8u) << "0 .. 7 deg within 7.5 deg";
-    EXPECT_NEAR(r.positionCoverage.sigma.median, 0.55, 1e-9);
-    EXPECT_NEAR(r.headingCoverage.sigma.median, 2.5, 1e-9) << "heading sigmas in degrees";
+    EXPECT_EQ(r.poses.positionCoverage.count, 18u) << "19 poses, one without a sigma";
+    EXPECT_EQ(r.poses.positionCoverage.within1, 6u) << "errors 0.0 .. 0.5 m are within 0.55 m";
+    EXPECT_EQ(r.poses.positionCoverage.within3, 16u)
+        << "errors up to 1.6 m (no frame 15) within 1.65 m";
+    EXPECT_EQ(r.poses.headingCoverage.count, 18u);
+    EXPECT_EQ(r.poses.headingCoverage.within1, 3u) << "0, 1, 2 deg within 2.5 deg";
+    EXPECT_EQ(r.poses.headingCoverage.within3, 8u) << "0 .. 7 deg within 7.5 deg";
+    EXPECT_NEAR(r.poses.positionCoverage.sigma.median, 0.55, 1e-9);
+    EXPECT_NEAR(r.poses.headingCoverage.sigma.median, 2.5, 1e-9) << "heading sigmas in degrees";
     ASSERT_TRUE(r.perFrame[4].positionErrorSigmas.has_value());
     EXPECT_NEAR(*r.perFrame[4].positionErrorSigmas, 0.4 / 0.55, 1e-9);
     EXPECT_FALSE(r.perFrame[19].positionErrorSigmas.has_value()) << "no sigma, no ratio";
@@ -185,10 +213,56 @@ TEST(ReplayReport, CoverageCountsErrorsWithinOneAndThreeOfTheirSigmas) {
                           "sigma (18 poses"));
     EXPECT_THAT(formatReportMarkdown(r), HasSubstr("| heading error against its published sigma | "
                                                    "16.7 % within 1 sigma, 44.4 % within 3 sigma"));
-    EXPECT_THAT(formatReportCsv(r), HasSubstr(",0.550,2.50\n")) << "the sigma columns";
+    EXPECT_THAT(formatReportCsv(r), HasSubstr(",0.550,2.50,unknown\n")) << "the sigma columns";
 
     const ReplayReport none = computeReport(t, {}, {}, ReportOptions{});
     EXPECT_THAT(formatReportText(none), HasSubstr("position error vs sigma    no sigma published"));
+}
+
+TEST(ReplayReport, SplitsContinuousPosesFromCellAnswersByThePoseSource) {
+    const std::vector<TruthFrame> t = drive();
+    std::vector<Estimate> e;
+    const double uniformSigmaRad = std::numbers::pi / std::sqrt(3.0);  // 103.9 deg
+    for (int i = 0; i < 20; ++i) {
+        // Even frames: continuous poses, 0.1 m off with a 0.2 m sigma, heading
+        // sigma 1 deg. Odd frames: cell answers, 5 m off with a 1 m sigma and
+        // the uniform heading sigma, but frame 1 with a heading bin's 13 deg
+        // (the source, not the sigma, tells them apart). Frame 19: a position
+        // without sigmas or source.
+        const bool cont = i % 2 == 0;
+        Estimate x = estimateOf(t[i], 10.0, t[i].placeId, cont ? 0.1 : 5.0, cont ? 0.5 : 90.0);
+        if (i != 19) {
+            x.positionSigmaM = cont ? 0.2 : 1.0;
+            x.headingSigmaRad = cont     ? std::numbers::pi / 180.0
+                                : i == 1 ? 13.0 * std::numbers::pi / 180.0
+                                         : uniformSigmaRad;
+            x.poseSource = cont ? 0 : 1;
+        }
+        e.push_back(x);
+    }
+    const ReplayReport r = computeReport(t, e, {}, ReportOptions{});
+    EXPECT_EQ(r.poses.count, 20u);
+    EXPECT_EQ(r.continuous.count, 10u) << "the even frames";
+    EXPECT_EQ(r.cellAnswers.count, 10u) << "the odd frames, 19 (no source) included";
+    EXPECT_NEAR(r.continuous.positionErrorM.median, 0.1, 1e-9);
+    EXPECT_NEAR(r.cellAnswers.positionErrorM.median, 5.0, 1e-9);
+    EXPECT_EQ(r.continuous.positionCoverage.within3, 10u) << "0.1 m within 3 x 0.2 m";
+    EXPECT_EQ(r.cellAnswers.positionCoverage.count, 9u) << "frame 19 has no sigma";
+    EXPECT_EQ(r.cellAnswers.positionCoverage.within3, 0u) << "5 m is beyond 3 x 1 m";
+    EXPECT_NEAR(r.continuous.headingErrorDeg.median, 0.5, 1e-6);
+    EXPECT_NEAR(r.cellAnswers.headingCoverage.sigma.median, 103.923, 1e-3);
+    EXPECT_THAT(formatReportCsv(r), HasSubstr(",0.200,1.00,continuous\n"));
+    EXPECT_THAT(formatReportCsv(r), HasSubstr(",1.000,13.00,cell\n"));
+    const std::string text = formatReportText(r);
+    EXPECT_THAT(text, HasSubstr("frames with a site position 20 (10 continuous poses, 10 cell "
+                                "answers)"));
+    EXPECT_THAT(text, HasSubstr("continuous poses           10: position median 0.100 m, p90 "
+                                "0.100 m, 100.0 % within 3 sigma (sigma median 0.200 m)"));
+    EXPECT_THAT(formatReportMarkdown(r),
+                HasSubstr("| position error median / p90, cell answers | 5.000 m / 5.000 m |"));
+
+    const ReplayReport none = computeReport(t, {}, {}, ReportOptions{});
+    EXPECT_THAT(formatReportText(none), HasSubstr("continuous poses           none"));
 }
 
 TEST(ReplayReport, NeverRelocalizedIsReported) {

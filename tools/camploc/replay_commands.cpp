@@ -5,8 +5,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <map>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -16,8 +14,6 @@
 #include <opencv2/imgproc.hpp>
 
 #include <camploc/core/files.h>
-#include <camploc/daemon/can_protocol.h>
-#include <camploc/hal/candump.h>
 #include <camploc/hal/recording.h>
 #include <camploc/localize/map_file.h>
 #include <camploc/localize/site.h>
@@ -25,12 +21,11 @@
 
 #include "camp_map_drawing.h"
 #include "commands.h"
+#include "replay_can_log.h"
 
 namespace camploc::tools {
 
 namespace {
-
-namespace can = daemon::can;
 
 struct ReplayReportArgs {
     std::string canLog;
@@ -44,98 +39,6 @@ struct ReplayReportArgs {
     double kidnapJumpM = 5.0;
     std::int64_t playedFromNs = -1;  ///< -1: not played through a device
 };
-
-struct DecodedLog {
-    std::vector<replay::Estimate> estimates;
-    std::vector<replay::HeartbeatSample> heartbeats;
-    std::size_t lines = 0;
-    std::size_t badLines = 0;
-    std::size_t badCrc = 0;
-};
-
-/// Reads a candump log: LocalizationStatus, SitePosition and SiteHeading of
-/// one timestamp form one estimate; heartbeats are kept for the rate.
-DecodedLog decodeLog(const std::filesystem::path& path) {
-    std::ifstream in(path);
-    if (!in) {
-        throw std::runtime_error(fmt::format("{}: cannot open the CAN log", path.string()));
-    }
-    DecodedLog out;
-    struct Partial {
-        replay::Estimate e;
-        bool status = false;
-    };
-    std::map<MonotonicNs, Partial> byTime;
-    std::string line;
-    while (std::getline(in, line)) {
-        ++out.lines;
-        if (line.empty()) {
-            continue;
-        }
-        Result<hal::CandumpRecord> rec = hal::parseCandumpLine(line);
-        if (!rec) {
-            if (out.badLines++ == 0) {
-                fmt::print(stderr, "{}:{}: {} (skipped)\n", path.string(), out.lines,
-                           rec.error().message);
-            }
-            continue;
-        }
-        const hal::CanFrame& f = rec->frame;
-        if (f.error || !f.extended) {
-            continue;
-        }
-        const std::uint32_t pgn = can::parseJ1939Id(f.id).pgn;
-        const MonotonicNs t = rec->timestampNs;
-        if (pgn == can::kPgnLocalizationStatus) {
-            Result<can::LocalizationStatus> m = can::decodeLocalizationStatus(f);
-            if (!m) {
-                ++out.badCrc;
-                continue;
-            }
-            Partial& p = byTime[t];
-            p.status = true;
-            p.e.sendNs = t;
-            p.e.ageS = m->estimateAgeS;
-            if (m->mode) {
-                p.e.mode = static_cast<int>(*m->mode);
-            }
-            p.e.placeId = m->placeId;
-            p.e.confidence = m->confidence;
-        } else if (pgn == can::kPgnSitePosition) {
-            Result<can::SitePosition> m = can::decodeSitePosition(f);
-            if (!m) {
-                ++out.badCrc;
-                continue;
-            }
-            Partial& p = byTime[t];
-            p.e.xEastM = m->xEastM;
-            p.e.yNorthM = m->yNorthM;
-        } else if (pgn == can::kPgnSiteHeading) {
-            Result<can::SiteHeading> m = can::decodeSiteHeading(f);
-            if (!m) {
-                ++out.badCrc;
-                continue;
-            }
-            Partial& p = byTime[t];
-            p.e.yawRad = m->yawRad;
-            p.e.positionSigmaM = m->positionSigmaM;
-            p.e.headingSigmaRad = m->headingSigmaRad;
-        } else if (pgn == can::kPgnHeartbeat) {
-            Result<can::Heartbeat> m = can::decodeHeartbeat(f);
-            if (!m) {
-                ++out.badCrc;
-                continue;
-            }
-            out.heartbeats.push_back({t, m->frameRateHz, m->deadlineMisses});
-        }
-    }
-    for (auto& [t, p] : byTime) {
-        if (p.status) {
-            out.estimates.push_back(p.e);
-        }
-    }
-    return out;
-}
 
 std::vector<replay::TruthFrame> readTruth(const std::filesystem::path& folder) {
     Result<hal::RecordingReader> rec = hal::RecordingReader::open(folder);
@@ -249,7 +152,7 @@ void runReport(const ReplayReportArgs& a) {
         throw std::runtime_error("replay report: give exactly one of --map and --site");
     }
     const localize::SiteDescription site = readSite(a);
-    const DecodedLog log = decodeLog(a.canLog);
+    const ReplayCanLog log = decodeReplayCanLog(a.canLog);
     std::vector<replay::TruthFrame> truth = readTruth(a.recording);
     if (log.estimates.empty()) {
         throw std::runtime_error(
@@ -295,10 +198,11 @@ void runReport(const ReplayReportArgs& a) {
         writeText(a.csv, replay::formatReportCsv(r));
     }
     if (!a.png.empty()) {
-        drawMap(site, r,
-                fmt::format("{}: {:.1f} % correct place, position error median {:.2f} m",
-                            site.name(), 100.0 * r.placeCorrectFraction(), r.positionErrorM.median),
-                a.png);
+        drawMap(
+            site, r,
+            fmt::format("{}: {:.1f} % correct place, position error median {:.2f} m", site.name(),
+                        100.0 * r.placeCorrectFraction(), r.poses.positionErrorM.median),
+            a.png);
     }
 }
 

@@ -100,9 +100,24 @@ std::vector<std::optional<Estimate>> matchEstimates(const std::vector<TruthFrame
             continue;
         }
         // Nearest capture wins; among equally near ones the first sent.
-        if (bestD < bestDelta[best]) {
+        // Capture times come from EstimateAge (1 ms resolution): those within
+        // 1 ms of each other are one capture.
+        constexpr MonotonicNs kSameCaptureNs = kNsPerMillisecond;
+        if (bestD + kSameCaptureNs < bestDelta[best]) {
             bestDelta[best] = bestD;
             out[best] = *e;
+        } else if (bestD <= bestDelta[best] + kSameCaptureNs && !out[best]->hasPosition() &&
+                   e->hasPosition()) {
+            // A stage-2 pose that finished after its frame's own tick is
+            // published later with that frame's capture time: it completes
+            // the frame's first estimate.
+            Estimate& first = *out[best];
+            first.xEastM = e->xEastM;
+            first.yNorthM = e->yNorthM;
+            first.yawRad = e->yawRad;
+            first.positionSigmaM = e->positionSigmaM;
+            first.headingSigmaRad = e->headingSigmaRad;
+            first.poseSource = e->poseSource;
         }
     }
     if (unmatched != nullptr) {
@@ -153,12 +168,32 @@ ReplayReport computeReport(const std::vector<TruthFrame>& truth,
     }
     const std::vector<std::optional<Estimate>> matched =
         matchEstimates(truth, estimates, tol, &r.unmatchedEstimates);
-    std::vector<double> pos, head, lat, posSigma, headSigma;
+    // Samples of one PoseErrors, turned into its distributions at the end.
+    struct Samples {
+        std::vector<double> pos, head, posSigma, headSigma;
+    };
+    Samples all, continuous, cell;
+    std::vector<double> lat;
     r.perFrame.resize(truth.size());
     auto cover = [](Coverage& c, double sigmas) {
         ++c.count;
         c.within1 += sigmas <= 1.0 ? 1 : 0;
         c.within3 += sigmas <= 3.0 ? 1 : 0;
+    };
+    auto add = [&cover](PoseErrors& p, Samples& s, const MatchedFrame& m, const Estimate& e) {
+        ++p.count;
+        s.pos.push_back(*m.positionErrorM);
+        if (m.positionErrorSigmas) {
+            cover(p.positionCoverage, *m.positionErrorSigmas);
+            s.posSigma.push_back(*e.positionSigmaM);
+        }
+        if (m.headingErrorDeg) {
+            s.head.push_back(*m.headingErrorDeg);
+        }
+        if (m.headingErrorSigmas) {
+            cover(p.headingCoverage, *m.headingErrorSigmas);
+            s.headSigma.push_back(*e.headingSigmaRad * 180.0 / std::numbers::pi);
+        }
     };
     for (std::size_t i = 0; i < truth.size(); ++i) {
         MatchedFrame& m = r.perFrame[i];
@@ -175,34 +210,38 @@ ReplayReport computeReport(const std::vector<TruthFrame>& truth,
         m.placeCorrect = truth[i].placeId >= 0 && e.placeId && *e.placeId == truth[i].placeId;
         r.placeCorrect += m.placeCorrect ? 1 : 0;
         if (e.hasPosition()) {
-            ++r.withPosition;
             m.positionErrorM =
                 std::hypot(*e.xEastM - truth[i].pose.xEastM, *e.yNorthM - truth[i].pose.yNorthM);
-            pos.push_back(*m.positionErrorM);
             if (e.positionSigmaM && *e.positionSigmaM > 0) {
                 m.positionErrorSigmas = *m.positionErrorM / *e.positionSigmaM;
-                cover(r.positionCoverage, *m.positionErrorSigmas);
-                posSigma.push_back(*e.positionSigmaM);
             }
             if (e.yawRad) {
                 const double errRad = std::abs(wrapAngleRad(*e.yawRad - truth[i].pose.yawRad));
                 m.headingErrorDeg = errRad * 180.0 / std::numbers::pi;
-                head.push_back(*m.headingErrorDeg);
                 if (e.headingSigmaRad && *e.headingSigmaRad > 0) {
                     m.headingErrorSigmas = errRad / *e.headingSigmaRad;
-                    cover(r.headingCoverage, *m.headingErrorSigmas);
-                    headSigma.push_back(*e.headingSigmaRad * 180.0 / std::numbers::pi);
                 }
+            }
+            add(r.poses, all, m, e);
+            if (e.continuousPose()) {
+                add(r.continuous, continuous, m, e);
+            } else {
+                add(r.cellAnswers, cell, m, e);
             }
         }
         if (e.ageS) {
             lat.push_back(*e.ageS * 1000.0);
         }
     }
-    r.positionErrorM = distribution(pos);
-    r.headingErrorDeg = distribution(head);
-    r.positionCoverage.sigma = distribution(posSigma);
-    r.headingCoverage.sigma = distribution(headSigma);
+    auto finish = [](PoseErrors& p, const Samples& s) {
+        p.positionErrorM = distribution(s.pos);
+        p.headingErrorDeg = distribution(s.head);
+        p.positionCoverage.sigma = distribution(s.posSigma);
+        p.headingCoverage.sigma = distribution(s.headSigma);
+    };
+    finish(r.poses, all);
+    finish(r.continuous, continuous);
+    finish(r.cellAnswers, cell);
     r.latencyMs = distribution(lat);
     const std::vector<std::size_t> kidnaps = findKidnappings(truth, options.kidnapJumpM);
     for (std::size_t k = 0; k < kidnaps.size(); ++k) {
@@ -260,6 +299,21 @@ std::string coverageText(const Coverage& c, const char* unit) {
         c.sigma.p90, unit);
 }
 
+// One line: a subset's count, position error and coverage, heading error.
+std::string poseSetText(const PoseErrors& p) {
+    if (p.count == 0) {
+        return "none";
+    }
+    const Coverage& pc = p.positionCoverage;
+    const Coverage& hc = p.headingCoverage;
+    return fmt::format(
+        "{}: position median {:.3f} m, p90 {:.3f} m, {:.1f} % within 3 sigma (sigma median {:.3f} "
+        "m); heading median {:.2f} deg, p90 {:.2f} deg, {:.1f} % within 3 sigma",
+        p.count, p.positionErrorM.median, p.positionErrorM.p90, 100.0 * pc.within3Fraction(),
+        pc.sigma.median, p.headingErrorDeg.median, p.headingErrorDeg.p90,
+        100.0 * hc.within3Fraction());
+}
+
 }  // namespace
 
 std::string formatReportText(const ReplayReport& r) {
@@ -269,13 +323,18 @@ std::string formatReportText(const ReplayReport& r) {
                      r.estimates, r.unmatchedEstimates);
     s += fmt::format("correct place              {:.1f} % ({} of {} frames inside a place)\n",
                      100.0 * r.placeCorrectFraction(), r.placeCorrect, r.inPlace);
-    s += fmt::format("frames with a metric pose  {}\n", r.withPosition);
+    s += fmt::format("frames with a site position {} ({} continuous poses, {} cell answers)\n",
+                     r.poses.count, r.continuous.count, r.cellAnswers.count);
     s += fmt::format("position error             median {:.3f} m, p90 {:.3f} m\n",
-                     r.positionErrorM.median, r.positionErrorM.p90);
+                     r.poses.positionErrorM.median, r.poses.positionErrorM.p90);
     s += fmt::format("heading error              median {:.2f} deg, p90 {:.2f} deg\n",
-                     r.headingErrorDeg.median, r.headingErrorDeg.p90);
-    s += fmt::format("position error vs sigma    {}\n", coverageText(r.positionCoverage, "m"));
-    s += fmt::format("heading error vs sigma     {}\n", coverageText(r.headingCoverage, "deg"));
+                     r.poses.headingErrorDeg.median, r.poses.headingErrorDeg.p90);
+    s +=
+        fmt::format("position error vs sigma    {}\n", coverageText(r.poses.positionCoverage, "m"));
+    s += fmt::format("heading error vs sigma     {}\n",
+                     coverageText(r.poses.headingCoverage, "deg"));
+    s += fmt::format("continuous poses           {}\n", poseSetText(r.continuous));
+    s += fmt::format("cell answers               {}\n", poseSetText(r.cellAnswers));
     s += fmt::format("relocalization after kidnapping: {}\n", kidnapText(r));
     // The heartbeat rate is on the daemon's clock: in lock-step replay the
     // recording's rate, not the machine's speed (tools/demo.sh times that).
@@ -301,15 +360,24 @@ std::string formatReportMarkdown(const ReplayReport& r) {
     s += fmt::format("| frames with an estimate | {} |\n", r.matched);
     s += fmt::format("| correct place | {:.1f} % ({} of {}) |\n", 100.0 * r.placeCorrectFraction(),
                      r.placeCorrect, r.inPlace);
-    s += fmt::format("| frames with a metric pose | {} |\n", r.withPosition);
-    s += fmt::format("| position error median / p90 | {:.3f} m / {:.3f} m |\n",
-                     r.positionErrorM.median, r.positionErrorM.p90);
-    s += fmt::format("| heading error median / p90 | {:.2f} deg / {:.2f} deg |\n",
-                     r.headingErrorDeg.median, r.headingErrorDeg.p90);
-    s += fmt::format("| position error against its published sigma | {} |\n",
-                     coverageText(r.positionCoverage, "m"));
-    s += fmt::format("| heading error against its published sigma | {} |\n",
-                     coverageText(r.headingCoverage, "deg"));
+    s +=
+        fmt::format("| frames with a site position | {} ({} continuous poses, {} cell answers) |\n",
+                    r.poses.count, r.continuous.count, r.cellAnswers.count);
+    const std::pair<const char*, const PoseErrors*> sets[] = {
+        {"", &r.poses}, {", continuous poses", &r.continuous}, {", cell answers", &r.cellAnswers}};
+    for (const auto& [which, p] : sets) {
+        if (*which != '\0' && p->count == 0) {
+            continue;
+        }
+        s += fmt::format("| position error median / p90{} | {:.3f} m / {:.3f} m |\n", which,
+                         p->positionErrorM.median, p->positionErrorM.p90);
+        s += fmt::format("| heading error median / p90{} | {:.2f} deg / {:.2f} deg |\n", which,
+                         p->headingErrorDeg.median, p->headingErrorDeg.p90);
+        s += fmt::format("| position error against its published sigma{} | {} |\n", which,
+                         coverageText(p->positionCoverage, "m"));
+        s += fmt::format("| heading error against its published sigma{} | {} |\n", which,
+                         coverageText(p->headingCoverage, "deg"));
+    }
     s += fmt::format("| relocalization after kidnapping | {} |\n", kidnapText(r));
     s += fmt::format("| frame rate (heartbeat, daemon's clock) | {} |\n",
                      r.frameRateHz ? fmt::format("{:.1f} frames/s", *r.frameRateHz)
@@ -325,7 +393,7 @@ std::string formatReportCsv(const ReplayReport& r) {
     std::string s =
         "sequence,capture_ns,truth_x_m,truth_y_m,truth_yaw_deg,truth_place,est_place,mode,"
         "est_x_m,est_y_m,est_yaw_deg,place_correct,position_error_m,heading_error_deg,age_ms,"
-        "position_sigma_m,heading_sigma_deg\n";
+        "position_sigma_m,heading_sigma_deg,pose_source\n";
     auto opt = [](const auto& v, const char* f) {
         return v ? fmt::format(fmt::runtime(f), *v) : std::string();
     };
@@ -341,15 +409,19 @@ std::string formatReportCsv(const ReplayReport& r) {
         if (e && e->headingSigmaRad) {
             headingSigmaDeg = *e->headingSigmaRad * 180.0 / std::numbers::pi;
         }
-        s += fmt::format("{},{},{:.3f},{:.3f},{:.2f},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                         m.truth.sequence, m.truth.captureNs, m.truth.pose.xEastM,
-                         m.truth.pose.yNorthM, m.truth.pose.yawRad * 180.0 / std::numbers::pi,
-                         m.truth.placeId, e ? opt(e->placeId, "{}") : "",
-                         e ? opt(e->mode, "{}") : "", e ? opt(e->xEastM, "{:.3f}") : "",
-                         e ? opt(e->yNorthM, "{:.3f}") : "", opt(yawDeg, "{:.2f}"),
-                         e ? (m.placeCorrect ? "1" : "0") : "", opt(m.positionErrorM, "{:.3f}"),
-                         opt(m.headingErrorDeg, "{:.2f}"), opt(ageMs, "{:.1f}"),
-                         e ? opt(e->positionSigmaM, "{:.3f}") : "", opt(headingSigmaDeg, "{:.2f}"));
+        std::string source;
+        if (e && e->hasPosition()) {
+            source = e->poseSource == 0 ? "continuous" : e->poseSource == 1 ? "cell" : "unknown";
+        }
+        s += fmt::format(
+            "{},{},{:.3f},{:.3f},{:.2f},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", m.truth.sequence,
+            m.truth.captureNs, m.truth.pose.xEastM, m.truth.pose.yNorthM,
+            m.truth.pose.yawRad * 180.0 / std::numbers::pi, m.truth.placeId,
+            e ? opt(e->placeId, "{}") : "", e ? opt(e->mode, "{}") : "",
+            e ? opt(e->xEastM, "{:.3f}") : "", e ? opt(e->yNorthM, "{:.3f}") : "",
+            opt(yawDeg, "{:.2f}"), e ? (m.placeCorrect ? "1" : "0") : "",
+            opt(m.positionErrorM, "{:.3f}"), opt(m.headingErrorDeg, "{:.2f}"), opt(ageMs, "{:.1f}"),
+            e ? opt(e->positionSigmaM, "{:.3f}") : "", opt(headingSigmaDeg, "{:.2f}"), source);
     }
     return s;
 }

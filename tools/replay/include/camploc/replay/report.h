@@ -40,8 +40,11 @@ struct Estimate {
     /// SiteHeading's published one-sigma uncertainties of the pose.
     std::optional<double> positionSigmaM;
     std::optional<double> headingSigmaRad;
+    /// LocalizationStatus PoseSource, raw: 0 continuous pose, 1 cell answer.
+    std::optional<int> poseSource;
 
     bool hasPosition() const { return xEastM && yNorthM; }
+    bool continuousPose() const { return hasPosition() && poseSource == 0; }
     std::optional<MonotonicNs> captureNs() const;
 };
 
@@ -113,18 +116,26 @@ struct Coverage {
     double within3Fraction() const { return count ? double(within3) / double(count) : 0.0; }
 };
 
+/// The errors of a set of published site positions, against the truth and
+/// against their published sigmas.
+struct PoseErrors {
+    std::size_t count = 0;  ///< frames with a published site position
+    Distribution positionErrorM;
+    Distribution headingErrorDeg;
+    Coverage positionCoverage;  ///< distance error against the position sigma
+    Coverage headingCoverage;   ///< heading error against the heading sigma
+};
+
 struct ReplayReport {
     std::size_t frames = 0;        ///< recorded frames with ground truth
     std::size_t matched = 0;       ///< with an estimate
     std::size_t inPlace = 0;       ///< frames whose truth is inside a place
     std::size_t placeCorrect = 0;  ///< of inPlace
-    std::size_t withPosition = 0;  ///< matched frames with a metric pose
     std::size_t estimates = 0;     ///< LocalizationStatus messages
     std::size_t unmatchedEstimates = 0;
-    Distribution positionErrorM;
-    Distribution headingErrorDeg;
-    Coverage positionCoverage;          ///< distance error against the position sigma
-    Coverage headingCoverage;           ///< heading error against the heading sigma
+    PoseErrors poses;                   ///< every matched frame with a site position
+    PoseErrors continuous;              ///< of those, the continuous poses (PoseSource 0)
+    PoseErrors cellAnswers;             ///< the others: cell answers
     Distribution latencyMs;             ///< EstimateAge of the matched estimates
     std::optional<double> frameRateHz;  ///< median heartbeat frame rate
     std::optional<int> deadlineMissesMax;
@@ -146,8 +157,11 @@ Distribution distribution(const std::vector<double>& values);
 std::vector<std::size_t> findKidnappings(const std::vector<TruthFrame>& truth, double jumpM);
 
 /// For each truth frame, the first-sent estimate whose capture time is the
-/// nearest to the frame's among the estimates within toleranceNs. Returns one
-/// entry per truth frame; `unmatched` counts estimates that matched no frame.
+/// nearest to the frame's among the estimates within toleranceNs. When that
+/// one has no site position and a later one with the same capture time has
+/// (a late stage-2 pose, published with its frame's capture time), the
+/// position, heading and sigmas are the later one's. Returns one entry per
+/// truth frame; `unmatched` counts estimates that matched no frame.
 std::vector<std::optional<Estimate>> matchEstimates(const std::vector<TruthFrame>& truth,
                                                     const std::vector<Estimate>& estimates,
                                                     MonotonicNs toleranceNs,
