@@ -3,7 +3,7 @@
 # (vcan, vivid, systemd) inside a qemu virtual machine, because the build and
 # CI machines' own kernel has no CAN and no video drivers.
 #
-#   tests/bench/bench.sh [--build DIR] [--cache DIR] [--list] [SCENARIO...]
+#   tests/bench/bench.sh [--build DIR] [--cache DIR] [--keep DIR] [--list] [SCENARIO...]
 #
 # It takes Debian's own kernel package from the archive (downloaded and
 # unpacked into the cache, never installed as this machine's kernel), builds a
@@ -21,11 +21,13 @@ build="$root/build"
 cache="${CAMPLOC_BENCH_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/camploc-bench}"
 timeout_s=${CAMPLOC_BENCH_TIMEOUT:-1800}
 list=0
+keep_dir=""
 selected=()
 while (($#)); do
     case "$1" in
         --build) build=$(cd "$2" && pwd); shift 2 ;;
         --cache) cache="$2"; shift 2 ;;
+        --keep) keep_dir="$2"; shift 2 ;;
         --list) list=1; shift ;;
         -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
         -*) echo "bench: unknown option $1 (see --help)" >&2; exit 2 ;;
@@ -257,6 +259,17 @@ for s in "${scenarios[@]}"; do
     fi
 done
 printf 'bench ran %ds in all\n' "$elapsed"
+# --keep DIR: every scenario's log and status, the host-side preparations'
+# logs and the guest's logs, passed or failed, for reading afterwards.
+if [[ -n $keep_dir ]]; then
+    mkdir -p "$keep_dir"
+    cp -r "$run/results" "$keep_dir/"
+    cp "$run"/guest-main-*.log "$run"/console-*.log "$keep_dir/" 2>/dev/null || true
+    for f in "$run"/prep/*.log; do
+        [[ -f $f ]] && cp "$f" "$keep_dir/prepare-$(basename "$f")"
+    done
+    echo "bench: logs kept in $keep_dir"
+fi
 if ((qemu_failed)); then
     failed=1
 fi

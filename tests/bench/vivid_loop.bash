@@ -30,8 +30,9 @@ bench_vivid_loop() {
 }
 bench_camera_link() { ln -sfn "$cap" /tmp/bench-camera; }
 
-# bench_camplocd_config FILE CANLOG MAP: camplocd on /tmp/bench-camera in real
-# time (10 Hz), stage 1 only, its CAN output in a candump log.
+# bench_camplocd_config FILE CANLOG MAP [LOCALIZER]: camplocd on
+# /tmp/bench-camera in real time (10 Hz), its CAN output in a candump log;
+# LOCALIZER is the configuration's localizer mapping (default stage 1 only).
 bench_camplocd_config() {
     cat >"$1" <<CONF
 log: {level: info}
@@ -50,7 +51,7 @@ camera:
 can:
   transport: candump
   log: {output: $2}
-localizer: {stage2: false}
+localizer: ${4:-{stage2: false\}}
 CONF
 }
 
@@ -83,14 +84,15 @@ bench_wait_for() {
     return 1
 }
 
-# bench_camplocd_on_vivid NAME MAP DRIVE: the loop and the camera link, a
-# configuration /tmp/NAME.yaml whose CAN log is /tmp/NAME-can.log, the writer
+# bench_camplocd_on_vivid NAME MAP DRIVE [LOCALIZER]: the loop and the camera
+# link, a configuration /tmp/NAME.yaml (LOCALIZER as in
+# bench_camplocd_config) whose CAN log is /tmp/NAME-can.log, the writer
 # feeding DRIVE (bench_play, output /tmp/NAME-play.*), then camplocd (log
 # /tmp/NAME-daemon.log, pid in $daemon) until it logs "running:".
 bench_camplocd_on_vivid() {
     bench_vivid_loop
     bench_camera_link
-    bench_camplocd_config "/tmp/$1.yaml" "/tmp/$1-can.log" "$2"
+    bench_camplocd_config "/tmp/$1.yaml" "/tmp/$1-can.log" "$2" "${4:-}"
     rm -f "/tmp/$1-can.log"
     bench_play "$3" "/tmp/$1-play"
     camplocd -c "/tmp/$1.yaml" >"/tmp/$1-daemon.log" 2>&1 &
