@@ -10,8 +10,9 @@
 //       each frame; the driver's framesDropped must equal the sequence gaps of
 //       the frames handed out and, with a stall, be positive.
 //   compare PLAYED CAPTURED [--max-mad X] [--max-roundtrip-mad Y] ...
+//       [--played-from-ns T]
 //       frames captured from vivid's output-to-capture loop against the
-//       recording played into it.
+//       recording played into it; with T, also the loop's lag.
 //   can-receiver --interface IF [--commands N] [--timeout S]
 //       camploc's CommandReceiver on a SocketCAN interface: acknowledges
 //       every command addressed to camploc and prints its CommandStats.
@@ -37,6 +38,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <string>
 #include <thread>
 #include <vector>
@@ -236,6 +238,9 @@ struct CompareArgs {
     double maxRoundTripMad = 1.0;
     double minMatchedFraction = 0.8;
     std::size_t minDistinct = 3;
+    /// `camera play`'s "playing from monotonic" time: also print the loop's
+    /// lag (capture stamp minus the played frame's due time).
+    std::int64_t playedFromNs = -1;
 };
 
 double meanAbsDiff(const cv::Mat& a, const cv::Mat& b) {
@@ -333,6 +338,12 @@ int compare(const CompareArgs& a) {
         roundTrip.push_back(back->clone());
         pSmall.push_back(small(roundTrip.back()));
     }
+    // The played frame's due time in the pass the capture falls in.
+    const auto& pe0 = played->entries();
+    const MonotonicNs passNs =
+        pe0.back().captureNs - pe0.front().captureNs +
+        (played->header().frameRateHz > 0 ? secondsToNs(1.0 / played->header().frameRateHz) : 0);
+    std::map<std::size_t, MonotonicNs> firstLag;  // played frame -> its smallest lag
     std::size_t matched = 0;
     std::vector<std::size_t> order;
     double worstMad = 0.0;
@@ -352,10 +363,21 @@ int compare(const CompareArgs& a) {
         const double rt = meanAbsDiff((*c)[i], roundTrip[best]);
         const double mad = meanAbsDiff((*c)[i], (*p)[best]);
         const bool ok = rt <= a.maxRoundTripMad && mad <= a.maxMad;
+        std::string lagText;
+        if (ok && a.playedFromNs >= 0 && passNs > 0) {
+            const MonotonicNs due = a.playedFromNs + (pe0[best].captureNs - pe0.front().captureNs);
+            MonotonicNs lag = captured->entries()[i].captureNs - due;
+            lag -= (lag >= 0 ? lag / passNs : lag / passNs - 1) * passNs;  // into [0, pass)
+            auto [it, inserted] = firstLag.try_emplace(best, lag);
+            if (!inserted) {
+                it->second = std::min(it->second, lag);
+            }
+            lagText = fmt::format(", {:.1f} ms after it was due", nsToSeconds(lag) * 1000.0);
+        }
         fmt::print(
             "captured {:3} (sequence {:6}): played frame {:3}, MAD {:.3f} vs the original, "
-            "{:.3f} vs its YUYV round trip{}{}\n",
-            i, captured->entries()[i].sequence, best, mad, rt, ok ? "" : "  NO MATCH",
+            "{:.3f} vs its YUYV round trip{}{}{}\n",
+            i, captured->entries()[i].sequence, best, mad, rt, lagText, ok ? "" : "  NO MATCH",
             ok ? "" : differingRegion((*c)[i], roundTrip[best]));
         if (ok) {
             ++matched;
@@ -388,6 +410,19 @@ int compare(const CompareArgs& a) {
         matched, c->size(), 100 * fraction, distinct.size(), p->size(),
         matched > 0 ? sumMad / static_cast<double>(matched) : 0.0, worstMad, a.maxMad,
         worstRoundTrip, a.maxRoundTripMad, backward, allowedBackward);
+    if (!firstLag.empty()) {
+        // The first capture showing a played frame bounds the loop's latency
+        // from above by at most one capture interval.
+        std::vector<double> lags;
+        for (const auto& [frame, lag] : firstLag) {
+            lags.push_back(nsToSeconds(lag) * 1000.0);
+        }
+        std::sort(lags.begin(), lags.end());
+        fmt::print(
+            "loop lag (first capture showing a played frame minus its due time) over {} played "
+            "frames: min {:.1f} ms, median {:.1f} ms, max {:.1f} ms\n",
+            lags.size(), lags.front(), lags[lags.size() / 2], lags.back());
+    }
     if (fraction < a.minMatchedFraction) {
         return failWith(
             fmt::format("{:.0f} % of the captured frames match a played frame, "
@@ -778,6 +813,8 @@ int main(int argc, char** argv) {
         ->capture_default_str();
     c3->add_option("--min-distinct", ca.minDistinct, "distinct played frames seen")
         ->capture_default_str();
+    c3->add_option("--played-from-ns", ca.playedFromNs,
+                   "camera play's start (CLOCK_MONOTONIC): also print the loop's lag");
 
     CanReceiverArgs cv;
     CLI::App* c4 = app.add_subcommand("can-receiver", "camploc's command receiver on SocketCAN");

@@ -9,7 +9,9 @@
 # 1.0 grey level against the played frame after our own YUYV encode+decode
 # (the loop copies the bytes) and at most 6 against the original BGR frame
 # (chroma subsampling); at least 80 % of the captured frames must match, at
-# least 3 distinct played frames must appear, in the played order.
+# least 3 distinct played frames must appear, in the played order. It also
+# prints the loop's lag: how long after a played frame was due the first
+# capture showing it was stamped (not asserted: a time).
 set -euo pipefail
 bench_vivid
 cap=$(bench_vivid_node vid-cap)
@@ -55,8 +57,9 @@ v4l2-ctl -d "$cap" --get-fmt-video
 v4l2-ctl -d "$out" --get-fmt-video-out
 cp -r /tmp/loop-cap "$BENCH_SHARE/results/20-v4l2-loop-capture"
 camploc-bench-probe check-recording /tmp/loop-cap --width 640 --height 480 --min-frames 20
+play_from=$(awk '/playing from monotonic/ {print $4; exit}' /tmp/play.out)
 camploc-bench-probe compare "$drive" /tmp/loop-cap --max-roundtrip-mad 1.0 --max-mad 6 \
-    --min-matched 0.8 --min-distinct 3
+    --min-matched 0.8 --min-distinct 3 --played-from-ns "$play_from"
 
 # camplocd on this loop: 21-v4l2-daemon (and 22-v4l2-camera-loss).
 echo "vivid output-to-capture loop carries the played recording"
