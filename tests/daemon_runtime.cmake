@@ -18,5 +18,6 @@ endif()
 # Lock-step stage 2 on worker threads against the inline path, on synthetic
 # images (cheap enough for ThreadSanitizer).
 camploc_add_test(daemon_pipeline_workers_test
-    SOURCES daemon/pipeline_workers_test.cpp
+    SOURCES daemon/pipeline_workers_test.cpp daemon/job_threads_test.cpp
     DEPS camploc::daemon opencv_imgproc)
+target_include_directories(daemon_pipeline_workers_test PRIVATE ${PROJECT_SOURCE_DIR}/daemon/src)

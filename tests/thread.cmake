@@ -17,10 +17,10 @@ if(CAMPLOC_TSAN)
     # One renderer shared by two threads.
     camploc_add_thread_test(sim_render_two_threads EXECUTABLE sim_test
         FILTER "SimRender.SameInputsGiveTheSameImageByteForByte" COUNT 1)
-    # Lock-step stage 2 on worker threads (std::async) beside the tick's
-    # stage 1 on a copy of the localizer.
+    # Lock-step stage 2 on worker threads (JobThreads) beside the tick's
+    # stage 1 on a copy of the localizer, and JobThreads itself.
     camploc_add_thread_test(daemon_pipeline_workers EXECUTABLE daemon_pipeline_workers_test
-        FILTER "PipelineWorkers.*" COUNT 1)
+        FILTER "PipelineWorkers.*:JobThreads.*" COUNT 5)
     # The V4L2 driver's reopener thread (teardown and reopen attempts off the
     # caller's thread) on fake captures, with status() read from a second thread.
     camploc_add_thread_test(camera_v4l2_reopener EXECUTABLE camera_test

@@ -9,6 +9,8 @@
 #include <camploc/localize/geo_map.h>
 #include <camploc/localize/map_file.h>
 
+#include "job_threads.h"
+
 namespace camploc::daemon {
 
 namespace {
@@ -176,12 +178,16 @@ Pipeline::Pipeline(PipelineOptions options, std::shared_ptr<const SiteMap> map, 
     simulatedClock_ = dynamic_cast<hal::SimulatedClock*>(&clock_);
     overlapLockStep_ = options_.localizer.stage2 && options_.lockStepWorkers && options_.lockStep &&
                        simulatedClock_ != nullptr;
+    if (overlapLockStep_) {
+        lockStepJobs_ = std::make_unique<JobThreads>(2);
+    }
 }
 
 Pipeline::~Pipeline() {
     if (pending_ && pending_->stage2.valid()) {
         pending_->stage2.wait();  // the job borrows this pipeline's options
     }
+    lockStepJobs_.reset();  // joins its threads
     if (worker_.joinable()) {
         worker_.request_stop();
         wake_.notify_all();
@@ -282,10 +288,8 @@ Pipeline::Stage2Job Pipeline::makeStage2Job(std::size_t placeIndex, const Frame&
 }
 
 std::future<std::optional<Pipeline::Stage2Result>> Pipeline::launchStage2(Stage2Job job) const {
-    // One thread per job: lock-step keeps at most two jobs in flight, and a
-    // thread start costs far less than a stage-2 run.
-    return std::async(std::launch::async,
-                      [this, job = std::move(job)]() { return runStage2(job); });
+    // Lock-step keeps at most two jobs in flight: two long-lived threads.
+    return lockStepJobs_->submit([this, job = std::move(job)]() { return runStage2(job); });
 }
 
 std::unique_ptr<Pipeline::Speculation> Pipeline::speculate(const Frame& frame) const {

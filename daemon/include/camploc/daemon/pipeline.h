@@ -51,6 +51,8 @@
 
 namespace camploc::daemon {
 
+class JobThreads;
+
 /// A loaded site map; immutable and shared (a reload builds a new one beside it).
 struct SiteMap {
     std::filesystem::path path;
@@ -257,6 +259,8 @@ private:
     bool overlapLockStep_ = false;
     hal::SimulatedClock* simulatedClock_ = nullptr;  ///< clock_, when it is one
     std::unique_ptr<Pending> pending_;
+    /// Lock-step with stage-2 workers: the threads that run stage 2.
+    std::unique_ptr<JobThreads> lockStepJobs_;
 };
 
 }  // namespace camploc::daemon
