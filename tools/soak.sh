@@ -157,6 +157,8 @@ report="$out/summary.txt"
     echo "resident memory:   $((rss_warm / 1024)) MB after warm-up, $((rss_end / 1024)) MB at the end, peak $((rss_peak / 1024)) MB"
     echo "memory growth:     $growth_kb kB after warm-up (target < 2048 kB): $(verdict "$rss_ok")"
     echo "file descriptors:  $fd_warm after warm-up, $fd_end at the end (target: no growth): $(verdict "$fd_ok")"
+    # What the daemon did: its last log line's stage counts (stage 2 must have run).
+    echo "camplocd:          $(grep -o 'stage 2 p50.*busy)' "$out/camplocd.log" | tail -n 1)"
 } > "$report"
 step "result"
 cat "$report"
