@@ -223,14 +223,15 @@ TEST(DaemonPipeline, LockStepStage2OnThePatioGivesPosesWithinMeasuredBounds) {
     EXPECT_GT(run.stats.stage2Runs, 0u) << "stage 2 runs where stage 1 is sure of the place";
     EXPECT_GT(poses, 0) << "stage 2 gives metric poses on the snow-patio grid";
     // Bounds a little beyond the values measured on this fixture (printed
-    // line) with the default stage2_feature_downscale 0.5: 21 poses of 72
-    // patio frames, position error p50 0.31 m p90 0.72 m, heading error p50
-    // 0.7 deg p90 2.5 deg (full size, 1.0: 21 poses, 0.19 / 1.11 m,
-    // 0.4 / 1.6 deg).
+    // line) with the default stage2_feature_downscale 0.5 and resection on
+    // (20 December): 21 poses of 72 patio frames, all continuous, position
+    // error p50 0.02 m p90 0.09 m, heading error p50 0.1 deg p90 0.7 deg.
+    // (Before resection, from the bearings: 0.31 / 0.72 m, 0.7 / 2.5 deg.)
     EXPECT_GE(poses, 18) << "metric poses on the patio frames";
-    EXPECT_LE(p50, 0.4) << "median position error, metres";
-    EXPECT_LE(p90, 1.5) << "90th percentile of the position error, metres";
-    EXPECT_LE(y90, 3.0) << "90th percentile of the heading error, degrees";
+    EXPECT_GE(continuous, 18) << "continuous poses on the patio frames";
+    EXPECT_LE(p50, 0.1) << "median position error, metres";
+    EXPECT_LE(p90, 0.4) << "90th percentile of the position error, metres";
+    EXPECT_LE(y90, 1.5) << "90th percentile of the heading error, degrees";
 }
 
 TEST(DaemonPipeline, ModeMachineDegradesOnCameraLossRecoversAndObeysResetCommand) {
