@@ -17,7 +17,6 @@
 #include <future>
 #include <memory>
 #include <mutex>
-#include <stop_token>
 #include <thread>
 #include <type_traits>
 #include <utility>
@@ -29,7 +28,7 @@ class JobThreads {
 public:
     explicit JobThreads(std::size_t threads) {
         for (std::size_t i = 0; i < threads; ++i) {
-            threads_.emplace_back([this](std::stop_token stop) { loop(stop); });
+            threads_.emplace_back([this] { loop(); });
         }
     }
     /// Runs the jobs still queued, then joins the threads.
@@ -58,7 +57,7 @@ public:
     }
 
 private:
-    void loop(const std::stop_token&) {
+    void loop() {
         for (;;) {
             std::function<void()> job;
             {

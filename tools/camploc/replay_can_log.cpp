@@ -5,6 +5,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -24,14 +25,22 @@ struct Pending {
     MonotonicNs t = 0;
 
     // The message if it belongs to the status with this counter sent at t.
-    const M* takeFor(std::uint8_t counter, MonotonicNs statusT) {
-        const M* out = message && message->counter == counter && statusT >= t &&
-                               statusT - t <= kPublicationGapNs
-                           ? &*message
-                           : nullptr;
-        return out;
+    const M* takeFor(std::uint8_t counter, MonotonicNs statusT) const {
+        const bool ours = message && message->counter == counter && statusT >= t &&
+                          statusT - t <= kPublicationGapNs;
+        return ours ? &*message : nullptr;
     }
 };
+
+// The decoded message, or nothing with the CRC failure counted.
+template <typename M>
+std::optional<M> decoded(Result<M> r, std::size_t& badCrc) {
+    if (!r) {
+        ++badCrc;
+        return std::nullopt;
+    }
+    return std::move(*r);
+}
 
 }  // namespace
 
@@ -64,9 +73,9 @@ ReplayCanLog decodeReplayCanLog(const std::filesystem::path& path) {
         const std::uint32_t pgn = can::parseJ1939Id(f.id).pgn;
         const MonotonicNs t = rec->timestampNs;
         if (pgn == can::kPgnLocalizationStatus) {
-            Result<can::LocalizationStatus> m = can::decodeLocalizationStatus(f);
+            const std::optional<can::LocalizationStatus> m =
+                decoded(can::decodeLocalizationStatus(f), out.badCrc);
             if (!m) {
-                ++out.badCrc;
                 continue;
             }
             replay::Estimate e;
@@ -93,26 +102,17 @@ ReplayCanLog decodeReplayCanLog(const std::filesystem::path& path) {
             heading.message.reset();
             out.estimates.push_back(e);
         } else if (pgn == can::kPgnSitePosition) {
-            Result<can::SitePosition> m = can::decodeSitePosition(f);
-            if (!m) {
-                ++out.badCrc;
-                continue;
+            if (auto m = decoded(can::decodeSitePosition(f), out.badCrc)) {
+                position = {*m, t};
             }
-            position = {*m, t};
         } else if (pgn == can::kPgnSiteHeading) {
-            Result<can::SiteHeading> m = can::decodeSiteHeading(f);
-            if (!m) {
-                ++out.badCrc;
-                continue;
+            if (auto m = decoded(can::decodeSiteHeading(f), out.badCrc)) {
+                heading = {*m, t};
             }
-            heading = {*m, t};
         } else if (pgn == can::kPgnHeartbeat) {
-            Result<can::Heartbeat> m = can::decodeHeartbeat(f);
-            if (!m) {
-                ++out.badCrc;
-                continue;
+            if (auto m = decoded(can::decodeHeartbeat(f), out.badCrc)) {
+                out.heartbeats.push_back({t, m->frameRateHz, m->deadlineMisses});
             }
-            out.heartbeats.push_back({t, m->frameRateHz, m->deadlineMisses});
         }
     }
     return out;
