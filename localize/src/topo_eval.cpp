@@ -87,9 +87,11 @@ Result<std::filesystem::path> findDatasets(const std::filesystem::path& fallback
         fmt::format("datasets folder {} not found (set CAMPLOC_DATASETS)", fallback.string()));
 }
 
-Result<VprInput> loadNordland(const std::filesystem::path& root, int frames, int tolerance) {
+Result<VprInput> loadNordland(const std::filesystem::path& root, int frames, int tolerance,
+                              bool winterReference) {
     VprInput in;
-    in.name = "nordland summer (reference) vs winter (query)";
+    in.name = winterReference ? "nordland winter (reference) vs summer (query)"
+                              : "nordland summer (reference) vs winter (query)";
     const auto summer = sortedFiles(root / "nordland" / "summer", ".png");
     const auto winter = sortedFiles(root / "nordland" / "winter", ".png");
     if (summer.empty() || winter.empty()) {
@@ -105,8 +107,8 @@ Result<VprInput> loadNordland(const std::filesystem::path& root, int frames, int
                         fmt::format("nordland: frame {} is {} in summer, {} in winter", i,
                                     summer[i].filename().string(), winter[i].filename().string()));
         }
-        in.reference.push_back(summer[i]);
-        in.query.push_back(winter[i]);
+        in.reference.push_back(winterReference ? winter[i] : summer[i]);
+        in.query.push_back(winterReference ? summer[i] : winter[i]);
         in.exactMatch.push_back(static_cast<int>(i));
         std::vector<int> tol;
         for (int d = -tolerance; d <= tolerance; ++d) {
@@ -170,6 +172,30 @@ Result<VprInput> loadCorridor(const std::filesystem::path& root) {
     return in;
 }
 
+void localContrastNormalise(std::vector<double>& values, int halfWindow) {
+    const std::size_t n = values.size();
+    if (halfWindow <= 0 || n < 2) {
+        return;
+    }
+    // Prefix sums of the values and their squares make every window O(1).
+    std::vector<double> s(n + 1, 0.0), s2(n + 1, 0.0);
+    for (std::size_t i = 0; i < n; ++i) {
+        s[i + 1] = s[i] + values[i];
+        s2[i + 1] = s2[i] + values[i] * values[i];
+    }
+    const std::size_t w = static_cast<std::size_t>(halfWindow);
+    std::vector<double> out(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::size_t lo = i >= w ? i - w : 0;
+        const std::size_t hi = std::min(n, i + w + 1);
+        const double m = static_cast<double>(hi - lo);
+        const double mean = (s[hi] - s[lo]) / m;
+        const double var = std::max(0.0, (s2[hi] - s2[lo]) / m - mean * mean);
+        out[i] = (values[i] - mean) / std::max(std::sqrt(var), 1e-9);
+    }
+    values = std::move(out);
+}
+
 Result<VprReport> evaluateVpr(const VprInput& in, const VprOptions& o, const ProgressFn& progress) {
     if (o.placeSize < 1) {
         return fail(ErrorCode::kInvalidArgument, "eval vpr: place size must be >= 1");
@@ -226,6 +252,7 @@ Result<VprReport> evaluateVpr(const VprInput& in, const VprOptions& o, const Pro
             raw.emplace_back(r.data(), r.data() + r.size());
         }
         lls.push_back(model->logLikelihoodsFromRaw(raw));
+        localContrastNormalise(lls.back(), o.contrastHalfWindow);
         const PlaceBelief ml = classifyMaximumLikelihood(lls.back());
         mlBest[q] = ml.bestIndex;
         mlConf[q] = ml.confidence;
@@ -249,6 +276,10 @@ Result<VprReport> evaluateVpr(const VprInput& in, const VprOptions& o, const Pro
         VprMethodResult r;
         r.method = name;
         r.queries = static_cast<int>(nq);
+        r.answers = best;
+        if (conf != nullptr) {
+            r.confidence = *conf;
+        }
         std::vector<bool> tolerant(nq);
         for (std::size_t q = 0; q < nq; ++q) {
             const bool exact = inPlace(in.exactMatch[q], best[q]);

@@ -1,3 +1,4 @@
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -285,6 +286,70 @@ TEST(CorridorRegression, RecallStaysAboveTheMeasuredFloor) {
     EXPECT_GE(r->methods[0].correctTolerant, 22) << "ML recall@1 floor";
     EXPECT_GE(r->methods[1].correctTolerant, 100) << "forward filter recall@1 floor";
     EXPECT_GE(r->methods[2].correctTolerant, 105) << "Viterbi recall@1 floor";
+}
+
+TEST(LocalContrast, ZScoresEachValueWithinItsWindow) {
+    // Window of 1 either side: place 1 sees {0, 3, 0}: mean 1, sd sqrt(2).
+    std::vector<double> v{0.0, 3.0, 0.0, 0.0, 0.0};
+    localContrastNormalise(v, 1);
+    EXPECT_NEAR(v[1], (3.0 - 1.0) / std::sqrt(2.0), 1e-12) << "the peak's z-score";
+    // Place 0 sees {0, 3} (the window is cut at the route's start): mean 1.5, sd 1.5.
+    EXPECT_NEAR(v[0], -1.0, 1e-12) << "the first place's window is cut at the start";
+    // Places 3 and 4 see only zeros: no spread, so 0 (not NaN).
+    EXPECT_DOUBLE_EQ(v[3], 0.0);
+    EXPECT_DOUBLE_EQ(v[4], 0.0);
+    // Scale and offset of a frame's scores do not matter: a dim frame weighs
+    // as much as a clear one.
+    std::vector<double> a{-5.0, -1.0, -7.0, -2.0, -9.0, -4.0};
+    std::vector<double> b = a;
+    for (double& x : b) {
+        x = 1000.0 * x - 3e6;
+    }
+    localContrastNormalise(a, 2);
+    localContrastNormalise(b, 2);
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        EXPECT_NEAR(a[i], b[i], 1e-9) << "place " << i << ": z-scores must not depend on scale";
+    }
+    // Off (0) leaves the values alone.
+    std::vector<double> c{1.0, 2.0};
+    localContrastNormalise(c, 0);
+    EXPECT_EQ(c, (std::vector<double>{1.0, 2.0}));
+}
+
+TEST(NordlandRegression, LocalContrastForwardFilterStaysAboveTheMeasuredFloor) {
+    Result<std::filesystem::path> root = findDatasets(datasetsFallback());
+    if (!root || !std::filesystem::is_directory(*root / "nordland")) {
+        GTEST_SKIP() << "datasets folder with nordland/ not found ("
+                     << (root ? (*root / "nordland").string() : root.error().message) << ")";
+    }
+    Result<VprInput> in = loadNordland(*root);
+    ASSERT_TRUE(in.ok()) << in.error().message;
+    // Configuration E of docs/topological.md.
+    VprOptions o;
+    o.train.descriptors = {"thumbnail"};
+    o.train.gmm.components = 1;
+    o.train.gmm.floorFraction = 0.05;
+    o.routeStep = 1;
+    o.transitions.variance = 0.2;
+    o.filter.likelihoodScale = 0.3;
+    o.contrastHalfWindow = 30;
+    Result<VprReport> r = evaluateVpr(*in, o);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    ASSERT_EQ(r->methods.size(), 3u);
+    // Measured: forward 1958 / 2000 exact (40 frames to lock on at the start),
+    // Viterbi 2000 / 2000.
+    EXPECT_GE(r->methods[1].correctExact, 1940) << "forward filter recall@1 exact floor (97%)";
+    EXPECT_GE(r->methods[2].correctExact, 1960) << "Viterbi recall@1 exact floor (98%)";
+    // Control: the same model with a descriptor that recognises almost
+    // nothing must not decode the route, or the figures above would be the
+    // route prior's, not the images' (measured: forward 13, Viterbi 1).
+    o.train.descriptors = {"grey-hist-1x1"};
+    Result<VprReport> control = evaluateVpr(*in, o);
+    ASSERT_TRUE(control.ok()) << control.error().message;
+    EXPECT_LE(control->methods[1].correctExact, 100)
+        << "an uninformative descriptor must not track the route (forward filter)";
+    EXPECT_LE(control->methods[2].correctExact, 100)
+        << "an uninformative descriptor must not decode the route (Viterbi)";
 }
 
 }  // namespace

@@ -40,8 +40,11 @@ struct VprArgs {
     double variance = 1.0;
     int routeStep = 0;
     double kidnapMargin = 3.0;
+    int contrast = 0;
+    bool winterReference = false;
     std::string csv;
     std::string prCsv;
+    std::string framesCsv;
     int threads = 0;
 };
 
@@ -76,6 +79,8 @@ void registerEvalCommands(CLI::App& app) {
     vpr->add_option("--descriptor", a->descriptors, "descriptor(s); several are fused");
     vpr->add_option("--frames", a->frames, "nordland: frames per season")
         ->check(CLI::Range(2, 2000));
+    vpr->add_flag("--winter-reference", a->winterReference,
+                  "nordland: localize summer against winter (the seasons swapped)");
     vpr->add_option("--place-size", a->placeSize, "consecutive reference frames per place")
         ->check(CLI::Range(1, 1000));
     vpr->add_option("--tolerance", a->tolerance, "nordland: +- frames counted correct")
@@ -95,8 +100,14 @@ void registerEvalCommands(CLI::App& app) {
         ->check(CLI::Range(0, 100));
     vpr->add_option("--kidnap-margin", a->kidnapMargin,
                     "nats of evidence against the prediction that restart the belief (0 = off)");
+    vpr->add_option("--local-contrast", a->contrast,
+                    "z-score each frame's log-likelihoods over the places this many either side "
+                    "along the route (SeqSLAM's local contrast; 0 = off)")
+        ->check(CLI::Range(0, 1000));
     vpr->add_option("--csv", a->csv, "write the recall table as CSV");
     vpr->add_option("--pr-csv", a->prCsv, "write the precision-recall curves as CSV");
+    vpr->add_option("--frames-csv", a->framesCsv,
+                    "write every query's expected reference and each method's answer as CSV");
     vpr->add_option("--threads", a->threads, "worker threads (0 = all cores)");
     vpr->callback([a] {
         Result<std::filesystem::path> root =
@@ -104,9 +115,10 @@ void registerEvalCommands(CLI::App& app) {
         if (!root) {
             failWith(root.error());
         }
-        Result<localize::VprInput> in = a->dataset == "nordland"
-                                            ? localize::loadNordland(*root, a->frames, a->tolerance)
-                                            : localize::loadCorridor(*root);
+        Result<localize::VprInput> in =
+            a->dataset == "nordland"
+                ? localize::loadNordland(*root, a->frames, a->tolerance, a->winterReference)
+                : localize::loadCorridor(*root);
         if (!in) {
             failWith(in.error());
         }
@@ -121,6 +133,7 @@ void registerEvalCommands(CLI::App& app) {
         o.filter.kidnapMarginNats = a->kidnapMargin;
         o.transitions.variance = a->variance;
         o.filter.likelihoodScale = a->likelihoodScale;
+        o.contrastHalfWindow = a->contrast;
         fmt::print(stderr, "eval vpr: {}: {} reference, {} query frames\n", in->name,
                    in->reference.size(), in->query.size());
         ProgressBar bar;
@@ -148,6 +161,26 @@ void registerEvalCommands(CLI::App& app) {
         }
         if (!a->csv.empty()) {
             if (Status s = writeFileAtomically(a->csv, vprCsv(*r, *a)); !s) {
+                failWith(s.error());
+            }
+        }
+        if (!a->framesCsv.empty()) {
+            std::string out = "query,exact_reference";
+            for (const localize::VprMethodResult& m : r->methods) {
+                out += fmt::format(",{0}_place,{0}_confidence", m.method);
+            }
+            out += "\n";
+            for (std::size_t q = 0; q < in->query.size(); ++q) {
+                out += fmt::format("{},{}", q, in->exactMatch[q]);
+                for (const localize::VprMethodResult& m : r->methods) {
+                    out +=
+                        fmt::format(",{},{}", m.answers[q],
+                                    m.confidence.empty() ? std::string()
+                                                         : fmt::format("{:.4f}", m.confidence[q]));
+                }
+                out += "\n";
+            }
+            if (Status s = writeFileAtomically(a->framesCsv, out); !s) {
                 failWith(s.error());
             }
         }

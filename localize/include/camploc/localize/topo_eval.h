@@ -32,9 +32,11 @@ struct VprInput {
 /// names the folder looked for.
 Result<std::filesystem::path> findDatasets(const std::filesystem::path& fallback);
 /// Nordland summer (reference) vs winter (query), the first `frames` frames;
-/// same file name = same place, tolerance +-`tolerance` indices.
+/// same file name = same place, tolerance +-`tolerance` indices. With
+/// `winterReference` the seasons swap roles (a second test of settings chosen
+/// on the first).
 Result<VprInput> loadNordland(const std::filesystem::path& datasets, int frames = 2000,
-                              int tolerance = 2);
+                              int tolerance = 2, bool winterReference = false);
 /// Corridor ref vs query with ground_truth.csv (its listed references are the
 /// tolerance set; the middle one is the exact match).
 Result<VprInput> loadCorridor(const std::filesystem::path& datasets);
@@ -49,7 +51,17 @@ struct VprOptions {
     int routeStep = 0;
     TransitionOptions transitions;
     FilterOptions filter;
+    /// 0: off; w > 0: each frame's log-likelihoods are replaced by their
+    /// z-scores within the places w either side along the route
+    /// (localContrastNormalise), SeqSLAM's local contrast enhancement.
+    int contrastHalfWindow = 0;
 };
+
+/// SeqSLAM's local contrast enhancement of one frame's scores along a route
+/// of places: each value becomes (value - mean) / standard deviation over the
+/// places at most `halfWindow` before or after it (a floor of 1e-9 on the
+/// deviation).
+void localContrastNormalise(std::vector<double>& values, int halfWindow);
 
 struct PrPoint {
     double confidence;  ///< answers below this are withheld
@@ -62,7 +74,9 @@ struct VprMethodResult {
     int correctExact = 0;
     int correctTolerant = 0;
     int queries = 0;
-    std::vector<PrPoint> pr;  ///< empty for viterbi (no confidence)
+    std::vector<PrPoint> pr;         ///< empty for viterbi (no confidence)
+    std::vector<int> answers;        ///< per query: the place answered
+    std::vector<double> confidence;  ///< per query (empty for viterbi)
     /// Highest recall with precision >= 0.99 (and 1.0), tolerant matching.
     double recallAtPrecision99 = 0.0;
     double recallAtPrecision100 = 0.0;
