@@ -219,6 +219,7 @@ struct TopoArgs {
     int pca = -1;
     double floorFraction = 1e-3;
     double likelihoodScale = 1.0;
+    double transitionVariance = localize::TransitionOptions{}.variance;
     double kidnapMargin = 3.0;
     unsigned seed = 1;
     int threads = 0;
@@ -306,6 +307,10 @@ void registerEvalTopoCommand(CLI::App* eval) {
     topo->add_option("--likelihood-scale", a->likelihoodScale,
                      "HMM: log-likelihoods multiplied by this before the update")
         ->check(CLI::PositiveNumber);
+    topo->add_option("--transition-variance", a->transitionVariance,
+                     "HMM: variance of the Gaussian over hop distance (Table 4.1: 1)")
+        ->check(CLI::PositiveNumber)
+        ->capture_default_str();
     topo->add_option("--kidnap-margin", a->kidnapMargin,
                      "HMM: nats of evidence against the prediction that restart the belief "
                      "(0 = off)");
@@ -335,6 +340,7 @@ void registerEvalTopoCommand(CLI::App* eval) {
         o.train.pcaComponents = a->pca;
         o.localizer.filter.likelihoodScale = a->likelihoodScale;
         o.localizer.filter.kidnapMarginNats = a->kidnapMargin;
+        o.localizer.transitions.variance = a->transitionVariance;
         o.train.threads = a->threads > 0 ? a->threads : defaultThreads();
         o.folds = a->folds;
         o.minImagesPerVisit = a->minImages;
