@@ -13,10 +13,10 @@ if(CAMPLOC_BUILD_TOOLS)
         PASS_REGULAR_EXPRESSION "bad-unknown-key.yaml: not a camploc map file")
     add_test(NAME cli.eval_topo_help COMMAND camploc eval topo --help)
     set_tests_properties(cli.eval_topo_help PROPERTIES LABELS cli
-        PASS_REGULAR_EXPRESSION "NAME\\[:WEIGHT\\]\\+.*--bic.*--likelihood-scale")
+        PASS_REGULAR_EXPRESSION "NAME\\[:WEIGHT\\]\\+.*--bic.*--likelihood-scale.*--transition-variance")
     add_test(NAME cli.eval_vpr_help COMMAND camploc eval vpr --help)
     set_tests_properties(cli.eval_vpr_help PROPERTIES LABELS cli
-        PASS_REGULAR_EXPRESSION "--dataset.*--place-size")
+        PASS_REGULAR_EXPRESSION "--dataset.*--winter-reference.*--place-size.*--local-contrast.*--pr-png.*--frames-csv")
 endif()
 if(CAMPLOC_BUILD_BENCHMARKS)
     # Google Benchmark: per-frame cost of stage 1 (never run by ctest).

@@ -1,4 +1,5 @@
 // camploc eval ...: the topological stage's evaluations (docs/topological.md).
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <stdexcept>
@@ -45,6 +46,7 @@ struct VprArgs {
     std::string csv;
     std::string prCsv;
     std::string framesCsv;
+    std::string prPng;
     int threads = 0;
 };
 
@@ -59,6 +61,57 @@ std::string vprCsv(const localize::VprReport& r, const VprArgs& a) {
                            m.recallTolerant(), m.recallAtPrecision99, m.recallAtPrecision100);
     }
     return out;
+}
+
+/// Precision against recall (tolerant matching) of every method with a
+/// confidence, as its answers below a falling confidence are withheld; a dot
+/// marks each method's operating point with nothing withheld.
+cv::Mat prChart(const std::string& title, const localize::VprReport& r) {
+    const int w = 620, h = 480;
+    cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+    const cv::Rect plot(70, 60, w - 110, h - 150);
+    const cv::Scalar colours[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {40, 39, 214}};
+    const auto font = cv::FONT_HERSHEY_SIMPLEX;
+    cv::putText(img, title, {10, 25}, font, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
+    const auto at = [&](double recall, double precision) {
+        return cv::Point(
+            plot.x + static_cast<int>(std::lround(recall * plot.width)),
+            plot.y + plot.height - static_cast<int>(std::lround(precision * plot.height)));
+    };
+    for (int t = 0; t <= 10; t += 2) {
+        const cv::Point y0 = at(0, t / 10.0), x0 = at(t / 10.0, 0);
+        cv::line(img, y0, at(1, t / 10.0), {220, 220, 220}, 1);
+        cv::line(img, x0, at(t / 10.0, 1), {220, 220, 220}, 1);
+        cv::putText(img, fmt::format("{:.1f}", t / 10.0), {y0.x - 35, y0.y + 4}, font, 0.4,
+                    {0, 0, 0}, 1, cv::LINE_AA);
+        cv::putText(img, fmt::format("{:.1f}", t / 10.0), {x0.x - 10, x0.y + 16}, font, 0.4,
+                    {0, 0, 0}, 1, cv::LINE_AA);
+    }
+    cv::rectangle(img, plot, {0, 0, 0}, 1);
+    cv::putText(img, "recall (tolerant)", {plot.x + plot.width / 2 - 60, plot.y + plot.height + 34},
+                font, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+    cv::putText(img, "precision", {5, plot.y - 8}, font, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+    int legend = 0;
+    for (std::size_t m = 0; m < r.methods.size(); ++m) {
+        const localize::VprMethodResult& method = r.methods[m];
+        if (method.pr.empty()) {
+            continue;
+        }
+        const cv::Scalar& c = colours[m % 4];
+        std::vector<cv::Point> line;
+        for (const localize::PrPoint& p : method.pr) {
+            line.push_back(at(p.recall, p.precision));
+        }
+        cv::polylines(img, line, false, c, 2, cv::LINE_AA);
+        cv::circle(img, line.back(), 4, c, cv::FILLED, cv::LINE_AA);
+        const int x = 20 + 300 * legend++;
+        cv::rectangle(img, cv::Rect(x, h - 34, 14, 14), c, cv::FILLED);
+        cv::putText(
+            img,
+            fmt::format("{} (at 99%: {:.1f}%)", method.method, 100 * method.recallAtPrecision99),
+            {x + 20, h - 22}, font, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+    }
+    return img;
 }
 
 }  // namespace
@@ -106,6 +159,7 @@ void registerEvalCommands(CLI::App& app) {
         ->check(CLI::Range(0, 1000));
     vpr->add_option("--csv", a->csv, "write the recall table as CSV");
     vpr->add_option("--pr-csv", a->prCsv, "write the precision-recall curves as CSV");
+    vpr->add_option("--pr-png", a->prPng, "draw the precision-recall curves as a PNG");
     vpr->add_option("--frames-csv", a->framesCsv,
                     "write every query's expected reference and each method's answer as CSV");
     vpr->add_option("--threads", a->threads, "worker threads (0 = all cores)");
@@ -163,6 +217,12 @@ void registerEvalCommands(CLI::App& app) {
             if (Status s = writeFileAtomically(a->csv, vprCsv(*r, *a)); !s) {
                 failWith(s.error());
             }
+        }
+        if (!a->prPng.empty() &&
+            !cv::imwrite(
+                a->prPng,
+                prChart(fmt::format("{}, {}", r->dataset, fmt::join(a->descriptors, "+")), *r))) {
+            throw std::runtime_error(a->prPng + ": cannot write the chart");
         }
         if (!a->framesCsv.empty()) {
             std::string out = "query,exact_reference";
