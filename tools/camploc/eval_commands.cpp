@@ -198,9 +198,10 @@ void registerEvalCommands(CLI::App& app) {
             failWith(r.error());
         }
         fmt::print(
-            "{}: descriptor {}, {} places of {} frame(s), route step {}, likelihood scale {}\n",
+            "{}: descriptor {}, {} places of {} frame(s), route step {}, transition variance {}, "
+            "likelihood scale {}, local contrast {}\n",
             r->dataset, fmt::join(a->descriptors, "+"), r->places, a->placeSize, a->routeStep,
-            a->likelihoodScale);
+            a->variance, a->likelihoodScale, a->contrast > 0 ? std::to_string(a->contrast) : "off");
         fmt::print(
             "| method | recall@1 exact | recall@1 {} | recall at 99% precision | at 100% |\n",
             in->toleranceLabel);
