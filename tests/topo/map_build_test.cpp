@@ -263,21 +263,37 @@ std::filesystem::path datasetsFallback() {
     return std::filesystem::path(CAMPLOC_SOURCE_DIR) / ".." / "shared" / "datasets";
 }
 
-TEST(CorridorRegression, RecallStaysAboveTheMeasuredFloor) {
+/// The datasets folder when it holds `dataset`, else why not (the test skips).
+Result<std::filesystem::path> datasetRoot(const std::string& dataset) {
     Result<std::filesystem::path> root = findDatasets(datasetsFallback());
-    if (!root || !std::filesystem::is_directory(*root / "corridor")) {
-        GTEST_SKIP() << "datasets folder with corridor/ not found ("
-                     << (root ? (*root / "corridor").string() : root.error().message) << ")";
+    if (root && !std::filesystem::is_directory(*root / dataset)) {
+        return fail(ErrorCode::kNotFound, (*root / dataset).string());
     }
-    Result<VprInput> in = loadCorridor(*root);
-    ASSERT_TRUE(in.ok()) << in.error().message;
+    return root;
+}
+
+/// The thumbnail model of `eval vpr`'s defaults with route transitions one
+/// place ahead (configurations B and E of docs/topological.md).
+VprOptions routeOptions(double variance, double likelihoodScale, int contrastHalfWindow) {
     VprOptions o;
     o.train.descriptors = {"thumbnail"};
     o.train.gmm.components = 1;
     o.train.gmm.floorFraction = 0.05;
     o.routeStep = 1;
-    o.transitions.variance = 0.3;
-    o.filter.likelihoodScale = 1e-4;
+    o.transitions.variance = variance;
+    o.filter.likelihoodScale = likelihoodScale;
+    o.contrastHalfWindow = contrastHalfWindow;
+    return o;
+}
+
+TEST(CorridorRegression, RecallStaysAboveTheMeasuredFloor) {
+    Result<std::filesystem::path> root = datasetRoot("corridor");
+    if (!root) {
+        GTEST_SKIP() << "datasets folder with corridor/ not found (" << root.error().message << ")";
+    }
+    Result<VprInput> in = loadCorridor(*root);
+    ASSERT_TRUE(in.ok()) << in.error().message;
+    const VprOptions o = routeOptions(0.3, 1e-4, 0);  // B
     Result<VprReport> r = evaluateVpr(*in, o);
     ASSERT_TRUE(r.ok()) << r.error().message;
     ASSERT_EQ(r->methods.size(), 3u);
@@ -317,22 +333,13 @@ TEST(LocalContrast, ZScoresEachValueWithinItsWindow) {
 }
 
 TEST(NordlandRegression, LocalContrastForwardFilterStaysAboveTheMeasuredFloor) {
-    Result<std::filesystem::path> root = findDatasets(datasetsFallback());
-    if (!root || !std::filesystem::is_directory(*root / "nordland")) {
-        GTEST_SKIP() << "datasets folder with nordland/ not found ("
-                     << (root ? (*root / "nordland").string() : root.error().message) << ")";
+    Result<std::filesystem::path> root = datasetRoot("nordland");
+    if (!root) {
+        GTEST_SKIP() << "datasets folder with nordland/ not found (" << root.error().message << ")";
     }
     Result<VprInput> in = loadNordland(*root);
     ASSERT_TRUE(in.ok()) << in.error().message;
-    // Configuration E of docs/topological.md.
-    VprOptions o;
-    o.train.descriptors = {"thumbnail"};
-    o.train.gmm.components = 1;
-    o.train.gmm.floorFraction = 0.05;
-    o.routeStep = 1;
-    o.transitions.variance = 0.2;
-    o.filter.likelihoodScale = 0.3;
-    o.contrastHalfWindow = 30;
+    VprOptions o = routeOptions(0.2, 0.3, 30);  // E
     Result<VprReport> r = evaluateVpr(*in, o);
     ASSERT_TRUE(r.ok()) << r.error().message;
     ASSERT_EQ(r->methods.size(), 3u);
