@@ -2,7 +2,9 @@
 // on a 640x240 colour frame, for 26 places (the dissertation's second map)
 // and 1000 places (synthetic models). Run:
 //   build/tests/topo_benchmark --benchmark_min_time=2
+#include <algorithm>
 #include <random>
+#include <string>
 
 #include <Eigen/QR>
 #include <benchmark/benchmark.h>
@@ -19,8 +21,8 @@ struct Fixture {
     cv::Mat frame;
 };
 
-Fixture makeFixture(std::size_t places, const std::string& descriptor, int mixtureComponents) {
-    std::mt19937 rng(17);
+TopoChannel makeChannel(std::size_t places, const std::string& descriptor, int mixtureComponents,
+                        std::mt19937& rng) {
     std::normal_distribution<double> g(0.0, 1.0);
     const DescriptorConfig cfg = *parseDescriptorName(descriptor);
     const int k = cfg.defaultComponents() > 0 ? cfg.defaultComponents() : cfg.size();
@@ -42,8 +44,22 @@ Fixture makeFixture(std::size_t places, const std::string& descriptor, int mixtu
         ch.mixtures.push_back(GaussianMixture::diagonal(
             std::vector<double>(static_cast<std::size_t>(mixtureComponents), 1.0), means, vars));
     }
+    return ch;
+}
+
+/// `descriptors`: one name, or several joined by '+' (a fused model).
+Fixture makeFixture(std::size_t places, const std::string& descriptors, int mixtureComponents) {
+    std::mt19937 rng(17);
+    std::vector<TopoChannel> channels;
+    std::size_t start = 0;
+    while (start <= descriptors.size()) {
+        const std::size_t end = std::min(descriptors.find('+', start), descriptors.size());
+        channels.push_back(
+            makeChannel(places, descriptors.substr(start, end - start), mixtureComponents, rng));
+        start = end + 1;
+    }
     Fixture f;
-    f.model = std::make_unique<TopoModel>(places, std::vector<TopoChannel>{std::move(ch)},
+    f.model = std::make_unique<TopoModel>(places, std::move(channels),
                                           std::vector<double>(places, -1e300));
     // A corridor-like graph: a chain with a cross link every 10 places.
     f.graph.resize(places);
@@ -60,15 +76,15 @@ Fixture makeFixture(std::size_t places, const std::string& descriptor, int mixtu
     return f;
 }
 
-void BM_TopoFrame(benchmark::State& state, const std::string& descriptor) {
+void BM_TopoFrame(benchmark::State& state, const std::string& descriptor, int components = 3) {
     const auto places = static_cast<std::size_t>(state.range(0));
-    const Fixture f = makeFixture(places, descriptor, 3);
+    const Fixture f = makeFixture(places, descriptor, components);
     TopoLocalizer loc(*f.model, f.graph, LocalizerOptions{});
     for (auto _ : state) {
         Result<PlaceBelief> b = loc.localize(f.frame);
         benchmark::DoNotOptimize(b);
     }
-    state.SetLabel(descriptor + ", 3 components/place");
+    state.SetLabel(descriptor + ", " + std::to_string(components) + " components/place");
 }
 
 void BM_HmmUpdateOnly(benchmark::State& state) {
@@ -101,6 +117,13 @@ BENCHMARK_CAPTURE(BM_TopoFrame, colour_hist_1x1_hsv_norm, std::string("colour-hi
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_TopoFrame, colour_hist_1x1_hsv_norm_soft,
                   std::string("colour-hist-1x1-hsv-norm-soft"))
+    ->Arg(26)
+    ->Arg(1000)
+    ->Unit(benchmark::kMillisecond);
+// The demo's map (tools/sample-camp.sh): the soft histogram fused with HOG,
+// BIC's largest count of components per place.
+BENCHMARK_CAPTURE(BM_TopoFrame, demo_soft_plus_hog_6_components,
+                  std::string("colour-hist-1x1-hsv-norm-soft+hog"), 6)
     ->Arg(26)
     ->Arg(1000)
     ->Unit(benchmark::kMillisecond);
