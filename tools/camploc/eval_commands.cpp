@@ -1,6 +1,7 @@
 // camploc eval ...: the topological stage's evaluations (docs/topological.md).
 #include <cmath>
 #include <filesystem>
+#include <iterator>
 #include <memory>
 #include <stdexcept>
 #include <thread>
@@ -63,6 +64,9 @@ std::string vprCsv(const localize::VprReport& r, const VprArgs& a) {
     return out;
 }
 
+/// Series colours (BGR) of the evaluation charts, in order.
+const cv::Scalar kChartColours[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {40, 39, 214}};
+
 /// Precision against recall (tolerant matching) of every method with a
 /// confidence, as its answers below a falling confidence are withheld; a dot
 /// marks each method's operating point with nothing withheld.
@@ -70,7 +74,6 @@ cv::Mat prChart(const std::string& title, const localize::VprReport& r) {
     const int w = 620, h = 480;
     cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
     const cv::Rect plot(70, 60, w - 110, h - 150);
-    const cv::Scalar colours[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {40, 39, 214}};
     const auto font = cv::FONT_HERSHEY_SIMPLEX;
     cv::putText(img, title, {10, 25}, font, 0.5, {0, 0, 0}, 1, cv::LINE_AA);
     const auto at = [&](double recall, double precision) {
@@ -97,7 +100,7 @@ cv::Mat prChart(const std::string& title, const localize::VprReport& r) {
         if (method.pr.empty()) {
             continue;
         }
-        const cv::Scalar& c = colours[m % 4];
+        const cv::Scalar& c = kChartColours[m % std::size(kChartColours)];
         std::vector<cv::Point> line;
         for (const localize::PrPoint& p : method.pr) {
             line.push_back(at(p.recall, p.precision));
@@ -298,7 +301,6 @@ cv::Mat barChart(const std::string& title, const std::vector<localize::TenfoldRo
     const int w = 140 + 110 * static_cast<int>(descriptors.size()), h = 420;
     cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
     const cv::Rect plot(60, 40, w - 80, h - 140);
-    const cv::Scalar colours[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {40, 39, 214}};
     cv::putText(img, title, {60, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
     for (int t = 0; t <= 10; t += 2) {
         const int y = plot.y + plot.height - plot.height * t / 10;
@@ -317,7 +319,7 @@ cv::Mat barChart(const std::string& title, const std::vector<localize::TenfoldRo
                     cv::rectangle(img,
                                   cv::Rect(gx + static_cast<int>(c) * bar,
                                            plot.y + plot.height - bh, bar - 2, bh),
-                                  colours[c % 4], cv::FILLED);
+                                  kChartColours[c % std::size(kChartColours)], cv::FILLED);
                 }
             }
         }
@@ -327,7 +329,8 @@ cv::Mat barChart(const std::string& title, const std::vector<localize::TenfoldRo
     }
     for (std::size_t c = 0; c < classifiers.size(); ++c) {
         const int x = 60 + 120 * static_cast<int>(c);
-        cv::rectangle(img, cv::Rect(x, h - 40, 14, 14), colours[c % 4], cv::FILLED);
+        cv::rectangle(img, cv::Rect(x, h - 40, 14, 14), kChartColours[c % std::size(kChartColours)],
+                      cv::FILLED);
         cv::putText(img, classifiers[c], {x + 20, h - 28}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
                     {0, 0, 0}, 1, cv::LINE_AA);
     }
