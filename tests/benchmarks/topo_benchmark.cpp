@@ -2,8 +2,8 @@
 // on a 640x240 colour frame, for 26 places (the dissertation's second map)
 // and 1000 places (synthetic models). Run:
 //   build/tests/topo_benchmark --benchmark_min_time=2
-#include <algorithm>
 #include <random>
+#include <stdexcept>
 #include <string>
 
 #include <Eigen/QR>
@@ -47,16 +47,17 @@ TopoChannel makeChannel(std::size_t places, const std::string& descriptor, int m
     return ch;
 }
 
-/// `descriptors`: one name, or several joined by '+' (a fused model).
+/// `descriptors`: one name, or a fused set "a[:w]+b[:w]" (parseFusion).
 Fixture makeFixture(std::size_t places, const std::string& descriptors, int mixtureComponents) {
     std::mt19937 rng(17);
+    const Result<std::vector<FusionPart>> parts = parseFusion(descriptors);
+    if (!parts) {
+        throw std::invalid_argument(parts.error().message);
+    }
     std::vector<TopoChannel> channels;
-    std::size_t start = 0;
-    while (start <= descriptors.size()) {
-        const std::size_t end = std::min(descriptors.find('+', start), descriptors.size());
-        channels.push_back(
-            makeChannel(places, descriptors.substr(start, end - start), mixtureComponents, rng));
-        start = end + 1;
+    for (const FusionPart& part : *parts) {
+        channels.push_back(makeChannel(places, part.descriptor, mixtureComponents, rng));
+        channels.back().weight = part.weight;
     }
     Fixture f;
     f.model = std::make_unique<TopoModel>(places, std::move(channels),
