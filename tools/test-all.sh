@@ -17,7 +17,22 @@ cd "$(dirname "$0")/.."
 jobs=${JOBS:-$(nproc)}
 start=$(date +%s)
 
-step() { printf '\n=== %s (%ds)\n' "$*" "$(($(date +%s) - start))"; }
+# Free space where the build trees and the tests' temporary files go, in
+# GiB: every step prints it, so a "No space left on device" failure says at
+# which step the disk ran out.
+free_gib() { df -P -BG "$1" | awk 'NR == 2 { sub("G", "", $4); print $4 }'; }
+step() {
+    printf '\n=== %s (%ds; free: %s GiB here, %s GiB in %s)\n' "$*" "$(($(date +%s) - start))" \
+        "$(free_gib .)" "$(free_gib "${TMPDIR:-/tmp}")" "${TMPDIR:-/tmp}"
+}
+
+# The four build trees take about 8 GiB (build 2.6, build-asan 3.9,
+# build-tsan 0.8, build-fuzz 0.3 GiB on 20 December), the tests a few
+# hundred MiB more: warn before spending half an hour on a run that cannot
+# finish.
+if [ "$(free_gib .)" -lt 10 ]; then
+    echo "warning: only $(free_gib .) GiB free here; a full run needs about 10 GiB" >&2
+fi
 
 step "configure and build (build/)"
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCAMPLOC_WERROR=ON >/dev/null
