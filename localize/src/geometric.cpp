@@ -386,7 +386,8 @@ double matchedFraction(const cv::Mat& query, const cv::Mat& train, double ratio)
     }
     cv::BFMatcher matcher(cv::NORM_L2);
     std::vector<std::vector<cv::DMatch>> knn;
-    matcher.knnMatch(query, train, knn, std::min(2, train.rows));
+    matcher.knnMatch(floatDescriptors(query), floatDescriptors(train), knn,
+                     std::min(2, train.rows));
     int matched = 0;
     for (const auto& m : knn) {
         if (m.size() == 2 && m[0].distance < ratio * m[1].distance) {
@@ -424,15 +425,22 @@ GeometricModel::GeometricModel(std::vector<ReferenceView> views, CameraIntrinsic
     }
     for (std::size_t v = 0; v < views_.size(); ++v) {
         const ImageFeatures& f = views_[v].features;
-        if (f.descriptors.type() != CV_32F ||
+        if ((f.descriptors.type() != CV_32F && f.descriptors.type() != CV_8U) ||
             (f.descriptors.rows > 0 && f.descriptors.cols != 128) ||
             static_cast<std::size_t>(f.descriptors.rows) != f.keypoints.size()) {
             throw std::invalid_argument(fmt::format(
-                "GeometricModel: view {} needs one 128-float SIFT descriptor per keypoint", v));
+                "GeometricModel: view {} needs one 128-value SIFT descriptor per keypoint", v));
         }
         if (f.widthPx <= 0 || f.heightPx <= 0) {
             throw std::invalid_argument(
                 fmt::format("GeometricModel: view {} has no image size", v));
+        }
+    }
+    for (ReferenceView& v : views_) {
+        if (v.features.descriptors.type() != CV_8U) {
+            cv::Mat bytes;  // convertTo rounds and saturates
+            v.features.descriptors.convertTo(bytes, CV_8U);
+            v.features.descriptors = bytes;
         }
     }
     std::set<int> cellSet;
@@ -587,10 +595,10 @@ void GeometricModel::Impl::build(std::vector<ReferenceView>& views, std::size_t 
             cv::Mat& d = views[v].features.descriptors;
             d = allDescriptors.rowRange(first, first + d.rows);
         }
-        // vconcat's result is continuous and CV_32F, so the matrix is one
+        // vconcat's result is continuous and CV_8U, so the matrix is one
         // block the kd-trees can point into; it is never reassigned.
-        const cvflann::Matrix<float> data(allDescriptors.ptr<float>(), allDescriptors.rows,
-                                          allDescriptors.cols);
+        const cvflann::Matrix<std::uint8_t> data(allDescriptors.ptr<std::uint8_t>(),
+                                                 allDescriptors.rows, allDescriptors.cols);
         index = std::make_unique<FlannIndex>(data, cvflann::KDTreeIndexParams(4));
         index->buildIndex();
     }
@@ -598,7 +606,7 @@ void GeometricModel::Impl::build(std::vector<ReferenceView>& views, std::size_t 
 
 cv::Mat GeometricModel::Impl::descriptors(const Group& g) const {
     if (g.entries.empty()) {
-        return cv::Mat(0, allDescriptors.cols, CV_32F);
+        return cv::Mat(0, 128, CV_8U);
     }
     const int first = g.entries.front();
     const int last = g.entries.back();

@@ -14,6 +14,19 @@
 
 namespace camploc::localize {
 
+/// Descriptors as floats for cv::BFMatcher: the model keeps bytes (for the
+/// memory and the kd-trees), but OpenCV's brute-force NORM_L2 on bytes is
+/// several times slower than on floats (geo_benchmark BM_BruteForceMatch),
+/// so brute-force matching converts first. A float matrix is returned as is.
+inline cv::Mat floatDescriptors(const cv::Mat& d) {
+    if (d.type() == CV_32F) {
+        return d;
+    }
+    cv::Mat f;
+    d.convertTo(f, CV_32F);
+    return f;
+}
+
 struct GeometricModel::Impl {
     static constexpr std::uint8_t kLocation = 1;
     static constexpr std::uint8_t kOrientation = 2;
@@ -50,9 +63,10 @@ struct GeometricModel::Impl {
     /// The kd-trees over allDescriptors, which they point into. OpenCV's
     /// own cvflann::Index rather than its cv::flann::Index wrapper, because
     /// the wrapper clones its input: one more copy of every descriptor
-    /// (18 MB with the sample camp's map). knnSearch is not const; the
-    /// index is only read.
-    using FlannIndex = cvflann::Index<cvflann::L2<float>>;
+    /// (18 MB with the sample camp's map as floats, a quarter as bytes).
+    /// knnSearch is not const; the index is only read.
+    /// Over bytes (GeometricModel's descriptors); its distances are floats.
+    using FlannIndex = cvflann::Index<cvflann::L2<std::uint8_t>>;
     mutable std::unique_ptr<FlannIndex> index;
 
     /// Fills the groups and the index; afterwards the descriptors of each view

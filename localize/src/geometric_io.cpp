@@ -93,18 +93,6 @@ std::uint32_t crc32Of(const char* data, std::size_t n) {
     return static_cast<std::uint32_t>(crc);
 }
 
-bool allBytes(const cv::Mat& d) {
-    for (int r = 0; r < d.rows; ++r) {
-        const float* p = d.ptr<float>(r);
-        for (int c = 0; c < d.cols; ++c) {
-            if (!(p[c] >= 0.0f && p[c] <= 255.0f && p[c] == std::floor(p[c]))) {
-                return false;
-            }
-        }
-    }
-    return true;
-}
-
 }  // namespace
 
 std::string serializeGeometricModel(const GeometricModel& model) {
@@ -143,17 +131,14 @@ std::string serializeGeometricModel(const GeometricModel& model) {
             }
             w.put<std::int32_t>(kp.octave);
         }
+        // A model's descriptors are bytes (GeometricModel), so this writes
+        // encoding 0; encoding 1 (floats) is still read, from older files.
         const cv::Mat& d = v.features.descriptors;
-        const bool asBytes = allBytes(d);
-        w.put<std::uint8_t>(asBytes ? 0 : 1);
+        w.put<std::uint8_t>(0);
         for (int r = 0; r < d.rows; ++r) {
-            const float* p = d.ptr<float>(r);
+            const std::uint8_t* p = d.ptr<std::uint8_t>(r);
             for (int c = 0; c < d.cols; ++c) {
-                if (asBytes) {
-                    w.put<std::uint8_t>(static_cast<std::uint8_t>(p[c]));
-                } else {
-                    w.put<float>(p[c]);
-                }
+                w.put<std::uint8_t>(p[c]);
             }
         }
     }
@@ -292,17 +277,17 @@ Result<GeometricModel> deserializeGeometricModel(const std::string& bytes) {
         if (static_cast<std::size_t>(nkp) * 128 * valueBytes > r.remaining()) {
             return truncated("descriptors");
         }
-        v.features.descriptors = cv::Mat(static_cast<int>(nkp), 128, CV_32F);
+        v.features.descriptors =
+            cv::Mat(static_cast<int>(nkp), 128, encoding == 0 ? CV_8U : CV_32F);
         for (std::uint32_t i = 0; i < nkp; ++i) {
-            float* p = v.features.descriptors.ptr<float>(static_cast<int>(i));
+            const int row = static_cast<int>(i);
             for (int c = 0; c < 128; ++c) {
                 if (encoding == 0) {
-                    std::uint8_t b = 0;
-                    (void)r.get(b);
-                    p[c] = b;
+                    (void)r.get(v.features.descriptors.ptr<std::uint8_t>(row)[c]);
                 } else {
-                    (void)r.get(p[c]);
-                    if (!std::isfinite(p[c])) {
+                    float& value = v.features.descriptors.ptr<float>(row)[c];
+                    (void)r.get(value);
+                    if (!std::isfinite(value)) {
                         return corrupt(fmt::format("view {}: non-finite descriptor value", vi));
                     }
                 }

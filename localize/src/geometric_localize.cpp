@@ -27,7 +27,7 @@ struct Accepted {
 // Linear scan (the dissertation's search) of one cell in one database: per
 // heading group a nearest neighbour; the second neighbour of the ratio test is
 // the nearest from a different heading of the cell, or the second nearest when
-// the cell has one heading only (see docs/geometric.md).
+// the cell has one heading only (see docs/geometric.md). `query`: CV_32F.
 void linearMatchCell(const Impl& im, int db, int cellIndex, const cv::Mat& query, double ratio,
                      std::vector<Accepted>& out) {
     std::vector<const Impl::Group*> groups;
@@ -37,7 +37,7 @@ void linearMatchCell(const Impl& im, int db, int cellIndex, const cv::Mat& query
         auto it = im.groups[db].find({cellIndex, h});
         if (it != im.groups[db].end() && !it->second.entries.empty()) {
             groups.push_back(&it->second);
-            descriptors.push_back(im.descriptors(it->second));
+            descriptors.push_back(floatDescriptors(im.descriptors(it->second)));
             headings.push_back(h);
         }
     }
@@ -242,17 +242,19 @@ struct Verified {
     Eigen::Vector2d refPos() const { return {posed.pose.xEastM, posed.pose.yNorthM}; }
 };
 
+/// `queryFloat`: the query's descriptors as CV_32F (floatDescriptors).
 std::optional<Verified> verifyView(const GeometricModel& model, int v, const ImageFeatures& query,
+                                   const cv::Mat& queryFloat,
                                    const CameraIntrinsics& queryIntrinsics,
                                    const LocalizeOptions& o, std::string& why) {
     const ReferenceView& view = model.views()[v];
-    if (view.features.descriptors.rows < 2 || query.descriptors.rows < 2) {
+    if (view.features.descriptors.rows < 2 || queryFloat.rows < 2) {
         why = "too few keypoints";
         return std::nullopt;
     }
     cv::BFMatcher matcher(cv::NORM_L2);
     std::vector<std::vector<cv::DMatch>> knn;
-    matcher.knnMatch(query.descriptors, view.features.descriptors, knn, 2);
+    matcher.knnMatch(queryFloat, floatDescriptors(view.features.descriptors), knn, 2);
     std::vector<cv::Point2f> refPts, qPts;
     std::vector<std::pair<int, int>> matched;  // (query keypoint, reference keypoint)
     for (const auto& m : knn) {
@@ -501,9 +503,10 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
     }
     if (static_cast<std::size_t>(query.descriptors.rows) != query.keypoints.size() ||
         (query.descriptors.rows > 0 &&
-         (query.descriptors.cols != 128 || query.descriptors.type() != CV_32F))) {
+         (query.descriptors.cols != 128 ||
+          (query.descriptors.type() != CV_32F && query.descriptors.type() != CV_8U)))) {
         return fail(ErrorCode::kInvalidArgument,
-                    "localizeGeometric: query needs one 128-float descriptor per keypoint");
+                    "localizeGeometric: query needs one 128-value descriptor per keypoint");
     }
     const int nq = static_cast<int>(query.keypoints.size());
     if (nq < o.minQueryKeypoints) {
@@ -512,6 +515,12 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
                                 "whiteout, a blank wall or a covered lens?",
                                 nq, o.minQueryKeypoints));
     }
+    // The model's descriptors are bytes (GeometricModel): the kd-trees take
+    // the query's as bytes, brute-force matching as floats (floatDescriptors);
+    // both give the same distances as before (see GeometricModel).
+    cv::Mat queryBytes;
+    query.descriptors.convertTo(queryBytes, CV_8U);
+    const cv::Mat queryFloat = floatDescriptors(query.descriptors);
     const std::size_t cellCount = model.cells().size();
     // --- location stage ---
     std::vector<std::vector<Accepted>> locAccepted(cellCount);
@@ -521,11 +530,11 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
             return fail(ErrorCode::kUnavailable, "no geometric fix: the place has no keypoints");
         }
         const int k = std::clamp(o.indexNeighbours, 2, static_cast<int>(im.entryView.size()));
-        const cv::Mat q =
-            query.descriptors.isContinuous() ? query.descriptors : query.descriptors.clone();
+        const cv::Mat& q = queryBytes;  // continuous: convertTo allocated it
         knn.indices.create(q.rows, k, CV_32S);
         knn.dists.create(q.rows, k, CV_32F);
-        const cvflann::Matrix<float> queries(const_cast<float*>(q.ptr<float>()), q.rows, q.cols);
+        const cvflann::Matrix<std::uint8_t> queries(
+            const_cast<std::uint8_t*>(q.ptr<std::uint8_t>()), q.rows, q.cols);
         cvflann::Matrix<int> indices(knn.indices.ptr<int>(), q.rows, k);
         cvflann::Matrix<float> dists(knn.dists.ptr<float>(), q.rows, k);
         im.index->knnSearch(queries, indices, dists, k, cvflann::SearchParams(o.indexChecks));
@@ -538,7 +547,7 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
                                         "search after {} of {} cells",
                                         c, cellCount));
             }
-            linearMatchCell(im, 0, static_cast<int>(c), query.descriptors, o.ratio, locAccepted[c]);
+            linearMatchCell(im, 0, static_cast<int>(c), queryFloat, o.ratio, locAccepted[c]);
         }
     }
     // Cluster the cells in decreasing order of raw matches and stop once a
@@ -615,7 +624,7 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
         indexedMatchCells(im, views, knn, 1, bestCell, o.ratio, per);
         oriAccepted = std::move(per[bestCell]);
     } else {
-        linearMatchCell(im, 1, bestCell, query.descriptors, o.ratio, oriAccepted);
+        linearMatchCell(im, 1, bestCell, queryFloat, o.ratio, oriAccepted);
     }
     const Scored ori = scoreMatches(views, im, query, oriAccepted, o.cluster);
     int bestHeadingN = 0;
@@ -686,7 +695,7 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
         }
         ++tried;
         std::string why;
-        if (auto verified = verifyView(model, v, query, queryIntrinsics, o, why)) {
+        if (auto verified = verifyView(model, v, query, queryFloat, queryIntrinsics, o, why)) {
             cellsVerified += cellVerified[im.viewCellIndex[v]] == 0;
             cellVerified[im.viewCellIndex[v]] = 1;
             ok.push_back(*verified);

@@ -11,6 +11,8 @@
 
 #include <camploc/localize/geometric.h>
 
+#include "geometric_impl.h"
+
 namespace camploc::localize {
 
 namespace {
@@ -176,6 +178,7 @@ Result<Resection> resectFromPosedViews(const std::vector<PosedMatches>& referenc
         for (std::size_t i = 0; i < rows.size(); ++i) {
             rs.features->descriptors.row(rows[i]).copyTo(subset.row(static_cast<int>(i)));
         }
+        const cv::Mat subsetFloat = floatDescriptors(subset);
         // The pairedWith nearest other references at least minBaselineM away.
         std::vector<std::pair<double, std::size_t>> others;
         for (std::size_t t = 0; t < references.size(); ++t) {
@@ -196,7 +199,7 @@ Result<Resection> resectFromPosedViews(const std::vector<PosedMatches>& referenc
             const SitePose& pt = rt.pose;
             ++pairs;
             std::vector<std::vector<cv::DMatch>> knn;
-            matcher.knnMatch(subset, rt.features->descriptors, knn, 2);
+            matcher.knnMatch(subsetFloat, floatDescriptors(rt.features->descriptors), knn, 2);
             std::vector<int> ks;
             std::vector<cv::Point2d> xs, xt;
             for (const auto& m : knn) {

@@ -218,11 +218,13 @@ BENCHMARK(BM_Localize)
     ->Iterations(6);
 
 // The kNN query of the indexed search alone: a FLANN kd-tree index built
-// like the model's (4 trees) over every descriptor of the 1x place, on
-// float descriptors or on the same values as bytes (bytes:1; SIFT's are
-// integers in [0, 255], so the distances are the same).
+// like the model's (4 trees) over every descriptor of the 1x place, on the
+// same values as bytes (bytes:1, what the model uses since 20 December;
+// SIFT's are integers in [0, 255], so the distances are the same) or as
+// floats (bytes:0, the model before).
 template <typename T>
-void indexKnn(benchmark::State& state, const cv::Mat& all, int k, int checks, int trees) {
+void indexKnn(benchmark::State& state, const cv::Mat& all, int k, int checks, int trees,
+              int kmeansBranching) {
     Bench& b = bench();
     const int depth = cv::DataType<T>::depth;
     cv::Mat data;
@@ -232,8 +234,14 @@ void indexKnn(benchmark::State& state, const cv::Mat& all, int k, int checks, in
         queries.emplace_back();
         f.descriptors.convertTo(queries.back(), depth);
     }
+    // kmeansBranching > 0: FLANN's hierarchical k-means tree instead of the
+    // randomised kd-trees (its "checks" also count leaf points examined).
+    const cvflann::IndexParams params =
+        kmeansBranching > 0
+            ? static_cast<cvflann::IndexParams>(cvflann::KMeansIndexParams(kmeansBranching, 5))
+            : static_cast<cvflann::IndexParams>(cvflann::KDTreeIndexParams(trees));
     cvflann::Index<cvflann::L2<T>> index(cvflann::Matrix<T>(data.ptr<T>(), data.rows, data.cols),
-                                         cvflann::KDTreeIndexParams(trees));
+                                         params);
     index.buildIndex();
     std::size_t i = 0;
     cv::Mat idx, dist;
@@ -262,25 +270,62 @@ void BM_IndexKnn(benchmark::State& state) {
     const int k = static_cast<int>(state.range(0));
     const int checks = static_cast<int>(state.range(1));
     const int trees = static_cast<int>(state.range(2));
+    const int kmeans = static_cast<int>(state.range(4));
     if (state.range(3) != 0) {
-        indexKnn<unsigned char>(state, all, k, checks, trees);
+        indexKnn<unsigned char>(state, all, k, checks, trees, kmeans);
     } else {
-        indexKnn<float>(state, all, k, checks, trees);
+        indexKnn<float>(state, all, k, checks, trees, kmeans);
     }
 }
 BENCHMARK(BM_IndexKnn)
-    ->ArgNames({"k", "checks", "trees", "bytes"})
-    ->Args({24, 64, 4, 0})
-    ->Args({24, 64, 4, 1})
-    ->Args({24, 32, 4, 0})
-    ->Args({24, 32, 4, 1})
-    ->Args({24, 64, 2, 0})
-    ->Args({24, 64, 1, 0})
-    ->Args({24, 16, 4, 0})
-    ->Args({24, 32, 1, 0})
-    ->Args({24, 16, 1, 0})
-    ->Args({24, 16, 2, 0})
-    ->Args({8, 32, 4, 0})
+    ->ArgNames({"k", "checks", "trees", "bytes", "kmeans"})
+    ->Args({24, 64, 4, 0, 0})
+    ->Args({24, 64, 4, 1, 0})
+    ->Args({24, 32, 4, 0, 0})
+    ->Args({24, 32, 4, 1, 0})
+    ->Args({24, 64, 2, 0, 0})
+    ->Args({24, 64, 1, 0, 0})
+    ->Args({24, 16, 4, 0, 0})
+    ->Args({24, 32, 1, 0, 0})
+    ->Args({24, 16, 1, 0, 0})
+    ->Args({24, 16, 2, 0, 0})
+    ->Args({8, 32, 4, 0, 0})
+    ->Args({24, 64, 0, 0, 16})
+    ->Args({24, 32, 0, 0, 16})
+    ->Args({24, 64, 0, 0, 32})
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(48);
+
+// The verification's re-match alone: cv::BFMatcher 2-NN of a query's
+// descriptors against its true view's, on floats (bytes:0, what the stage
+// does) or on the same values as bytes (bytes:1; slower, see
+// floatDescriptors in localize/src/geometric_impl.h).
+void BM_BruteForceMatch(benchmark::State& state) {
+    cv::setNumThreads(1);
+    Bench& b = bench();
+    const GeometricModel& model = b.model(1, true);
+    const int depth = state.range(0) != 0 ? CV_8U : CV_32F;
+    std::vector<std::pair<cv::Mat, cv::Mat>> pairs;
+    for (std::size_t q = 0; q < b.queries.size(); ++q) {
+        const int v = b.truth[q].first * kHeadings + b.truth[q].second;
+        std::pair<cv::Mat, cv::Mat> p;
+        b.queryFeatures[q].descriptors.convertTo(p.first, depth);
+        model.views()[v].features.descriptors.convertTo(p.second, depth);
+        pairs.push_back(std::move(p));
+    }
+    cv::BFMatcher matcher(cv::NORM_L2);
+    std::vector<std::vector<cv::DMatch>> knn;
+    std::size_t i = 0;
+    for (auto _ : state) {
+        const auto& p = pairs[i++ % pairs.size()];
+        matcher.knnMatch(p.first, p.second, knn, 2);
+        benchmark::DoNotOptimize(knn);
+    }
+}
+BENCHMARK(BM_BruteForceMatch)
+    ->ArgNames({"bytes"})
+    ->Arg(0)
+    ->Arg(1)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(48);
 
@@ -299,7 +344,9 @@ void BM_RelativePose(benchmark::State& state) {
         const int v = b.truth[q].first * kHeadings + b.truth[q].second;
         const ImageFeatures& ref = model.views()[v].features;
         std::vector<std::vector<cv::DMatch>> knn;
-        matcher.knnMatch(b.queryFeatures[q].descriptors, ref.descriptors, knn, 2);
+        cv::Mat queryBytes;  // the model's descriptors are bytes
+        b.queryFeatures[q].descriptors.convertTo(queryBytes, CV_8U);
+        matcher.knnMatch(queryBytes, ref.descriptors, knn, 2);
         Pair p;
         for (const auto& m : knn) {
             if (m.size() == 2 && m[0].distance < 0.8 * m[1].distance) {

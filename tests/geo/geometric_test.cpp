@@ -316,6 +316,45 @@ TEST(GeoModel, SelectionRuleDropsNearDuplicateViews) {
     }
 }
 
+// The model keeps descriptors as bytes. That loses nothing only because
+// cv::SIFT's float descriptors are integers in [0, 255]: checked here, so an
+// OpenCV that changed it would fail this test rather than shift matches.
+TEST(GeoModel, DescriptorsAreKeptAsTheSameValuesInBytes) {
+    PlaceFixture fx(2, 2, 1);
+    for (std::size_t v = 0; v < fx.views.size(); ++v) {
+        const cv::Mat& d = fx.views[v].features.descriptors;
+        ASSERT_EQ(d.type(), CV_32F) << "extractFeatures gives floats";
+        ASSERT_GT(d.rows, 50) << "view " << v << " needs keypoints for the check to mean much";
+        cv::Mat rounded;
+        d.convertTo(rounded, CV_8U);
+        cv::Mat back;
+        rounded.convertTo(back, CV_32F);
+        EXPECT_EQ(cv::norm(d, back, cv::NORM_INF), 0.0)
+            << "view " << v << ": expected SIFT values that are integers in [0, 255]";
+    }
+    const GeometricModel model(fx.views, fx.k, ModelOptions{});
+    for (std::size_t v = 0; v < fx.views.size(); ++v) {
+        const cv::Mat& stored = model.views()[v].features.descriptors;
+        ASSERT_EQ(stored.type(), CV_8U) << "view " << v << ": the model keeps bytes";
+        cv::Mat asFloat;
+        stored.convertTo(asFloat, CV_32F);
+        EXPECT_EQ(cv::norm(fx.views[v].features.descriptors, asFloat, cv::NORM_INF), 0.0)
+            << "view " << v << ": expected the same values as the extracted floats";
+    }
+    // A query given as bytes or as floats gets the same answer.
+    const auto q = extractFeatures(fx.place.view(1, 1, 1.0, 0.5, 0.0, 2.0, 4242), FeatureOptions{});
+    ASSERT_TRUE(q);
+    ImageFeatures qBytes = *q;
+    q->descriptors.convertTo(qBytes.descriptors, CV_8U);
+    const auto a = localizeGeometric(model, *q, fx.k, LocalizeOptions{});
+    const auto b = localizeGeometric(model, qBytes, fx.k, LocalizeOptions{});
+    ASSERT_TRUE(a && b) << "both queries should localize";
+    EXPECT_EQ(a->cell, b->cell);
+    EXPECT_EQ(a->headingBin, b->headingBin);
+    EXPECT_EQ(a->cellClusteredMatches, b->cellClusteredMatches)
+        << "expected identical matching for float and byte queries";
+}
+
 TEST(GeoLocalize, BlankImageIsRefused) {
     PlaceFixture fx(2, 2, 1);
     const GeometricModel model(fx.views, fx.k, ModelOptions{});

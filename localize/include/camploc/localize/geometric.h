@@ -110,7 +110,7 @@ struct ReferenceView {
     SitePose pose;
     int cell = 0;
     int headingBin = 0;
-    ImageFeatures features;
+    ImageFeatures features;       ///< in a GeometricModel: descriptors CV_8U (see there)
     bool inLocationDb = true;     ///< set by the selection rule
     bool inOrientationDb = true;  ///< set by the selection rule
 };
@@ -140,8 +140,15 @@ struct HeadingBins {
 class GeometricModel {
 public:
     /// Builds the databases and the search index. Throws std::invalid_argument
-    /// (start-up path) on views without descriptors of 128 columns or invalid
-    /// intrinsics.
+    /// (start-up path) on views without descriptors of 128 columns (CV_32F as
+    /// extractFeatures gives them, or CV_8U) or invalid intrinsics.
+    ///
+    /// The model keeps its views' descriptors as bytes (CV_8U): cv::SIFT's
+    /// values are integers in [0, 255] stored as floats, so nothing is lost,
+    /// and squared distances of 128 such values stay below 2^24, where floats
+    /// are exact, so every match is the same as on the floats (other values
+    /// are rounded and saturated). A quarter of the memory, and the kd-trees'
+    /// nearest-neighbour query is about a quarter faster (docs/geometric.md).
     /// kKeep trusts the views' inLocationDb/inOrientationDb flags (a model
     /// read back from a map file) instead of applying the selection rule.
     enum class DatabaseFlags { kCompute, kKeep };
