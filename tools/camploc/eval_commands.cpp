@@ -294,21 +294,38 @@ std::string fmtOpt(double v, int prec) {
 }
 
 /// A grouped bar chart of the fraction localized (one group per descriptor,
-/// one bar per classifier), drawn with OpenCV like Figures 4.14-4.27.
+/// one bar per classifier, its percentage above it), drawn with OpenCV like
+/// Figures 4.14-4.27. Fused descriptor names are long, so a group is labelled
+/// by a letter and a key under the chart spells each name out.
 cv::Mat barChart(const std::string& title, const std::vector<localize::TenfoldRow>& rows,
                  const std::vector<std::string>& descriptors,
                  const std::vector<std::string>& classifiers) {
-    const int w = 140 + 110 * static_cast<int>(descriptors.size()), h = 420;
+    const auto font = cv::FONT_HERSHEY_SIMPLEX;
+    const int n = static_cast<int>(descriptors.size());
+    const auto letter = [](std::size_t d) {
+        return d < 26 ? std::string(1, static_cast<char>('A' + d)) : std::to_string(d + 1);
+    };
+    std::vector<std::string> key;
+    int keyWidth = 0;
+    for (std::size_t d = 0; d < descriptors.size(); ++d) {
+        key.push_back(fmt::format("{}  {}", letter(d), descriptors[d]));
+        int baseline = 0;
+        keyWidth = std::max(keyWidth, cv::getTextSize(key.back(), font, 0.4, 1, &baseline).width);
+    }
+    const int plotHeight = 280;
+    const int w = std::max(140 + 110 * n, 80 + keyWidth);
+    const int keyTop = 40 + plotHeight + 70;
+    const int h = keyTop + 18 * n + 10;
     cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
-    const cv::Rect plot(60, 40, w - 80, h - 140);
-    cv::putText(img, title, {60, 25}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
+    const cv::Rect plot(60, 40, 140 + 110 * n - 80, plotHeight);
+    cv::putText(img, title, {60, 25}, font, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
     for (int t = 0; t <= 10; t += 2) {
         const int y = plot.y + plot.height - plot.height * t / 10;
         cv::line(img, {plot.x, y}, {plot.x + plot.width, y}, {220, 220, 220}, 1);
-        cv::putText(img, fmt::format("{}%", t * 10), {5, y + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.4,
-                    {0, 0, 0}, 1, cv::LINE_AA);
+        cv::putText(img, fmt::format("{}%", t * 10), {5, y + 4}, font, 0.4, {0, 0, 0}, 1,
+                    cv::LINE_AA);
     }
-    const int group = plot.width / static_cast<int>(descriptors.size());
+    const int group = plot.width / n;
     const int bar = (group - 20) / static_cast<int>(classifiers.size());
     for (std::size_t d = 0; d < descriptors.size(); ++d) {
         const int gx = plot.x + static_cast<int>(d) * group + 10;
@@ -316,23 +333,28 @@ cv::Mat barChart(const std::string& title, const std::vector<localize::TenfoldRo
             for (const localize::TenfoldRow& r : rows) {
                 if (r.descriptor == descriptors[d] && r.classifier == classifiers[c]) {
                     const int bh = static_cast<int>(r.fraction() * plot.height);
-                    cv::rectangle(img,
-                                  cv::Rect(gx + static_cast<int>(c) * bar,
-                                           plot.y + plot.height - bh, bar - 2, bh),
+                    const int bx = gx + static_cast<int>(c) * bar;
+                    cv::rectangle(img, cv::Rect(bx, plot.y + plot.height - bh, bar - 2, bh),
                                   kChartColours[c % std::size(kChartColours)], cv::FILLED);
+                    cv::putText(img, fmt::format("{:.1f}", 100.0 * r.fraction()),
+                                {bx, plot.y + plot.height - bh - 4}, font, 0.33, {0, 0, 0}, 1,
+                                cv::LINE_AA);
                 }
             }
         }
-        cv::putText(img, descriptors[d],
-                    {gx, plot.y + plot.height + 18 + 14 * static_cast<int>(d % 2)},
-                    cv::FONT_HERSHEY_SIMPLEX, 0.35, {0, 0, 0}, 1, cv::LINE_AA);
+        cv::putText(img, letter(d), {gx + (group - 20) / 2 - 4, plot.y + plot.height + 20}, font,
+                    0.5, {0, 0, 0}, 1, cv::LINE_AA);
     }
     for (std::size_t c = 0; c < classifiers.size(); ++c) {
         const int x = 60 + 120 * static_cast<int>(c);
-        cv::rectangle(img, cv::Rect(x, h - 40, 14, 14), kChartColours[c % std::size(kChartColours)],
+        const int y = plot.y + plot.height + 34;
+        cv::rectangle(img, cv::Rect(x, y, 14, 14), kChartColours[c % std::size(kChartColours)],
                       cv::FILLED);
-        cv::putText(img, classifiers[c], {x + 20, h - 28}, cv::FONT_HERSHEY_SIMPLEX, 0.45,
-                    {0, 0, 0}, 1, cv::LINE_AA);
+        cv::putText(img, classifiers[c], {x + 20, y + 12}, font, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+    }
+    for (std::size_t d = 0; d < key.size(); ++d) {
+        cv::putText(img, key[d], {60, keyTop + 18 * static_cast<int>(d) + 12}, font, 0.4, {0, 0, 0},
+                    1, cv::LINE_AA);
     }
     return img;
 }
