@@ -1,3 +1,5 @@
+#include <cmath>
+
 #include <camploc/core/camera_intrinsics.h>
 
 namespace camploc {
@@ -6,6 +8,14 @@ CameraIntrinsics CameraIntrinsics::scaled(double factor) const {
     // Pixel centres: a pixel at u in the original lands at (u + 0.5) * f - 0.5.
     return CameraIntrinsics{fxPx * factor, fyPx * factor, (cxPx + 0.5) * factor - 0.5,
                             (cyPx + 0.5) * factor - 0.5};
+}
+
+CameraIntrinsics CameraIntrinsics::forWidth(int widthPx) const {
+    const double calibratedWidth = 2.0 * cxPx + 1.0;
+    if (widthPx > 0 && std::abs(calibratedWidth - widthPx) > 2.0) {
+        return scaled(widthPx / calibratedWidth);
+    }
+    return *this;
 }
 
 cv::Matx33d CameraIntrinsics::matrix() const {

@@ -217,12 +217,7 @@ localize::CameraIntrinsics Pipeline::intrinsicsFor(const localize::GeometricMode
         return *options_.queryIntrinsics;
     }
     // The survey's camera, scaled when the query image is of another width.
-    const localize::CameraIntrinsics& k = model.intrinsics();
-    const double modelWidth = 2.0 * k.cxPx + 1.0;
-    if (image.cols > 0 && std::abs(modelWidth - image.cols) > 2.0) {
-        return k.scaled(image.cols / modelWidth);
-    }
-    return k;
+    return model.intrinsics().forWidth(image.cols);
 }
 
 std::optional<Pipeline::Stage2Result> Pipeline::runStage2(const Stage2Job& job) const {

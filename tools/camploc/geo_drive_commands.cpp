@@ -157,11 +157,7 @@ void runGeoDrive(const GeoDriveArgs& a) {
             throw std::runtime_error(frame.error().message);
         }
         // The survey camera, scaled to the frame's width (as the daemon does).
-        localize::CameraIntrinsics k = model.intrinsics();
-        const double modelWidth = 2.0 * k.cxPx + 1.0;
-        if (std::abs(modelWidth - frame->image.cols) > 2.0) {
-            k = k.scaled(frame->image.cols / modelWidth);
-        }
+        const localize::CameraIntrinsics k = model.intrinsics().forWidth(frame->image.cols);
         DriveSample s;
         s.frame = i;
         s.placeId = e.truth->placeId;
