@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 #include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
 #include <opencv2/features2d.hpp>
 
 #include <camploc/localize/geometric.h>
@@ -39,11 +40,16 @@ cv::Matx34d projection(const CameraIntrinsics& k, const SitePose& pose) {
     return k.matrix() * rt;
 }
 
+// World point x in the frame of a level camera at (cx, cy, 0) with yaw.
+cv::Vec3d inLevelCamera(double cx, double cy, double yawRad, const cv::Point3d& x) {
+    return levelRotation(yawRad) * cv::Vec3d(x.x - cx, x.y - cy, x.z);
+}
+
 // Pixel of world point x seen by a level camera at (cx, cy, 0) with yaw; false
 // behind the camera.
 bool projectLevel(const CameraIntrinsics& k, double cx, double cy, double yawRad,
                   const cv::Point3d& x, cv::Point2d& px) {
-    const cv::Vec3d c = levelRotation(yawRad) * cv::Vec3d(x.x - cx, x.y - cy, x.z);
+    const cv::Vec3d c = inLevelCamera(cx, cy, yawRad, x);
     if (c[2] <= 1e-6) {
         return false;
     }
@@ -54,17 +60,12 @@ bool projectLevel(const CameraIntrinsics& k, double cx, double cy, double yawRad
 // d(pixel)/d(world point) of a level camera at (cx, cy, 0) with yaw.
 Eigen::Matrix<double, 2, 3> projectionJacobian(const CameraIntrinsics& k, double cx, double cy,
                                                double yawRad, const cv::Point3d& x) {
-    const cv::Matx33d r = levelRotation(yawRad);
-    const cv::Vec3d c = r * cv::Vec3d(x.x - cx, x.y - cy, x.z);
+    const cv::Vec3d c = inLevelCamera(cx, cy, yawRad, x);
     Eigen::Matrix<double, 2, 3> dPixel;
     dPixel << k.fxPx / c[2], 0.0, -k.fxPx * c[0] / (c[2] * c[2]), 0.0, k.fyPx / c[2],
         -k.fyPx * c[1] / (c[2] * c[2]);
     Eigen::Matrix3d rot;
-    for (int i = 0; i < 3; ++i) {
-        for (int j = 0; j < 3; ++j) {
-            rot(i, j) = r(i, j);
-        }
-    }
+    cv::cv2eigen(levelRotation(yawRad), rot);
     return dPixel * rot;
 }
 
