@@ -232,8 +232,9 @@ std::optional<Pipeline::Stage2Result> Pipeline::runStage2(const Stage2Job& job) 
     r.tick = job.tick;
     localize::LocalizeOptions lo;
     lo.minAgreeingViews = options_.localizer.stage2MinAgreeingViews;
-    lo.resection = options_.localizer.stage2Resection;
-    lo.bearingsFallback = !options_.localizer.stage2Resection;
+    lo.positionSolve = options_.localizer.stage2Resection
+                           ? localize::LocalizeOptions::PositionSolve::kResectionOnly
+                           : localize::LocalizeOptions::PositionSolve::kBearings;
     const MonotonicNs t0 = steadyNowNs();
     if (!options_.lockStep) {
         lo.deadlineNs = t0 + static_cast<MonotonicNs>(job.budgetMs * kNsPerMillisecond);

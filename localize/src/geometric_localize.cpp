@@ -429,14 +429,14 @@ GeometricFix finishPose(GeometricFix fix, const GeometricModel& model, const Loc
     return fix;
 }
 
-// The resected pose of the agreeing views (LocalizeOptions::resection), if
+// The resected pose of the agreeing views (LocalizeOptions::positionSolve), if
 // it exists and agrees with their heading. Each verified view is paired with
 // the place's views nearest to it that look the same way (the survey's
 // neighbours), which triangulate its keypoints without the query.
 Result<SitePose> resectAgreeing(const std::vector<Verified>& ok, const GeometricModel& model,
                                 const ImageFeatures& query, const CameraIntrinsics& queryIntrinsics,
                                 const LocalizeOptions& o) {
-    if (!o.resection || ok.empty()) {
+    if (o.positionSolve == LocalizeOptions::PositionSolve::kBearings || ok.empty()) {
         return fail(ErrorCode::kUnavailable, "resection off");
     }
     const auto& views = model.views();
@@ -764,7 +764,7 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
             fix.positionSource = PositionSource::kResected;
             return finishPose(std::move(fix), model, o);
         }
-        if (o.resection && !o.bearingsFallback) {
+        if (o.positionSolve == LocalizeOptions::PositionSolve::kResectionOnly) {
             fix.note = "no continuous pose: " + resected.error().message;
             return fix;
         }
@@ -773,7 +773,10 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
                 "no continuous pose: {} verified view{}, at most {} agreeing on the heading within "
                 "{:.0f} deg (need {}){}",
                 ok.size(), ok.size() == 1 ? "" : "s", fix.agreeingViews, o.consensusYawDeg,
-                o.minAgreeingViews, o.resection ? "; " + resected.error().message : "");
+                o.minAgreeingViews,
+                o.positionSolve != LocalizeOptions::PositionSolve::kBearings
+                    ? "; " + resected.error().message
+                    : "");
             return fix;
         }
         ok = std::move(best);

@@ -55,7 +55,7 @@ TEST(GeoKitti, ResectionAlongTheRoadWithinMeasuredCeilings) {
     FeatureOptions fo;
     fo.maxFeatures = 1500;
     LocalizeOptions lo;
-    lo.resection = true;
+    lo.positionSolve = LocalizeOptions::PositionSolve::kResectionOrBearings;
     const auto samples =
         evaluatePosedDataset(data, alternateFolds(static_cast<int>(data.images.size())), fo, lo);
     const EvalSummary s = summarize(samples);

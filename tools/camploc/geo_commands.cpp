@@ -160,7 +160,9 @@ void runGeoEval(const GeoEvalArgs& a) {
     lo.interpolationPriorWeight = a.priorWeight;
     lo.maxTiltDeg = a.maxTiltDeg;
     lo.consensusYawDeg = a.consensusYawDeg;
-    lo.resection = a.resection == "on" || (a.resection == "auto" && data.levelCameras);
+    lo.positionSolve = a.resection == "on" || (a.resection == "auto" && data.levelCameras)
+                           ? localize::LocalizeOptions::PositionSolve::kResectionOrBearings
+                           : localize::LocalizeOptions::PositionSolve::kBearings;
     lo.indexNeighbours = a.indexNeighbours;
     lo.indexChecks = a.indexChecks;
     std::cerr << fmt::format(

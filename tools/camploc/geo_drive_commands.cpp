@@ -137,8 +137,9 @@ void runGeoDrive(const GeoDriveArgs& a) {
     lo.ratio = a.ratio;
     lo.minAgreeingViews = a.minAgreeingViews;
     lo.consensusYawDeg = a.consensusYawDeg;
-    lo.resection = !a.noResection;
-    lo.bearingsFallback = a.noResection;  // as the daemon: one or the other
+    // As the daemon: resection alone, or the bearings alone.
+    lo.positionSolve = a.noResection ? localize::LocalizeOptions::PositionSolve::kBearings
+                                     : localize::LocalizeOptions::PositionSolve::kResectionOnly;
     std::vector<DriveSample> samples;
     std::size_t skipped = 0;
     const std::size_t total = rec->entries().size();

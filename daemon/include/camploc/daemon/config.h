@@ -48,8 +48,8 @@ struct LocalizerConfig {
     /// heading, two agreeing views 3.0 / 16.2 deg (docs/geometric.md).
     int stage2MinAgreeingViews = 2;
     /// The continuous pose from resection on scene points triangulated
-    /// between the survey's posed views (localize::LocalizeOptions::resection,
-    /// no bearings fallback): the rover's camera is level at one height, as
+    /// between the survey's posed views (localize::LocalizeOptions::
+    /// PositionSolve::kResectionOnly): the rover's camera is level at one height, as
     /// the survey's was. Off: from the bearings of stage2MinAgreeingViews
     /// agreeing views. On the demo drive, stage 2 alone: 132 poses 0.23 / 1.09
     /// m off (median / p90), against 53 poses 4.95 / 11.8 m (docs/geometric.md).

@@ -304,19 +304,24 @@ struct LocalizeOptions {
     /// Weight of the "near the verified references" prior relative to the
     /// bearing constraints (resolves the position along a line of references).
     double interpolationPriorWeight = 0.005;
-    /// Resection (PositionSource::kResected, resectFromPosedViews): the
-    /// agreeing verified views and their survey neighbours triangulate scene
-    /// points from the references' known poses, and the query is resected
-    /// from its matches to them; its own check (resection inliers) replaces
-    /// minAgreeingViews, and the bearings' solve is the fallback. Only for
-    /// maps whose reference cameras are level at one height (a survey from
-    /// the vehicle, KITTI), not hand-held ones (Strecha), so off by default.
-    /// Not used by the standpoint search.
-    bool resection = false;
-    /// With resection on: when it fails, solve from the bearings (true) or
-    /// give no continuous pose (false; on the demo drive the bearings'
-    /// answers left after resection were 9.2 m median off with a 1.1 m sigma).
-    bool bearingsFallback = true;
+    /// How the continuous position is solved (not used by the standpoint
+    /// search). Resection (PositionSource::kResected, resectFromPosedViews):
+    /// the agreeing verified views and their survey neighbours triangulate
+    /// scene points from the references' known poses, and the query is
+    /// resected from its matches to them; its own check (resection inliers)
+    /// replaces minAgreeingViews. Only for maps whose reference cameras are
+    /// level at one height (a survey from the vehicle, KITTI), not hand-held
+    /// ones (Strecha), so off by default.
+    enum class PositionSolve {
+        kBearings,  ///< the verified views' bearings (kTriangulated, kReference)
+        /// Resection; when it fails, the bearings' solve.
+        kResectionOrBearings,
+        /// Resection; when it fails, no continuous pose (the daemon's choice:
+        /// on the demo drive the bearings' answers left after resection were
+        /// 9.2 m median off with a 1.1 m sigma).
+        kResectionOnly,
+    };
+    PositionSolve positionSolve = PositionSolve::kBearings;
     ResectionOptions resect;
     /// Time budget: when set, the stage checks now() between steps and stops
     /// once now() >= deadlineNs, returning the best answer so far.

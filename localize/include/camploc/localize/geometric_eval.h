@@ -31,7 +31,7 @@ struct PosedDataset {
     CameraIntrinsics intrinsics;  ///< of the images after `downscale`
     double downscale = 1.0;       ///< images are resized by this before extraction
     /// Every camera level at one height (a vehicle's), so resection applies
-    /// (LocalizeOptions::resection): KITTI yes, Strecha's hand-held no.
+    /// (LocalizeOptions::positionSolve): KITTI yes, Strecha's hand-held no.
     bool levelCameras = false;
 };
 
