@@ -103,8 +103,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
             const std::uint8_t counter = outcome->command->counter;
             require(!lastValidCounter || counter == ((*lastValidCounter + 1) & 0x0F),
                     "!lastValidCounter || counter == ((*lastValidCounter + 1) & 0x0F)");
-            require(outcome->command->code >= 1 && outcome->command->code <= 5,
-                    "outcome->command->code >= 1 && outcome->command->code <= 5");
+            // Codes 1..7 are CommandCode's (kClearGoal the last); this said
+            // 5 until a run reached an accepted kSetGoal (code 6).
+            require(outcome->command->code >= 1 &&
+                        outcome->command->code <=
+                            static_cast<std::uint8_t>(can::CommandCode::kClearGoal),
+                    "a known CommandCode (1..kClearGoal) for an accepted command");
             require(ack->commandCode == outcome->command->code,
                     "ack->commandCode == outcome->command->code");
             require(ack->commandCounter == counter, "ack->commandCounter == counter");
