@@ -13,6 +13,8 @@ if(CAMPLOC_BUILD_BENCHMARKS)
     target_link_libraries(geo_benchmark PRIVATE camploc::localize opencv_imgproc opencv_flann
         benchmark::benchmark)
     camploc_target_defaults(geo_benchmark)
+    # BM_IndexKnn measures stage 2's own search (localize/src/descriptor_index.h).
+    target_include_directories(geo_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/localize/src)
 endif()
 # camploc eval geo through ctest.
 if(CAMPLOC_BUILD_TOOLS)
@@ -30,3 +32,9 @@ endif()
 camploc_add_test(geo_grid_eval_test
     SOURCES geo/grid_eval_test.cpp
     DEPS camploc::localize)
+# The kd-tree search's distance and result set against OpenCV's (an internal
+# header of the localize library, hence its source folder on the path).
+camploc_add_test(geo_index_test
+    SOURCES geo/descriptor_index_test.cpp
+    DEPS camploc::localize opencv_flann)
+target_include_directories(geo_index_test PRIVATE ${PROJECT_SOURCE_DIR}/localize/src)

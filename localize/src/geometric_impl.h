@@ -12,6 +12,8 @@
 
 #include <camploc/localize/geometric.h>
 
+#include "descriptor_index.h"
+
 namespace camploc::localize {
 
 /// Descriptors as floats for cv::BFMatcher: the model keeps bytes (for the
@@ -66,7 +68,9 @@ struct GeometricModel::Impl {
     /// (18 MB with the sample camp's map as floats, a quarter as bytes).
     /// knnSearch is not const; the index is only read.
     /// Over bytes (GeometricModel's descriptors); its distances are floats.
-    using FlannIndex = cvflann::Index<cvflann::L2<std::uint8_t>>;
+    /// ByteL2 instead of cvflann::L2<uchar>, and queried with
+    /// knnSearchSorted: the same neighbours, faster (descriptor_index.h).
+    using FlannIndex = cvflann::Index<ByteL2>;
     mutable std::unique_ptr<FlannIndex> index;
 
     /// Fills the groups and the index; afterwards the descriptors of each view

@@ -537,7 +537,8 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
             const_cast<std::uint8_t*>(q.ptr<std::uint8_t>()), q.rows, q.cols);
         cvflann::Matrix<int> indices(knn.indices.ptr<int>(), q.rows, k);
         cvflann::Matrix<float> dists(knn.dists.ptr<float>(), q.rows, k);
-        im.index->knnSearch(queries, indices, dists, k, cvflann::SearchParams(o.indexChecks));
+        knnSearchSorted(*im.index, queries, indices, dists, k,
+                        cvflann::SearchParams(o.indexChecks));
         indexedMatchCells(im, views, knn, 0, -1, o.ratio, locAccepted);
     } else {
         for (std::size_t c = 0; c < cellCount; ++c) {

@@ -7,6 +7,10 @@
 //                         for pre-extracted features, indexed vs linear, with
 //                         1x / 4x / 16x reference views per (cell, heading);
 //                         continuous:0 is the search alone
+//   BM_IndexKnn           the kNN query alone (k, FLANN checks, trees, bytes
+//                         or floats, k-means tree; own:1 = stage 2's distance
+//                         and result set, own:0 = OpenCV's)
+//   BM_BruteForceMatch    the verification's re-match (floats or bytes)
 //   BM_RelativePose       the verification of one view (RANSAC method)
 //   BM_WholeStage         extraction + localization of one frame, one core,
 //                         1x / 4x / 16x reference views, with and without the
@@ -32,6 +36,7 @@
 #include <camploc/localize/geometric.h>
 
 #include "../geo/synthetic_place.h"
+#include "descriptor_index.h"
 
 namespace {
 
@@ -222,9 +227,12 @@ BENCHMARK(BM_Localize)
 // same values as bytes (bytes:1, what the model uses since 20 December;
 // SIFT's are integers in [0, 255], so the distances are the same) or as
 // floats (bytes:0, the model before).
-template <typename T>
+// Distance: cvflann::L2<T>, or ByteL2 (stage 2's, localize/src/descriptor_index.h);
+// sorted: query with knnSearchSorted (stage 2's) instead of cvflann's knnSearch.
+template <typename Distance>
 void indexKnn(benchmark::State& state, const cv::Mat& all, int k, int checks, int trees,
-              int kmeansBranching) {
+              int kmeansBranching, bool sorted) {
+    using T = typename Distance::ElementType;
     Bench& b = bench();
     const int depth = cv::DataType<T>::depth;
     cv::Mat data;
@@ -240,8 +248,7 @@ void indexKnn(benchmark::State& state, const cv::Mat& all, int k, int checks, in
         kmeansBranching > 0
             ? static_cast<cvflann::IndexParams>(cvflann::KMeansIndexParams(kmeansBranching, 5))
             : static_cast<cvflann::IndexParams>(cvflann::KDTreeIndexParams(trees));
-    cvflann::Index<cvflann::L2<T>> index(cvflann::Matrix<T>(data.ptr<T>(), data.rows, data.cols),
-                                         params);
+    cvflann::Index<Distance> index(cvflann::Matrix<T>(data.ptr<T>(), data.rows, data.cols), params);
     index.buildIndex();
     std::size_t i = 0;
     cv::Mat idx, dist;
@@ -251,8 +258,12 @@ void indexKnn(benchmark::State& state, const cv::Mat& all, int k, int checks, in
         dist.create(q.rows, k, CV_32F);
         cvflann::Matrix<int> mi(idx.ptr<int>(), q.rows, k);
         cvflann::Matrix<float> md(dist.ptr<float>(), q.rows, k);
-        index.knnSearch(cvflann::Matrix<T>(const_cast<T*>(q.ptr<T>()), q.rows, q.cols), mi, md, k,
-                        cvflann::SearchParams(checks));
+        const cvflann::Matrix<T> mq(const_cast<T*>(q.ptr<T>()), q.rows, q.cols);
+        if (sorted) {
+            knnSearchSorted(index, mq, mi, md, k, cvflann::SearchParams(checks));
+        } else {
+            index.knnSearch(mq, mi, md, k, cvflann::SearchParams(checks));
+        }
         benchmark::DoNotOptimize(idx);
     }
 }
@@ -271,28 +282,32 @@ void BM_IndexKnn(benchmark::State& state) {
     const int checks = static_cast<int>(state.range(1));
     const int trees = static_cast<int>(state.range(2));
     const int kmeans = static_cast<int>(state.range(4));
-    if (state.range(3) != 0) {
-        indexKnn<unsigned char>(state, all, k, checks, trees, kmeans);
+    if (state.range(5) != 0) {
+        indexKnn<ByteL2>(state, all, k, checks, trees, kmeans, true);
+    } else if (state.range(3) != 0) {
+        indexKnn<cvflann::L2<unsigned char>>(state, all, k, checks, trees, kmeans, false);
     } else {
-        indexKnn<float>(state, all, k, checks, trees, kmeans);
+        indexKnn<cvflann::L2<float>>(state, all, k, checks, trees, kmeans, false);
     }
 }
 BENCHMARK(BM_IndexKnn)
-    ->ArgNames({"k", "checks", "trees", "bytes", "kmeans"})
-    ->Args({24, 64, 4, 0, 0})
-    ->Args({24, 64, 4, 1, 0})
-    ->Args({24, 32, 4, 0, 0})
-    ->Args({24, 32, 4, 1, 0})
-    ->Args({24, 64, 2, 0, 0})
-    ->Args({24, 64, 1, 0, 0})
-    ->Args({24, 16, 4, 0, 0})
-    ->Args({24, 32, 1, 0, 0})
-    ->Args({24, 16, 1, 0, 0})
-    ->Args({24, 16, 2, 0, 0})
-    ->Args({8, 32, 4, 0, 0})
-    ->Args({24, 64, 0, 0, 16})
-    ->Args({24, 32, 0, 0, 16})
-    ->Args({24, 64, 0, 0, 32})
+    ->ArgNames({"k", "checks", "trees", "bytes", "kmeans", "own"})
+    ->Args({24, 64, 4, 0, 0, 0})
+    ->Args({24, 64, 4, 1, 0, 0})
+    ->Args({24, 64, 4, 1, 0, 1})
+    ->Args({24, 32, 4, 0, 0, 0})
+    ->Args({24, 32, 4, 1, 0, 0})
+    ->Args({24, 32, 4, 1, 0, 1})
+    ->Args({24, 64, 2, 0, 0, 0})
+    ->Args({24, 64, 1, 0, 0, 0})
+    ->Args({24, 16, 4, 0, 0, 0})
+    ->Args({24, 32, 1, 0, 0, 0})
+    ->Args({24, 16, 1, 0, 0, 0})
+    ->Args({24, 16, 2, 0, 0, 0})
+    ->Args({8, 32, 4, 0, 0, 0})
+    ->Args({24, 64, 0, 0, 16, 0})
+    ->Args({24, 32, 0, 0, 16, 0})
+    ->Args({24, 64, 0, 0, 32, 0})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(48);
 
