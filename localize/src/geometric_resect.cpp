@@ -158,6 +158,13 @@ Result<Resection> resectFromPosedViews(const std::vector<PosedMatches>& referenc
     std::map<int, Triangulated> points;
     int pairs = 0;
     cv::BFMatcher matcher(cv::NORM_L2);
+    // Each reference is the train side of up to pairedWith pairs (and more
+    // as a neighbour of others): its descriptors as floats once, not per pair.
+    std::vector<cv::Mat> trainFloat;
+    trainFloat.reserve(references.size());
+    for (const PosedMatches& r : references) {
+        trainFloat.push_back(floatDescriptors(r.features->descriptors));
+    }
     for (std::size_t s = 0; s < references.size(); ++s) {
         const PosedMatches& rs = references[s];
         if (rs.matches.empty()) {
@@ -174,12 +181,11 @@ Result<Resection> resectFromPosedViews(const std::vector<PosedMatches>& referenc
         if (rows.empty()) {
             continue;
         }
-        cv::Mat subset(static_cast<int>(rows.size()), rs.features->descriptors.cols,
-                       rs.features->descriptors.type());
+        const cv::Mat& all = trainFloat[s];
+        cv::Mat subsetFloat(static_cast<int>(rows.size()), all.cols, all.type());
         for (std::size_t i = 0; i < rows.size(); ++i) {
-            rs.features->descriptors.row(rows[i]).copyTo(subset.row(static_cast<int>(i)));
+            all.row(rows[i]).copyTo(subsetFloat.row(static_cast<int>(i)));
         }
-        const cv::Mat subsetFloat = floatDescriptors(subset);
         // The pairedWith nearest other references at least minBaselineM away.
         std::vector<std::pair<double, std::size_t>> others;
         for (std::size_t t = 0; t < references.size(); ++t) {
@@ -200,7 +206,7 @@ Result<Resection> resectFromPosedViews(const std::vector<PosedMatches>& referenc
             const SitePose& pt = rt.pose;
             ++pairs;
             std::vector<std::vector<cv::DMatch>> knn;
-            matcher.knnMatch(subsetFloat, floatDescriptors(rt.features->descriptors), knn, 2);
+            matcher.knnMatch(subsetFloat, trainFloat[t], knn, 2);
             std::vector<int> ks;
             std::vector<cv::Point2d> xs, xt;
             for (const auto& m : knn) {
