@@ -178,6 +178,9 @@ void commandSeeds(const fs::path& dir) {
     append(all, command(2, 3, std::nullopt));
     append(all, command(3, 4, std::nullopt));
     append(all, command(4, 5, 0));
+    append(all, command(5, 6, can::encodeGoalArgument({can::GoalArgument::Kind::kPlace, 3})));
+    append(all, command(6, 6, can::encodeGoalArgument({can::GoalArgument::Kind::kTag, 1})));
+    append(all, command(7, 7, std::nullopt));
     writeFile(dir / "every-command", all);
     // A counter wrap, a repeat, a jump, then back in step.
     std::string counters(1, '\0');
