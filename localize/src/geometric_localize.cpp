@@ -565,8 +565,9 @@ Result<GeometricFix> localizeGeometric(const GeometricModel& model, const ImageF
     std::vector<Scored> cellScores(cellCount);
     int bestCell = -1, bestScore = 0, secondScore = 0;
     // The continuous stage ranks views of every clustered cell, so at least
-    // maxVerifyViews cells are clustered when it will run.
-    const int minScored = o.continuous ? o.maxVerifyViews : 0;
+    // maxVerifyViews cells are clustered when it will run, and standpointCells
+    // for the standpoint search (it verifies one view in each of that many).
+    const int minScored = o.continuous ? std::max(o.maxVerifyViews, o.standpointCells) : 0;
     int scored = 0;
     for (const auto& [raw, cell] : byRaw) {
         if (raw <= secondScore && scored >= minScored) {

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <set>
 #include <tuple>
 
 #include <Eigen/Dense>
@@ -841,6 +842,56 @@ TEST(GeoLocalize, CellFromThePoseWhenTheVotePicksTheNeighbour) {
     EXPECT_FALSE(fallback->pose);
     EXPECT_EQ(fallback->cell, 1) << "without a continuous pose the vote is the fallback";
     EXPECT_FALSE(fallback->cellFromPose);
+}
+
+// The standpoint search verifies the best view of each of standpointCells
+// cells, however small maxVerifyViews is: every one of those cells must have
+// been clustered. Three cells 1 ft apart on a line north of the query's: the
+// query stands in cell 2 (y = 0.6 m), whose view sees the fewest points (50
+// of 120), so it has the fewest raw matches and is clustered last; cells 0
+// and 1 see 110 points each from 0.6 and 0.3 m away. Only cell 2's view is a
+// pure rotation of the query. (Until 23 December the location stage
+// clustered only maxVerifyViews cells past the runner-up, so cell 2 was never
+// a candidate and the search answered cell 1.)
+TEST(GeoLocalize, StandpointSearchClustersEveryCellItVerifies) {
+    const TwoCellScene scene;
+    std::vector<ReferenceView> views(3);
+    views[0].cell = 0;
+    views[0].features = scene.view(0.0, 0.0, 0, 110, 11);
+    views[1].cell = 1;
+    views[1].pose.yNorthM = 0.3048;
+    views[1].features = scene.view(0.0, 0.3048, 0, 110, 12);
+    views[2].cell = 2;
+    views[2].pose.yNorthM = 0.6096;
+    views[2].features = scene.view(0.0, 0.6096, 0, 50, 13);
+    const GeometricModel model(std::move(views), scene.k, ModelOptions{});
+    const ImageFeatures query = scene.view(0.0, 0.6096, 0, 120, 14);
+
+    LocalizeOptions o;
+    o.standpointCells = 3;
+    o.maxVerifyViews = 1;
+    const auto fix = localizeGeometric(model, query, scene.k, o);
+    ASSERT_TRUE(fix) << fix.error().message;
+    std::set<int> cells;
+    for (const VerifiedView& v : fix->verified) {
+        cells.insert(model.views()[v.view].cell);
+    }
+    EXPECT_EQ(cells, (std::set<int>{0, 1, 2}))
+        << "expected one verified view in each of the 3 cells (standpointCells 3, "
+           "maxVerifyViews 1); "
+        << fix->verified.size() << " verified";
+    ASSERT_TRUE(fix->pose) << fix->note;
+    EXPECT_EQ(fix->positionSource, PositionSource::kStandpoint);
+    EXPECT_EQ(fix->cell, 2) << "expected the standpoint in cell 2, the query's; the vote said "
+                            << fix->voteCell;
+    EXPECT_NEAR(fix->pose->yNorthM, 0.6096, 1e-9) << "the position is cell 2's reference's";
+
+    // The same answer with maxVerifyViews large enough to cluster every cell.
+    o.maxVerifyViews = 3;
+    const auto wide = localizeGeometric(model, query, scene.k, o);
+    ASSERT_TRUE(wide) << wide.error().message;
+    EXPECT_EQ(wide->cell, fix->cell) << "maxVerifyViews must not change the standpoint search";
+    EXPECT_EQ(wide->verified.size(), fix->verified.size());
 }
 
 // --- serialisation ----------------------------------------------------------
