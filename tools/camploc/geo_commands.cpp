@@ -249,7 +249,17 @@ void drawSummaryPlot(const std::string& csvPath, const std::string& path) {
     }
     const int barW = 22, groupW = 3 * barW + 30, left = 70, top = 50, plotH = 400;
     const int width = std::max(760, left + 20 + groupW * static_cast<int>(rows.size()));
-    const int height = top + plotH + 170;
+    // The rotated labels below the bars: room for the longest one.
+    const double labelScale = 0.42;
+    int labelW = 0;
+    for (const Row& r : rows) {
+        int baseline = 0;
+        labelW = std::max(
+            labelW,
+            cv::getTextSize(r.name, cv::FONT_HERSHEY_SIMPLEX, labelScale, 1, &baseline).width);
+    }
+    labelW += 6;
+    const int height = top + plotH + std::max(170, labelW + 16);
     cv::Mat img(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
     const double lo = 0.5;  // y axis from 50% to 100%
     auto yPx = [&](double v) {
@@ -265,6 +275,10 @@ void drawSummaryPlot(const std::string& csvPath, const std::string& path) {
         cv::line(img, {left, yPx(target)}, {width - 10, yPx(target)}, cv::Scalar(0, 0, 200), 1,
                  cv::LINE_AA);
     }
+    for (double target : {0.99, 0.98}) {
+        cv::line(img, {left, yPx(target)}, {width - 10, yPx(target)}, cv::Scalar(0, 150, 0), 1,
+                 cv::LINE_AA);
+    }
     for (std::size_t i = 0; i < rows.size(); ++i) {
         const int x = left + 15 + static_cast<int>(i) * groupW;
         cv::rectangle(img, {x, yPx(rows[i].loc)}, {x + barW, yPx(lo)}, cv::Scalar(180, 110, 30),
@@ -274,8 +288,8 @@ void drawSummaryPlot(const std::string& csvPath, const std::string& path) {
         cv::rectangle(img, {x + 2 * barW + 4, yPx(rows[i].ori)}, {x + 3 * barW + 4, yPx(lo)},
                       cv::Scalar(40, 160, 240), cv::FILLED);
         // Rotated labels: draw horizontally on a strip and rotate it.
-        cv::Mat strip(24, 160, CV_8UC3, cv::Scalar(255, 255, 255));
-        cv::putText(strip, rows[i].name, {2, 17}, cv::FONT_HERSHEY_SIMPLEX, 0.42,
+        cv::Mat strip(24, labelW, CV_8UC3, cv::Scalar(255, 255, 255));
+        cv::putText(strip, rows[i].name, {2, 17}, cv::FONT_HERSHEY_SIMPLEX, labelScale,
                     cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
         cv::Mat rotated;
         cv::rotate(strip, rotated, cv::ROTATE_90_COUNTERCLOCKWISE);
@@ -288,8 +302,8 @@ void drawSummaryPlot(const std::string& csvPath, const std::string& path) {
                 "grid ten-fold: location (blue; light blue: the vote's cell) and orientation "
                 "(orange) accuracy",
                 {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-    cv::putText(img, "red lines: 95% / 90% (issue targets with noise)", {10, 40},
-                cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
+    cv::putText(img, "red lines: 95% / 90% (issue targets with noise); green: 99% / 98% (without)",
+                {10, 40}, cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
     if (!cv::imwrite(path, img)) {
         throw std::runtime_error(fmt::format("{}: cannot write the plot", path));
     }
