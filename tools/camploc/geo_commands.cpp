@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <sstream>
+#include <utility>
 
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
@@ -271,13 +272,13 @@ void drawSummaryPlot(const std::string& csvPath, const std::string& path) {
         cv::putText(img, fmt::format("{:.0f}%", 100 * v), {10, yPx(v) + 5},
                     cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     }
-    for (double target : {0.95, 0.90}) {
-        cv::line(img, {left, yPx(target)}, {width - 10, yPx(target)}, cv::Scalar(0, 0, 200), 1,
-                 cv::LINE_AA);
-    }
-    for (double target : {0.99, 0.98}) {
-        cv::line(img, {left, yPx(target)}, {width - 10, yPx(target)}, cv::Scalar(0, 150, 0), 1,
-                 cv::LINE_AA);
+    // The targets: red with noise, green without.
+    const std::pair<double, cv::Scalar> targets[] = {{0.95, cv::Scalar(0, 0, 200)},
+                                                     {0.90, cv::Scalar(0, 0, 200)},
+                                                     {0.99, cv::Scalar(0, 150, 0)},
+                                                     {0.98, cv::Scalar(0, 150, 0)}};
+    for (const auto& [target, colour] : targets) {
+        cv::line(img, {left, yPx(target)}, {width - 10, yPx(target)}, colour, 1, cv::LINE_AA);
     }
     for (std::size_t i = 0; i < rows.size(); ++i) {
         const int x = left + 15 + static_cast<int>(i) * groupW;
