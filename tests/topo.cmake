@@ -6,7 +6,7 @@ camploc_add_test(topo_test
 if(CAMPLOC_BUILD_TOOLS)
     add_test(NAME cli.map_build_help COMMAND camploc map build --help)
     set_tests_properties(cli.map_build_help PROPERTIES LABELS cli
-        PASS_REGULAR_EXPRESSION "--survey.*--site.*--out")
+        PASS_REGULAR_EXPRESSION "--survey.*--site.*--out.*--pca.*--lda")
     add_test(NAME cli.map_info_not_a_map
         COMMAND camploc map info ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-unknown-key.yaml)
     set_tests_properties(cli.map_info_not_a_map PROPERTIES LABELS cli

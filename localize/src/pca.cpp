@@ -1,6 +1,7 @@
 #include <camploc/localize/pca.h>
 
 // OpenCV's Eigen bridge must come after Eigen's own headers (pca.h).
+#include <Eigen/Eigenvalues>
 #include <fmt/format.h>
 #include <opencv2/core.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -11,6 +12,22 @@ PcaBasis::PcaBasis(Eigen::VectorXd mean, Eigen::MatrixXd components, Eigen::Vect
     : mean_(std::move(mean)),
       components_(std::move(components)),
       eigenvalues_(std::move(eigenvalues)) {}
+
+namespace {
+
+// Fixes each component's sign (largest coefficient positive) so the basis is
+// reproducible whatever the eigen solver returns.
+void fixSigns(Eigen::MatrixXd& components) {
+    for (Eigen::Index i = 0; i < components.rows(); ++i) {
+        Eigen::Index arg = 0;
+        components.row(i).cwiseAbs().maxCoeff(&arg);
+        if (components(i, arg) < 0) {
+            components.row(i) *= -1.0;
+        }
+    }
+}
+
+}  // namespace
 
 Result<PcaBasis> PcaBasis::fit(const Eigen::MatrixXd& samples, int requested) {
     const Eigen::Index n = samples.rows();
@@ -33,16 +50,84 @@ Result<PcaBasis> PcaBasis::fit(const Eigen::MatrixXd& samples, int requested) {
     cv::cv2eigen(pca.eigenvectors, components);
     cv::cv2eigen(pca.mean, mean);
     cv::cv2eigen(pca.eigenvalues, values);
-    // Fix each component's sign (largest coefficient positive) so the basis is
-    // reproducible whatever the eigen solver returns.
-    for (Eigen::Index i = 0; i < components.rows(); ++i) {
-        Eigen::Index arg = 0;
-        components.row(i).cwiseAbs().maxCoeff(&arg);
-        if (components(i, arg) < 0) {
-            components.row(i) *= -1.0;
+    fixSigns(components);
+    return PcaBasis(mean.row(0).transpose(), components, values.col(0));
+}
+
+Result<PcaBasis> PcaBasis::fitDiscriminant(const Eigen::MatrixXd& samples,
+                                           const std::vector<int>& labels, int pcaComponents,
+                                           int requested, double shrinkage) {
+    if (static_cast<Eigen::Index>(labels.size()) != samples.rows()) {
+        return fail(ErrorCode::kInvalidArgument,
+                    fmt::format("discriminant: {} labels for {} descriptors", labels.size(),
+                                samples.rows()));
+    }
+    int classes = 0;
+    for (int l : labels) {
+        if (l < 0) {
+            return fail(ErrorCode::kInvalidArgument,
+                        fmt::format("discriminant: label {} is negative", l));
+        }
+        classes = std::max(classes, l + 1);
+    }
+    if (classes < 2) {
+        return fail(ErrorCode::kInvalidArgument, "discriminant: needs at least 2 classes");
+    }
+    Result<PcaBasis> pca = fit(samples, pcaComponents);
+    if (!pca) {
+        return pca.error();
+    }
+    // In the PCA space (its mean is the origin): class means, within- and
+    // between-class scatter.
+    const Eigen::MatrixXd y =
+        (samples.rowwise() - pca->mean().transpose()) * pca->components().transpose();
+    const Eigen::Index k = y.cols();
+    Eigen::MatrixXd means = Eigen::MatrixXd::Zero(classes, k);
+    Eigen::VectorXd counts = Eigen::VectorXd::Zero(classes);
+    for (Eigen::Index i = 0; i < y.rows(); ++i) {
+        means.row(labels[static_cast<std::size_t>(i)]) += y.row(i);
+        counts(labels[static_cast<std::size_t>(i)]) += 1.0;
+    }
+    int present = 0;
+    for (int c = 0; c < classes; ++c) {
+        if (counts(c) > 0) {
+            means.row(c) /= counts(c);
+            ++present;
         }
     }
-    return PcaBasis(mean.row(0).transpose(), components, values.col(0));
+    if (present < 2) {
+        return fail(ErrorCode::kInvalidArgument, "discriminant: needs at least 2 classes");
+    }
+    Eigen::MatrixXd centred = y;
+    for (Eigen::Index i = 0; i < y.rows(); ++i) {
+        centred.row(i) -= means.row(labels[static_cast<std::size_t>(i)]);
+    }
+    const double n = static_cast<double>(y.rows());
+    Eigen::MatrixXd within = centred.transpose() * centred / n;
+    const Eigen::MatrixXd weightedMeans = means.array().colwise() * counts.array().sqrt();
+    const Eigen::MatrixXd between = weightedMeans.transpose() * weightedMeans / n;
+    within.diagonal().array() +=
+        std::max(shrinkage, 0.0) * within.trace() / static_cast<double>(k) + 1e-12;
+    // Eigen's symmetric-definite solver rather than cv::LDA: cv::LDA solves
+    // the non-symmetric Sw^-1 Sb with no regularisation, which is unstable
+    // when a place's images span fewer dimensions than the PCA keeps; this
+    // one also returns directions scaled to V^T Sw V = I.
+    const Eigen::GeneralizedSelfAdjointEigenSolver<Eigen::MatrixXd> solver(between, within);
+    if (solver.info() != Eigen::Success) {
+        return fail(ErrorCode::kInvalidArgument, "discriminant: the eigen solver failed");
+    }
+    const int maxOut = static_cast<int>(std::min<Eigen::Index>(present - 1, k));
+    const int m = requested <= 0 ? maxOut : std::min(requested, maxOut);
+    // Ascending eigenvalues: the last m columns, largest first.
+    Eigen::MatrixXd directions(k, m);
+    Eigen::VectorXd values(m);
+    for (int j = 0; j < m; ++j) {
+        directions.col(j) = solver.eigenvectors().col(k - 1 - j);
+        values(j) = solver.eigenvalues()(k - 1 - j);
+    }
+    Eigen::MatrixXd components = directions.transpose() * pca->components();
+    fixSigns(components);
+    return PcaBasis(pca->mean(), components, values);
 }
 
 void PcaBasis::write(ByteWriter& w) const {

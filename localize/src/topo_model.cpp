@@ -385,6 +385,13 @@ Result<TopoModel> trainTopoModel(const std::vector<Eigen::MatrixXd>& raw,
         }
         if (k > 0) {
             Result<PcaBasis> basis = PcaBasis::fit(x, k);
+            if (o.discriminantComponents > 0) {
+                std::vector<int> labels(rows.size());
+                for (std::size_t i = 0; i < rows.size(); ++i) {
+                    labels[i] = placeOfRow[rows[i]];
+                }
+                basis = PcaBasis::fitDiscriminant(x, labels, k, o.discriminantComponents);
+            }
             if (!basis) {
                 return basis.error();
             }

@@ -100,6 +100,38 @@ TEST(MapBuild, BuildsWritesAndLoadsAMapThatLocalizes) {
     EXPECT_TRUE(lost->lost) << "a featureless wall must be reported lost";
 }
 
+TEST(MapBuild, DiscriminantProjectionIsStoredAndLocalizes) {
+    const std::filesystem::path dir =
+        writeSurvey(std::filesystem::path(testing::TempDir()) / "topo_map_lda");
+    const SiteDescription site = loadSiteDescription(dir / "site.yaml");
+    const SurveyManifest survey = loadSurveyManifest(dir / "manifest.csv");
+    TopoTrainOptions o;
+    o.descriptors = {"colour-hist-2x2"};
+    o.pcaComponents = 20;
+    o.discriminantComponents = 25;
+    Result<TopoModel> model = buildTopoModel(survey, site, o);
+    ASSERT_TRUE(model.ok()) << model.error().message;
+    ASSERT_TRUE(model->channels()[0].pca.has_value());
+    EXPECT_EQ(model->channels()[0].pca->outputSize(), 3) << "4 places: at most 3 discriminants";
+    EXPECT_EQ(model->channels()[0].mixtures[0].dimension(), 3);
+    MapFileWriter w;
+    ASSERT_TRUE(addTopoSections(w, site, *model).ok());
+    ASSERT_TRUE(w.write(dir / "lda.map").ok());
+    Result<MapFileReader> reader = MapFileReader::open(dir / "lda.map");
+    ASSERT_TRUE(reader.ok()) << reader.error().message;
+    Result<TopoMap> map = readTopoMap(*reader);
+    ASSERT_TRUE(map.ok()) << map.error().message;
+    EXPECT_EQ(map->model->channels()[0].pca->outputSize(), 3) << "the projection round-trips";
+    TopoLocalizer loc(*map->model, placeGraph(*map->site), LocalizerOptions{});
+    for (std::size_t i : {24u, 30u, 40u, 50u, 60u}) {
+        Result<cv::Mat> img = loadSurveyImage(survey, i);
+        ASSERT_TRUE(img.ok());
+        Result<PlaceBelief> b = loc.localize(*img);
+        ASSERT_TRUE(b.ok());
+        EXPECT_EQ(b->bestIndex, static_cast<int>(i / 24)) << "survey image " << i;
+    }
+}
+
 TEST(MapBuild, SurveyErrorsNameTheImageAndPlace) {
     const std::filesystem::path dir =
         writeSurvey(std::filesystem::path(testing::TempDir()) / "topo_map_bad");

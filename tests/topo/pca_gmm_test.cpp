@@ -1,5 +1,6 @@
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -39,6 +40,100 @@ TEST(Pca, FewerImagesThanDimensionsIsGuarded) {
     ASSERT_TRUE(pca.ok()) << pca.error().message;
     EXPECT_EQ(pca->outputSize(), 11) << "at most samples - 1 components";
     EXPECT_FALSE(PcaBasis::fit(x.topRows(1), 25).ok()) << "one sample cannot define a basis";
+}
+
+TEST(Pca, DiscriminantFindsTheDirectionThatSeparatesTheClasses) {
+    // Three classes in 6-D whose means differ in dimensions 1 and 2 only
+    // (spread 1), under noise of standard deviation 10 in dimension 0 and 0.5
+    // elsewhere. PCA's first axis is the noise; the discriminant's must not be.
+    std::mt19937 rng(5);
+    std::normal_distribution<double> g(0.0, 1.0);
+    const int perClass = 300;
+    Eigen::MatrixXd x(3 * perClass, 6);
+    std::vector<int> labels;
+    const double means[3][2] = {{0.0, 0.0}, {2.0, 0.0}, {1.0, 2.0}};
+    for (int c = 0; c < 3; ++c) {
+        for (int i = 0; i < perClass; ++i) {
+            const int r = c * perClass + i;
+            x(r, 0) = 10.0 * g(rng);
+            for (int j = 1; j < 6; ++j) {
+                x(r, j) = 0.5 * g(rng);
+            }
+            x(r, 1) += means[c][0];
+            x(r, 2) += means[c][1];
+            labels.push_back(c);
+        }
+    }
+    Result<PcaBasis> pca = PcaBasis::fit(x, 2);
+    ASSERT_TRUE(pca.ok()) << pca.error().message;
+    EXPECT_GT(std::abs(pca->components()(0, 0)), 0.99) << "PCA's first axis is the noise";
+
+    Result<PcaBasis> lda = PcaBasis::fitDiscriminant(x, labels, 6, 5);
+    ASSERT_TRUE(lda.ok()) << lda.error().message;
+    ASSERT_EQ(lda->outputSize(), 2) << "at most classes - 1 discriminants";
+    ASSERT_EQ(lda->inputSize(), 6);
+    EXPECT_GE(lda->eigenvalues()(0), lda->eigenvalues()(1)) << "largest ratio first";
+    for (int k = 0; k < 2; ++k) {
+        const Eigen::VectorXd d = lda->components().row(k).transpose();
+        EXPECT_LT(std::abs(d(0)) / d.norm(), 0.05)
+            << "discriminant " << k << " must ignore the noise dimension, got " << d.transpose();
+        EXPECT_GT(d.segment(1, 2).norm() / d.norm(), 0.95)
+            << "discriminant " << k << " must lie in the class-mean plane, got " << d.transpose();
+    }
+    auto projectAll = [&](const PcaBasis& b) {
+        Eigen::MatrixXd y(x.rows(), b.outputSize());
+        for (Eigen::Index i = 0; i < x.rows(); ++i) {
+            y.row(i) = b.project(x.row(i).transpose()).transpose();
+        }
+        return y;
+    };
+    const Eigen::MatrixXd y = projectAll(*lda);
+    // Without shrinkage the within-class covariance of the projection is the
+    // identity (the solver's scaling). (The default shrinkage adds 1e-3 of
+    // the mean variance, 17 here, to the 0.25 of the class-mean plane.)
+    Result<PcaBasis> exact = PcaBasis::fitDiscriminant(x, labels, 6, 5, 0.0);
+    ASSERT_TRUE(exact.ok()) << exact.error().message;
+    const Eigen::MatrixXd ye = projectAll(*exact);
+    Eigen::MatrixXd within = Eigen::MatrixXd::Zero(2, 2);
+    for (int c = 0; c < 3; ++c) {
+        const Eigen::MatrixXd yc = ye.middleRows(c * perClass, perClass);
+        const Eigen::MatrixXd centred = yc.rowwise() - yc.colwise().mean();
+        within += centred.transpose() * centred;
+    }
+    within /= static_cast<double>(x.rows());
+    EXPECT_LT((within - Eigen::MatrixXd::Identity(2, 2)).cwiseAbs().maxCoeff(), 1e-6)
+        << "within-class covariance must be the identity, got\n"
+        << within;
+    // Nearest class mean on the discriminants separates the classes far
+    // better than on PCA's two axes.
+    auto nearestMeanAccuracy = [&](const Eigen::MatrixXd& z) {
+        Eigen::MatrixXd m(3, z.cols());
+        for (int c = 0; c < 3; ++c) {
+            m.row(c) = z.middleRows(c * perClass, perClass).colwise().mean();
+        }
+        int right = 0;
+        for (Eigen::Index i = 0; i < z.rows(); ++i) {
+            Eigen::Index best = 0;
+            (m.rowwise() - z.row(i)).rowwise().squaredNorm().minCoeff(&best);
+            right += best == labels[static_cast<std::size_t>(i)] ? 1 : 0;
+        }
+        return static_cast<double>(right) / static_cast<double>(z.rows());
+    };
+    const Eigen::MatrixXd zPca =
+        (x.rowwise() - pca->mean().transpose()) * pca->components().transpose();
+    EXPECT_GT(nearestMeanAccuracy(y), 0.9) << "the classes are 4 noise deviations apart";
+    EXPECT_LT(nearestMeanAccuracy(zPca), 0.75) << "PCA keeps the noise axis";
+}
+
+TEST(Pca, DiscriminantRejectsBadLabels) {
+    const Eigen::MatrixXd x = Eigen::MatrixXd::Random(10, 4);
+    EXPECT_FALSE(PcaBasis::fitDiscriminant(x, std::vector<int>(9, 0), 4, 2).ok())
+        << "one label per row";
+    EXPECT_FALSE(PcaBasis::fitDiscriminant(x, std::vector<int>(10, 0), 4, 2).ok())
+        << "one class has no discriminant";
+    std::vector<int> bad(10, 1);
+    bad[3] = -1;
+    EXPECT_FALSE(PcaBasis::fitDiscriminant(x, bad, 4, 2).ok()) << "negative label";
 }
 
 Eigen::MatrixXd sampleMixture(int n, std::mt19937& rng) {

@@ -281,6 +281,7 @@ struct TopoArgs {
     bool bic = false;
     int maxComponents = 6;
     int pca = -1;
+    int lda = 0;
     double floorFraction = 1e-3;
     double likelihoodScale = 1.0;
     double transitionVariance = localize::TransitionOptions{}.variance;
@@ -387,6 +388,10 @@ void registerEvalTopoCommand(CLI::App* eval) {
     topo->add_option("--max-components", a->maxComponents, "largest count tried with --bic")
         ->check(CLI::Range(1, 64));
     topo->add_option("--pca", a->pca, "PCA components (-1 = descriptor default, 0 = none)");
+    topo->add_option("--lda", a->lda,
+                     "after the PCA, project onto this many linear discriminants of the places "
+                     "(0 = off; at most places - 1)")
+        ->check(CLI::Range(0, 100000));
     topo->add_option("--variance-floor", a->floorFraction,
                      "per-place variance floor, fraction of the pooled variance")
         ->check(CLI::PositiveNumber);
@@ -424,6 +429,7 @@ void registerEvalTopoCommand(CLI::App* eval) {
         o.train.gmm.maxComponents = a->maxComponents;
         o.train.gmm.floorFraction = a->floorFraction;
         o.train.pcaComponents = a->pca;
+        o.train.discriminantComponents = a->lda;
         o.localizer.filter.likelihoodScale = a->likelihoodScale;
         o.localizer.filter.kidnapMarginNats = a->kidnapMargin;
         o.localizer.transitions.variance = a->transitionVariance;

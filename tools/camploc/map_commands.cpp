@@ -23,6 +23,7 @@ struct BuildArgs {
     std::vector<std::string> descriptors{"colour-hist-1x1"};
     std::vector<double> weights;
     int pca = -1;
+    int lda = 0;
     int components = 3;
     bool bic = false;
     int maxComponents = 6;
@@ -60,6 +61,11 @@ void registerTopoCommands(CLI::App& app) {
                       "descriptor(s); several are fused (e.g. colour-hist-1x1 hu-rgb)");
     build->add_option("--weight", a->weights, "fusion weight per descriptor (default 1)");
     build->add_option("--pca", a->pca, "PCA components (-1 = descriptor default, 0 = none)");
+    build
+        ->add_option("--lda", a->lda,
+                     "after the PCA, project onto this many linear discriminants of the places "
+                     "(0 = off; at most places - 1)")
+        ->check(CLI::Range(0, 100000));
     build->add_option("--components", a->components, "mixture components per place")
         ->check(CLI::Range(1, 64));
     build->add_flag("--bic", a->bic, "choose the component count by BIC (1..--max-components)");
@@ -104,6 +110,7 @@ void registerTopoCommands(CLI::App& app) {
         o.descriptors = a->descriptors;
         o.weights = a->weights;
         o.pcaComponents = a->pca;
+        o.discriminantComponents = a->lda;
         o.gmm.components = a->components;
         o.gmm.chooseByBic = a->bic;
         o.gmm.maxComponents = a->maxComponents;

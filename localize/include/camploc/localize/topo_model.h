@@ -46,6 +46,10 @@ struct TopoTrainOptions {
     std::vector<double> weights;  ///< per descriptor, default 1 each
     /// PCA components: -1 = the descriptor's default (Table 4.3), 0 = none.
     int pcaComponents = -1;
+    /// Fisher's linear discriminant of the places after the PCA (beyond the
+    /// dissertation; PcaBasis::fitDiscriminant): 0 = off, > 0 = this many
+    /// output dimensions, at most places - 1 and the PCA components.
+    int discriminantComponents = 0;
     GmmOptions gmm;
     int threads = 2;
     /// Lost threshold per place: this quantile of its own training images'
