@@ -5,6 +5,7 @@
 #include <fstream>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <numeric>
 #include <set>
 #include <sstream>
@@ -437,6 +438,34 @@ Result<std::vector<EvalRoute>> loadRoutes(const std::filesystem::path& path) {
     return routes;
 }
 
+std::vector<double> otherPlaceViewDistances(const SurveyManifest& survey,
+                                            const std::vector<int>& placeOf,
+                                            double headingToleranceDeg) {
+    const std::size_t n = survey.images.size();
+    std::vector<double> out(n, std::numeric_limits<double>::infinity());
+    const double tolerance = headingToleranceDeg * std::numbers::pi / 180.0;
+    // All pairs: a survey has a few thousand images, so O(n^2) is a fraction
+    // of a second and needs no spatial index.
+    for (std::size_t i = 0; i < n && i < placeOf.size(); ++i) {
+        const std::optional<SitePose>& a = survey.images[i].pose;
+        if (!a) {
+            continue;
+        }
+        for (std::size_t j = 0; j < n && j < placeOf.size(); ++j) {
+            const std::optional<SitePose>& b = survey.images[j].pose;
+            if (!b || placeOf[j] == placeOf[i]) {
+                continue;
+            }
+            const double turn = std::remainder(a->yawRad - b->yawRad, 2.0 * std::numbers::pi);
+            if (std::abs(turn) > tolerance) {
+                continue;
+            }
+            out[i] = std::min(out[i], std::hypot(a->xEastM - b->xEastM, a->yNorthM - b->yNorthM));
+        }
+    }
+    return out;
+}
+
 Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDescription& site,
                                       const std::vector<EvalRoute>& routes,
                                       const std::vector<ClassifierKind>& classifiers,
@@ -533,6 +562,11 @@ Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDe
         sets.size(),
         std::vector<std::vector<Acc>>(routes.size(), std::vector<Acc>(classifiers.size())));
     std::vector<TenfoldCheck> checks(sets.size());
+    const std::vector<double> borderDistance = otherPlaceViewDistances(survey, *placeOf);
+    const bool havePoses = std::any_of(borderDistance.begin(), borderDistance.end(),
+                                       [](double v) { return std::isfinite(v); });
+    const std::vector<double> borderEdges{
+        0.0, 2.5, 5.0, 10.0, 15.0, 20.0, std::numeric_limits<double>::infinity()};
     const std::size_t totalSteps = sets.size() * static_cast<std::size_t>(o.folds);
     std::size_t step = 0;
     for (std::size_t d = 0; d < sets.size(); ++d) {
@@ -566,6 +600,9 @@ Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDe
             check.descriptor = setNames[d];
             if (check.confusion.empty()) {
                 check.confusion.assign(places, std::vector<long>(places, 0));
+                for (std::size_t b = 0; havePoses && b + 1 < borderEdges.size(); ++b) {
+                    check.byBorderDistance.push_back({borderEdges[b], borderEdges[b + 1]});
+                }
             }
             for (std::size_t i = 0; i < foldOf.size(); ++i) {
                 std::vector<std::vector<double>> rowRaw;
@@ -582,6 +619,14 @@ Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDe
                     if (best >= 0) {
                         ++check.confusion[static_cast<std::size_t>((*placeOf)[i])]
                                          [static_cast<std::size_t>(best)];
+                    }
+                    for (BorderBin& bin : check.byBorderDistance) {
+                        const double dist = borderDistance[i];
+                        if (survey.images[i].pose && dist >= bin.fromM &&
+                            (dist < bin.toM || std::isinf(bin.toM))) {
+                            ++bin.images;
+                            bin.correct += ok;
+                        }
                     }
                     heldOut[i] = std::move(ll);
                 } else {

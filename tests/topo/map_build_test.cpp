@@ -270,11 +270,39 @@ TEST(Tenfold, FusedSetIsOneRowAndTheConfusionCountsEveryTestImage) {
     }
     EXPECT_EQ(total, check.testImages);
     EXPECT_EQ(diagonal, check.testCorrect) << "the diagonal is the images right";
+    EXPECT_TRUE(check.byBorderDistance.empty()) << "a survey without poses has no border bins";
     // A bad set is an error naming it.
     o.train.descriptors = {"colour-hist-1x1+hog:zero"};
     Result<TenfoldReport> bad = evaluateTenfold(survey, site, routes, {ClassifierKind::kHmm}, o);
     ASSERT_FALSE(bad.ok());
     EXPECT_THAT(bad.error().message, HasSubstr("colour-hist-1x1+hog:zero"));
+}
+
+TEST(Tenfold, BorderDistanceIsTheNearestViewOfAnotherPlaceFacingTheSameWay) {
+    SurveyManifest survey;
+    auto add = [&](int place, std::optional<SitePose> pose) {
+        SurveyImage s;
+        s.placeId = place;
+        s.pose = pose;
+        survey.images.push_back(s);
+    };
+    add(1, SitePose{0.0, 0.0, 0.0});    // 0: faces east
+    add(1, SitePose{10.0, 0.0, 3.1});   // 1: faces west
+    add(2, SitePose{3.0, 4.0, 0.2});    // 2: faces east, 5 m from image 0
+    add(2, std::nullopt);               // 3: no pose
+    add(3, SitePose{10.0, 1.0, -3.1});  // 4: faces west, 1 m from image 1 (yaw wraps)
+    const std::vector<int> placeOf{0, 0, 1, 1, 2};
+    const std::vector<double> d = otherPlaceViewDistances(survey, placeOf, 25.0);
+    ASSERT_EQ(d.size(), 5u);
+    EXPECT_NEAR(d[0], 5.0, 1e-12) << "image 2 is another place's view facing the same way";
+    EXPECT_NEAR(d[1], 1.0, 1e-12) << "3.1 and -3.1 rad are 0.08 rad apart, not 6.2";
+    EXPECT_NEAR(d[2], 5.0, 1e-12);
+    EXPECT_TRUE(std::isinf(d[3])) << "an image without a pose has no distance";
+    EXPECT_NEAR(d[4], 1.0, 1e-12);
+    // Narrower than the 0.2 rad between images 0 and 2: no view faces the same way.
+    const std::vector<double> narrow = otherPlaceViewDistances(survey, placeOf, 5.0);
+    EXPECT_TRUE(std::isinf(narrow[0])) << "11.5 degrees apart is not within 5";
+    EXPECT_NEAR(narrow[1], 1.0, 1e-12) << "4.7 degrees apart is";
 }
 
 TEST(Fusion, ParsesWeightsAndCanonicalNames) {

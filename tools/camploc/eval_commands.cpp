@@ -369,9 +369,11 @@ void registerEvalTopoCommand(CLI::App* eval) {
     topo->add_option("--survey", a->survey, "survey manifest (CSV)")->required();
     topo->add_option("--site", a->site, "site description (YAML)")->required();
     topo->add_option("--routes", a->routes, "route file (docs/topological.md)")->required();
-    topo->add_option("--out", a->out,
-                     "output prefix: writes <out>.md, <out>.csv, <out>-checks.csv, "
-                     "<out>-confusion.csv, <out>-reliability.csv, <out>-<route>.png")
+    topo->add_option(
+            "--out", a->out,
+            "output prefix: writes <out>.md, <out>.csv, <out>-checks.csv, "
+            "<out>-confusion.csv, <out>-border.csv (surveys with poses), <out>-reliability.csv, "
+            "<out>-<route>.png")
         ->required();
     topo->add_option("--descriptor", a->descriptors,
                      "descriptor sets evaluated (each separately); a set fuses descriptors: "
@@ -515,6 +517,33 @@ void registerEvalTopoCommand(CLI::App* eval) {
                                       static_cast<double>(std::max<long>(1, w.rowTotal)));
             }
         }
+        // Test images right by distance to another place's view facing the
+        // same way (surveys with poses only).
+        std::string borderCsv = "descriptor,from_m,to_m,test_images,test_correct,accuracy\n";
+        bool haveBorder = false;
+        for (const localize::TenfoldCheck& c : report->checks) {
+            haveBorder = haveBorder || !c.byBorderDistance.empty();
+        }
+        if (haveBorder) {
+            md +=
+                "\n### Test images right by distance to another place's view\n\n"
+                "Distance from each test image to the nearest survey image of another place "
+                "facing within 25 degrees of the same way (maximum likelihood, all folds).\n\n"
+                "| descriptor | distance | test images | right |\n|---|---|---|---|\n";
+        }
+        for (const localize::TenfoldCheck& c : report->checks) {
+            for (const localize::BorderBin& b : c.byBorderDistance) {
+                const std::string range = std::isinf(b.toM)
+                                              ? fmt::format(">= {:g} m", b.fromM)
+                                              : fmt::format("{:g}-{:g} m", b.fromM, b.toM);
+                md += fmt::format("| {} | {} | {} | {:.1f}% |\n", c.descriptor, range, b.images,
+                                  100 * b.accuracy());
+                borderCsv +=
+                    fmt::format("{},{:g},{},{},{},{:.4f}\n", c.descriptor, b.fromM,
+                                std::isinf(b.toM) ? std::string("inf") : fmt::format("{:g}", b.toM),
+                                b.images, b.correct, b.accuracy());
+            }
+        }
         std::string reliabilityCsv =
             "route,descriptor,classifier,confidence_from,confidence_to,answers,mean_confidence,"
             "accuracy\n";
@@ -581,6 +610,11 @@ void registerEvalTopoCommand(CLI::App* eval) {
         }
         if (Status s = writeFileAtomically(a->out + "-confusion.csv", confusionCsv); !s) {
             failWith(s.error());
+        }
+        if (haveBorder) {
+            if (Status s = writeFileAtomically(a->out + "-border.csv", borderCsv); !s) {
+                failWith(s.error());
+            }
         }
         if (Status s = writeFileAtomically(a->out + ".md", md); !s) {
             failWith(s.error());

@@ -163,6 +163,25 @@ struct TenfoldRow {
     double fraction() const { return totalImages ? static_cast<double>(correct) / totalImages : 0; }
 };
 
+/// Test images whose nearest view of another place lies in [fromM, toM).
+struct BorderBin {
+    double fromM = 0.0;
+    double toM = 0.0;  ///< infinity for the last bin
+    long images = 0;   ///< over all folds
+    long correct = 0;  ///< maximum likelihood right
+    double accuracy() const { return images ? static_cast<double>(correct) / images : 0; }
+};
+
+/// For every survey image, the distance in metres to the nearest survey
+/// image of another place that faces the same way (yaw within
+/// `headingToleranceDeg`): how close the image stands to a view the
+/// neighbouring place was surveyed with. Infinity when there is none or the
+/// image (or every other) has no pose. `placeOf` is the place index of each
+/// image (surveyPlaceIndices).
+std::vector<double> otherPlaceViewDistances(const SurveyManifest& survey,
+                                            const std::vector<int>& placeOf,
+                                            double headingToleranceDeg = 25.0);
+
 /// Per descriptor, route-free checks of the survey -> model pairing: the
 /// maximum-likelihood place of every training image under the model trained
 /// on it (resubstitution; low means the pairing or the model is broken), and
@@ -176,6 +195,9 @@ struct TenfoldCheck {
     /// Test images (all folds) by true place (row) and maximum-likelihood
     /// place (column), place indices.
     std::vector<std::vector<long>> confusion;
+    /// Test images by otherPlaceViewDistances (bins 0, 2.5, 5, 10, 15, 20 m
+    /// and beyond); empty when the survey has no poses.
+    std::vector<BorderBin> byBorderDistance;
     double trainAccuracy() const {
         return trainImages ? static_cast<double>(trainCorrect) / trainImages : 0;
     }
