@@ -12,6 +12,7 @@ namespace camploc::replay {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 constexpr MonotonicNs kFrameNs = 200 * kNsPerMillisecond;  // 5 Hz
 constexpr MonotonicNs kStartNs = 1'000'000'000;
@@ -175,8 +176,39 @@ TEST(ReplayReport, KnownAnswers) {
     EXPECT_THAT(formatReportMarkdown(r), HasSubstr("| correct place | 80.0 % (16 of 20) |"));
     const std::string csv = formatReportCsv(r);
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21) << "header + one row per frame";
-    EXPECT_THAT(csv, HasSubstr("\n15,4000000000,101.500,50.000,0.00,2,,,,,,,,,,,,\n"))
-        << "the frame without an estimate has empty estimate fields";
+    EXPECT_THAT(csv, HasSubstr("\n15,4000000000,101.500,50.000,0.00,2,,,,,,,,,,,,,\n"))
+        << "the frame without an estimate has empty estimate fields (and no border distance)";
+    EXPECT_TRUE(r.byBorderDistance.empty()) << "no frame has a border distance";
+    EXPECT_THAT(text, Not(HasSubstr("place's edge")));
+}
+
+TEST(ReplayReport, CorrectPlaceByDistanceToThePlacesEdge) {
+    std::vector<TruthFrame> t = drive();
+    std::vector<Estimate> e;
+    // Frame i stands i m from its place's edge (frame 19: none known);
+    // frames 1, 4 and 8 name the wrong place.
+    for (int i = 0; i < 20; ++i) {
+        if (i < 19) {
+            t[static_cast<std::size_t>(i)].borderDistanceM = static_cast<double>(i);
+        }
+        const bool wrong = i == 1 || i == 4 || i == 8;
+        e.push_back(estimateOf(t[static_cast<std::size_t>(i)], 10.0,
+                               wrong ? 7 : t[static_cast<std::size_t>(i)].placeId, 0, 0));
+    }
+    const ReplayReport r = computeReport(t, e, {}, ReportOptions{});
+    ASSERT_EQ(r.byBorderDistance.size(), 4u) << "bands 0-3, 3-6, 6-10 m and beyond";
+    const std::size_t frames[4] = {3, 3, 4, 9};  // 0..2, 3..5, 6..9, 10..18
+    const std::size_t right[4] = {2, 2, 3, 9};
+    for (std::size_t b = 0; b < 4; ++b) {
+        EXPECT_EQ(r.byBorderDistance[b].frames, frames[b]) << "band " << b << ": frames";
+        EXPECT_EQ(r.byBorderDistance[b].placeCorrect, right[b]) << "band " << b << ": correct";
+    }
+    EXPECT_TRUE(std::isinf(r.byBorderDistance[3].toM)) << "the last band has no upper end";
+    EXPECT_THAT(formatReportText(r),
+                HasSubstr("edge 0-3 m: 66.7 % of 3, 3-6 m: 66.7 % of 3, 6-10 m: 75.0 % of 4, "
+                          ">= 10 m: 100.0 % of 9"));
+    EXPECT_THAT(formatReportCsv(r), HasSubstr(",unknown,18.00\n"))
+        << "frame 18's border distance is the last column";
 }
 
 TEST(ReplayReport, CoverageCountsErrorsWithinOneAndThreeOfTheirSigmas) {
@@ -213,7 +245,7 @@ TEST(ReplayReport, CoverageCountsErrorsWithinOneAndThreeOfTheirSigmas) {
                           "sigma (18 poses"));
     EXPECT_THAT(formatReportMarkdown(r), HasSubstr("| heading error against its published sigma | "
                                                    "16.7 % within 1 sigma, 44.4 % within 3 sigma"));
-    EXPECT_THAT(formatReportCsv(r), HasSubstr(",0.550,2.50,unknown\n")) << "the sigma columns";
+    EXPECT_THAT(formatReportCsv(r), HasSubstr(",0.550,2.50,unknown,\n")) << "the sigma columns";
 
     const ReplayReport none = computeReport(t, {}, {}, ReportOptions{});
     EXPECT_THAT(formatReportText(none), HasSubstr("position error vs sigma    no sigma published"));
@@ -251,8 +283,8 @@ TEST(ReplayReport, SplitsContinuousPosesFromCellAnswersByThePoseSource) {
     EXPECT_EQ(r.cellAnswers.positionCoverage.within3, 0u) << "5 m is beyond 3 x 1 m";
     EXPECT_NEAR(r.continuous.headingErrorDeg.median, 0.5, 1e-6);
     EXPECT_NEAR(r.cellAnswers.headingCoverage.sigma.median, 103.923, 1e-3);
-    EXPECT_THAT(formatReportCsv(r), HasSubstr(",0.200,1.00,continuous\n"));
-    EXPECT_THAT(formatReportCsv(r), HasSubstr(",1.000,13.00,cell\n"));
+    EXPECT_THAT(formatReportCsv(r), HasSubstr(",0.200,1.00,continuous,\n"));
+    EXPECT_THAT(formatReportCsv(r), HasSubstr(",1.000,13.00,cell,\n"));
     const std::string text = formatReportText(r);
     EXPECT_THAT(text, HasSubstr("frames with a site position 20 (10 continuous poses, 10 cell "
                                 "answers)"));

@@ -53,7 +53,7 @@ std::vector<replay::TruthFrame> readTruth(const std::filesystem::path& folder) {
         if (!e.truth) {
             continue;
         }
-        out.push_back({e.sequence, e.captureNs, e.truth->pose, e.truth->placeId});
+        out.push_back({e.sequence, e.captureNs, e.truth->pose, e.truth->placeId, std::nullopt});
     }
     if (out.empty()) {
         throw std::runtime_error(
@@ -147,6 +147,29 @@ void writeText(const std::string& path, const std::string& text) {
     }
 }
 
+/// Each frame's distance to the edge of its true place's extent polygon
+/// (cv::pointPolygonTest), for places that have one.
+void fillBorderDistances(const localize::SiteDescription& site,
+                         std::vector<replay::TruthFrame>& truth) {
+    std::vector<std::vector<cv::Point2f>> polygons(site.placeCount());
+    for (std::size_t i = 0; i < site.placeCount(); ++i) {
+        for (const Eigen::Vector2d& c : site.places()[i].extentM) {
+            polygons[i].emplace_back(static_cast<float>(c.x()), static_cast<float>(c.y()));
+        }
+    }
+    for (replay::TruthFrame& f : truth) {
+        const std::optional<std::size_t> i = site.indexOfId(f.placeId);
+        if (f.placeId < 0 || !i || polygons[*i].size() < 3) {
+            continue;
+        }
+        const double d = cv::pointPolygonTest(
+            polygons[*i],
+            cv::Point2f(static_cast<float>(f.pose.xEastM), static_cast<float>(f.pose.yNorthM)),
+            true);
+        f.borderDistanceM = std::abs(d);
+    }
+}
+
 void runReport(const ReplayReportArgs& a) {
     if (a.map.empty() == a.site.empty()) {
         throw std::runtime_error("replay report: give exactly one of --map and --site");
@@ -181,6 +204,7 @@ void runReport(const ReplayReportArgs& a) {
         fmt::print("played from {} ns: {} frames shown in {} passes\n", a.playedFromNs,
                    truth.size(), truth.size() / std::max<std::size_t>(1, rec->entries().size()));
     }
+    fillBorderDistances(site, truth);
     replay::ReportOptions o;
     o.toleranceNs = static_cast<MonotonicNs>(a.toleranceMs * 1e6);
     o.kidnapJumpM = a.kidnapJumpM;

@@ -148,6 +148,10 @@ std::vector<TruthFrame> playedTimeline(const std::vector<TruthFrame>& truth, Mon
     return out;
 }
 
+std::vector<BorderBand> borderBands() {
+    return {{0.0, 3.0}, {3.0, 6.0}, {6.0, 10.0}, {10.0, std::numeric_limits<double>::infinity()}};
+}
+
 ReplayReport computeReport(const std::vector<TruthFrame>& truth,
                            const std::vector<Estimate>& estimates,
                            const std::vector<HeartbeatSample>& heartbeats,
@@ -243,6 +247,22 @@ ReplayReport computeReport(const std::vector<TruthFrame>& truth,
     finish(r.continuous, continuous);
     finish(r.cellAnswers, cell);
     r.latencyMs = distribution(lat);
+    for (std::size_t i = 0; i < truth.size(); ++i) {
+        const std::optional<double>& d = truth[i].borderDistanceM;
+        if (truth[i].placeId < 0 || !d) {
+            continue;
+        }
+        if (r.byBorderDistance.empty()) {
+            r.byBorderDistance = borderBands();
+        }
+        for (BorderBand& b : r.byBorderDistance) {
+            if (*d >= b.fromM && (*d < b.toM || std::isinf(b.toM))) {
+                ++b.frames;
+                b.placeCorrect += r.perFrame[i].placeCorrect ? 1 : 0;
+                break;
+            }
+        }
+    }
     const std::vector<std::size_t> kidnaps = findKidnappings(truth, options.kidnapJumpM);
     for (std::size_t k = 0; k < kidnaps.size(); ++k) {
         Kidnapping kn;
@@ -299,6 +319,20 @@ std::string coverageText(const Coverage& c, const char* unit) {
         c.sigma.p90, unit);
 }
 
+// "0-3 m: 56.0 % of 84, 3-6 m: ..., >= 10 m: ...".
+std::string borderText(const std::vector<BorderBand>& bands) {
+    std::string s;
+    for (const BorderBand& b : bands) {
+        if (!s.empty()) {
+            s += ", ";
+        }
+        s += std::isinf(b.toM) ? fmt::format(">= {:g} m", b.fromM)
+                               : fmt::format("{:g}-{:g} m", b.fromM, b.toM);
+        s += fmt::format(": {:.1f} % of {}", 100.0 * b.fraction(), b.frames);
+    }
+    return s;
+}
+
 // One line: a subset's count, position error and coverage, heading error.
 std::string poseSetText(const PoseErrors& p) {
     if (p.count == 0) {
@@ -323,6 +357,10 @@ std::string formatReportText(const ReplayReport& r) {
                      r.estimates, r.unmatchedEstimates);
     s += fmt::format("correct place              {:.1f} % ({} of {} frames inside a place)\n",
                      100.0 * r.placeCorrectFraction(), r.placeCorrect, r.inPlace);
+    if (!r.byBorderDistance.empty()) {
+        s += fmt::format("correct place by distance to the place's edge {}\n",
+                         borderText(r.byBorderDistance));
+    }
     s += fmt::format("frames with a site position {} ({} continuous poses, {} cell answers)\n",
                      r.poses.count, r.continuous.count, r.cellAnswers.count);
     s += fmt::format("position error             median {:.3f} m, p90 {:.3f} m\n",
@@ -360,6 +398,10 @@ std::string formatReportMarkdown(const ReplayReport& r) {
     s += fmt::format("| frames with an estimate | {} |\n", r.matched);
     s += fmt::format("| correct place | {:.1f} % ({} of {}) |\n", 100.0 * r.placeCorrectFraction(),
                      r.placeCorrect, r.inPlace);
+    if (!r.byBorderDistance.empty()) {
+        s += fmt::format("| correct place by distance to the place's edge | {} |\n",
+                         borderText(r.byBorderDistance));
+    }
     s +=
         fmt::format("| frames with a site position | {} ({} continuous poses, {} cell answers) |\n",
                     r.poses.count, r.continuous.count, r.cellAnswers.count);
@@ -393,7 +435,7 @@ std::string formatReportCsv(const ReplayReport& r) {
     std::string s =
         "sequence,capture_ns,truth_x_m,truth_y_m,truth_yaw_deg,truth_place,est_place,mode,"
         "est_x_m,est_y_m,est_yaw_deg,place_correct,position_error_m,heading_error_deg,age_ms,"
-        "position_sigma_m,heading_sigma_deg,pose_source\n";
+        "position_sigma_m,heading_sigma_deg,pose_source,border_distance_m\n";
     auto opt = [](const auto& v, const char* f) {
         return v ? fmt::format(fmt::runtime(f), *v) : std::string();
     };
@@ -413,15 +455,16 @@ std::string formatReportCsv(const ReplayReport& r) {
         if (e && e->hasPosition()) {
             source = e->poseSource == 0 ? "continuous" : e->poseSource == 1 ? "cell" : "unknown";
         }
-        s += fmt::format(
-            "{},{},{:.3f},{:.3f},{:.2f},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", m.truth.sequence,
-            m.truth.captureNs, m.truth.pose.xEastM, m.truth.pose.yNorthM,
-            m.truth.pose.yawRad * 180.0 / std::numbers::pi, m.truth.placeId,
-            e ? opt(e->placeId, "{}") : "", e ? opt(e->mode, "{}") : "",
-            e ? opt(e->xEastM, "{:.3f}") : "", e ? opt(e->yNorthM, "{:.3f}") : "",
-            opt(yawDeg, "{:.2f}"), e ? (m.placeCorrect ? "1" : "0") : "",
-            opt(m.positionErrorM, "{:.3f}"), opt(m.headingErrorDeg, "{:.2f}"), opt(ageMs, "{:.1f}"),
-            e ? opt(e->positionSigmaM, "{:.3f}") : "", opt(headingSigmaDeg, "{:.2f}"), source);
+        s += fmt::format("{},{},{:.3f},{:.3f},{:.2f},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                         m.truth.sequence, m.truth.captureNs, m.truth.pose.xEastM,
+                         m.truth.pose.yNorthM, m.truth.pose.yawRad * 180.0 / std::numbers::pi,
+                         m.truth.placeId, e ? opt(e->placeId, "{}") : "",
+                         e ? opt(e->mode, "{}") : "", e ? opt(e->xEastM, "{:.3f}") : "",
+                         e ? opt(e->yNorthM, "{:.3f}") : "", opt(yawDeg, "{:.2f}"),
+                         e ? (m.placeCorrect ? "1" : "0") : "", opt(m.positionErrorM, "{:.3f}"),
+                         opt(m.headingErrorDeg, "{:.2f}"), opt(ageMs, "{:.1f}"),
+                         e ? opt(e->positionSigmaM, "{:.3f}") : "", opt(headingSigmaDeg, "{:.2f}"),
+                         source, opt(m.truth.borderDistanceM, "{:.2f}"));
     }
     return s;
 }

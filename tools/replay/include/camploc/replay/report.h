@@ -54,6 +54,9 @@ struct TruthFrame {
     MonotonicNs captureNs = 0;
     SitePose pose;
     int placeId = -1;  ///< -1 outside every place
+    /// Distance from the position to the edge of its place's extent polygon,
+    /// when the site gives one (camploc replay report fills it).
+    std::optional<double> borderDistanceM;
 };
 
 struct HeartbeatSample {
@@ -126,6 +129,19 @@ struct PoseErrors {
     Coverage headingCoverage;   ///< heading error against the heading sigma
 };
 
+/// Frames inside a place whose distance to the place's edge lies in
+/// [fromM, toM): a view near the edge shows much of the neighbouring place.
+struct BorderBand {
+    double fromM = 0.0;
+    double toM = 0.0;  ///< infinity for the last band
+    std::size_t frames = 0;
+    std::size_t placeCorrect = 0;
+    double fraction() const { return frames ? double(placeCorrect) / double(frames) : 0.0; }
+};
+
+/// The bands of ReplayReport::byBorderDistance: 0-3, 3-6, 6-10 m and beyond.
+std::vector<BorderBand> borderBands();
+
 struct ReplayReport {
     std::size_t frames = 0;        ///< recorded frames with ground truth
     std::size_t matched = 0;       ///< with an estimate
@@ -140,6 +156,9 @@ struct ReplayReport {
     std::optional<double> frameRateHz;  ///< median heartbeat frame rate
     std::optional<int> deadlineMissesMax;
     std::vector<Kidnapping> kidnappings;
+    /// Correct place by distance to the true place's edge (frames whose
+    /// truth has borderDistanceM); empty when no frame has one.
+    std::vector<BorderBand> byBorderDistance;
     std::vector<MatchedFrame> perFrame;
 
     double placeCorrectFraction() const {
