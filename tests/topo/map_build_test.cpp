@@ -60,6 +60,37 @@ std::filesystem::path writeSurvey(const std::filesystem::path& dir) {
     return dir;
 }
 
+/// Writes the site and model to `file` and loads the map back.
+Result<TopoMap> writeAndLoad(const std::filesystem::path& file, const SiteDescription& site,
+                             const TopoModel& model) {
+    MapFileWriter w;
+    if (Status s = addTopoSections(w, site, model); !s) {
+        return s.error();
+    }
+    if (Status s = w.write(file); !s) {
+        return s.error();
+    }
+    Result<MapFileReader> reader = MapFileReader::open(file);
+    if (!reader) {
+        return reader.error();
+    }
+    return readTopoMap(*reader);
+}
+
+/// Drives a localizer along fuel -> dome with the survey's own images: each
+/// must name its place, confidently.
+void expectDrivesFuelToDome(TopoLocalizer& loc, const SurveyManifest& survey) {
+    for (std::size_t i : {24u, 30u, 40u, 50u, 60u}) {
+        Result<cv::Mat> img = loadSurveyImage(survey, i);
+        ASSERT_TRUE(img.ok());
+        Result<PlaceBelief> b = loc.localize(*img);
+        ASSERT_TRUE(b.ok());
+        EXPECT_EQ(b->bestIndex, static_cast<int>(i / 24)) << "survey image " << i;
+        EXPECT_FALSE(b->lost) << "survey image " << i;
+        EXPECT_GT(b->confidence, 0.9) << "survey image " << i;
+    }
+}
+
 TEST(MapBuild, BuildsWritesAndLoadsAMapThatLocalizes) {
     const std::filesystem::path dir =
         writeSurvey(std::filesystem::path(testing::TempDir()) / "topo_map_build");
@@ -73,26 +104,12 @@ TEST(MapBuild, BuildsWritesAndLoadsAMapThatLocalizes) {
         survey, site, o, [&](std::string_view, std::size_t, std::size_t) { ++progressCalls; });
     ASSERT_TRUE(model.ok()) << model.error().message;
     EXPECT_GT(progressCalls, survey.images.size()) << "progress is reported per image and place";
-    MapFileWriter w;
-    ASSERT_TRUE(addTopoSections(w, site, *model).ok());
-    ASSERT_TRUE(w.write(dir / "tiny.map").ok());
-    Result<MapFileReader> reader = MapFileReader::open(dir / "tiny.map");
-    ASSERT_TRUE(reader.ok()) << reader.error().message;
-    Result<TopoMap> map = readTopoMap(*reader);
+    Result<TopoMap> map = writeAndLoad(dir / "tiny.map", site, *model);
     ASSERT_TRUE(map.ok()) << map.error().message;
     EXPECT_EQ(map->site->name(), "tiny-camp");
     EXPECT_EQ(map->model->channels()[0].pca->outputSize(), 10);
-    // Drive the loaded map along fuel -> dome with the survey's images.
     TopoLocalizer loc(*map->model, placeGraph(*map->site), LocalizerOptions{});
-    for (std::size_t i : {24u, 30u, 40u, 50u, 60u}) {
-        Result<cv::Mat> img = loadSurveyImage(survey, i);
-        ASSERT_TRUE(img.ok());
-        Result<PlaceBelief> b = loc.localize(*img);
-        ASSERT_TRUE(b.ok());
-        EXPECT_EQ(b->bestIndex, static_cast<int>(i / 24)) << "survey image " << i;
-        EXPECT_FALSE(b->lost);
-        EXPECT_GT(b->confidence, 0.9);
-    }
+    expectDrivesFuelToDome(loc, survey);
     // A close-up of a grey wall is explained by no place: lost.
     const cv::Mat wall(60, 160, CV_8UC3, cv::Scalar(128, 128, 128));
     Result<PlaceBelief> lost = loc.localize(wall);
@@ -114,22 +131,11 @@ TEST(MapBuild, DiscriminantProjectionIsStoredAndLocalizes) {
     ASSERT_TRUE(model->channels()[0].pca.has_value());
     EXPECT_EQ(model->channels()[0].pca->outputSize(), 3) << "4 places: at most 3 discriminants";
     EXPECT_EQ(model->channels()[0].mixtures[0].dimension(), 3);
-    MapFileWriter w;
-    ASSERT_TRUE(addTopoSections(w, site, *model).ok());
-    ASSERT_TRUE(w.write(dir / "lda.map").ok());
-    Result<MapFileReader> reader = MapFileReader::open(dir / "lda.map");
-    ASSERT_TRUE(reader.ok()) << reader.error().message;
-    Result<TopoMap> map = readTopoMap(*reader);
+    Result<TopoMap> map = writeAndLoad(dir / "lda.map", site, *model);
     ASSERT_TRUE(map.ok()) << map.error().message;
     EXPECT_EQ(map->model->channels()[0].pca->outputSize(), 3) << "the projection round-trips";
     TopoLocalizer loc(*map->model, placeGraph(*map->site), LocalizerOptions{});
-    for (std::size_t i : {24u, 30u, 40u, 50u, 60u}) {
-        Result<cv::Mat> img = loadSurveyImage(survey, i);
-        ASSERT_TRUE(img.ok());
-        Result<PlaceBelief> b = loc.localize(*img);
-        ASSERT_TRUE(b.ok());
-        EXPECT_EQ(b->bestIndex, static_cast<int>(i / 24)) << "survey image " << i;
-    }
+    expectDrivesFuelToDome(loc, survey);
 }
 
 TEST(MapBuild, SurveyErrorsNameTheImageAndPlace) {
