@@ -365,6 +365,10 @@ Result<TopoModel> trainTopoModel(const std::vector<Eigen::MatrixXd>& raw,
                         fmt::format("train: place index {} has no training images", p));
         }
     }
+    std::vector<int> placeOfTrainingRow(rows.size());  // the discriminant's labels
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+        placeOfTrainingRow[i] = placeOfRow[rows[i]];
+    }
     std::vector<TopoChannel> channels;
     std::vector<Eigen::MatrixXd> reduced;
     for (std::size_t c = 0; c < o.descriptors.size(); ++c) {
@@ -384,14 +388,10 @@ Result<TopoModel> trainTopoModel(const std::vector<Eigen::MatrixXd>& raw,
             k = cfg->defaultComponents();  // eigenimages are the PCA projection
         }
         if (k > 0) {
-            Result<PcaBasis> basis = PcaBasis::fit(x, k);
-            if (o.discriminantComponents > 0) {
-                std::vector<int> labels(rows.size());
-                for (std::size_t i = 0; i < rows.size(); ++i) {
-                    labels[i] = placeOfRow[rows[i]];
-                }
-                basis = PcaBasis::fitDiscriminant(x, labels, k, o.discriminantComponents);
-            }
+            Result<PcaBasis> basis =
+                o.discriminantComponents > 0
+                    ? PcaBasis::fitDiscriminant(x, placeOfTrainingRow, k, o.discriminantComponents)
+                    : PcaBasis::fit(x, k);
             if (!basis) {
                 return basis.error();
             }
