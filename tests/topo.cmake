@@ -13,7 +13,7 @@ if(CAMPLOC_BUILD_TOOLS)
         PASS_REGULAR_EXPRESSION "bad-unknown-key.yaml: not a camploc map file")
     add_test(NAME cli.eval_topo_help COMMAND camploc eval topo --help)
     set_tests_properties(cli.eval_topo_help PROPERTIES LABELS cli
-        PASS_REGULAR_EXPRESSION "-border.csv.*NAME\\[:WEIGHT\\]\\+.*--bic.*--lda.*--likelihood-scale.*--transition-variance")
+        PASS_REGULAR_EXPRESSION "-border.csv.*NAME\\[:WEIGHT\\]\\+.*--bic.*--lda.*--likelihood-scale.*--transition-variance.*--edge-tolerance")
     add_test(NAME cli.eval_vpr_help COMMAND camploc eval vpr --help)
     set_tests_properties(cli.eval_vpr_help PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "--dataset.*--winter-reference.*--place-size.*--local-contrast.*--pr-png.*--frames-csv")

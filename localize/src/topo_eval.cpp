@@ -438,30 +438,60 @@ Result<std::vector<EvalRoute>> loadRoutes(const std::filesystem::path& path) {
     return routes;
 }
 
-std::vector<double> otherPlaceViewDistances(const SurveyManifest& survey,
-                                            const std::vector<int>& placeOf,
-                                            double headingToleranceDeg) {
-    const std::size_t n = survey.images.size();
-    std::vector<double> out(n, std::numeric_limits<double>::infinity());
+namespace {
+
+/// Calls fn(i, j, metres) for every ordered pair of posed survey images of
+/// different places whose yaws are within `headingToleranceDeg`. All pairs:
+/// a survey has a few thousand images, so O(n^2) is a fraction of a second
+/// and needs no spatial index.
+template <typename Fn>
+void forEachSameHeadingPair(const SurveyManifest& survey, const std::vector<int>& placeOf,
+                            double headingToleranceDeg, Fn&& fn) {
+    const std::size_t n = std::min(survey.images.size(), placeOf.size());
     const double tolerance = headingToleranceDeg * std::numbers::pi / 180.0;
-    // All pairs: a survey has a few thousand images, so O(n^2) is a fraction
-    // of a second and needs no spatial index.
-    for (std::size_t i = 0; i < n && i < placeOf.size(); ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
         const std::optional<SitePose>& a = survey.images[i].pose;
         if (!a) {
             continue;
         }
-        for (std::size_t j = 0; j < n && j < placeOf.size(); ++j) {
+        for (std::size_t j = 0; j < n; ++j) {
             const std::optional<SitePose>& b = survey.images[j].pose;
             if (!b || placeOf[j] == placeOf[i]) {
                 continue;
             }
             const double turn = std::remainder(a->yawRad - b->yawRad, 2.0 * std::numbers::pi);
-            if (std::abs(turn) > tolerance) {
-                continue;
+            if (std::abs(turn) <= tolerance) {
+                fn(i, j, std::hypot(a->xEastM - b->xEastM, a->yNorthM - b->yNorthM));
             }
-            out[i] = std::min(out[i], std::hypot(a->xEastM - b->xEastM, a->yNorthM - b->yNorthM));
         }
+    }
+}
+
+}  // namespace
+
+std::vector<double> otherPlaceViewDistances(const SurveyManifest& survey,
+                                            const std::vector<int>& placeOf,
+                                            double headingToleranceDeg) {
+    std::vector<double> out(survey.images.size(), std::numeric_limits<double>::infinity());
+    forEachSameHeadingPair(
+        survey, placeOf, headingToleranceDeg,
+        [&](std::size_t i, std::size_t, double m) { out[i] = std::min(out[i], m); });
+    return out;
+}
+
+std::vector<std::vector<int>> placesViewedNearby(const SurveyManifest& survey,
+                                                 const std::vector<int>& placeOf, double radiusM,
+                                                 double headingToleranceDeg) {
+    std::vector<std::set<int>> near(survey.images.size());
+    forEachSameHeadingPair(survey, placeOf, headingToleranceDeg,
+                           [&](std::size_t i, std::size_t j, double m) {
+                               if (m <= radiusM) {
+                                   near[i].insert(placeOf[j]);
+                               }
+                           });
+    std::vector<std::vector<int>> out;
+    for (const std::set<int>& s : near) {
+        out.emplace_back(s.begin(), s.end());
     }
     return out;
 }
@@ -550,7 +580,7 @@ Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDe
     }
     const std::vector<std::vector<std::size_t>> graph = placeGraph(site);
     struct Acc {
-        long total = 0, correct = 0;
+        long total = 0, correct = 0, correctWithinTolerance = 0;
         std::vector<double> foldFraction;
         std::vector<int> localize, kidnap;
         int never = 0;
@@ -565,6 +595,11 @@ Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDe
     const std::vector<double> borderDistance = otherPlaceViewDistances(survey, *placeOf);
     const bool havePoses = std::any_of(borderDistance.begin(), borderDistance.end(),
                                        [](double v) { return std::isfinite(v); });
+    // Places an answer may name and still be right within the edge
+    // tolerance, per image (empty when not scored).
+    const std::vector<std::vector<int>> nearby =
+        havePoses && o.edgeToleranceM > 0 ? placesViewedNearby(survey, *placeOf, o.edgeToleranceM)
+                                          : std::vector<std::vector<int>>{};
     const std::vector<double> borderEdges{
         0.0, 2.5, 5.0, 10.0, 15.0, 20.0, std::numeric_limits<double>::infinity()};
     const std::size_t totalSteps = sets.size() * static_cast<std::size_t>(o.folds);
@@ -684,6 +719,7 @@ Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDe
                     lo.classifier = classifiers[c];
                     TopoLocalizer loc(*model, graph, lo);
                     long right = 0;
+                    long rightWithinTolerance = 0;
                     int first = -1;
                     std::vector<int> recovered(teleportAt.size(), -1);
                     for (std::size_t k = 0; k < lls.size(); ++k) {
@@ -693,6 +729,11 @@ Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDe
                         }
                         const bool ok = b->bestIndex == truth[k];
                         right += ok;
+                        if (!nearby.empty()) {
+                            const std::vector<int>& near = nearby[images[k]];
+                            rightWithinTolerance +=
+                                ok || std::binary_search(near.begin(), near.end(), b->bestIndex);
+                        }
                         Acc& cal = acc[d][r][c];
                         cal.confidence.push_back(b->confidence);
                         cal.right.push_back(ok);
@@ -717,6 +758,7 @@ Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDe
                     a.temperature.push_back(temperature);
                     a.total += static_cast<long>(lls.size());
                     a.correct += right;
+                    a.correctWithinTolerance += rightWithinTolerance;
                     a.foldFraction.push_back(static_cast<double>(right) /
                                              static_cast<double>(lls.size()));
                     if (first > 0) {
@@ -746,6 +788,7 @@ Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDe
                 row.classifier = std::string(toString(classifiers[c]));
                 row.totalImages = a.total;
                 row.correct = a.correct;
+                row.correctWithinTolerance = nearby.empty() ? -1 : a.correctWithinTolerance;
                 row.bestFoldFraction =
                     *std::max_element(a.foldFraction.begin(), a.foldFraction.end());
                 row.worstFoldFraction =

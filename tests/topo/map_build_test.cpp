@@ -31,8 +31,11 @@ edges:
 )";
 
 /// Writes a survey of 4 places x 24 images: each place has its own colour
-/// layout, with noise and a random shift.
-std::filesystem::path writeSurvey(const std::filesystem::path& dir) {
+/// layout, with noise and a random shift. With `twins`, places 1 and 2
+/// (fuel, dome) share one layout and stand at the same spot, and every image
+/// is posed (place p at x = 100 p m, facing east): neighbours that cannot be
+/// told apart.
+std::filesystem::path writeSurvey(const std::filesystem::path& dir, bool twins = false) {
     std::filesystem::create_directories(dir / "images");
     std::mt19937 rng(2);
     std::uniform_int_distribution<int> shift(-6, 6);
@@ -40,9 +43,10 @@ std::filesystem::path writeSurvey(const std::filesystem::path& dir) {
     const int ids[] = {1, 2, 5, 9};
     for (int p = 0; p < 4; ++p) {
         for (int i = 0; i < 24; ++i) {
-            cv::Mat m(60, 160, CV_8UC3, cv::Scalar(40 * p, 200 - 40 * p, 90));
-            cv::rectangle(m, cv::Rect(20 + 30 * p + shift(rng), 10, 30, 40),
-                          cv::Scalar(255 - 50 * p, 30 * p, 200), -1);
+            const int look = twins && p == 2 ? 1 : p;
+            cv::Mat m(60, 160, CV_8UC3, cv::Scalar(40 * look, 200 - 40 * look, 90));
+            cv::rectangle(m, cv::Rect(20 + 30 * look + shift(rng), 10, 30, 40),
+                          cv::Scalar(255 - 50 * look, 30 * look, 200), -1);
             cv::Mat noise(m.size(), m.type());
             cv::randn(noise, cv::Scalar::all(0), cv::Scalar::all(12));
             m += noise;
@@ -52,6 +56,9 @@ std::filesystem::path writeSurvey(const std::filesystem::path& dir) {
             SurveyImage s;
             s.image = name;
             s.placeId = ids[p];
+            if (twins) {
+                s.pose = SitePose{100.0 * look + 0.1 * i, 0.0, 0.0};
+            }
             images.push_back(s);
         }
     }
@@ -222,6 +229,7 @@ TEST(Tenfold, HmmLocalizesAndRecoversOnASeparableSurvey) {
     EXPECT_GE(hmm.kidnapAvg, 1.0) << "a teleport route reports the kidnapped-robot time";
     EXPECT_LE(hmm.kidnapAvg, 2.0);
     EXPECT_LT((*rows)[0].kidnapAvg, 0.0) << "a route without a teleport has no kidnap time";
+    EXPECT_EQ(hmm.correctWithinTolerance, -1) << "a survey without poses has no edge tolerance";
     // Calibration: a reliability table over every answer, its ECE, and for
     // ML the ECE after a temperature fitted on the other folds.
     ASSERT_EQ(hmm.reliability.size(), 10u);
@@ -305,10 +313,48 @@ TEST(Tenfold, BorderDistanceIsTheNearestViewOfAnotherPlaceFacingTheSameWay) {
     EXPECT_NEAR(d[2], 5.0, 1e-12);
     EXPECT_TRUE(std::isinf(d[3])) << "an image without a pose has no distance";
     EXPECT_NEAR(d[4], 1.0, 1e-12);
+    const std::vector<std::vector<int>> near = placesViewedNearby(survey, placeOf, 2.0, 25.0);
+    ASSERT_EQ(near.size(), 5u);
+    EXPECT_TRUE(near[0].empty()) << "image 2 is 5 m away, beyond 2 m";
+    EXPECT_EQ(near[1], std::vector<int>{2}) << "image 4 (place index 2) is 1 m away";
+    EXPECT_TRUE(near[3].empty()) << "no pose";
+    EXPECT_EQ(near[4], std::vector<int>{0});
+    EXPECT_EQ(placesViewedNearby(survey, placeOf, 6.0, 25.0)[2], std::vector<int>{0})
+        << "image 2 sees place index 0's image 0 at 5 m; image 1 faces the other way";
     // Narrower than the 0.2 rad between images 0 and 2: no view faces the same way.
     const std::vector<double> narrow = otherPlaceViewDistances(survey, placeOf, 5.0);
     EXPECT_TRUE(std::isinf(narrow[0])) << "11.5 degrees apart is not within 5";
     EXPECT_NEAR(narrow[1], 1.0, 1e-12) << "4.7 degrees apart is";
+}
+
+TEST(Tenfold, TwinNeighboursAreRightWithinTheEdgeTolerance) {
+    const std::filesystem::path dir =
+        writeSurvey(std::filesystem::path(testing::TempDir()) / "topo_tenfold_twins", true);
+    const SiteDescription site = loadSiteDescription(dir / "site.yaml");
+    const SurveyManifest survey = loadSurveyManifest(dir / "manifest.csv");
+    const std::vector<EvalRoute> routes{
+        {"walk", {1, 2, 5, 9, 5, 2}, {false, false, false, false, false, false}}};
+    TenfoldOptions o;
+    o.train.descriptors = {"colour-hist-1x1"};
+    o.train.pcaComponents = 8;
+    o.folds = 3;
+    Result<TenfoldReport> report =
+        evaluateTenfold(survey, site, routes, {ClassifierKind::kMaximumLikelihood}, o);
+    ASSERT_TRUE(report.ok()) << report.error().message;
+    const TenfoldRow& ml = report->rows.at(0);
+    EXPECT_LT(ml.fraction(), 0.85) << "fuel and dome look alike: about half their images wrong";
+    EXPECT_EQ(ml.correctWithinTolerance, ml.totalImages)
+        << "every wrong answer is the twin, whose views stand within 5 m";
+    const TenfoldCheck& check = report->checks.at(0);
+    ASSERT_EQ(check.byBorderDistance.size(), 6u);
+    EXPECT_EQ(check.byBorderDistance[0].images, 48) << "the twins' images are 0-2.5 m apart";
+    EXPECT_EQ(check.byBorderDistance[5].images, 48) << "the others are 100 m from any other";
+    o.edgeToleranceM = 0.0;
+    Result<TenfoldReport> off =
+        evaluateTenfold(survey, site, routes, {ClassifierKind::kMaximumLikelihood}, o);
+    ASSERT_TRUE(off.ok()) << off.error().message;
+    EXPECT_EQ(off->rows.at(0).correctWithinTolerance, -1) << "tolerance 0: not scored";
+    EXPECT_EQ(off->rows.at(0).correct, ml.correct) << "the tolerance changes no answer";
 }
 
 TEST(Fusion, ParsesWeightsAndCanonicalNames) {

@@ -286,6 +286,7 @@ struct TopoArgs {
     double likelihoodScale = 1.0;
     double transitionVariance = localize::TransitionOptions{}.variance;
     double kidnapMargin = 3.0;
+    double edgeToleranceM = localize::TenfoldOptions{}.edgeToleranceM;
     unsigned seed = 1;
     int threads = 0;
 };
@@ -407,6 +408,12 @@ void registerEvalTopoCommand(CLI::App* eval) {
     topo->add_option("--kidnap-margin", a->kidnapMargin,
                      "HMM: nats of evidence against the prediction that restart the belief "
                      "(0 = off)");
+    topo->add_option("--edge-tolerance", a->edgeToleranceM,
+                     "also count an answer right within tolerance when the answered place has a "
+                     "survey image this many metres from the test image, facing the same way "
+                     "(0 = off; posed surveys)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
     topo->add_option("--seed", a->seed, "random seed of folds and image draws");
     topo->add_option("--threads", a->threads, "worker threads (0 = all cores)");
     topo->callback([a] {
@@ -440,6 +447,7 @@ void registerEvalTopoCommand(CLI::App* eval) {
         o.minImagesPerVisit = a->minImages;
         o.maxImagesPerVisit = a->maxImages;
         o.seed = a->seed;
+        o.edgeToleranceM = a->edgeToleranceM;
         fmt::print(stderr, "eval topo: {} images, {} places, {} routes, {} descriptors, {} folds\n",
                    survey.images.size(), site.placeCount(), routes->size(), a->descriptors.size(),
                    a->folds);
@@ -455,7 +463,8 @@ void registerEvalTopoCommand(CLI::App* eval) {
         std::string csv =
             "route,descriptor,classifier,total_images,correct,fraction,best_fold,worst_fold,"
             "localize_avg,localize_best,localize_worst,kidnap_avg,kidnap_best,kidnap_worst,"
-            "never_localized_folds,ece,ece_tempered,temperature\n";
+            "never_localized_folds,ece,ece_tempered,temperature,correct_within_tolerance,"
+            "fraction_within_tolerance\n";
         std::string md =
             "### Pairing check (maximum likelihood per image, no route)\n\n"
             "| descriptor | training images right (resubstitution) | test images right |\n"
@@ -550,12 +559,15 @@ void registerEvalTopoCommand(CLI::App* eval) {
         std::string currentRoute;
         for (const localize::TenfoldRow& r : *rows) {
             csv += fmt::format(
-                "{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.2f},{},{},{},{},{},{},{:.4f},{},{}\n",
+                "{},{},{},{},{},{:.4f},{:.4f},{:.4f},{:.2f},{},{},{},{},{},{},{:.4f},{},{},{},{}\n",
                 r.route, r.descriptor, r.classifier, r.totalImages, r.correct, r.fraction(),
                 r.bestFoldFraction, r.worstFoldFraction, r.localizeAvg, r.localizeBest,
                 r.localizeWorst, fmtOpt(r.kidnapAvg, 2), r.kidnapBest, r.kidnapWorst,
                 r.neverLocalized, r.ece, fmtOpt(r.eceTempered, 4),
-                r.temperature > 0 ? fmt::format("{:.3g}", r.temperature) : "-");
+                r.temperature > 0 ? fmt::format("{:.3g}", r.temperature) : "-",
+                r.correctWithinTolerance < 0 ? "-" : std::to_string(r.correctWithinTolerance),
+                r.correctWithinTolerance < 0 ? "-"
+                                             : fmt::format("{:.4f}", r.fractionWithinTolerance()));
             for (const localize::ReliabilityBin& b : r.reliability) {
                 reliabilityCsv += fmt::format("{},{},{},{:.1f},{:.1f},{},{:.4f},{:.4f}\n", r.route,
                                               r.descriptor, r.classifier, b.lower, b.upper, b.count,
@@ -566,15 +578,19 @@ void registerEvalTopoCommand(CLI::App* eval) {
                 md += fmt::format(
                     "\n### Route {}\n\n![{}]({}-{}.png)\n\n| descriptor | classifier | total "
                     "images | "
-                    "correct | fraction | best fold | worst fold | localize avg | best | worst | "
-                    "kidnap avg | best | worst | ECE | ECE tempered (T) "
-                    "|\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
-                    r.route, r.route, std::filesystem::path(a->out).filename().string(), r.route);
+                    "correct | fraction | within {:g} m of its view | best fold | worst fold | "
+                    "localize avg | best | worst | kidnap avg | best | worst | ECE | ECE tempered "
+                    "(T) |\n|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n",
+                    r.route, r.route, std::filesystem::path(a->out).filename().string(), r.route,
+                    a->edgeToleranceM);
             }
             md += fmt::format(
-                "| {} | {} | {} | {} | {:.1f}% | {:.1f}% | {:.1f}% | {:.2f} | {} | {} | "
+                "| {} | {} | {} | {} | {:.1f}% | {} | {:.1f}% | {:.1f}% | {:.2f} | {} | {} | "
                 "{} | {} | {} | {:.3f} | {} |\n",
                 r.descriptor, r.classifier, r.totalImages, r.correct, 100 * r.fraction(),
+                r.correctWithinTolerance < 0
+                    ? std::string("-")
+                    : fmt::format("{:.1f}%", 100 * r.fractionWithinTolerance()),
                 100 * r.bestFoldFraction, 100 * r.worstFoldFraction, r.localizeAvg, r.localizeBest,
                 r.localizeWorst, fmtOpt(r.kidnapAvg, 2),
                 r.kidnapBest < 0 ? "-" : std::to_string(r.kidnapBest),

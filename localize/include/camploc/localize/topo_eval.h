@@ -122,6 +122,12 @@ struct TenfoldOptions {
     int minImagesPerVisit = 3;  ///< each visit draws a random number of test images
     int maxImagesPerVisit = 8;
     unsigned seed = 1;
+    /// Also score an answer as right within tolerance when the answered
+    /// place has a survey image within this many metres of the test image,
+    /// facing the same way (otherPlaceViewDistances' 25 degrees): the
+    /// neighbouring place seen from just across the edge. <= 0 disables;
+    /// needs posed surveys.
+    double edgeToleranceM = 5.0;
 };
 
 /// One bin of a reliability table: answers whose confidence (posterior of
@@ -141,6 +147,9 @@ struct TenfoldRow {
     std::string classifier;
     long totalImages = 0;  ///< over all folds
     long correct = 0;
+    /// Right, or a place with a view within TenfoldOptions::edgeToleranceM
+    /// of the test image facing the same way; -1 when not scored (no poses).
+    long correctWithinTolerance = -1;
     double bestFoldFraction = 0.0;
     double worstFoldFraction = 0.0;
     double localizeAvg = 0.0;  ///< images until the first correct answer
@@ -161,6 +170,9 @@ struct TenfoldRow {
     double eceTempered = -1.0;
     double temperature = 0.0;
     double fraction() const { return totalImages ? static_cast<double>(correct) / totalImages : 0; }
+    double fractionWithinTolerance() const {
+        return totalImages ? static_cast<double>(correctWithinTolerance) / totalImages : 0;
+    }
 };
 
 /// Test images whose nearest view of another place lies in [fromM, toM).
@@ -181,6 +193,11 @@ struct BorderBin {
 std::vector<double> otherPlaceViewDistances(const SurveyManifest& survey,
                                             const std::vector<int>& placeOf,
                                             double headingToleranceDeg = 25.0);
+/// For every survey image, the other places (indices, ascending) with a
+/// survey image within `radiusM` of it facing the same way.
+std::vector<std::vector<int>> placesViewedNearby(const SurveyManifest& survey,
+                                                 const std::vector<int>& placeOf, double radiusM,
+                                                 double headingToleranceDeg = 25.0);
 
 /// Per descriptor, route-free checks of the survey -> model pairing: the
 /// maximum-likelihood place of every training image under the model trained
