@@ -65,7 +65,8 @@ std::string vprCsv(const localize::VprReport& r, const VprArgs& a) {
 }
 
 /// Series colours (BGR) of the evaluation charts, in order.
-const cv::Scalar kChartColours[] = {{180, 119, 31}, {14, 127, 255}, {44, 160, 44}, {40, 39, 214}};
+const cv::Scalar kChartColours[] = {{180, 119, 31}, {14, 127, 255},  {44, 160, 44},
+                                    {40, 39, 214},  {189, 103, 148}, {75, 86, 140}};
 
 /// Precision against recall (tolerant matching) of every method with a
 /// confidence, as its answers below a falling confidence are withheld; a dot
@@ -295,31 +296,40 @@ std::string fmtOpt(double v, int prec) {
     return v < 0 ? "-" : fmt::format("{:.{}f}", v, prec);
 }
 
-/// A grouped bar chart of the fraction localized (one group per descriptor,
-/// one bar per classifier, its percentage above it), drawn with OpenCV like
-/// Figures 4.14-4.27. Fused descriptor names are long, so a group is labelled
-/// by a letter and a key under the chart spells each name out.
-cv::Mat barChart(const std::string& title, const std::vector<localize::TenfoldRow>& rows,
-                 const std::vector<std::string>& descriptors,
-                 const std::vector<std::string>& classifiers) {
+/// A grouped bar chart of fractions (one group per entry of `groups`, one
+/// bar per series, its percentage above it; values[g][s] < 0 draws no bar),
+/// drawn with OpenCV like Figures 4.14-4.27. Fused descriptor names are long,
+/// so a group is labelled by a letter and a key under the chart spells each
+/// name out.
+cv::Mat barChart(const std::string& title, const std::vector<std::string>& groups,
+                 const std::vector<std::string>& series,
+                 const std::vector<std::vector<double>>& values) {
     const auto font = cv::FONT_HERSHEY_SIMPLEX;
-    const int n = static_cast<int>(descriptors.size());
+    const int n = static_cast<int>(groups.size());
     const auto letter = [](std::size_t d) {
         return d < 26 ? std::string(1, static_cast<char>('A' + d)) : std::to_string(d + 1);
     };
     std::vector<std::string> key;
     int keyWidth = 0;
-    for (std::size_t d = 0; d < descriptors.size(); ++d) {
-        key.push_back(fmt::format("{}  {}", letter(d), descriptors[d]));
+    for (std::size_t d = 0; d < groups.size(); ++d) {
+        key.push_back(fmt::format("{}  {}", letter(d), groups[d]));
         int baseline = 0;
         keyWidth = std::max(keyWidth, cv::getTextSize(key.back(), font, 0.4, 1, &baseline).width);
     }
+    // The series legend: one entry every 120 px; the plot widens only when
+    // the last entry would not fit under it.
+    int legendRight = 0;
+    if (!series.empty()) {
+        int baseline = 0;
+        legendRight = 60 + 120 * static_cast<int>(series.size() - 1) + 20 +
+                      cv::getTextSize(series.back(), font, 0.45, 1, &baseline).width + 10;
+    }
     const int plotHeight = 280;
-    const int w = std::max(140 + 110 * n, 80 + keyWidth);
+    const int w = std::max({140 + 110 * n, 80 + keyWidth, legendRight});
     const int keyTop = 40 + plotHeight + 70;
     const int h = keyTop + 18 * n + 10;
     cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
-    const cv::Rect plot(60, 40, 140 + 110 * n - 80, plotHeight);
+    const cv::Rect plot(60, 40, std::max(140 + 110 * n, legendRight) - 80, plotHeight);
     cv::putText(img, title, {60, 25}, font, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
     for (int t = 0; t <= 10; t += 2) {
         const int y = plot.y + plot.height - plot.height * t / 10;
@@ -328,31 +338,30 @@ cv::Mat barChart(const std::string& title, const std::vector<localize::TenfoldRo
                     cv::LINE_AA);
     }
     const int group = plot.width / n;
-    const int bar = (group - 20) / static_cast<int>(classifiers.size());
-    for (std::size_t d = 0; d < descriptors.size(); ++d) {
+    const int bar = (group - 20) / static_cast<int>(series.size());
+    for (std::size_t d = 0; d < groups.size(); ++d) {
         const int gx = plot.x + static_cast<int>(d) * group + 10;
-        for (std::size_t c = 0; c < classifiers.size(); ++c) {
-            for (const localize::TenfoldRow& r : rows) {
-                if (r.descriptor == descriptors[d] && r.classifier == classifiers[c]) {
-                    const int bh = static_cast<int>(r.fraction() * plot.height);
-                    const int bx = gx + static_cast<int>(c) * bar;
-                    cv::rectangle(img, cv::Rect(bx, plot.y + plot.height - bh, bar - 2, bh),
-                                  kChartColours[c % std::size(kChartColours)], cv::FILLED);
-                    cv::putText(img, fmt::format("{:.1f}", 100.0 * r.fraction()),
-                                {bx, plot.y + plot.height - bh - 4}, font, 0.33, {0, 0, 0}, 1,
-                                cv::LINE_AA);
-                }
+        for (std::size_t c = 0; c < series.size() && c < values[d].size(); ++c) {
+            const double v = values[d][c];
+            if (v < 0) {
+                continue;
             }
+            const int bh = static_cast<int>(v * plot.height);
+            const int bx = gx + static_cast<int>(c) * bar;
+            cv::rectangle(img, cv::Rect(bx, plot.y + plot.height - bh, bar - 2, bh),
+                          kChartColours[c % std::size(kChartColours)], cv::FILLED);
+            cv::putText(img, fmt::format("{:.1f}", 100.0 * v), {bx, plot.y + plot.height - bh - 4},
+                        font, 0.33, {0, 0, 0}, 1, cv::LINE_AA);
         }
         cv::putText(img, letter(d), {gx + (group - 20) / 2 - 4, plot.y + plot.height + 20}, font,
                     0.5, {0, 0, 0}, 1, cv::LINE_AA);
     }
-    for (std::size_t c = 0; c < classifiers.size(); ++c) {
+    for (std::size_t c = 0; c < series.size(); ++c) {
         const int x = 60 + 120 * static_cast<int>(c);
         const int y = plot.y + plot.height + 34;
         cv::rectangle(img, cv::Rect(x, y, 14, 14), kChartColours[c % std::size(kChartColours)],
                       cv::FILLED);
-        cv::putText(img, classifiers[c], {x + 20, y + 12}, font, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
+        cv::putText(img, series[c], {x + 20, y + 12}, font, 0.45, {0, 0, 0}, 1, cv::LINE_AA);
     }
     for (std::size_t d = 0; d < key.size(); ++d) {
         cv::putText(img, key[d], {60, keyTop + 18 * static_cast<int>(d) + 12}, font, 0.4, {0, 0, 0},
@@ -370,11 +379,11 @@ void registerEvalTopoCommand(CLI::App* eval) {
     topo->add_option("--survey", a->survey, "survey manifest (CSV)")->required();
     topo->add_option("--site", a->site, "site description (YAML)")->required();
     topo->add_option("--routes", a->routes, "route file (docs/topological.md)")->required();
-    topo->add_option(
-            "--out", a->out,
-            "output prefix: writes <out>.md, <out>.csv, <out>-checks.csv, "
-            "<out>-confusion.csv, <out>-border.csv (surveys with poses), <out>-reliability.csv, "
-            "<out>-<route>.png")
+    topo->add_option("--out", a->out,
+                     "output prefix: writes <out>.md, <out>.csv, <out>-checks.csv, "
+                     "<out>-confusion.csv, <out>-border.csv and .png (surveys with poses), "
+                     "<out>-reliability.csv, "
+                     "<out>-<route>.png")
         ->required();
     topo->add_option("--descriptor", a->descriptors,
                      "descriptor sets evaluated (each separately); a set fuses descriptors: "
@@ -534,11 +543,14 @@ void registerEvalTopoCommand(CLI::App* eval) {
             haveBorder = haveBorder || !c.byBorderDistance.empty();
         }
         if (haveBorder) {
-            md +=
+            md += fmt::format(
                 "\n### Test images right by distance to another place's view\n\n"
-                "Distance from each test image to the nearest survey image of another place "
-                "facing within 25 degrees of the same way (maximum likelihood, all folds).\n\n"
-                "| descriptor | distance | test images | right |\n|---|---|---|---|\n";
+                "![border]({}-border.png)\n\n"
+                "Distance from each test image to the nearest survey image of another "
+                "place facing within 25 degrees of the same way (maximum likelihood, "
+                "all folds).\n\n"
+                "| descriptor | distance | test images | right |\n|---|---|---|---|\n",
+                std::filesystem::path(a->out).filename().string());
         }
         for (const localize::TenfoldCheck& c : report->checks) {
             for (const localize::BorderBin& b : c.byBorderDistance) {
@@ -609,9 +621,41 @@ void registerEvalTopoCommand(CLI::App* eval) {
             for (const std::string& n : a->descriptors) {
                 descNames.push_back(localize::fusionName(*localize::parseFusion(n)));
             }
+            std::vector<std::vector<double>> values(
+                descNames.size(), std::vector<double>(a->classifiers.size(), -1.0));
+            for (std::size_t d = 0; d < descNames.size(); ++d) {
+                for (std::size_t c = 0; c < a->classifiers.size(); ++c) {
+                    for (const localize::TenfoldRow& r : mine) {
+                        if (r.descriptor == descNames[d] && r.classifier == a->classifiers[c]) {
+                            values[d][c] = r.fraction();
+                        }
+                    }
+                }
+            }
             const std::string png = a->out + "-" + route.name + ".png";
-            if (!cv::imwrite(png, barChart("route " + route.name + ": fraction localized", mine,
-                                           descNames, a->classifiers))) {
+            if (!cv::imwrite(png, barChart("route " + route.name + ": fraction localized",
+                                           descNames, a->classifiers, values))) {
+                throw std::runtime_error(png + ": cannot write the chart");
+            }
+        }
+        if (haveBorder) {
+            // Test images right (ML) by distance to another place's view: one
+            // group per descriptor set, one bar per distance band.
+            std::vector<std::string> setNames, bands;
+            std::vector<std::vector<double>> values;
+            for (const localize::TenfoldCheck& c : report->checks) {
+                setNames.push_back(c.descriptor);
+                values.emplace_back();
+                bands.clear();
+                for (const localize::BorderBin& b : c.byBorderDistance) {
+                    bands.push_back(std::isinf(b.toM) ? fmt::format(">={:g} m", b.fromM)
+                                                      : fmt::format("{:g}-{:g} m", b.fromM, b.toM));
+                    values.back().push_back(b.images > 0 ? b.accuracy() : -1.0);
+                }
+            }
+            const std::string png = a->out + "-border.png";
+            if (!cv::imwrite(png, barChart("test images right by distance to another place's view",
+                                           setNames, bands, values))) {
                 throw std::runtime_error(png + ": cannot write the chart");
             }
         }
