@@ -98,11 +98,20 @@ void expectDrivesFuelToDome(TopoLocalizer& loc, const SurveyManifest& survey) {
     }
 }
 
-TEST(MapBuild, BuildsWritesAndLoadsAMapThatLocalizes) {
+/// writeSurvey in the test's temporary folder `name`, loaded back.
+struct TinySurvey {
+    std::filesystem::path dir;
+    SiteDescription site;
+    SurveyManifest survey;
+};
+TinySurvey tinySurvey(const std::string& name, bool twins = false) {
     const std::filesystem::path dir =
-        writeSurvey(std::filesystem::path(testing::TempDir()) / "topo_map_build");
-    const SiteDescription site = loadSiteDescription(dir / "site.yaml");
-    const SurveyManifest survey = loadSurveyManifest(dir / "manifest.csv");
+        writeSurvey(std::filesystem::path(testing::TempDir()) / name, twins);
+    return {dir, loadSiteDescription(dir / "site.yaml"), loadSurveyManifest(dir / "manifest.csv")};
+}
+
+TEST(MapBuild, BuildsWritesAndLoadsAMapThatLocalizes) {
+    const auto [dir, site, survey] = tinySurvey("topo_map_build");
     TopoTrainOptions o;
     o.descriptors = {"colour-hist-2x2"};
     o.pcaComponents = 10;
@@ -125,10 +134,7 @@ TEST(MapBuild, BuildsWritesAndLoadsAMapThatLocalizes) {
 }
 
 TEST(MapBuild, DiscriminantProjectionIsStoredAndLocalizes) {
-    const std::filesystem::path dir =
-        writeSurvey(std::filesystem::path(testing::TempDir()) / "topo_map_lda");
-    const SiteDescription site = loadSiteDescription(dir / "site.yaml");
-    const SurveyManifest survey = loadSurveyManifest(dir / "manifest.csv");
+    const auto [dir, site, survey] = tinySurvey("topo_map_lda");
     TopoTrainOptions o;
     o.descriptors = {"colour-hist-2x2"};
     o.pcaComponents = 20;
@@ -196,10 +202,7 @@ TEST(Routes, ParsesTeleportsAndNamesBadLines) {
 }
 
 TEST(Tenfold, HmmLocalizesAndRecoversOnASeparableSurvey) {
-    const std::filesystem::path dir =
-        writeSurvey(std::filesystem::path(testing::TempDir()) / "topo_tenfold");
-    const SiteDescription site = loadSiteDescription(dir / "site.yaml");
-    const SurveyManifest survey = loadSurveyManifest(dir / "manifest.csv");
+    const auto [dir, site, survey] = tinySurvey("topo_tenfold");
     const std::vector<EvalRoute> routes{
         {"walk", {1, 2, 5, 9, 5}, {false, false, false, false, false}},
         {"kidnap", {1, 2, 1, 9, 5}, {false, false, false, true, false}}};
@@ -253,10 +256,7 @@ TEST(Tenfold, HmmLocalizesAndRecoversOnASeparableSurvey) {
 }
 
 TEST(Tenfold, FusedSetIsOneRowAndTheConfusionCountsEveryTestImage) {
-    const std::filesystem::path dir =
-        writeSurvey(std::filesystem::path(testing::TempDir()) / "topo_tenfold_fused");
-    const SiteDescription site = loadSiteDescription(dir / "site.yaml");
-    const SurveyManifest survey = loadSurveyManifest(dir / "manifest.csv");
+    const auto [dir, site, survey] = tinySurvey("topo_tenfold_fused");
     const std::vector<EvalRoute> routes{
         {"walk", {1, 2, 5, 9, 5}, {false, false, false, false, false}}};
     TenfoldOptions o;
@@ -328,10 +328,7 @@ TEST(Tenfold, BorderDistanceIsTheNearestViewOfAnotherPlaceFacingTheSameWay) {
 }
 
 TEST(Tenfold, TwinNeighboursAreRightWithinTheEdgeTolerance) {
-    const std::filesystem::path dir =
-        writeSurvey(std::filesystem::path(testing::TempDir()) / "topo_tenfold_twins", true);
-    const SiteDescription site = loadSiteDescription(dir / "site.yaml");
-    const SurveyManifest survey = loadSurveyManifest(dir / "manifest.csv");
+    const auto [dir, site, survey] = tinySurvey("topo_tenfold_twins", true);
     const std::vector<EvalRoute> routes{
         {"walk", {1, 2, 5, 9, 5, 2}, {false, false, false, false, false, false}}};
     TenfoldOptions o;
