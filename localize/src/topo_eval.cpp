@@ -593,8 +593,8 @@ Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDe
         std::vector<std::vector<Acc>>(routes.size(), std::vector<Acc>(classifiers.size())));
     std::vector<TenfoldCheck> checks(sets.size());
     const std::vector<double> borderDistance = otherPlaceViewDistances(survey, *placeOf);
-    const bool havePoses = std::any_of(borderDistance.begin(), borderDistance.end(),
-                                       [](double v) { return std::isfinite(v); });
+    const bool havePoses = std::any_of(survey.images.begin(), survey.images.end(),
+                                       [](const SurveyImage& img) { return img.pose.has_value(); });
     // Places an answer may name and still be right within the edge
     // tolerance, per image (empty when not scored).
     const std::vector<std::vector<int>> nearby =
@@ -661,6 +661,7 @@ Result<TenfoldReport> evaluateTenfold(const SurveyManifest& survey, const SiteDe
                             (dist < bin.toM || std::isinf(bin.toM))) {
                             ++bin.images;
                             bin.correct += ok;
+                            break;
                         }
                     }
                     heldOut[i] = std::move(ll);

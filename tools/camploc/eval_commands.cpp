@@ -296,6 +296,12 @@ std::string fmtOpt(double v, int prec) {
     return v < 0 ? "-" : fmt::format("{:.{}f}", v, prec);
 }
 
+/// "0-2.5 m", ..., ">= 20 m".
+std::string bandLabel(const localize::BorderBin& b) {
+    return std::isinf(b.toM) ? fmt::format(">= {:g} m", b.fromM)
+                             : fmt::format("{:g}-{:g} m", b.fromM, b.toM);
+}
+
 /// A grouped bar chart of fractions (one group per entry of `groups`, one
 /// bar per series, its percentage above it; values[g][s] < 0 draws no bar),
 /// drawn with OpenCV like Figures 4.14-4.27. Fused descriptor names are long,
@@ -325,11 +331,12 @@ cv::Mat barChart(const std::string& title, const std::vector<std::string>& group
                       cv::getTextSize(series.back(), font, 0.45, 1, &baseline).width + 10;
     }
     const int plotHeight = 280;
-    const int w = std::max({140 + 110 * n, 80 + keyWidth, legendRight});
+    const int plotRight = std::max(140 + 110 * n, legendRight);
+    const int w = std::max(plotRight, 80 + keyWidth);
     const int keyTop = 40 + plotHeight + 70;
     const int h = keyTop + 18 * n + 10;
     cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
-    const cv::Rect plot(60, 40, std::max(140 + 110 * n, legendRight) - 80, plotHeight);
+    const cv::Rect plot(60, 40, plotRight - 80, plotHeight);
     cv::putText(img, title, {60, 25}, font, 0.6, {0, 0, 0}, 1, cv::LINE_AA);
     for (int t = 0; t <= 10; t += 2) {
         const int y = plot.y + plot.height - plot.height * t / 10;
@@ -554,11 +561,8 @@ void registerEvalTopoCommand(CLI::App* eval) {
         }
         for (const localize::TenfoldCheck& c : report->checks) {
             for (const localize::BorderBin& b : c.byBorderDistance) {
-                const std::string range = std::isinf(b.toM)
-                                              ? fmt::format(">= {:g} m", b.fromM)
-                                              : fmt::format("{:g}-{:g} m", b.fromM, b.toM);
-                md += fmt::format("| {} | {} | {} | {:.1f}% |\n", c.descriptor, range, b.images,
-                                  100 * b.accuracy());
+                md += fmt::format("| {} | {} | {} | {:.1f}% |\n", c.descriptor, bandLabel(b),
+                                  b.images, 100 * b.accuracy());
                 borderCsv +=
                     fmt::format("{},{:g},{},{},{},{:.4f}\n", c.descriptor, b.fromM,
                                 std::isinf(b.toM) ? std::string("inf") : fmt::format("{:g}", b.toM),
@@ -648,8 +652,7 @@ void registerEvalTopoCommand(CLI::App* eval) {
                 values.emplace_back();
                 bands.clear();
                 for (const localize::BorderBin& b : c.byBorderDistance) {
-                    bands.push_back(std::isinf(b.toM) ? fmt::format(">={:g} m", b.fromM)
-                                                      : fmt::format("{:g}-{:g} m", b.fromM, b.toM));
+                    bands.push_back(bandLabel(b));
                     values.back().push_back(b.images > 0 ? b.accuracy() : -1.0);
                 }
             }
