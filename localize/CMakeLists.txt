@@ -3,7 +3,8 @@
 # hal or daemon and does no device I/O.
 camploc_add_library(localize
     SOURCES src/site.cpp src/survey.cpp
-    PUBLIC_DEPS camploc::core)
+    PUBLIC_DEPS camploc::core
+    PRIVATE_DEPS opencv_imgproc)
 
 include(topo.cmake)
 include(route.cmake)

@@ -4,26 +4,12 @@
 #include <numbers>
 
 #include <fmt/format.h>
-#include <opencv2/imgproc.hpp>
 
 #include <camploc/daemon/guidance_publisher.h>
 
 namespace camploc::daemon {
 
 namespace {
-
-/// Distance from a point to a polygon's boundary, 0 inside (OpenCV's signed
-/// distance is positive inside).
-double distanceToExtentM(const std::vector<Eigen::Vector2d>& extent, const Eigen::Vector2d& p) {
-    std::vector<cv::Point2f> poly;
-    poly.reserve(extent.size());
-    for (const Eigen::Vector2d& c : extent) {
-        poly.emplace_back(static_cast<float>(c.x()), static_cast<float>(c.y()));
-    }
-    const double signedM = cv::pointPolygonTest(
-        poly, cv::Point2f(static_cast<float>(p.x()), static_cast<float>(p.y())), true);
-    return signedM >= 0.0 ? 0.0 : -signedM;
-}
 
 // can::RouteStatus mirrors localize::GuidanceStatus value for value on
 // purpose (the wire values are fixed by the DBC: GuidanceStatus.Status),
@@ -164,8 +150,9 @@ std::optional<localize::RestrictedAlert> GuidancePublisher::headingAlert(
         return std::nullopt;
     }
     const localize::Place& place = site_.places()[*best];
-    const double distM = place.extentM.size() >= 3 ? distanceToExtentM(place.extentM, p)
-                                                   : (*place.centroidM - p).norm();
+    const std::optional<double> signedM = place.signedEdgeDistanceM(p);
+    const double distM =
+        signedM ? std::max(0.0, -*signedM) : (*place.centroidM - p).norm();  // 0 inside
     if (distM > settings_.headingLookAheadM) {
         return std::nullopt;
     }

@@ -5,7 +5,6 @@
 #include <utility>
 
 #include <fmt/format.h>
-#include <opencv2/imgproc.hpp>
 
 #include <camploc/localize/route.h>
 
@@ -222,20 +221,15 @@ RestrictedAlert Guidance::restrictedAlert(std::size_t placeIndex,
     if (!pose) {
         return alert;
     }
-    const cv::Point2f p(static_cast<float>(pose->xEastM), static_cast<float>(pose->yNorthM));
+    const Eigen::Vector2d p(pose->xEastM, pose->yNorthM);
     for (std::size_t i = 0; i < site.placeCount(); ++i) {
         const Place& place = site.places()[i];
-        if (!planner_.restricted(i) || place.extentM.size() < 3) {
+        const std::optional<double> signedM = place.signedEdgeDistanceM(p);
+        if (!planner_.restricted(i) || !signedM) {
             continue;
         }
-        std::vector<cv::Point2f> poly;
-        for (const Eigen::Vector2d& c : place.extentM) {
-            poly.emplace_back(static_cast<float>(c.x()), static_cast<float>(c.y()));
-        }
-        // Signed distance: positive inside, negative outside (OpenCV).
-        const double signedM = cv::pointPolygonTest(poly, p, true);
-        const bool inside = signedM >= 0.0;
-        const double distM = inside ? 0.0 : -signedM;
+        const bool inside = *signedM >= 0.0;
+        const double distM = inside ? 0.0 : -*signedM;
         if (inside || distM <= settings_.warnDistanceM) {
             const bool better = !alert.active || (inside && !alert.inside) ||
                                 (inside == alert.inside && distM < alert.distanceM);

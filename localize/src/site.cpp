@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include <camploc/core/files.h>
@@ -15,6 +16,19 @@ namespace camploc::localize {
 
 bool Place::hasTag(std::string_view tag) const {
     return std::find(tags.begin(), tags.end(), tag) != tags.end();
+}
+
+std::optional<double> Place::signedEdgeDistanceM(const Eigen::Vector2d& p) const {
+    if (extentM.size() < 3) {
+        return std::nullopt;
+    }
+    std::vector<cv::Point2f> poly;  // cv::pointPolygonTest takes int or float contours
+    poly.reserve(extentM.size());
+    for (const Eigen::Vector2d& c : extentM) {
+        poly.emplace_back(static_cast<float>(c.x()), static_cast<float>(c.y()));
+    }
+    return cv::pointPolygonTest(
+        poly, cv::Point2f(static_cast<float>(p.x()), static_cast<float>(p.y())), true);
 }
 
 SiteDescription::SiteDescription(std::string name, GeodeticOrigin origin, std::vector<Place> places,

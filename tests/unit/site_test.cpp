@@ -1,7 +1,8 @@
-#include <camploc/core/yaml.h>
-#include <camploc/localize/site.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <camploc/core/yaml.h>
+#include <camploc/localize/site.h>
 
 namespace camploc::localize {
 namespace {
@@ -50,6 +51,19 @@ TEST(Site, ParsesPlacesTagsGridsAndAdjacency) {
     EXPECT_DOUBLE_EQ(g.headingYawDeg(3), 135.0);
 }
 
+TEST(Site, SignedEdgeDistanceIsPositiveInsideAndNegativeOutside) {
+    Place p;
+    p.extentM = {{0, 0}, {20, 0}, {20, 10}, {0, 10}};
+    const auto at = [&](double x, double y) { return *p.signedEdgeDistanceM({x, y}); };
+    EXPECT_NEAR(at(10, 5), 5.0, 1e-4) << "centre of a 20 x 10 m box: 5 m to the long sides";
+    EXPECT_NEAR(at(2, 5), 2.0, 1e-4) << "2 m in from the west side";
+    EXPECT_NEAR(at(20, 3), 0.0, 1e-4) << "on the east side";
+    EXPECT_NEAR(at(23, 14), -5.0, 1e-4) << "3 m east and 4 m north of the corner: 5 m outside";
+    p.extentM.pop_back();
+    p.extentM.pop_back();
+    EXPECT_FALSE(p.signedEdgeDistanceM({1, 1}).has_value()) << "two corners are not an extent";
+}
+
 TEST(Site, HopDistancesAreBreadthFirst) {
     const SiteDescription s = parseSiteDescription(kSite, "site.yaml");
     EXPECT_EQ(s.hopDistances(0), (std::vector<int>{0, 1, 2, 3}));
@@ -78,7 +92,8 @@ TEST(Site, RejectsBadDescriptionsWithAClearMessage) {
 
     std::string badLat = kSite;
     badLat.replace(badLat.find("75.1"), 4, "95.1");
-    EXPECT_THAT(errorOf(badLat), HasSubstr("site.origin.latitude_deg: expected a number in [-90, 90]"));
+    EXPECT_THAT(errorOf(badLat),
+                HasSubstr("site.origin.latitude_deg: expected a number in [-90, 90]"));
 
     std::string unknown = kSite;
     unknown.replace(unknown.find("tags: [fuel]"), 12, "tag: [fuel]");

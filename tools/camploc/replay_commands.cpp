@@ -147,26 +147,20 @@ void writeText(const std::string& path, const std::string& text) {
     }
 }
 
-/// Each frame's distance to the edge of its true place's extent polygon
-/// (cv::pointPolygonTest), for places that have one.
+/// Each frame's distance to the edge of its true place's extent polygon, for
+/// places that have one.
 void fillBorderDistances(const localize::SiteDescription& site,
                          std::vector<replay::TruthFrame>& truth) {
-    std::vector<std::vector<cv::Point2f>> polygons(site.placeCount());
-    for (std::size_t i = 0; i < site.placeCount(); ++i) {
-        for (const Eigen::Vector2d& c : site.places()[i].extentM) {
-            polygons[i].emplace_back(static_cast<float>(c.x()), static_cast<float>(c.y()));
-        }
-    }
     for (replay::TruthFrame& f : truth) {
         const std::optional<std::size_t> i = site.indexOfId(f.placeId);
-        if (f.placeId < 0 || !i || polygons[*i].size() < 3) {
+        if (f.placeId < 0 || !i) {
             continue;
         }
-        const double d = cv::pointPolygonTest(
-            polygons[*i],
-            cv::Point2f(static_cast<float>(f.pose.xEastM), static_cast<float>(f.pose.yNorthM)),
-            true);
-        f.borderDistanceM = std::abs(d);
+        const std::optional<double> d =
+            site.places()[*i].signedEdgeDistanceM(Eigen::Vector2d(f.pose.xEastM, f.pose.yNorthM));
+        if (d) {
+            f.borderDistanceM = std::abs(*d);
+        }
     }
 }
 

@@ -71,6 +71,10 @@ struct Place {
     std::vector<SurveyGrid> grids;
 
     bool hasTag(std::string_view tag) const;
+    /// Distance from p to the edge of extentM, positive inside and negative
+    /// outside (cv::pointPolygonTest); nullopt when the extent has fewer than
+    /// three corners.
+    std::optional<double> signedEdgeDistanceM(const Eigen::Vector2d& p) const;
 };
 
 /// Optional guidance detail of an edge: its traversal cost and the waypoints
