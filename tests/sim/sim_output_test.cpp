@@ -1,4 +1,5 @@
 // Survey and drive outputs round-trip through the foundation's readers.
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
@@ -155,6 +156,42 @@ TEST(SimSurvey, DriveSamplingPosesImagesAlongTheTracksUnderAFewWeathers) {
         EXPECT_EQ(again[i].image.conditions, tasks[i].image.conditions);
         EXPECT_EQ(again[i].seed, tasks[i].seed);
     }
+}
+
+TEST(SimSurvey, EdgeMarginKeepsEveryPlaceImageThatFarInside) {
+    const Scene& scene = sampleCamp();
+    for (const PlaceSampling sampling : {PlaceSampling::kDrive, PlaceSampling::kRandom}) {
+        SurveyOptions o;
+        o.places = {"main-dome", "fuel-station", "tent-city"};
+        o.imagesPerPlace = 40;
+        o.gridImages = false;
+        o.sampling = sampling;
+        const auto nearestEdgeM = [&](const std::vector<SurveyTask>& tasks) {
+            double nearest = 1e300;
+            for (const SurveyTask& t : tasks) {
+                const Eigen::Vector2d p(t.image.pose->xEastM, t.image.pose->yNorthM);
+                nearest = std::min(nearest,
+                                   *scene.placeById(t.image.placeId)->place.signedEdgeDistanceM(p));
+            }
+            return nearest;
+        };
+        const char* name = sampling == PlaceSampling::kDrive ? "drive" : "random";
+        EXPECT_LT(nearestEdgeM(planSurvey(scene, o)), 2.0)
+            << name << ": without a margin some of 120 images stand within 2 m of an edge";
+        o.edgeMarginM = 6.0;
+        const std::vector<SurveyTask> tasks = planSurvey(scene, o);
+        ASSERT_EQ(tasks.size(), 120u) << name;
+        EXPECT_GE(nearestEdgeM(tasks), 6.0 - 1e-3)
+            << name << ": with a 6 m margin every image stands at least 6 m inside its place";
+    }
+    SurveyOptions o;
+    o.places = {"main-dome"};
+    o.gridImages = false;
+    o.edgeMarginM = 25.0;
+    EXPECT_THROW((void)planSurvey(scene, o), std::runtime_error)
+        << "a 40 m cell has no point 25 m inside it";
+    o.edgeMarginM = -1.0;
+    EXPECT_THROW((void)planSurvey(scene, o), std::invalid_argument);
 }
 
 TEST(SimSurvey, RandomSamplingIsStillTheDefault) {

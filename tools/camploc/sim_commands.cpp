@@ -120,6 +120,11 @@ void registerSurvey(CLI::App* sim) {
                     "drive sampling: positions vary uniformly within +- this across the track")
         ->capture_default_str()
         ->check(CLI::Range(0.0, 100.0));
+    cmd->add_option("--edge-margin-m", a->options.edgeMarginM,
+                    "place images: keep the camera at least this far inside the place's extent "
+                    "(views near an edge look like the neighbour's)")
+        ->capture_default_str()
+        ->check(CLI::Range(0.0, 1000.0));
     cmd->add_option("--places", a->places, "comma-separated place names (default: all)");
     cmd->add_flag("--no-grids", a->noGrids, "skip the geometric grids");
     cmd->add_flag("--no-places", a->noPlaces, "skip the random place images");

@@ -5,6 +5,7 @@
 #include <exception>
 #include <mutex>
 #include <numbers>
+#include <optional>
 #include <random>
 #include <set>
 #include <stdexcept>
@@ -44,6 +45,21 @@ SurveyTask placeTask(const localize::Place& place, int i, const SurveyOptions& o
     t.image.conditions = formatConditions(t.conditions);
     t.seed = rng();
     return t;
+}
+
+/// Whether a camera may stand at p for an image of the place: inside its
+/// extent and edge margin, in no other place, clear of structures.
+bool insidePlace(const Scene& scene, const localize::Place& place, const Eigen::Vector2d& p,
+                 const SurveyOptions& options) {
+    if (!polygonContains(place.extentM, p) || scene.placeIdAt(p) != place.id ||
+        scene.blocked(p, options.clearanceM)) {
+        return false;
+    }
+    if (options.edgeMarginM > 0) {
+        const std::optional<double> d = place.signedEdgeDistanceM(p);
+        return d && *d >= options.edgeMarginM;
+    }
+    return true;
 }
 
 /// The weather of each drive: one draw from the mix per drive, the same for
@@ -93,8 +109,8 @@ void planDrivePlaceImages(const Scene& scene, const ScenePlace& sp, const Survey
             if (++tries > 5000) {
                 throw std::runtime_error(fmt::format(
                     "place '{}': no free camera position on its tracks (clear of structures by "
-                    "{} m)",
-                    place.name, options.clearanceM));
+                    "{} m, {} m inside its edge)",
+                    place.name, options.clearanceM, options.edgeMarginM));
             }
             const double uEdge = unit(rng), uAlong = unit(rng), uAcross = unit(rng);
             const double uDir = unit(rng);
@@ -115,8 +131,7 @@ void planDrivePlaceImages(const Scene& scene, const ScenePlace& sp, const Survey
             p = centre + dir * (uAlong * length) +
                 across * ((2 * uAcross - 1) * options.driveLateralSpreadM);
             trackYawDeg = radToDeg(std::atan2(dir.y(), dir.x())) + (uDir < 0.5 ? 0.0 : 180.0);
-        } while (!polygonContains(place.extentM, p) || scene.placeIdAt(p) != place.id ||
-                 scene.blocked(p, options.clearanceM));
+        } while (!insidePlace(scene, place, p, options));
         const double yawDeg =
             quantize(trackYawDeg + (2 * unit(rng) - 1) * options.driveHeadingSpreadDeg, 0.01);
         const Conditions sensor = randomConditions(mix, rng);
@@ -161,6 +176,9 @@ std::vector<SurveyTask> planSurvey(const Scene& scene, const SurveyOptions& opti
             "drive sampling: drives must be >= 1, heading spread in [0, 180] deg and lateral "
             "spread >= 0 m");
     }
+    if (!(options.edgeMarginM >= 0)) {
+        throw std::invalid_argument("edge margin must be >= 0 m");
+    }
     const std::vector<Conditions> outdoorWeather =
         driveWeather(options.outdoorMix, options, 500000);
     const std::vector<Conditions> indoorWeather = driveWeather(options.indoorMix, options, 600000);
@@ -193,12 +211,11 @@ std::vector<SurveyTask> planSurvey(const Scene& scene, const SurveyOptions& opti
                     if (++tries > 5000) {
                         throw std::runtime_error(fmt::format(
                             "place '{}': no free camera position inside its extent (clear of "
-                            "structures by {} m)",
-                            place.name, options.clearanceM));
+                            "structures by {} m, {} m inside its edge)",
+                            place.name, options.clearanceM, options.edgeMarginM));
                     }
                     p = {minX + (maxX - minX) * unit(rng), minY + (maxY - minY) * unit(rng)};
-                } while (!polygonContains(place.extentM, p) || scene.placeIdAt(p) != place.id ||
-                         scene.blocked(p, options.clearanceM));
+                } while (!insidePlace(scene, place, p, options));
                 const double yawDeg = quantize(-180.0 + 360.0 * unit(rng), 0.01);
                 tasks.push_back(
                     placeTask(place, i, options, p, yawDeg, randomConditions(mix, rng), rng));

@@ -45,6 +45,10 @@ struct SurveyOptions {
     double gridJitterM = 0.01;      ///< uniform +- jitter of grid positions
     double gridJitterYawDeg = 1.0;  ///< uniform +- jitter of grid headings
     double clearanceM = 0.6;        ///< keep the camera this far from solid structures
+    /// Place images: keep the camera this far inside the place's extent
+    /// polygon (0: anywhere in it). Views from near an edge look like the
+    /// neighbour's views from the other side; a margin leaves them out.
+    double edgeMarginM = 0.0;
     std::uint64_t seed = 1;
     std::vector<std::string> places;  ///< place names to survey; empty = all
     bool placeImages = true;
