@@ -561,12 +561,14 @@ void registerEvalTopoCommand(CLI::App* eval) {
         }
         for (const localize::TenfoldCheck& c : report->checks) {
             for (const localize::BorderBin& b : c.byBorderDistance) {
-                md += fmt::format("| {} | {} | {} | {:.1f}% |\n", c.descriptor, bandLabel(b),
-                                  b.images, 100 * b.accuracy());
-                borderCsv +=
-                    fmt::format("{},{:g},{},{},{},{:.4f}\n", c.descriptor, b.fromM,
-                                std::isinf(b.toM) ? std::string("inf") : fmt::format("{:g}", b.toM),
-                                b.images, b.correct, b.accuracy());
+                // A band with no test images has no accuracy: '-' and an empty field.
+                md += fmt::format(
+                    "| {} | {} | {} | {} |\n", c.descriptor, bandLabel(b), b.images,
+                    b.images > 0 ? fmt::format("{:.1f}%", 100 * b.accuracy()) : std::string("-"));
+                borderCsv += fmt::format(
+                    "{},{:g},{},{},{},{}\n", c.descriptor, b.fromM,
+                    std::isinf(b.toM) ? std::string("inf") : fmt::format("{:g}", b.toM), b.images,
+                    b.correct, b.images > 0 ? fmt::format("{:.4f}", b.accuracy()) : std::string());
             }
         }
         std::string reliabilityCsv =
