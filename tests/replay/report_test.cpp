@@ -247,7 +247,11 @@ TEST(ReplayReport, CoverageCountsErrorsWithinOneAndThreeOfTheirSigmas) {
                                                    "16.7 % within 1 sigma, 44.4 % within 3 sigma"));
     EXPECT_THAT(formatReportCsv(r), HasSubstr(",0.550,2.50,unknown,\n")) << "the sigma columns";
 
-    const ReplayReport none = computeReport(t, {}, {}, ReportOptions{});
+    std::vector<Estimate> unsigned_;
+    for (const TruthFrame& f : t) {
+        unsigned_.push_back(estimateOf(f, 10.0, f.placeId, 0.1, 1.0));  // poses, no sigma
+    }
+    const ReplayReport none = computeReport(t, unsigned_, {}, ReportOptions{});
     EXPECT_THAT(formatReportText(none), HasSubstr("position error vs sigma    no sigma published"));
 }
 
@@ -295,6 +299,26 @@ TEST(ReplayReport, SplitsContinuousPosesFromCellAnswersByThePoseSource) {
 
     const ReplayReport none = computeReport(t, {}, {}, ReportOptions{});
     EXPECT_THAT(formatReportText(none), HasSubstr("continuous poses           none"));
+}
+
+TEST(ReplayReport, PlacesWithoutPositionsReportNoPositionError) {
+    const std::vector<TruthFrame> t = drive();
+    std::vector<Estimate> e;
+    for (const TruthFrame& f : t) {
+        Estimate est = estimateOf(f, 10.0, f.placeId, 0, 0);
+        est.xEastM.reset();  // stage 1 alone: a place, no site position or heading
+        est.yNorthM.reset();
+        est.yawRad.reset();
+        e.push_back(est);
+    }
+    const ReplayReport r = computeReport(t, e, {}, ReportOptions{});
+    EXPECT_EQ(r.poses.count, 0u);
+    const std::string text = formatReportText(r);
+    EXPECT_THAT(text, HasSubstr("position and heading error none (no site positions)"));
+    EXPECT_THAT(text, Not(HasSubstr("median 0.000 m"))) << "no positions is not a 0 m error";
+    const std::string md = formatReportMarkdown(r);
+    EXPECT_THAT(md, HasSubstr("| frames with a site position | 0 "));
+    EXPECT_THAT(md, Not(HasSubstr("position error median"))) << "no error row without positions";
 }
 
 TEST(ReplayReport, NeverRelocalizedIsReported) {

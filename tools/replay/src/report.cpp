@@ -363,14 +363,19 @@ std::string formatReportText(const ReplayReport& r) {
     }
     s += fmt::format("frames with a site position {} ({} continuous poses, {} cell answers)\n",
                      r.poses.count, r.continuous.count, r.cellAnswers.count);
-    s += fmt::format("position error             median {:.3f} m, p90 {:.3f} m\n",
-                     r.poses.positionErrorM.median, r.poses.positionErrorM.p90);
-    s += fmt::format("heading error              median {:.2f} deg, p90 {:.2f} deg\n",
-                     r.poses.headingErrorDeg.median, r.poses.headingErrorDeg.p90);
-    s +=
-        fmt::format("position error vs sigma    {}\n", coverageText(r.poses.positionCoverage, "m"));
-    s += fmt::format("heading error vs sigma     {}\n",
-                     coverageText(r.poses.headingCoverage, "deg"));
+    if (r.poses.count == 0) {
+        // Stage 1 alone publishes places only: no error to report, not 0 m.
+        s += "position and heading error none (no site positions)\n";
+    } else {
+        s += fmt::format("position error             median {:.3f} m, p90 {:.3f} m\n",
+                         r.poses.positionErrorM.median, r.poses.positionErrorM.p90);
+        s += fmt::format("heading error              median {:.2f} deg, p90 {:.2f} deg\n",
+                         r.poses.headingErrorDeg.median, r.poses.headingErrorDeg.p90);
+        s += fmt::format("position error vs sigma    {}\n",
+                         coverageText(r.poses.positionCoverage, "m"));
+        s += fmt::format("heading error vs sigma     {}\n",
+                         coverageText(r.poses.headingCoverage, "deg"));
+    }
     s += fmt::format("continuous poses           {}\n", poseSetText(r.continuous));
     s += fmt::format("cell answers               {}\n", poseSetText(r.cellAnswers));
     s += fmt::format("relocalization after kidnapping: {}\n", kidnapText(r));
@@ -408,7 +413,7 @@ std::string formatReportMarkdown(const ReplayReport& r) {
     const std::pair<const char*, const PoseErrors*> sets[] = {
         {"", &r.poses}, {", continuous poses", &r.continuous}, {", cell answers", &r.cellAnswers}};
     for (const auto& [which, p] : sets) {
-        if (*which != '\0' && p->count == 0) {
+        if (p->count == 0) {  // no site positions (stage 1 alone): no error, not 0 m
             continue;
         }
         s += fmt::format("| position error median / p90{} | {:.3f} m / {:.3f} m |\n", which,
