@@ -224,8 +224,11 @@ RestrictedAlert Guidance::restrictedAlert(std::size_t placeIndex,
     const Eigen::Vector2d p(pose->xEastM, pose->yNorthM);
     for (std::size_t i = 0; i < site.placeCount(); ++i) {
         const Place& place = site.places()[i];
+        if (!planner_.restricted(i)) {
+            continue;
+        }
         const std::optional<double> signedM = place.signedEdgeDistanceM(p);
-        if (!planner_.restricted(i) || !signedM) {
+        if (!signedM) {
             continue;
         }
         const bool inside = *signedM >= 0.0;
