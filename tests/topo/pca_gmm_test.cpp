@@ -119,8 +119,7 @@ TEST(Pca, DiscriminantFindsTheDirectionThatSeparatesTheClasses) {
         }
         return static_cast<double>(right) / static_cast<double>(z.rows());
     };
-    const Eigen::MatrixXd zPca =
-        (x.rowwise() - pca->mean().transpose()) * pca->components().transpose();
+    const Eigen::MatrixXd zPca = projectAll(*pca);
     EXPECT_GT(nearestMeanAccuracy(y), 0.9) << "the classes are 4 noise deviations apart";
     EXPECT_LT(nearestMeanAccuracy(zPca), 0.75) << "PCA keeps the noise axis";
 }
