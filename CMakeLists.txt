@@ -77,14 +77,17 @@ if(CAMPLOC_BUILD_TESTS)
     add_subdirectory(tests)
 endif()
 
-# The module boundary is checked here, after every module has been defined, so
-# it is enforced by the build rather than left to discipline.
-get_target_property(_localize_deps camploc_localize LINK_LIBRARIES)
-foreach(_dep IN LISTS _localize_deps)
-    if(_dep MATCHES "camploc(::|_)(hal|daemon)")
-        message(FATAL_ERROR "localize must not link ${_dep} (DESIGN.md: module boundaries)")
-    endif()
+# The module boundaries are checked here, after every module has been
+# defined, so they are enforced by the build rather than left to discipline:
+# no localize library links hal or daemon, and camplocd (through everything
+# it links) links neither the offline mapping nor the evaluation code.
+include(CamplocBoundaries)
+foreach(_lib IN ITEMS site topological geometric localizer mapping eval)
+    camploc_forbid_links(camploc_${_lib} "camploc(::|_)(hal|daemon|can)$"
+        "localize libraries are pure computation (docs/architecture.md)")
 endforeach()
+camploc_forbid_links(camplocd "camploc(::|_)(mapping|eval)$"
+    "the daemon runs maps, it does not build or evaluate them (docs/architecture.md)")
 
 # --- installation to FHS paths ---
 install(FILES config/camplocd.yaml DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/camploc)

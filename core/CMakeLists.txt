@@ -2,5 +2,6 @@
 # intrinsics, place belief, result type, time), logging, and validating YAML
 # access. No devices.
 camploc_add_library(core
-    SOURCES src/camera_intrinsics.cpp src/files.cpp src/log.cpp src/result.cpp src/yaml.cpp
-    PUBLIC_DEPS opencv_core Eigen3::Eigen fmt::fmt ${CAMPLOC_YAML_TARGET})
+    SOURCES src/camera_intrinsics.cpp src/files.cpp src/log.cpp src/result.cpp src/statistics.cpp
+        src/yaml.cpp
+    PUBLIC_DEPS opencv_core Eigen3::Eigen fmt::fmt ${CAMPLOC_YAML_TARGET} Threads::Threads)

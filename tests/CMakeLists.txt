@@ -5,7 +5,7 @@ camploc_add_test(core_test
     DEPS camploc::core)
 camploc_add_test(localize_base_test
     SOURCES unit/site_test.cpp unit/survey_test.cpp
-    DEPS camploc::localize)
+    DEPS camploc::eval)
 camploc_add_test(hal_base_test
     SOURCES unit/clock_test.cpp unit/recording_test.cpp unit/journal_log_sink_test.cpp
     DEPS camploc::hal opencv_imgcodecs)

@@ -1,7 +1,7 @@
 # CAN transports, protocol, DBC check and geodesy (issue 5).
 camploc_add_test(can_geodesy_test
     SOURCES can/geodesy_test.cpp
-    DEPS camploc::localize)
+    DEPS camploc::eval)
 camploc_add_test(can_protocol_test
     SOURCES can/can_protocol_test.cpp can/can_publisher_test.cpp
     DEPS camploc::daemon)

@@ -19,5 +19,5 @@ endif()
 # images (cheap enough for ThreadSanitizer).
 camploc_add_test(daemon_pipeline_workers_test
     SOURCES daemon/pipeline_workers_test.cpp daemon/job_threads_test.cpp
-    DEPS camploc::daemon opencv_imgproc)
+    DEPS camploc::daemon camploc::mapping opencv_imgproc)
 target_include_directories(daemon_pipeline_workers_test PRIVATE ${PROJECT_SOURCE_DIR}/daemon/src)

@@ -28,11 +28,11 @@ if(CAMPLOC_FUZZ)
     endfunction()
 
     camploc_add_fuzzer(daemon_config SOURCES fuzz/daemon_config_fuzzer.cpp DEPS camploc::daemon)
-    camploc_add_fuzzer(site SOURCES fuzz/site_fuzzer.cpp DEPS camploc::localize)
+    camploc_add_fuzzer(site SOURCES fuzz/site_fuzzer.cpp DEPS camploc::eval)
     camploc_add_fuzzer(recording_index SOURCES fuzz/recording_index_fuzzer.cpp DEPS camploc::hal)
     # Map seeds are small real map files of a few KB; inputs may grow to 16 KB.
     camploc_add_fuzzer(map_file SOURCES fuzz/map_file_fuzzer.cpp
-        DEPS camploc::localize ZLIB::ZLIB MAX_LEN 16384)
+        DEPS camploc::eval ZLIB::ZLIB MAX_LEN 16384)
     camploc_add_fuzzer(candump SOURCES fuzz/candump_fuzzer.cpp DEPS camploc::hal)
     camploc_add_fuzzer(can_command SOURCES fuzz/can_command_fuzzer.cpp DEPS camploc::daemon)
 

@@ -2,7 +2,7 @@
 camploc_add_test(topo_test
     SOURCES topo/descriptor_test.cpp topo/pca_gmm_test.cpp topo/hmm_test.cpp
             topo/map_file_test.cpp topo/map_build_test.cpp
-    DEPS camploc::localize)
+    DEPS camploc::eval)
 if(CAMPLOC_BUILD_TOOLS)
     add_test(NAME cli.map_build_help COMMAND camploc map build --help)
     set_tests_properties(cli.map_build_help PROPERTIES LABELS cli
@@ -21,7 +21,7 @@ endif()
 if(CAMPLOC_BUILD_BENCHMARKS)
     # Google Benchmark: per-frame cost of stage 1 (never run by ctest).
     add_executable(topo_benchmark benchmarks/topo_benchmark.cpp)
-    target_link_libraries(topo_benchmark PRIVATE camploc::localize benchmark::benchmark)
+    target_link_libraries(topo_benchmark PRIVATE camploc::eval benchmark::benchmark)
     camploc_target_defaults(topo_benchmark)
 endif()
 if(TARGET camploc_sim)
@@ -29,5 +29,5 @@ if(TARGET camploc_sim)
     # queries (hal's conversion), in memory.
     camploc_add_test(topo_camera_path_test
         SOURCES topo/camera_path_test.cpp
-        DEPS camploc::sim camploc::localize camploc::hal)
+        DEPS camploc::sim camploc::eval camploc::hal)
 endif()

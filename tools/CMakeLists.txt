@@ -1,7 +1,7 @@
 # tools: thin command-line front ends over the libraries. Each area adds its
 # sources to the camploc executable from its own <area>.cmake file.
 add_executable(camploc camploc/main.cpp camploc/config_commands.cpp)
-target_link_libraries(camploc PRIVATE camploc::daemon camploc::localize CLI11::CLI11)
+target_link_libraries(camploc PRIVATE camploc::daemon camploc::can camploc::eval CLI11::CLI11)
 camploc_target_defaults(camploc)
 install(TARGETS camploc RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 include(topo.cmake)

@@ -3,7 +3,7 @@
 camploc_add_library(sim
     SOURCES sim/src/camera.cpp sim/src/conditions.cpp sim/src/textures.cpp sim/src/scene.cpp
             sim/src/renderer.cpp sim/src/survey.cpp sim/src/drive.cpp sim/src/contact_sheet.cpp
-    PUBLIC_DEPS camploc::core camploc::localize camploc::hal opencv_core opencv_imgproc
+    PUBLIC_DEPS camploc::core camploc::mapping camploc::hal opencv_core opencv_imgproc
     PRIVATE_DEPS opencv_imgcodecs Threads::Threads)
 target_include_directories(camploc_sim PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/sim/include>)

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include <camploc/can/can_protocol_config.h>
 #include <camploc/core/files.h>
 #include <camploc/core/yaml.h>
 #include <camploc/daemon/config.h>

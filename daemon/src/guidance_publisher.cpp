@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include <camploc/can/command_receiver.h>
+#include <camploc/can/goal_tags.h>
 #include <camploc/daemon/guidance_publisher.h>
 
 namespace camploc::daemon {

@@ -5,9 +5,8 @@
 #include <fmt/format.h>
 #include <time.h>
 
+#include <camploc/can/command_receiver.h>
 #include <camploc/daemon/pipeline.h>
-#include <camploc/localize/geo_map.h>
-#include <camploc/localize/map_file.h>
 
 #include "job_threads.h"
 
@@ -39,62 +38,6 @@ MonotonicNs steadyNowNs() {
     timespec ts{};
     clock_gettime(CLOCK_MONOTONIC, &ts);
     return static_cast<MonotonicNs>(ts.tv_sec) * kNsPerSecond + ts.tv_nsec;
-}
-
-std::size_t SiteMap::geometricPlaces() const {
-    return static_cast<std::size_t>(std::count_if(geometric.begin(), geometric.end(),
-                                                  [](const auto& g) { return g != nullptr; }));
-}
-
-Result<std::shared_ptr<const SiteMap>> makeSiteMap(
-    localize::TopoMap topo, std::vector<std::unique_ptr<localize::GeometricModel>> geometric,
-    const std::filesystem::path& path) {
-    if (!topo.site || !topo.model) {
-        return fail(ErrorCode::kInvalidArgument, fmt::format("{}: incomplete map", path.string()));
-    }
-    const std::size_t places = topo.site->placeCount();
-    if (topo.model->placeCount() != places) {
-        return fail(ErrorCode::kCorrupt,
-                    fmt::format("{}: topological model has {} places, the site {}", path.string(),
-                                topo.model->placeCount(), places));
-    }
-    if (geometric.empty()) {
-        geometric.resize(places);
-    }
-    if (geometric.size() != places) {
-        return fail(ErrorCode::kCorrupt, fmt::format("{}: {} geometric entries for {} places",
-                                                     path.string(), geometric.size(), places));
-    }
-    auto map = std::make_shared<SiteMap>();
-    map->path = path;
-    try {
-        map->geodesy = std::make_unique<localize::SiteGeodesy>(topo.site->origin());
-    } catch (const std::exception& e) {
-        return fail(ErrorCode::kCorrupt,
-                    fmt::format("{}: site origin: {}", path.string(), e.what()));
-    }
-    map->graph = localize::placeGraph(*topo.site);
-    map->site = std::move(topo.site);
-    map->topo = std::move(topo.model);
-    map->geometric = std::move(geometric);
-    return std::shared_ptr<const SiteMap>(std::move(map));
-}
-
-Result<std::shared_ptr<const SiteMap>> loadSiteMap(const std::filesystem::path& path) {
-    Result<localize::MapFileReader> reader = localize::MapFileReader::open(path);
-    if (!reader) {
-        return reader.error();
-    }
-    Result<localize::TopoMap> topo = localize::readTopoMap(*reader);
-    if (!topo) {
-        return topo.error();
-    }
-    Result<std::vector<std::unique_ptr<localize::GeometricModel>>> geometric =
-        localize::readGeometricModels(*reader, *topo->site);
-    if (!geometric) {
-        return geometric.error();
-    }
-    return makeSiteMap(std::move(topo).value(), std::move(geometric).value(), path);
 }
 
 // ------------------------------------------------------------------ stage 2

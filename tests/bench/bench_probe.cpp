@@ -53,7 +53,8 @@
 #include <sys/ioctl.h>
 #include <unistd.h>
 
-#include <camploc/daemon/can_protocol.h>
+#include <camploc/can/can_protocol.h>
+#include <camploc/can/command_receiver.h>
 #include <camploc/hal/camera.h>
 #include <camploc/hal/candump.h>
 #include <camploc/hal/clock.h>
@@ -454,7 +455,7 @@ struct CanReceiverArgs {
 };
 
 int canReceiver(const CanReceiverArgs& a) {
-    namespace can = daemon::can;
+    namespace can = camploc::can;
     Result<std::unique_ptr<hal::SocketCanBus>> bus = hal::SocketCanBus::open(a.interface, false);
     if (!bus) {
         return failWith(bus.error().message);
@@ -641,7 +642,7 @@ struct CameraLossArgs {
 };
 
 int checkCameraLoss(const CameraLossArgs& a) {
-    namespace can = daemon::can;
+    namespace can = camploc::can;
     std::ifstream in(a.canLog);
     if (!in) {
         return failWith(fmt::format("{}: cannot open", a.canLog));

@@ -7,9 +7,9 @@
 
 #include <benchmark/benchmark.h>
 
-#include <camploc/daemon/can_publisher.h>
+#include <camploc/can/can_publisher.h>
 #include <camploc/hal/candump.h>
-#include <camploc/localize/geodesy.h>
+#include <camploc/site/geodesy.h>
 
 namespace {
 
@@ -39,9 +39,9 @@ BENCHMARK(BM_GeodeticFixSouthPoleUps);
 
 void BM_PoseFramesOfOneEstimate(benchmark::State& state) {
     const localize::SiteGeodesy geo(localize::GeodeticOrigin{72.58, -38.46, 3216, 0});
-    daemon::can::CanPublisher pub(daemon::can::ProtocolConfig{});
-    daemon::can::PoseReport r;
-    r.mode = daemon::can::LocalizationMode::kTracking;
+    can::CanPublisher pub(can::ProtocolConfig{});
+    can::PoseReport r;
+    r.mode = can::LocalizationMode::kTracking;
     r.captureNs = 1'000'000;
     SitePose pose;
     pose.xEastM = 12.0;
@@ -62,18 +62,17 @@ void BM_PoseFramesOfOneEstimate(benchmark::State& state) {
 BENCHMARK(BM_PoseFramesOfOneEstimate);
 
 void BM_DecodeAny(benchmark::State& state) {
-    const hal::CanFrame f = *daemon::can::encode(daemon::can::SiteHeading{1, 0.5, 0.02, 0.01},
-                                                 daemon::can::ProtocolConfig{});
+    const hal::CanFrame f =
+        *can::encode(can::SiteHeading{1, 0.5, 0.02, 0.01}, can::ProtocolConfig{});
     for (auto _ : state) {
-        Result<daemon::can::DecodedMessage> m = daemon::can::decodeAny(f);
+        Result<can::DecodedMessage> m = can::decodeAny(f);
         benchmark::DoNotOptimize(m);
     }
 }
 BENCHMARK(BM_DecodeAny);
 
 void BM_CandumpLine(benchmark::State& state) {
-    const hal::CanFrame f = *daemon::can::encode(daemon::can::SitePosition{1, 10.0, 20.0},
-                                                 daemon::can::ProtocolConfig{});
+    const hal::CanFrame f = *can::encode(can::SitePosition{1, 10.0, 20.0}, can::ProtocolConfig{});
     MonotonicNs t = 0;
     for (auto _ : state) {
         std::string line = hal::formatCandumpLine(f, "can0", t);

@@ -33,7 +33,7 @@
 #include <opencv2/features2d.hpp>
 #include <opencv2/flann.hpp>
 
-#include <camploc/localize/geometric.h>
+#include <camploc/geometric/geometric.h>
 
 #include "../geo/synthetic_place.h"
 #include "descriptor_index.h"

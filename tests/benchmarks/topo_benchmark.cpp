@@ -10,7 +10,7 @@
 #include <benchmark/benchmark.h>
 #include <opencv2/core.hpp>
 
-#include <camploc/localize/topo_model.h>
+#include <camploc/topological/topo_model.h>
 
 namespace camploc::localize {
 namespace {

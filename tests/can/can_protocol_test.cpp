@@ -6,10 +6,13 @@
 
 #include <gtest/gtest.h>
 
+#include <camploc/can/bus_load.h>
+#include <camploc/can/can_protocol.h>
+#include <camploc/can/can_protocol_config.h>
+#include <camploc/can/command_receiver.h>
 #include <camploc/core/log.h>
-#include <camploc/daemon/can_protocol.h>
 
-namespace camploc::daemon::can {
+namespace camploc::can {
 namespace {
 
 const ProtocolConfig kConfig{};
@@ -382,4 +385,4 @@ TEST(ProtocolConfig, ParsesAndValidates) {
 }
 
 }  // namespace
-}  // namespace camploc::daemon::can
+}  // namespace camploc::can

@@ -4,12 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <camploc/can/can_protocol_config.h>
+#include <camploc/can/can_publisher.h>
 #include <camploc/core/yaml.h>
-#include <camploc/daemon/can_publisher.h>
 #include <camploc/hal/can_config.h>
 #include <camploc/hal/memory_bus.h>
 
-namespace camploc::daemon::can {
+namespace camploc::can {
 namespace {
 
 const ProtocolConfig kConfig{};
@@ -155,9 +156,9 @@ TEST(CanPublisher, HealthFramesCarryUptimeAndBusStatus) {
 }
 
 }  // namespace
-}  // namespace camploc::daemon::can
+}  // namespace camploc::can
 
-namespace camploc::daemon::can {
+namespace camploc::can {
 namespace {
 
 TEST(CanExampleConfig, ParsesWithTheDefaults) {
@@ -177,4 +178,4 @@ TEST(CanExampleConfig, ParsesWithTheDefaults) {
 }
 
 }  // namespace
-}  // namespace camploc::daemon::can
+}  // namespace camploc::can

@@ -20,13 +20,14 @@
 
 #include <fmt/format.h>
 
-#include <camploc/daemon/can_protocol.h>
+#include <camploc/can/can_protocol.h>
+#include <camploc/can/goal_tags.h>
 #include <camploc/hal/candump.h>
 
 namespace {
 
 using namespace camploc;
-using namespace camploc::daemon::can;
+using namespace camploc::can;
 
 std::string frameJson(const std::string& caseName, const hal::CanFrame& frame) {
     const Result<DecodedMessage> m = decodeAny(frame);

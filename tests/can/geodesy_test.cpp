@@ -13,7 +13,7 @@
 
 #include <gtest/gtest.h>
 
-#include <camploc/localize/geodesy.h>
+#include <camploc/site/geodesy.h>
 
 namespace camploc::localize {
 namespace {

@@ -5,9 +5,11 @@
 
 #include <gtest/gtest.h>
 
-#include <camploc/daemon/can_protocol.h>
+#include <camploc/can/can_protocol.h>
+#include <camploc/can/command_receiver.h>
+#include <camploc/can/goal_tags.h>
 
-namespace camploc::daemon::can {
+namespace camploc::can {
 namespace {
 
 const ProtocolConfig kConfig{};
@@ -165,4 +167,4 @@ TEST(GoalCommands, SiteCheckSetsTheAckResult) {
 }
 
 }  // namespace
-}  // namespace camploc::daemon::can
+}  // namespace camploc::can

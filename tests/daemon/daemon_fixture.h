@@ -23,16 +23,17 @@
 #include <unistd.h>
 
 #include <camploc/daemon/pipeline.h>
-#include <camploc/localize/geo_map.h>
-#include <camploc/localize/geometric.h>
-#include <camploc/localize/map_file.h>
-#include <camploc/localize/site.h>
-#include <camploc/localize/survey.h>
-#include <camploc/localize/topo_map.h>
+#include <camploc/geometric/geo_map.h>
+#include <camploc/geometric/geometric.h>
+#include <camploc/mapping/survey.h>
+#include <camploc/mapping/topo_build.h>
 #include <camploc/sim/drive.h>
 #include <camploc/sim/renderer.h>
 #include <camploc/sim/scene.h>
 #include <camploc/sim/survey.h>
+#include <camploc/site/map_file.h>
+#include <camploc/site/site.h>
+#include <camploc/topological/topo_map.h>
 
 namespace camploc::daemon::testing {
 

@@ -22,7 +22,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <camploc/daemon/can_protocol.h>
+#include <camploc/can/can_protocol.h>
 #include <camploc/daemon/daemon_runner.h>
 #include <camploc/hal/candump.h>
 #include <camploc/hal/memory_bus.h>

@@ -23,8 +23,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <camploc/can/can_protocol.h>
 #include <camploc/core/yaml.h>
-#include <camploc/daemon/can_protocol.h>
 #include <camploc/daemon/config.h>
 #include <camploc/daemon/daemon_runner.h>
 #include <camploc/daemon/pipeline.h>
@@ -33,7 +33,7 @@
 #include <camploc/hal/can_config.h>
 #include <camploc/hal/candump.h>
 #include <camploc/hal/recording.h>
-#include <camploc/localize/route.h>
+#include <camploc/site/route.h>
 
 #include "replay_fixture.h"
 

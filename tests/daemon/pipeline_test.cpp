@@ -12,7 +12,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include <camploc/daemon/can_protocol.h>
+#include <camploc/can/can_protocol.h>
+#include <camploc/can/goal_tags.h>
 #include <camploc/daemon/config.h>
 #include <camploc/daemon/daemon_runner.h>
 #include <camploc/daemon/pipeline.h>

@@ -20,15 +20,16 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include <camploc/daemon/can_protocol.h>
+#include <camploc/can/can_protocol.h>
 #include <camploc/daemon/pipeline.h>
+#include <camploc/geometric/geometric.h>
 #include <camploc/hal/clock.h>
 #include <camploc/hal/memory_bus.h>
-#include <camploc/localize/descriptor.h>
-#include <camploc/localize/geometric.h>
-#include <camploc/localize/site.h>
-#include <camploc/localize/topo_map.h>
-#include <camploc/localize/topo_model.h>
+#include <camploc/mapping/topo_build.h>
+#include <camploc/site/site.h>
+#include <camploc/topological/descriptor.h>
+#include <camploc/topological/topo_map.h>
+#include <camploc/topological/topo_model.h>
 
 #include "../geo/synthetic_place.h"
 

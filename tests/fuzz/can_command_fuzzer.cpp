@@ -13,9 +13,10 @@
 #include <cstdlib>
 #include <optional>
 
-#include <camploc/daemon/can_protocol.h>
+#include <camploc/can/can_protocol.h>
+#include <camploc/can/command_receiver.h>
 
-namespace can = camploc::daemon::can;
+namespace can = camploc::can;
 using camploc::hal::CanFrame;
 
 namespace {

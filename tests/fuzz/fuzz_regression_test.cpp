@@ -4,10 +4,11 @@
 
 #include <gtest/gtest.h>
 
-#include <camploc/daemon/can_protocol.h>
+#include <camploc/can/can_protocol.h>
+#include <camploc/can/command_receiver.h>
 #include <camploc/hal/candump.h>
-#include <camploc/localize/map_file.h>
-#include <camploc/localize/topo_map.h>
+#include <camploc/site/map_file.h>
+#include <camploc/topological/topo_map.h>
 
 namespace {
 
@@ -37,7 +38,7 @@ TEST(FuzzRegression, CandumpTimestampTooLargeForNanosecondsIsAnError) {
 // encoding then failed: the outcome carried an empty frame (identifier 0,
 // no data) instead of the acknowledgement.
 TEST(FuzzRegression, CommandWithReservedArgumentIsStillAcknowledged) {
-    namespace can = camploc::daemon::can;
+    namespace can = camploc::can;
     const can::ProtocolConfig config;
     can::Command command;
     command.code = static_cast<std::uint8_t>(can::CommandCode::kResetBelief);

@@ -20,17 +20,19 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
-#include <camploc/daemon/can_protocol.h>
+#include <camploc/can/can_protocol.h>
+#include <camploc/can/goal_tags.h>
+#include <camploc/geometric/geometric.h>
 #include <camploc/hal/candump.h>
-#include <camploc/localize/geometric.h>
-#include <camploc/localize/map_file.h>
-#include <camploc/localize/site.h>
-#include <camploc/localize/topo_map.h>
-#include <camploc/localize/topo_model.h>
+#include <camploc/mapping/topo_build.h>
+#include <camploc/site/map_file.h>
+#include <camploc/site/site.h>
+#include <camploc/topological/topo_map.h>
+#include <camploc/topological/topo_model.h>
 
 namespace fs = std::filesystem;
 namespace loc = camploc::localize;
-namespace can = camploc::daemon::can;
+namespace can = camploc::can;
 
 namespace {
 

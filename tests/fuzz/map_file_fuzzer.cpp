@@ -17,9 +17,9 @@
 
 #include <zlib.h>
 
-#include <camploc/localize/geometric.h>
-#include <camploc/localize/map_file.h>
-#include <camploc/localize/topo_map.h>
+#include <camploc/geometric/geometric.h>
+#include <camploc/site/map_file.h>
+#include <camploc/topological/topo_map.h>
 
 namespace {
 

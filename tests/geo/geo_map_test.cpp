@@ -10,7 +10,8 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <camploc/core/yaml.h>
-#include <camploc/localize/geo_map.h>
+#include <camploc/geometric/geo_map.h>
+#include <camploc/mapping/geo_build.h>
 
 #include "synthetic_place.h"
 

@@ -12,7 +12,7 @@
 #include <opencv2/imgproc.hpp>
 #include <zlib.h>
 
-#include <camploc/localize/geometric.h>
+#include <camploc/geometric/geometric.h>
 
 #include "synthetic_place.h"
 

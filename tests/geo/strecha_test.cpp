@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include <camploc/localize/geometric_eval.h>
+#include <camploc/eval/geometric_eval.h>
 
 namespace camploc::localize {
 namespace {

@@ -10,8 +10,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <camploc/daemon/can_protocol.h>
-#include <camploc/daemon/can_publisher.h>
+#include <camploc/can/can_protocol.h>
+#include <camploc/can/can_publisher.h>
 #include <camploc/hal/candump.h>
 
 #include "replay_can_log.h"
@@ -19,7 +19,7 @@
 namespace camploc::tools {
 namespace {
 
-namespace can = daemon::can;
+namespace can = camploc::can;
 
 constexpr MonotonicNs kMs = 1'000'000;
 

@@ -18,17 +18,19 @@
 
 #include <gtest/gtest.h>
 
-#include <camploc/daemon/can_protocol.h>
+#include <camploc/can/can_protocol.h>
+#include <camploc/can/command_receiver.h>
+#include <camploc/can/goal_tags.h>
 #include <camploc/daemon/guidance_publisher.h>
-#include <camploc/localize/geodesy.h>
-#include <camploc/localize/route.h>
 #include <camploc/sim/drive.h>
 #include <camploc/sim/scene.h>
+#include <camploc/site/geodesy.h>
+#include <camploc/site/route.h>
 
 namespace camploc::daemon {
 namespace {
 
-namespace can = daemon::can;
+namespace can = camploc::can;
 using localize::GuidanceInput;
 using localize::RouteGoal;
 

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <camploc/core/yaml.h>
-#include <camploc/localize/route.h>
+#include <camploc/site/route.h>
 
 namespace camploc::localize {
 namespace {

@@ -9,10 +9,10 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <camploc/hal/recording.h>
-#include <camploc/localize/site.h>
-#include <camploc/localize/survey.h>
+#include <camploc/mapping/survey.h>
 #include <camploc/sim/drive.h>
 #include <camploc/sim/survey.h>
+#include <camploc/site/site.h>
 
 #include "sim_test_util.h"
 

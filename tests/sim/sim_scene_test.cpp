@@ -7,8 +7,8 @@
 #include <gtest/gtest.h>
 
 #include <camploc/core/yaml.h>
-#include <camploc/localize/site.h>
 #include <camploc/sim/scene.h>
+#include <camploc/site/site.h>
 
 #include "sim_test_util.h"
 

@@ -24,12 +24,13 @@
 
 #include <camploc/hal/pixel_convert.h>
 #include <camploc/hal/v4l2_output.h>
-#include <camploc/localize/topo_map.h>
-#include <camploc/localize/topo_model.h>
+#include <camploc/mapping/topo_build.h>
 #include <camploc/sim/drive.h>
 #include <camploc/sim/renderer.h>
 #include <camploc/sim/scene.h>
 #include <camploc/sim/survey.h>
+#include <camploc/topological/topo_map.h>
+#include <camploc/topological/topo_model.h>
 
 namespace camploc {
 namespace {

@@ -3,7 +3,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
-#include <camploc/localize/descriptor.h>
+#include <camploc/topological/descriptor.h>
 
 namespace camploc::localize {
 namespace {

@@ -6,8 +6,8 @@
 
 #include <gtest/gtest.h>
 
-#include <camploc/localize/hmm.h>
-#include <camploc/localize/site.h>
+#include <camploc/site/site.h>
+#include <camploc/topological/hmm.h>
 
 namespace camploc::localize {
 namespace {

@@ -8,8 +8,9 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
-#include <camploc/localize/topo_eval.h>
-#include <camploc/localize/topo_map.h>
+#include <camploc/eval/topo_eval.h>
+#include <camploc/mapping/topo_build.h>
+#include <camploc/topological/topo_map.h>
 
 namespace camploc::localize {
 namespace {

@@ -6,8 +6,9 @@
 #include <opencv2/imgproc.hpp>
 
 #include <camploc/core/files.h>
-#include <camploc/localize/map_file.h>
-#include <camploc/localize/topo_model.h>
+#include <camploc/mapping/topo_build.h>
+#include <camploc/site/map_file.h>
+#include <camploc/topological/topo_model.h>
 
 namespace camploc::localize {
 namespace {

@@ -4,8 +4,8 @@
 
 #include <gtest/gtest.h>
 
-#include <camploc/localize/gmm.h>
-#include <camploc/localize/pca.h>
+#include <camploc/topological/gmm.h>
+#include <camploc/topological/pca.h>
 
 namespace camploc::localize {
 namespace {

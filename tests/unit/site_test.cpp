@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <camploc/core/yaml.h>
-#include <camploc/localize/site.h>
+#include <camploc/site/site.h>
 
 namespace camploc::localize {
 namespace {

@@ -1,9 +1,10 @@
-#include <camploc/localize/survey.h>
+#include <fstream>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <fstream>
+#include <camploc/mapping/survey.h>
 
 namespace camploc::localize {
 namespace {

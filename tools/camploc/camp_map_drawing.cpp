@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
-#include <camploc/localize/route.h>
+#include <camploc/site/route.h>
 
 namespace camploc::tools {
 

@@ -11,7 +11,7 @@
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
 
-#include <camploc/localize/site.h>
+#include <camploc/site/site.h>
 
 namespace camploc::tools {
 

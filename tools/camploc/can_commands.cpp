@@ -3,7 +3,7 @@
 //   camploc can decode FILE|--interface IF [--json] [--follow] [--count N] [--duration S]
 //   camploc can send COMMAND [ARG] (--log FILE | --interface IF) [--counter N]
 //
-// Thin front ends over hal (transports) and daemon::can (the codec).
+// Thin front ends over hal (transports) and camploc::can (the codec).
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -16,7 +16,9 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <camploc/daemon/can_protocol.h>
+#include <camploc/can/bus_load.h>
+#include <camploc/can/can_protocol.h>
+#include <camploc/can/goal_tags.h>
 #include <camploc/hal/candump.h>
 #include <camploc/hal/clock.h>
 #include <camploc/hal/socketcan_bus.h>
@@ -27,7 +29,7 @@ namespace camploc::tools {
 
 namespace {
 
-namespace can = daemon::can;
+namespace can = camploc::can;
 
 struct CanToolOptions {
     std::string file;

@@ -4,7 +4,7 @@
 #include <fmt/format.h>
 
 #include <camploc/daemon/config.h>
-#include <camploc/localize/site.h>
+#include <camploc/site/site.h>
 
 #include "commands.h"
 

@@ -11,8 +11,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include <camploc/core/files.h>
-#include <camploc/localize/topo_eval.h>
-#include <camploc/localize/topo_map.h>
+#include <camploc/eval/topo_eval.h>
+#include <camploc/topological/topo_map.h>
 
 #include "commands.h"
 #include "progress.h"

@@ -18,7 +18,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <camploc/core/files.h>
-#include <camploc/localize/geometric_eval.h>
+#include <camploc/eval/geometric_eval.h>
 
 #include "commands.h"
 

@@ -18,12 +18,12 @@
 #include <camploc/core/files.h>
 #include <camploc/core/pose.h>
 #include <camploc/daemon/config.h>
+#include <camploc/geometric/geo_map.h>
+#include <camploc/geometric/geometric.h>
 #include <camploc/hal/recording.h>
-#include <camploc/localize/geo_map.h>
-#include <camploc/localize/geometric.h>
-#include <camploc/localize/map_file.h>
-#include <camploc/localize/topo_map.h>
 #include <camploc/replay/report.h>
+#include <camploc/site/map_file.h>
+#include <camploc/topological/topo_map.h>
 
 #include "commands.h"
 

@@ -6,11 +6,13 @@
 
 #include <fmt/format.h>
 
-#include <camploc/localize/geo_map.h>
-#include <camploc/localize/map_file.h>
-#include <camploc/localize/site.h>
-#include <camploc/localize/survey.h>
-#include <camploc/localize/topo_map.h>
+#include <camploc/geometric/geo_map.h>
+#include <camploc/mapping/geo_build.h>
+#include <camploc/mapping/survey.h>
+#include <camploc/mapping/topo_build.h>
+#include <camploc/site/map_file.h>
+#include <camploc/site/site.h>
+#include <camploc/topological/topo_map.h>
 
 #include "commands.h"
 #include "progress.h"

@@ -9,12 +9,12 @@
 
 #include <fmt/format.h>
 
-#include <camploc/daemon/can_protocol.h>
+#include <camploc/can/can_protocol.h>
 #include <camploc/hal/candump.h>
 
 namespace camploc::tools {
 
-namespace can = daemon::can;
+namespace can = camploc::can;
 
 namespace {
 

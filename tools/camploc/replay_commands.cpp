@@ -15,9 +15,9 @@
 
 #include <camploc/core/files.h>
 #include <camploc/hal/recording.h>
-#include <camploc/localize/map_file.h>
-#include <camploc/localize/site.h>
 #include <camploc/replay/report.h>
+#include <camploc/site/map_file.h>
+#include <camploc/site/site.h>
 
 #include "camp_map_drawing.h"
 #include "commands.h"

@@ -18,10 +18,10 @@
 #include <opencv2/imgproc.hpp>
 
 #include <camploc/core/yaml.h>
-#include <camploc/localize/geodesy.h>
-#include <camploc/localize/route.h>
-#include <camploc/localize/site.h>
 #include <camploc/sim/scene.h>
+#include <camploc/site/geodesy.h>
+#include <camploc/site/route.h>
+#include <camploc/site/site.h>
 
 #include "camp_map_drawing.h"
 #include "commands.h"

@@ -5,6 +5,7 @@
 
 #include <fmt/format.h>
 
+#include <camploc/core/statistics.h>
 #include <camploc/replay/report.h>
 
 namespace camploc::replay {
@@ -20,12 +21,7 @@ double percentile(std::vector<double> values, double q) {
     if (values.empty()) {
         return 0.0;
     }
-    std::sort(values.begin(), values.end());
-    const double pos = std::clamp(q, 0.0, 100.0) / 100.0 * static_cast<double>(values.size() - 1);
-    const auto lo = static_cast<std::size_t>(std::floor(pos));
-    const std::size_t hi = std::min(lo + 1, values.size() - 1);
-    const double f = pos - static_cast<double>(lo);
-    return values[lo] + f * (values[hi] - values[lo]);
+    return quantile(std::move(values), std::clamp(q, 0.0, 100.0) / 100.0);
 }
 
 Distribution distribution(const std::vector<double>& values) {

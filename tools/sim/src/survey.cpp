@@ -15,9 +15,9 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <camploc/core/files.h>
-#include <camploc/localize/site.h>
 #include <camploc/sim/survey.h>
 #include <camploc/sim/textures.h>
+#include <camploc/site/site.h>
 
 namespace camploc::sim {
 

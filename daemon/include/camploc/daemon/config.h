@@ -11,15 +11,15 @@
 #include <string>
 #include <vector>
 
+#include <camploc/can/can_protocol.h>
 #include <camploc/core/log.h>
-#include <camploc/daemon/can_protocol.h>
 #include <camploc/daemon/mode_machine.h>
 #include <camploc/daemon/realtime.h>
 #include <camploc/hal/camera.h>
 #include <camploc/hal/can_config.h>
-#include <camploc/localize/route.h>
-#include <camploc/localize/site.h>
-#include <camploc/localize/topo_model.h>
+#include <camploc/site/route.h>
+#include <camploc/site/site.h>
+#include <camploc/topological/topo_model.h>
 
 namespace camploc::daemon {
 

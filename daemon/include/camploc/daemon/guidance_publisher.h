@@ -24,12 +24,13 @@
 #include <optional>
 #include <vector>
 
+#include <camploc/can/can_protocol.h>
+#include <camploc/can/command_receiver.h>
 #include <camploc/core/time.h>
-#include <camploc/daemon/can_protocol.h>
 #include <camploc/hal/can_bus.h>
-#include <camploc/localize/geodesy.h>
-#include <camploc/localize/route.h>
-#include <camploc/localize/site.h>
+#include <camploc/site/geodesy.h>
+#include <camploc/site/route.h>
+#include <camploc/site/site.h>
 
 namespace camploc::daemon {
 

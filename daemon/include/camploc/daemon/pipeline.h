@@ -33,47 +33,29 @@
 #include <thread>
 #include <vector>
 
+#include <camploc/can/can_protocol.h>
+#include <camploc/can/can_publisher.h>
+#include <camploc/can/command_receiver.h>
 #include <camploc/core/frame.h>
 #include <camploc/core/log.h>
 #include <camploc/core/result.h>
-#include <camploc/daemon/can_protocol.h>
-#include <camploc/daemon/can_publisher.h>
 #include <camploc/daemon/config.h>
 #include <camploc/daemon/guidance_publisher.h>
 #include <camploc/daemon/latency.h>
 #include <camploc/daemon/mode_machine.h>
 #include <camploc/hal/can_bus.h>
 #include <camploc/hal/clock.h>
-#include <camploc/localize/geodesy.h>
-#include <camploc/localize/geometric.h>
-#include <camploc/localize/site.h>
-#include <camploc/localize/topo_map.h>
+#include <camploc/localizer/site_map.h>
+#include <camploc/site/geodesy.h>
+#include <camploc/site/site.h>
 
 namespace camploc::daemon {
 
 class JobThreads;
 
-/// A loaded site map; immutable and shared (a reload builds a new one beside it).
-struct SiteMap {
-    std::filesystem::path path;
-    std::unique_ptr<localize::SiteDescription> site;
-    std::unique_ptr<localize::TopoModel> topo;
-    std::vector<std::vector<std::size_t>> graph;  ///< place adjacency by index
-    /// One entry per place index; null for a place without a geometric model.
-    std::vector<std::unique_ptr<localize::GeometricModel>> geometric;
-    std::unique_ptr<localize::SiteGeodesy> geodesy;
-
-    std::size_t geometricPlaces() const;
-};
-
-/// Assembles and validates a map from its parts (`geometric` empty = none, or
-/// one entry per place). Errors name `path`.
-Result<std::shared_ptr<const SiteMap>> makeSiteMap(
-    localize::TopoMap topo, std::vector<std::unique_ptr<localize::GeometricModel>> geometric,
-    const std::filesystem::path& path);
-/// Reads and validates a map file (site, topological model and, when the file
-/// has them, the geometric models).
-Result<std::shared_ptr<const SiteMap>> loadSiteMap(const std::filesystem::path& path);
+using localize::loadSiteMap;
+using localize::makeSiteMap;
+using localize::SiteMap;
 
 /// CLOCK_MONOTONIC now, for latency measurements (independent of the
 /// injected clock, which stands still during a lock-step tick).

@@ -16,7 +16,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
-#include <camploc/localize/site.h>
+#include <camploc/site/site.h>
 
 namespace camploc::sim {
 

@@ -26,7 +26,7 @@
 #include <string>
 #include <vector>
 
-#include <camploc/localize/survey.h>
+#include <camploc/mapping/survey.h>
 #include <camploc/sim/conditions.h>
 #include <camploc/sim/renderer.h>
 

@@ -1,0 +1,372 @@
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <set>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include <camploc/core/files.h>
+#include <camploc/core/yaml.h>
+#include <camploc/site/site.h>
+
+namespace camploc::localize {
+
+bool Place::hasTag(std::string_view tag) const {
+    return std::find(tags.begin(), tags.end(), tag) != tags.end();
+}
+
+std::optional<double> Place::signedEdgeDistanceM(const Eigen::Vector2d& p) const {
+    if (extentM.size() < 3) {
+        return std::nullopt;
+    }
+    std::vector<cv::Point2f> poly;  // cv::pointPolygonTest takes int or float contours
+    poly.reserve(extentM.size());
+    for (const Eigen::Vector2d& c : extentM) {
+        poly.emplace_back(static_cast<float>(c.x()), static_cast<float>(c.y()));
+    }
+    return cv::pointPolygonTest(
+        poly, cv::Point2f(static_cast<float>(p.x()), static_cast<float>(p.y())), true);
+}
+
+SiteDescription::SiteDescription(std::string name, GeodeticOrigin origin, std::vector<Place> places,
+                                 std::vector<std::pair<int, int>> edgesById,
+                                 std::vector<EdgeDetail> details)
+    : name_(std::move(name)),
+      origin_(origin),
+      places_(std::move(places)),
+      edges_(std::move(edgesById)),
+      details_(std::move(details)) {
+    auto bad = [](const std::string& what) { throw std::invalid_argument(what); };
+    if (name_.empty()) {
+        bad("site name is empty");
+    }
+    if (!(origin_.latitudeDeg >= -90.0 && origin_.latitudeDeg <= 90.0)) {
+        bad(fmt::format("origin latitude {} deg is outside [-90, 90]", origin_.latitudeDeg));
+    }
+    if (!(origin_.longitudeDeg >= -180.0 && origin_.longitudeDeg <= 180.0)) {
+        bad(fmt::format("origin longitude {} deg is outside [-180, 180]", origin_.longitudeDeg));
+    }
+    if (!(origin_.heightM >= -1000.0 && origin_.heightM <= 10000.0)) {
+        bad(fmt::format("origin height {} m is outside [-1000, 10000]", origin_.heightM));
+    }
+    if (!(origin_.gridAngleDeg >= -360.0 && origin_.gridAngleDeg <= 360.0)) {
+        bad(fmt::format("grid angle {} deg is outside [-360, 360]", origin_.gridAngleDeg));
+    }
+    if (places_.empty()) {
+        bad("site has no places");
+    }
+    std::set<int> ids;
+    std::set<std::string> names;
+    for (const Place& p : places_) {
+        if (p.id < 0 || p.id > 250) {
+            bad(fmt::format("place '{}': id {} is outside [0, 250]", p.name, p.id));
+        }
+        if (p.name.empty()) {
+            bad(fmt::format("place {}: name is empty", p.id));
+        }
+        if (!ids.insert(p.id).second) {
+            bad(fmt::format("place '{}': id {} is used twice", p.name, p.id));
+        }
+        if (!names.insert(p.name).second) {
+            bad(fmt::format("place {}: name '{}' is used twice", p.id, p.name));
+        }
+        if (!p.extentM.empty() && p.extentM.size() < 3) {
+            bad(fmt::format("place '{}': extent needs at least 3 corners, has {}", p.name,
+                            p.extentM.size()));
+        }
+        std::set<std::string> gridNames;
+        for (const SurveyGrid& g : p.grids) {
+            if (g.name.empty() || !gridNames.insert(g.name).second) {
+                bad(fmt::format("place '{}': grid names must be unique and non-empty", p.name));
+            }
+            if (!(g.spacingM > 0.0) || g.rows < 1 || g.cols < 1 || g.headings < 1) {
+                bad(
+                    fmt::format("place '{}', grid '{}': spacing, rows, cols and headings must be "
+                                "positive",
+                                p.name, g.name));
+            }
+        }
+    }
+    if (details_.empty()) {
+        details_.resize(edges_.size());
+    }
+    if (details_.size() != edges_.size()) {
+        bad(fmt::format("{} edge details given for {} edges", details_.size(), edges_.size()));
+    }
+    for (std::size_t e = 0; e < edges_.size(); ++e) {
+        if (details_[e].costM && !(*details_[e].costM > 0.0 && std::isfinite(*details_[e].costM))) {
+            bad(fmt::format("edge [{}, {}]: cost must be a positive number", edges_[e].first,
+                            edges_[e].second));
+        }
+    }
+    adjacency_.assign(places_.size(), {});
+    std::set<std::pair<int, int>> seen;
+    for (const auto& [a, b] : edges_) {
+        const auto ia = indexOfId(a);
+        const auto ib = indexOfId(b);
+        if (!ia || !ib) {
+            bad(fmt::format("edge [{}, {}] names a place id that does not exist", a, b));
+        }
+        if (a == b) {
+            bad(fmt::format("edge [{}, {}] joins a place to itself", a, b));
+        }
+        if (!seen.insert({std::min(a, b), std::max(a, b)}).second) {
+            bad(fmt::format("edge [{}, {}] is listed twice", a, b));
+        }
+        adjacency_[*ia].push_back(*ib);
+        adjacency_[*ib].push_back(*ia);
+    }
+    for (auto& n : adjacency_) {
+        std::sort(n.begin(), n.end());
+    }
+}
+
+std::optional<std::size_t> SiteDescription::indexOfId(int id) const {
+    for (std::size_t i = 0; i < places_.size(); ++i) {
+        if (places_[i].id == id) {
+            return i;
+        }
+    }
+    return std::nullopt;
+}
+
+std::optional<std::size_t> SiteDescription::indexOfName(std::string_view name) const {
+    for (std::size_t i = 0; i < places_.size(); ++i) {
+        if (places_[i].name == name) {
+            return i;
+        }
+    }
+    return std::nullopt;
+}
+
+std::vector<int> SiteDescription::hopDistances(std::size_t from) const {
+    std::vector<int> dist(places_.size(), -1);
+    std::deque<std::size_t> queue{from};
+    dist.at(from) = 0;
+    while (!queue.empty()) {
+        const std::size_t i = queue.front();
+        queue.pop_front();
+        for (std::size_t j : adjacency_[i]) {
+            if (dist[j] < 0) {
+                dist[j] = dist[i] + 1;
+                queue.push_back(j);
+            }
+        }
+    }
+    return dist;
+}
+
+namespace {
+
+Eigen::Vector2d readPoint(const YamlValue& v) {
+    const std::vector<YamlValue> xy = v.items();
+    if (xy.size() != 2) {
+        v.fail("a point [x, y] in metres");
+    }
+    return {xy[0].asDouble(-1e6, 1e6), xy[1].asDouble(-1e6, 1e6)};
+}
+
+SurveyGrid readGrid(const YamlValue& v) {
+    YamlMap m = v.asMap();
+    SurveyGrid g;
+    g.name = m.required("name").asNonEmptyString();
+    g.originM = readPoint(m.required("origin_m"));
+    g.spacingM = m.required("spacing_m").asDouble(0.01, 100.0);
+    if (auto r = m.optional("rows"))
+        g.rows = static_cast<int>(r->asInt(1, 100));
+    if (auto c = m.optional("cols"))
+        g.cols = static_cast<int>(c->asInt(1, 100));
+    if (auto h = m.optional("headings"))
+        g.headings = static_cast<int>(h->asInt(1, 360));
+    m.finish();
+    return g;
+}
+
+}  // namespace
+
+SiteDescription parseSiteDescription(const std::string& yamlText, const std::string& name) {
+    YamlMap root = loadYamlString(yamlText, name);
+    YamlMap site = root.required("site").asMap();
+    const std::string siteName = site.required("name").asNonEmptyString();
+    YamlMap o = site.required("origin").asMap();
+    GeodeticOrigin origin;
+    origin.latitudeDeg = o.required("latitude_deg").asDouble(-90.0, 90.0);
+    origin.longitudeDeg = o.required("longitude_deg").asDouble(-180.0, 180.0);
+    origin.heightM = o.required("height_m").asDouble(-1000.0, 10000.0);
+    o.finish();
+    if (auto g = site.optional("grid_angle_deg")) {
+        origin.gridAngleDeg = g->asDouble(-360.0, 360.0);
+    }
+    site.finish();
+
+    std::vector<Place> places;
+    const YamlValue placesValue = root.required("places");
+    for (const YamlValue& pv : placesValue.items()) {
+        YamlMap pm = pv.asMap();
+        Place p;
+        p.id = static_cast<int>(pm.required("id").asInt(0, 250));
+        p.name = pm.required("name").asNonEmptyString();
+        if (auto t = pm.optional("tags")) {
+            for (const YamlValue& tv : t->items()) {
+                p.tags.push_back(tv.asNonEmptyString());
+            }
+        }
+        if (auto c = pm.optional("centroid_m")) {
+            p.centroidM = readPoint(*c);
+        }
+        if (auto e = pm.optional("extent_m")) {
+            for (const YamlValue& cv : e->items()) {
+                p.extentM.push_back(readPoint(cv));
+            }
+        }
+        if (auto gs = pm.optional("grids")) {
+            for (const YamlValue& gv : gs->items()) {
+                p.grids.push_back(readGrid(gv));
+            }
+        }
+        pm.finish();
+        places.push_back(std::move(p));
+    }
+    std::vector<std::pair<int, int>> edges;
+    std::vector<EdgeDetail> details;
+    if (auto ev = root.optional("edges")) {
+        for (const YamlValue& e : ev->items()) {
+            EdgeDetail detail;
+            std::optional<YamlMap> em;
+            YamlValue pair = e;
+            if (e.isMap()) {
+                em.emplace(e.asMap());
+                pair = em->required("places");
+                if (auto c = em->optional("cost_m")) {
+                    detail.costM = c->asDouble(1e-6, 1e7);
+                }
+                if (auto w = em->optional("waypoints_m")) {
+                    for (const YamlValue& wv : w->items()) {
+                        detail.waypointsM.push_back(readPoint(wv));
+                    }
+                }
+                em->finish();
+            }
+            const std::vector<YamlValue> ab = pair.items();
+            if (ab.size() != 2) {
+                pair.fail("an edge [place id, place id]");
+            }
+            edges.emplace_back(static_cast<int>(ab[0].asInt(0, 250)),
+                               static_cast<int>(ab[1].asInt(0, 250)));
+            details.push_back(std::move(detail));
+        }
+    }
+    root.finish();
+    try {
+        return SiteDescription(siteName, origin, std::move(places), std::move(edges),
+                               std::move(details));
+    } catch (const std::invalid_argument& e) {
+        throw ConfigError(fmt::format("{}: {}", name, e.what()));
+    }
+}
+
+SiteDescription loadSiteDescription(const std::filesystem::path& path) {
+    Result<std::string> text = readFile(path);
+    if (!text) {
+        throw ConfigError(text.error().message);
+    }
+    return parseSiteDescription(*text, path.string());
+}
+
+std::string formatSiteDescription(const SiteDescription& site) {
+    YAML::Emitter out;
+    out.SetDoublePrecision(12);
+    auto point = [&out](const Eigen::Vector2d& p) {
+        out << YAML::Flow << YAML::BeginSeq << p.x() << p.y() << YAML::EndSeq;
+    };
+    out << YAML::BeginMap;
+    out << YAML::Key << "site" << YAML::Value << YAML::BeginMap;
+    out << YAML::Key << "name" << YAML::Value << site.name();
+    out << YAML::Key << "origin" << YAML::Value << YAML::Flow << YAML::BeginMap;
+    out << YAML::Key << "latitude_deg" << YAML::Value << site.origin().latitudeDeg;
+    out << YAML::Key << "longitude_deg" << YAML::Value << site.origin().longitudeDeg;
+    out << YAML::Key << "height_m" << YAML::Value << site.origin().heightM;
+    out << YAML::EndMap;
+    out << YAML::Key << "grid_angle_deg" << YAML::Value << site.origin().gridAngleDeg;
+    out << YAML::EndMap;
+    out << YAML::Key << "places" << YAML::Value << YAML::BeginSeq;
+    for (const Place& p : site.places()) {
+        out << YAML::BeginMap;
+        out << YAML::Key << "id" << YAML::Value << p.id;
+        out << YAML::Key << "name" << YAML::Value << p.name;
+        out << YAML::Key << "tags" << YAML::Value << YAML::Flow << p.tags;
+        if (p.centroidM) {
+            out << YAML::Key << "centroid_m" << YAML::Value;
+            point(*p.centroidM);
+        }
+        if (!p.extentM.empty()) {
+            out << YAML::Key << "extent_m" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+            for (const Eigen::Vector2d& c : p.extentM) {
+                point(c);
+            }
+            out << YAML::EndSeq;
+        }
+        if (!p.grids.empty()) {
+            out << YAML::Key << "grids" << YAML::Value << YAML::BeginSeq;
+            for (const SurveyGrid& g : p.grids) {
+                out << YAML::Flow << YAML::BeginMap;
+                out << YAML::Key << "name" << YAML::Value << g.name;
+                out << YAML::Key << "origin_m" << YAML::Value;
+                point(g.originM);
+                out << YAML::Key << "spacing_m" << YAML::Value << g.spacingM;
+                out << YAML::Key << "rows" << YAML::Value << g.rows;
+                out << YAML::Key << "cols" << YAML::Value << g.cols;
+                out << YAML::Key << "headings" << YAML::Value << g.headings;
+                out << YAML::EndMap;
+            }
+            out << YAML::EndSeq;
+        }
+        out << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+    out << YAML::Key << "edges" << YAML::Value << YAML::BeginSeq;
+    for (std::size_t e = 0; e < site.edges().size(); ++e) {
+        const auto& [a, b] = site.edges()[e];
+        const EdgeDetail& d = site.edgeDetails()[e];
+        if (!d.costM && d.waypointsM.empty()) {
+            out << YAML::Flow << YAML::BeginSeq << a << b << YAML::EndSeq;
+            continue;
+        }
+        out << YAML::Flow << YAML::BeginMap;
+        out << YAML::Key << "places" << YAML::Value << YAML::Flow << YAML::BeginSeq << a << b
+            << YAML::EndSeq;
+        if (d.costM) {
+            out << YAML::Key << "cost_m" << YAML::Value << *d.costM;
+        }
+        if (!d.waypointsM.empty()) {
+            out << YAML::Key << "waypoints_m" << YAML::Value << YAML::Flow << YAML::BeginSeq;
+            for (const Eigen::Vector2d& w : d.waypointsM) {
+                point(w);
+            }
+            out << YAML::EndSeq;
+        }
+        out << YAML::EndMap;
+    }
+    out << YAML::EndSeq;
+    out << YAML::EndMap;
+    return std::string(out.c_str()) + "\n";
+}
+
+void saveSiteDescription(const SiteDescription& site, const std::filesystem::path& path) {
+    if (Status s = writeFileAtomically(path, formatSiteDescription(site)); !s) {
+        throw std::runtime_error(s.error().message);
+    }
+}
+
+std::vector<std::vector<std::size_t>> placeGraph(const SiteDescription& site) {
+    std::vector<std::vector<std::size_t>> g(site.placeCount());
+    for (std::size_t i = 0; i < site.placeCount(); ++i) {
+        g[i] = site.neighbours(i);
+    }
+    return g;
+}
+
+}  // namespace camploc::localize
