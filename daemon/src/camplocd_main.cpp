@@ -113,8 +113,12 @@ int main(int argc, char** argv) {
         // CLOCK_MONOTONIC.
         const bool lockStep = daemon::isLockStepReplay(config.camera);
         std::unique_ptr<hal::Clock> clock;
+        hal::SimulatedClock* lockStepClock = nullptr;
         if (lockStep) {
-            clock = std::make_unique<hal::SimulatedClock>(daemon::lockStepStartNs(config.camera));
+            auto simulated =
+                std::make_unique<hal::SimulatedClock>(daemon::lockStepStartNs(config.camera));
+            lockStepClock = simulated.get();
+            clock = std::move(simulated);
         } else {
             clock = std::make_unique<hal::SystemClock>();
         }
@@ -142,7 +146,7 @@ int main(int argc, char** argv) {
 
         daemon::RunOptions options;
         options.maxTicks = maxTicks;
-        options.lockStep = lockStep;
+        options.lockStepClock = lockStepClock;
         daemon::DaemonRunner runner(config, std::move(map).value(), **camera, **bus, *clock,
                                     notifier, &signals, options);
         (void)runner.run();

@@ -345,4 +345,13 @@ DaemonConfig loadDaemonConfig(const std::filesystem::path& path) {
     return parseDaemonConfig(*text, path.string());
 }
 
+localize::Localizer::Options localizerOptions(const LocalizerConfig& config,
+                                              std::optional<CameraIntrinsics> queryIntrinsics) {
+    localize::Localizer::Options o;
+    o.settings = config;
+    o.stage2ConfidenceAbove = config.mode.confidentAbove;
+    o.queryIntrinsics = std::move(queryIntrinsics);
+    return o;
+}
+
 }  // namespace camploc::daemon

@@ -12,15 +12,15 @@ namespace camploc::daemon {
 namespace {
 
 PipelineOptions pipelineOptions(const DaemonConfig& c, const hal::FrameSource& camera,
-                                bool lockStep, const SiteMap& map) {
+                                hal::SimulatedClock* lockStepClock, const SiteMap& map) {
     PipelineOptions o;
     o.goal = resolveGuidanceGoal(c.guidance, *map.site);  // throws ConfigError
     o.localizer = c.localizer;
     o.protocol = c.protocol;
-    o.lockStep = lockStep;
+    o.lockStepClock = lockStepClock;
     // Lock-step: stage 2 on workers overlapped with the next frame (the same
     // output as inline, on both cores).
-    o.lockStepWorkers = lockStep && c.localizer.stage2Worker;
+    o.lockStepWorkers = lockStepClock != nullptr && c.localizer.stage2Worker;
     o.log = c.log;
     // The configured intrinsics, else the stream's own (a recording's header).
     o.queryIntrinsics = c.camera.intrinsics ? c.camera.intrinsics : camera.streamInfo().intrinsics;
@@ -52,7 +52,7 @@ DaemonRunner::DaemonRunner(DaemonConfig config, std::shared_ptr<const SiteMap> m
       options_(options),
       log_("daemon", config_.log),
       // `map` is copied, not moved: the options read it in the same call.
-      pipeline_(pipelineOptions(config_, camera, options.lockStep, *map), map, bus, clock),
+      pipeline_(pipelineOptions(config_, camera, options.lockStepClock, *map), map, bus, clock),
       startText_(config_.sourceText) {}
 
 DaemonRunner::~DaemonRunner() = default;
@@ -206,7 +206,7 @@ can::CameraState DaemonRunner::cameraState() const {
             return can::CameraState::kError;
     }
     // Streaming, but nothing for a second: stalled.
-    if (!options_.lockStep && lastFrameSteadyNs_ != 0 &&
+    if (!lockStep() && lastFrameSteadyNs_ != 0 &&
         steadyNowNs() - lastFrameSteadyNs_ > kNsPerSecond) {
         return can::CameraState::kStalled;
     }
@@ -227,7 +227,7 @@ bool DaemonRunner::tickOnce(MonotonicNs tickStartSteadyNs) {
     in.tickStartSteadyNs = tickStartSteadyNs;
     // Lock-step: the source moves the clock to the frame and never skips one.
     // Real time: the newest frame, without waiting.
-    const MonotonicNs timeoutNs = options_.lockStep ? kNsPerSecond : 0;
+    const MonotonicNs timeoutNs = lockStep() ? kNsPerSecond : 0;
     Result<Frame> frame = camera_.next(timeoutNs);
     if (frame) {
         in.frame = std::move(frame).value();
@@ -276,11 +276,10 @@ bool DaemonRunner::tickOnce(MonotonicNs tickStartSteadyNs) {
 
 RunSummary DaemonRunner::run() {
     (void)notifier_.ready(pipeline_.statusLine());
-    log_.notice(
-        "running: {} loop, map {}, camera {}",
-        options_.lockStep ? std::string("lock-step") : fmt::format("{} Hz", config_.loop.rateHz),
-        pipeline_.map()->path.string(), camera_.streamInfo().source);
-    if (options_.lockStep) {
+    log_.notice("running: {} loop, map {}, camera {}",
+                lockStep() ? std::string("lock-step") : fmt::format("{} Hz", config_.loop.rateHz),
+                pipeline_.map()->path.string(), camera_.streamInfo().source);
+    if (lockStep()) {
         while (tickOnce(steadyNowNs())) {
         }
     } else {

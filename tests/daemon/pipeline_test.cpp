@@ -248,7 +248,7 @@ TEST(DaemonPipeline, ModeMachineDegradesOnCameraLossRecoversAndObeysResetCommand
     ASSERT_TRUE((*camera)->start().ok());
     hal::MemoryBus bus("mem0", 4096);
     PipelineOptions o;
-    o.lockStep = true;
+    o.lockStepClock = &clock;
     Pipeline pipeline(o, *map, bus, clock);
 
     std::vector<LocalizerMode> modes;
@@ -340,7 +340,6 @@ TEST(DaemonPipeline, ConfiguredGoalFromTheFirstTickCommandsOverrideItAndMapSwaps
         parseDaemonConfig("map: site.map\nguidance: {goal: 'place:snow-patio'}\n",
                           (fixture().dir / "goal.yaml").string());
     PipelineOptions o;
-    o.lockStep = true;
     o.localizer.stage2 = false;
     o.goal = resolveGuidanceGoal(config.guidance, *(*map)->site);
     const int patioId = 24, domeId = 13;
@@ -352,6 +351,7 @@ TEST(DaemonPipeline, ConfiguredGoalFromTheFirstTickCommandsOverrideItAndMapSwaps
     ASSERT_TRUE(camera.ok());
     ASSERT_TRUE((*camera)->start().ok());
     hal::MemoryBus bus("mem0", 4096);
+    o.lockStepClock = &clock;
     Pipeline pipeline(o, *map, bus, clock);
 
     // Ticks: map swaps at 5 and 15, set-goal main dome at 10, clear goal at

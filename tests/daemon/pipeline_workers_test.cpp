@@ -162,7 +162,7 @@ ReplayRun replay(const std::shared_ptr<const SiteMap>& map, const std::vector<cv
     hal::SimulatedClock clock(5 * kNsPerSecond);
     StampingBus bus(clock);
     PipelineOptions o;
-    o.lockStep = true;
+    o.lockStepClock = &clock;
     o.lockStepWorkers = workers;
     o.localizer.detectOutliers = false;
     o.localizer.mode.confidentAbove = 0.6;

@@ -39,7 +39,7 @@ LockStepReplay runLockStepReplay(const DaemonConfig& config, std::shared_ptr<con
     }
     SystemdNotifier notifier;
     RunOptions options;
-    options.lockStep = true;
+    options.lockStepClock = &clock;
     const MonotonicNs t0 = steadyNowNs();
     {
         DaemonRunner runner(config, std::move(map), **camera, **bus, clock, notifier, nullptr,

@@ -17,6 +17,7 @@
 #include <camploc/daemon/realtime.h>
 #include <camploc/hal/camera.h>
 #include <camploc/hal/can_config.h>
+#include <camploc/localizer/localizer.h>
 #include <camploc/site/route.h>
 #include <camploc/site/site.h>
 #include <camploc/topological/topo_model.h>
@@ -27,35 +28,21 @@ struct LoopConfig {
     double rateHz = 10.0;  ///< fixed loop rate, [1, 30] Hz
 };
 
-/// How the two stages run (the `localizer:` section).
-struct LocalizerConfig {
-    localize::ClassifierKind classifier = localize::ClassifierKind::kHmm;
-    bool detectOutliers = true;    ///< stage 1's learned "lost" thresholds
-    bool stage2 = true;            ///< run the geometric stage where a place has a model
-    double stage2BudgetMs = 60.0;  ///< time budget of one stage-2 run, (0, 1000] ms
+/// How the two stages run and are scheduled (the `localizer:` section): the
+/// Localizer's settings, plus what only the daemon decides (where stage 2
+/// runs, when the mode machine calls the belief confident).
+struct LocalizerConfig : localize::LocalizerSettings {
     /// Run stage 2 on a worker thread so the loop never waits for it (real
     /// time only; a lock-step replay waits for each result, to stay deterministic).
     bool stage2Worker = true;
-    int stage2MaxFeatures = 500;  ///< SIFT keypoints of a query image
-    /// SIFT runs on the query frame resized by this, [0.25, 1]. cv::SIFT
-    /// doubles its input first, so 0.5 detects on a base of the frame's own
-    /// size: about a third of the full-size cost (docs/geometric.md, Speed).
-    double stage2FeatureDownscale = 0.5;
-    /// With stage2Resection off: verified reference views that must agree on the heading before
-    /// stage 2 gives a continuous pose, [1, 8] (localize::LocalizeOptions::minAgreeingViews);
-    /// otherwise the fix's cell answer is published, heading unknown. On the
-    /// demo drive one view alone was 12.1 deg median / 104 deg p90 off in
-    /// heading, two agreeing views 3.0 / 16.2 deg (docs/geometric.md).
-    int stage2MinAgreeingViews = 2;
-    /// The continuous pose from resection on scene points triangulated
-    /// between the survey's posed views (localize::LocalizeOptions::
-    /// PositionSolve::kResectionOnly): the rover's camera is level at one height, as
-    /// the survey's was. Off: from the bearings of stage2MinAgreeingViews
-    /// agreeing views. On the demo drive, stage 2 alone: 132 poses 0.23 / 1.09
-    /// m off (median / p90), against 53 poses 4.95 / 11.8 m (docs/geometric.md).
-    bool stage2Resection = true;
     ModeThresholds mode;  ///< confidence thresholds of the mode machine
 };
+
+/// The Localizer's options for the daemon's settings: the one mapping, used
+/// by the daemon and by every tool that localizes as the daemon does. Stage 2
+/// runs when the mode machine would call the belief confident.
+localize::Localizer::Options localizerOptions(const LocalizerConfig& config,
+                                              std::optional<CameraIntrinsics> queryIntrinsics);
 
 /// A return-to-camp goal as written in the configuration (`guidance.goal`):
 /// a tag (`fuel`), `place:NAME` or `place:ID`. Checked against the site when

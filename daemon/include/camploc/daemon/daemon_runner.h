@@ -49,7 +49,9 @@ MonotonicNs lockStepStartNs(const hal::CameraConfig& camera);
 
 struct RunOptions {
     std::uint64_t maxTicks = 0;  ///< stop after this many ticks (0 = no limit)
-    bool lockStep = false;       ///< one tick per frame on the recording's clock
+    /// Lock-step replay: one tick per frame on this clock (the recording's,
+    /// the same object as the runner's clock); null: real time.
+    hal::SimulatedClock* lockStepClock = nullptr;
 };
 
 struct RunSummary {
@@ -81,6 +83,7 @@ public:
     const PipelineStats& stats() const { return pipeline_.stats(); }
 
 private:
+    bool lockStep() const { return options_.lockStepClock != nullptr; }
     bool tickOnce(MonotonicNs tickStartSteadyNs);  ///< false: stop
     void pollSignals();
     void startReload();

@@ -1,19 +1,19 @@
-// The localization pipeline of one loop tick.
+// The localization pipeline of one loop tick: the daemon's wiring of the
+// Localizer to the camera's frames and the CAN bus.
 //
-// Each tick takes the newest frame, runs stage 1 (the topological belief),
-// runs stage 2 (the geometric pose) on the best place when stage 1 is
-// confident and that place has a geometric model, converts the pose to
-// geodetic coordinates and publishes the result on CAN; it also reads and
-// acknowledges the controller's commands and publishes the 1 Hz health frames.
-//
-// Stage 2 runs inline, or on a worker thread (LocalizerConfig::stage2Worker)
-// so that the loop never waits for it: a result that arrives in a later tick
-// is published with its frame's capture time, so its age on CAN is true,
-// never fresh. In lock-step replay stage 2 runs without a time budget, so the
-// output depends only on the recording, not on the machine's speed: inline,
-// or (lockStepWorkers) on worker threads overlapped with the next frame: while
-// frame N's stage 2 runs, the tick of frame N+1 runs stage 1 on a copy of
-// the belief and starts that frame's stage 2 too; then frame N is published,
+// Each tick reads the controller's commands (CommandDispatcher), hands the
+// newest frame to the Localizer (stage 1, and stage 2 on the place it picks),
+// publishes the pose it gives on CAN, guidance when a goal is set, and the
+// 1 Hz health frames (HealthReporter). What is localized is the Localizer's
+// decision; the pipeline only decides when: stage 2 runs inline or on a
+// worker thread (LocalizerConfig::stage2Worker, Stage2Scheduler) so that the
+// loop never waits for it: a result that arrives in a later tick is published
+// with its frame's capture time, so its age on CAN is true, never fresh. In
+// lock-step replay stage 2 runs without a time budget, so the output depends
+// only on the recording, not on the machine's speed: inline, or
+// (lockStepWorkers) on worker threads overlapped with the next frame: while
+// frame N's stage 2 runs, the tick of frame N+1 runs stage 1 on a copy of the
+// localizer and starts that frame's stage 2 too; then frame N is published,
 // and frame N+1's work is kept only if N+1's commands and map swap left the
 // belief as it was (else redone). The CAN output is byte-identical to the
 // inline path's (tested), one tick later in wall time.
@@ -22,53 +22,47 @@
 // clock in lock-step); latencies are measured on CLOCK_MONOTONIC.
 #pragma once
 
-#include <condition_variable>
 #include <cstdint>
-#include <filesystem>
-#include <future>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <camploc/can/can_protocol.h>
 #include <camploc/can/can_publisher.h>
-#include <camploc/can/command_receiver.h>
 #include <camploc/core/frame.h>
 #include <camploc/core/log.h>
 #include <camploc/core/result.h>
+#include <camploc/daemon/command_dispatcher.h>
 #include <camploc/daemon/config.h>
 #include <camploc/daemon/guidance_publisher.h>
+#include <camploc/daemon/health_reporter.h>
 #include <camploc/daemon/latency.h>
 #include <camploc/daemon/mode_machine.h>
+#include <camploc/daemon/stage2_scheduler.h>
 #include <camploc/hal/can_bus.h>
 #include <camploc/hal/clock.h>
+#include <camploc/localizer/localizer.h>
 #include <camploc/localizer/site_map.h>
 #include <camploc/site/geodesy.h>
 #include <camploc/site/site.h>
 
 namespace camploc::daemon {
 
-class JobThreads;
-
 using localize::loadSiteMap;
 using localize::makeSiteMap;
 using localize::SiteMap;
 
-/// CLOCK_MONOTONIC now, for latency measurements (independent of the
-/// injected clock, which stands still during a lock-step tick).
-MonotonicNs steadyNowNs();
-
 struct PipelineOptions {
     LocalizerConfig localizer;
     can::ProtocolConfig protocol;
-    /// Lock-step replay: stage 2 without a time budget, inline ...
-    bool lockStep = false;
+    /// Lock-step replay on this clock (the recording's): stage 2 without a
+    /// time budget, inline ...
+    hal::SimulatedClock* lockStepClock = nullptr;
     /// ... or, with this, on worker threads overlapped with the next tick
     /// (same CAN output; each tick's frames go out during the next tick() or
-    /// flush(), so lastOutcome() and statusLine() lag by one tick).
+    /// flush(), so lastOutcome() and statusLine() lag by one tick; while a
+    /// deferred tick publishes, lockStepClock is set back to its frame's time).
     bool lockStepWorkers = false;
     /// Intrinsics of the query images; when absent those of the place's
     /// geometric model, scaled to the image width.
@@ -174,27 +168,17 @@ public:
     std::string statusLine() const;
 
 private:
-    struct Stage2Job;
-    struct Stage2Result;
     struct TickState;
     struct Pending;
-    struct Speculation;
 
-    void handleCommands();
     void publish(const std::vector<hal::CanFrame>& frames);
-    void publishHealth(MonotonicNs nowNs, can::DaemonState state);
-    std::optional<Stage2Result> runStage2(const Stage2Job& job) const;
-    void workerLoop(std::stop_token stop);
-    /// The place stage 2 runs on for this belief, if any.
-    std::optional<std::size_t> stage2Place(const std::optional<PlaceBelief>& belief) const;
-    Stage2Job makeStage2Job(std::size_t placeIndex, const Frame& frame, std::uint64_t tick) const;
-    std::future<std::optional<Stage2Result>> launchStage2(Stage2Job job) const;
-    std::unique_ptr<Speculation> speculate(const Frame& frame) const;
-    void completeTick(TickState& state, std::optional<Stage2Result> done);
+    void publishHealth(MonotonicNs nowNs, can::DaemonState state, bool final);
+    CommandHandlers commandHandlers();
+    void applyPendingMap();
+    void completeTick(TickState& state, std::optional<Stage2Scheduler::Done> done);
+    void flushAt(Pending& pending);
     void rebuildLocalizer();
     void rebuildGuidance(std::optional<localize::RouteGoal> goal);
-    localize::CameraIntrinsics intrinsicsFor(const localize::GeometricModel& model,
-                                             const cv::Mat& image) const;
 
     PipelineOptions options_;
     std::shared_ptr<const SiteMap> map_;
@@ -203,10 +187,11 @@ private:
     hal::CanBus& bus_;
     hal::Clock& clock_;
     Logger log_;
-    std::unique_ptr<localize::TopoLocalizer> localizer_;
+    std::unique_ptr<localize::Localizer> localizer_;
     ModeMachine modes_;
     can::CanPublisher publisher_;
-    can::CommandReceiver commands_;
+    CommandDispatcher commands_;
+    HealthReporter health_;
     /// Return-to-camp guidance for the current map; its frames go out while a
     /// goal is set (set-goal / clear-goal commands).
     std::unique_ptr<GuidancePublisher> guidance_;
@@ -217,32 +202,9 @@ private:
     std::optional<std::string> reloadError_;
     bool paused_ = false;
     can::CameraState cameraState_ = can::CameraState::kStarting;
-    MonotonicNs startNs_ = 0;
-    MonotonicNs lastHealthNs_ = 0;
-    bool healthSent_ = false;
-    /// CameraState in the last heartbeat: a change is sent at once, not at
-    /// the next 1 Hz heartbeat (the controller learns of a lost camera within
-    /// a tick).
-    can::CameraState healthCamera_ = can::CameraState::kStarting;
-    std::uint64_t framesAtLastHealth_ = 0;
-    std::uint64_t missesAtLastHealth_ = 0;
-    double frameRateHz_ = 0.0;
-    std::uint64_t generation_ =
-        0;  ///< bumps on reset and map swap: older stage-2 results are stale
-
-    // The stage-2 worker: one job at a time; the loop never blocks on it.
-    std::mutex mutex_;
-    std::condition_variable_any wake_;
-    std::unique_ptr<Stage2Job> job_;        ///< guarded by mutex_
-    std::unique_ptr<Stage2Result> result_;  ///< guarded by mutex_
-    bool workerBusy_ = false;               ///< guarded by mutex_
-    std::jthread worker_;
+    Stage2Scheduler stage2_;
     /// Lock-step with stage-2 workers: the tick waiting for its stage 2.
-    bool overlapLockStep_ = false;
-    hal::SimulatedClock* simulatedClock_ = nullptr;  ///< clock_, when it is one
     std::unique_ptr<Pending> pending_;
-    /// Lock-step with stage-2 workers: the threads that run stage 2.
-    std::unique_ptr<JobThreads> lockStepJobs_;
 };
 
 }  // namespace camploc::daemon

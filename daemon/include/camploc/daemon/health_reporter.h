@@ -1,0 +1,61 @@
+// The daemon's health on CAN: the 1 Hz frames (VehiclePosition with the last
+// geodetic fix, Heartbeat, CanDiagnostics), sent at once when the camera's
+// state changes (the controller learns of a lost camera within a tick), with
+// the frame rate and deadline misses of the window since the last ones.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <camploc/can/can_protocol.h>
+#include <camploc/can/can_publisher.h>
+#include <camploc/core/time.h>
+#include <camploc/hal/can_bus.h>
+#include <camploc/site/geodesy.h>
+
+namespace camploc::daemon {
+
+/// What the health frames report, as of one tick.
+struct HealthInputs {
+    can::DaemonState state = can::DaemonState::kRunning;
+    can::CameraState camera = can::CameraState::kStarting;
+    std::uint64_t framesTotal = 0;          ///< frames localized since start
+    std::uint64_t deadlineMissesTotal = 0;  ///< the loop's count since start
+    hal::CanBusStatus bus;
+    std::optional<localize::GeodeticFix> lastFix;
+};
+
+class HealthReporter {
+public:
+    /// `publisher` is borrowed (it numbers every frame the daemon sends).
+    HealthReporter(can::CanPublisher& publisher, MonotonicNs startNs)
+        : publisher_(publisher), startNs_(startNs) {}
+
+    /// True when health is due at `nowNs` with the camera in state `camera`:
+    /// the first tick, a second since the last report, or the camera's state
+    /// changed since then.
+    bool due(MonotonicNs nowNs, can::CameraState camera) const;
+    /// The health frames for `in` at `nowNs`; starts a new rate window.
+    std::vector<hal::CanFrame> report(MonotonicNs nowNs, const HealthInputs& in);
+    /// The health frames without starting a new rate window (shutdown).
+    std::vector<hal::CanFrame> finalReport(MonotonicNs nowNs, const HealthInputs& in);
+
+    /// Frames per second of the last window (0 before the second report).
+    double frameRateHz() const { return frameRateHz_; }
+
+private:
+    std::vector<hal::CanFrame> frames(MonotonicNs nowNs, const HealthInputs& in);
+
+    can::CanPublisher& publisher_;
+    MonotonicNs startNs_;
+    MonotonicNs lastNs_ = 0;
+    bool sent_ = false;
+    /// CameraState in the last heartbeat.
+    can::CameraState lastCamera_ = can::CameraState::kStarting;
+    std::uint64_t framesAtLast_ = 0;
+    std::uint64_t missesAtLast_ = 0;
+    double frameRateHz_ = 0.0;
+};
+
+}  // namespace camploc::daemon

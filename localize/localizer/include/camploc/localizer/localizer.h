@@ -1,0 +1,189 @@
+// The Localizer: one frame in, one result out.
+//
+// It runs stage 1 (the topological belief over places) on every frame,
+// decides whether stage 2 runs and on which place (the believed place, when
+// stage 1 is confident, not lost, and the place has a geometric model), runs
+// stage 2 there, and turns the two into the pose to publish, its source and
+// its geodetic coordinates. `localize()` does all of it inline.
+//
+// The daemon may run stage 2 elsewhere (a worker thread, or overlapped with
+// the next frame in lock-step replay): it then calls the same steps one by
+// one (observe, stage2Place, stage2Request, runStage2, result), so what is
+// decided is the same whichever way it is scheduled. A Stage2Request owns all
+// it needs (it keeps the map alive), so it can run on any thread while the
+// Localizer goes on with the next frame.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include <camploc/core/camera_intrinsics.h>
+#include <camploc/core/frame.h>
+#include <camploc/core/place_belief.h>
+#include <camploc/core/pose.h>
+#include <camploc/core/result.h>
+#include <camploc/core/time.h>
+#include <camploc/geometric/geometric.h>
+#include <camploc/localizer/site_map.h>
+#include <camploc/site/geodesy.h>
+#include <camploc/topological/topo_model.h>
+
+namespace camploc::localize {
+
+/// What the two stages run with (the daemon's `localizer:` section).
+struct LocalizerSettings {
+    ClassifierKind classifier = ClassifierKind::kHmm;
+    bool detectOutliers = true;    ///< stage 1's learned "lost" thresholds
+    bool stage2 = true;            ///< run the geometric stage where a place has a model
+    double stage2BudgetMs = 60.0;  ///< time budget of one stage-2 run, (0, 1000] ms
+    int stage2MaxFeatures = 500;   ///< SIFT keypoints of a query image
+    /// SIFT runs on the query frame resized by this, [0.25, 1]. cv::SIFT
+    /// doubles its input first, so 0.5 detects on a base of the frame's own
+    /// size: about a third of the full-size cost (docs/geometric.md, Speed).
+    double stage2FeatureDownscale = 0.5;
+    /// With stage2Resection off: verified reference views that must agree on
+    /// the heading before stage 2 gives a continuous pose, [1, 8]
+    /// (LocalizeOptions::minAgreeingViews); otherwise the fix's cell answer
+    /// is published, heading unknown. On the demo drive one view alone was
+    /// 12.1 deg median / 104 deg p90 off in heading, two agreeing views
+    /// 3.0 / 16.2 deg (docs/geometric.md).
+    int stage2MinAgreeingViews = 2;
+    /// The continuous pose from resection on scene points triangulated
+    /// between the survey's posed views (LocalizeOptions::PositionSolve::
+    /// kResectionOnly): the rover's camera is level at one height, as the
+    /// survey's was. Off: from the bearings of stage2MinAgreeingViews
+    /// agreeing views. On the demo drive, stage 2 alone: 132 poses 0.23 /
+    /// 1.09 m off (median / p90), against 53 poses 4.95 / 11.8 m
+    /// (docs/geometric.md).
+    bool stage2Resection = true;
+};
+
+/// The stages' options for a set of settings: the one mapping from the
+/// daemon's settings to what the stages take, used by the Localizer and by
+/// every tool that imitates the daemon.
+struct StageOptions {
+    LocalizerOptions stage1;
+    FeatureOptions features;  ///< stage 2's SIFT on the query frame
+    LocalizeOptions stage2;   ///< without a deadline (Stage2Request adds it)
+};
+StageOptions stageOptions(const LocalizerSettings& settings);
+
+/// The intrinsics stage 2 uses for a query image of `widthPx`: the
+/// configured (or the stream's) ones when valid, else those of the place's
+/// survey camera scaled to the image width.
+CameraIntrinsics queryIntrinsicsFor(const std::optional<CameraIntrinsics>& configured,
+                                    const GeometricModel& model, int widthPx);
+
+/// One stage-2 run, self-contained: the map it runs against (kept alive),
+/// the place, the frame and the options as they were when it was made.
+struct Stage2Request {
+    std::shared_ptr<const SiteMap> map;
+    std::size_t placeIndex = 0;
+    Frame frame;
+    FeatureOptions features;
+    LocalizeOptions options;
+    CameraIntrinsics intrinsics;
+    double budgetMs = 0.0;
+};
+
+/// What a stage-2 run gave: a fix, or the refusal with its reason.
+struct Stage2Outcome {
+    std::size_t placeIndex = 0;
+    MonotonicNs captureNs = 0;  ///< of the frame it ran on
+    std::int64_t durationNs = 0;
+    Result<GeometricFix> fix = fail(ErrorCode::kUnavailable, "not run");
+};
+
+/// Where a published pose came from.
+enum class PoseOrigin : std::uint8_t {
+    kContinuous,  ///< stage 2's continuous pose (with covariance)
+    kCell,        ///< stage 2's cell answer (the cell's position, the bin's heading)
+};
+
+/// The pose to publish and what it rests on.
+struct PoseEstimate {
+    SitePose pose;
+    PoseOrigin origin = PoseOrigin::kCell;
+    MonotonicNs captureNs = 0;  ///< of the frame the pose is from: its true age
+    int inliers = 0;            ///< the best verified view's inliers
+    std::optional<GeodeticFix> geodetic;
+};
+
+/// What became of a stage-2 outcome.
+enum class Stage2Verdict : std::uint8_t {
+    kFix,      ///< its pose is published
+    kRefused,  ///< stage 2 found no pose (too few matches, timeout ...)
+    kStale,    ///< the belief moved to another place while it ran
+};
+
+/// One frame's result.
+struct LocalizerResult {
+    /// Stage 1's belief; empty when stage 1 failed (stage1Error says why).
+    std::optional<PlaceBelief> belief;
+    std::optional<Error> stage1Error;
+    std::int64_t stage1Ns = 0;
+    std::optional<Stage2Outcome> stage2;  ///< when stage 2 ran on this frame
+    std::optional<Stage2Verdict> verdict;
+    std::optional<PoseEstimate> pose;  ///< the metric pose to publish, if any
+};
+
+/// Runs a request on the calling thread. With `now` (a monotonic clock in
+/// ns), stage 2 stops at the request's budget; without, it runs to the end
+/// (lock-step replay: the output depends on the recording alone). The
+/// duration is measured on `steadyNow`.
+Stage2Outcome runStage2(const Stage2Request& request, const std::function<MonotonicNs()>& now,
+                        const std::function<MonotonicNs()>& steadyNow);
+
+class Localizer {
+public:
+    struct Options {
+        LocalizerSettings settings;
+        /// Stage 2 runs when stage 1's best-place posterior is at least this
+        /// (the daemon's "confident" threshold).
+        double stage2ConfidenceAbove = 0.8;
+        /// Intrinsics of the query images (see queryIntrinsicsFor).
+        std::optional<CameraIntrinsics> queryIntrinsics;
+    };
+
+    /// `map` must be non-null.
+    Localizer(std::shared_ptr<const SiteMap> map, Options options);
+    /// A copy with the same belief: it can localize the next frame ahead
+    /// (lock-step overlap) and be kept or dropped.
+    Localizer(const Localizer& other);
+    Localizer& operator=(const Localizer&) = delete;
+
+    const std::shared_ptr<const SiteMap>& map() const { return map_; }
+    const Options& options() const { return options_; }
+    /// Global relocalization: the belief restarts (uniform).
+    void reset();
+
+    /// Stage 1 on a frame: the updated belief.
+    Result<PlaceBelief> observe(const cv::Mat& image);
+    /// The place stage 2 runs on for this belief, if any.
+    std::optional<std::size_t> stage2Place(const std::optional<PlaceBelief>& belief) const;
+    /// A stage-2 run of `frame` in place `placeIndex`, with today's options.
+    Stage2Request stage2Request(std::size_t placeIndex, const Frame& frame) const;
+    /// Judges a stage-2 outcome against the belief of the tick that
+    /// publishes it (the outcome may be from an earlier frame): the pose to
+    /// publish, or why there is none.
+    Stage2Verdict judge(const std::optional<PlaceBelief>& belief, const Stage2Outcome& outcome,
+                        std::optional<PoseEstimate>* pose) const;
+
+    /// All of it, inline: stage 1, stage 2 when called for (budgeted on
+    /// `now` when given, see runStage2), the pose to publish.
+    LocalizerResult localize(const Frame& frame, const std::function<MonotonicNs()>& now,
+                             const std::function<MonotonicNs()>& steadyNow);
+
+private:
+    std::shared_ptr<const SiteMap> map_;
+    Options options_;
+    StageOptions stages_;
+    std::unique_ptr<TopoLocalizer> topo_;
+};
+
+}  // namespace camploc::localize

@@ -1,0 +1,141 @@
+#include <algorithm>
+
+#include <camploc/localizer/localizer.h>
+
+namespace camploc::localize {
+
+StageOptions stageOptions(const LocalizerSettings& s) {
+    StageOptions o;
+    o.stage1.classifier = s.classifier;
+    o.stage1.detectOutliers = s.detectOutliers;
+    o.features.maxFeatures = s.stage2MaxFeatures;
+    o.features.downscale = s.stage2FeatureDownscale;
+    o.stage2.minAgreeingViews = s.stage2MinAgreeingViews;
+    o.stage2.positionSolve = s.stage2Resection ? LocalizeOptions::PositionSolve::kResectionOnly
+                                               : LocalizeOptions::PositionSolve::kBearings;
+    return o;
+}
+
+CameraIntrinsics queryIntrinsicsFor(const std::optional<CameraIntrinsics>& configured,
+                                    const GeometricModel& model, int widthPx) {
+    if (configured && configured->valid()) {
+        return *configured;
+    }
+    // The survey's camera, scaled when the query image is of another width.
+    return model.intrinsics().forWidth(widthPx);
+}
+
+Stage2Outcome runStage2(const Stage2Request& request, const std::function<MonotonicNs()>& now,
+                        const std::function<MonotonicNs()>& steadyNow) {
+    Stage2Outcome r;
+    r.placeIndex = request.placeIndex;
+    r.captureNs = request.frame.captureNs;
+    const GeometricModel* model = request.map->geometric[request.placeIndex].get();
+    if (model == nullptr) {
+        r.fix = fail(ErrorCode::kInvalidArgument, "no geometric model for this place");
+        return r;
+    }
+    LocalizeOptions lo = request.options;
+    const MonotonicNs t0 = steadyNow();
+    if (now) {
+        lo.deadlineNs = now() + static_cast<MonotonicNs>(request.budgetMs * kNsPerMillisecond);
+        lo.now = now;
+    }
+    r.fix = localizeGeometricImage(*model, request.frame.image, request.features,
+                                   request.intrinsics, lo);
+    r.durationNs = steadyNow() - t0;
+    return r;
+}
+
+Localizer::Localizer(std::shared_ptr<const SiteMap> map, Options options)
+    : map_(std::move(map)),
+      options_(std::move(options)),
+      stages_(stageOptions(options_.settings)),
+      topo_(std::make_unique<TopoLocalizer>(*map_->topo, map_->graph, stages_.stage1)) {}
+
+Localizer::Localizer(const Localizer& other)
+    : map_(other.map_),
+      options_(other.options_),
+      stages_(other.stages_),
+      topo_(std::make_unique<TopoLocalizer>(*other.topo_)) {}
+
+void Localizer::reset() {
+    topo_->reset();
+}
+
+Result<PlaceBelief> Localizer::observe(const cv::Mat& image) {
+    return topo_->localize(image);
+}
+
+std::optional<std::size_t> Localizer::stage2Place(const std::optional<PlaceBelief>& belief) const {
+    if (belief && !belief->lost && belief->bestIndex >= 0 &&
+        belief->confidence >= options_.stage2ConfidenceAbove && options_.settings.stage2 &&
+        map_->geometric[static_cast<std::size_t>(belief->bestIndex)] != nullptr) {
+        return static_cast<std::size_t>(belief->bestIndex);
+    }
+    return std::nullopt;
+}
+
+Stage2Request Localizer::stage2Request(std::size_t placeIndex, const Frame& frame) const {
+    Stage2Request r;
+    r.map = map_;
+    r.placeIndex = placeIndex;
+    r.frame = frame;
+    r.features = stages_.features;
+    r.options = stages_.stage2;
+    r.budgetMs = options_.settings.stage2BudgetMs;
+    if (const GeometricModel* model = map_->geometric[placeIndex].get()) {
+        r.intrinsics = queryIntrinsicsFor(options_.queryIntrinsics, *model, frame.image.cols);
+    }
+    return r;
+}
+
+Stage2Verdict Localizer::judge(const std::optional<PlaceBelief>& belief,
+                               const Stage2Outcome& outcome,
+                               std::optional<PoseEstimate>* pose) const {
+    if (pose != nullptr) {
+        pose->reset();
+    }
+    if (!outcome.fix) {
+        return Stage2Verdict::kRefused;
+    }
+    // A fix of a place the belief has since left is not published.
+    if (belief && belief->bestIndex != static_cast<int>(outcome.placeIndex)) {
+        return Stage2Verdict::kStale;
+    }
+    if (pose != nullptr) {
+        const GeometricFix& f = *outcome.fix;
+        PoseEstimate e;
+        e.pose = f.pose ? *f.pose : f.binPose;
+        e.origin = f.pose ? PoseOrigin::kContinuous : PoseOrigin::kCell;
+        e.captureNs = outcome.captureNs;
+        for (const VerifiedView& v : f.verified) {
+            e.inliers = std::max(e.inliers, v.inliers);
+        }
+        if (Result<GeodeticFix> g = map_->geodesy->toGeodetic(e.pose)) {
+            e.geodetic = *g;
+        }
+        *pose = std::move(e);
+    }
+    return Stage2Verdict::kFix;
+}
+
+LocalizerResult Localizer::localize(const Frame& frame, const std::function<MonotonicNs()>& now,
+                                    const std::function<MonotonicNs()>& steadyNow) {
+    LocalizerResult r;
+    const MonotonicNs t0 = steadyNow();
+    Result<PlaceBelief> b = observe(frame.image);
+    r.stage1Ns = steadyNow() - t0;
+    if (b) {
+        r.belief = std::move(b).value();
+    } else {
+        r.stage1Error = b.error();
+    }
+    if (const std::optional<std::size_t> place = stage2Place(r.belief)) {
+        r.stage2 = runStage2(stage2Request(*place, frame), now, steadyNow);
+        r.verdict = judge(r.belief, *r.stage2, &r.pose);
+    }
+    return r;
+}
+
+}  // namespace camploc::localize
