@@ -126,39 +126,8 @@ can::CommandReceiver::CheckResult GuidancePublisher::apply(const can::Command& c
 
 std::optional<localize::RestrictedAlert> GuidancePublisher::headingAlert(
     std::size_t placeIndex, const SitePose& pose) const {
-    if (placeIndex >= site_.placeCount()) {
-        return std::nullopt;
-    }
-    const Eigen::Vector2d p(pose.xEastM, pose.yNorthM);
-    // The neighbour whose centroid lies closest to the heading, within the cone.
-    std::optional<std::size_t> best;
-    double bestOffRad = settings_.headingConeRad;
-    for (std::size_t n : site_.neighbours(placeIndex)) {
-        const localize::Place& place = site_.places()[n];
-        if (!place.centroidM) {
-            continue;
-        }
-        const Eigen::Vector2d d = *place.centroidM - p;
-        if (d.norm() < 1e-9) {
-            continue;
-        }
-        const double off = std::abs(wrapAngleRad(std::atan2(d.y(), d.x()) - pose.yawRad));
-        if (off <= bestOffRad) {
-            bestOffRad = off;
-            best = n;
-        }
-    }
-    if (!best || !planner_->restricted(*best)) {
-        return std::nullopt;
-    }
-    const localize::Place& place = site_.places()[*best];
-    const std::optional<double> signedM = place.signedEdgeDistanceM(p);
-    const double distM =
-        signedM ? std::max(0.0, -*signedM) : (*place.centroidM - p).norm();  // 0 inside
-    if (distM > settings_.headingLookAheadM) {
-        return std::nullopt;
-    }
-    return localize::RestrictedAlert{true, distM == 0.0, place.id, distM};
+    return localize::headingAlert(site_, *planner_, placeIndex, pose, settings_.headingLookAheadM,
+                                  settings_.headingConeRad);
 }
 
 localize::RestrictedAlert GuidancePublisher::restrictedAlert(const localize::GuidanceInput& in,

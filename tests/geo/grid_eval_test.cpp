@@ -93,7 +93,9 @@ TEST(GeoGridEval, LoadsOneGridOfASurveyAndNamesTheOthers) {
         c << "camera:\n  model: pinhole\n  width_px: 640\n  height_px: 240\n  fx_px: 320\n"
              "  fy_px: 321\n  cx_px: 319.5\n  cy_px: 119.5\n  height_m: 1.5\n  pitch_deg: 0\n";
     }
-    const GridDataset g = loadSurveyGrid(dir, "a");
+    Result<GridDataset> loaded = loadSurveyGrid(dir, "a");
+    ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+    const GridDataset& g = *loaded;
     ASSERT_EQ(g.images.size(), 2u) << "only grid a's images";
     EXPECT_EQ(g.cells[1], 1);
     EXPECT_EQ(g.headingBins[1], 1);
@@ -101,12 +103,10 @@ TEST(GeoGridEval, LoadsOneGridOfASurveyAndNamesTheOthers) {
     EXPECT_NEAR(radToDeg(g.bins.binWidthRad), 180.0, 1e-9) << "two heading bins seen";
     EXPECT_NEAR(radToDeg(g.bins.binZeroYawRad), 0.5, 1e-6) << "bin zero from the labelled yaws";
     EXPECT_EQ(g.images[0].image, dir / "images/a/c00_h0_00.png");
-    try {
-        (void)loadSurveyGrid(dir, "garage-1ft");
-        ADD_FAILURE() << "a missing grid must be an error";
-    } catch (const std::runtime_error& e) {
-        EXPECT_NE(std::string(e.what()).find("grids present: a, b"), std::string::npos) << e.what();
-    }
+    Result<GridDataset> missing = loadSurveyGrid(dir, "garage-1ft");
+    ASSERT_FALSE(missing.ok()) << "a missing grid must be an error";
+    EXPECT_NE(missing.error().message.find("grids present: a, b"), std::string::npos)
+        << "the error lists the grids the survey has: " << missing.error().message;
     std::filesystem::remove_all(dir);
 }
 

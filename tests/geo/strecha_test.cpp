@@ -25,7 +25,9 @@ TEST(GeoStrecha, FountainLeaveOneOutWithinMeasuredCeilings) {
     if (!std::filesystem::is_directory(folder)) {
         GTEST_SKIP() << "dataset folder " << folder.string() << " is absent";
     }
-    const PosedDataset data = loadStrechaFountain(folder, 0.25);
+    Result<PosedDataset> loaded = loadStrechaFountain(folder, 0.25);
+    ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+    const PosedDataset& data = *loaded;
     ASSERT_EQ(data.images.size(), 11u);
     FeatureOptions fo;
     fo.maxFeatures = 1500;
@@ -50,7 +52,9 @@ TEST(GeoKitti, ResectionAlongTheRoadWithinMeasuredCeilings) {
     if (!std::filesystem::is_directory(folder)) {
         GTEST_SKIP() << "dataset folder " << folder.string() << " is absent";
     }
-    const PosedDataset data = loadKittiSequence(folder);
+    Result<PosedDataset> loaded = loadKittiSequence(folder);
+    ASSERT_TRUE(loaded.ok()) << loaded.error().message;
+    const PosedDataset& data = *loaded;
     ASSERT_TRUE(data.levelCameras) << "KITTI's camera is level on the car";
     FeatureOptions fo;
     fo.maxFeatures = 1500;

@@ -135,7 +135,11 @@ void runGeoEval(const GeoEvalArgs& a) {
                 fmt::format("{}: dataset folder not found (set --datasets or CAMPLOC_DATASETS)",
                             folder.string()));
         }
-        data = localize::loadStrechaFountain(folder, a.downscale);
+        Result<localize::PosedDataset> loaded = localize::loadStrechaFountain(folder, a.downscale);
+        if (!loaded) {
+            throw std::runtime_error(loaded.error().message);
+        }
+        data = std::move(loaded).value();
         folds = localize::leaveOneOutFolds(static_cast<int>(data.images.size()));
     } else {
         const auto folder = root / "kitti" / "KITTI_sequence_1";
@@ -144,7 +148,11 @@ void runGeoEval(const GeoEvalArgs& a) {
                 fmt::format("{}: dataset folder not found (set --datasets or CAMPLOC_DATASETS)",
                             folder.string()));
         }
-        data = localize::loadKittiSequence(folder);
+        Result<localize::PosedDataset> loaded = localize::loadKittiSequence(folder);
+        if (!loaded) {
+            throw std::runtime_error(loaded.error().message);
+        }
+        data = std::move(loaded).value();
         folds = localize::alternateFolds(static_cast<int>(data.images.size()));
     }
     localize::FeatureOptions fo;
@@ -312,7 +320,11 @@ void drawSummaryPlot(const std::string& csvPath, const std::string& path) {
 
 void runGridEval(const GeoEvalArgs& a) {
     const auto t0 = std::chrono::steady_clock::now();
-    const localize::GridDataset data = localize::loadSurveyGrid(a.survey, a.grid);
+    Result<localize::GridDataset> loaded = localize::loadSurveyGrid(a.survey, a.grid);
+    if (!loaded) {
+        throw std::runtime_error(loaded.error().message);
+    }
+    const localize::GridDataset data = std::move(loaded).value();
     localize::FeatureOptions fo;
     fo.maxFeatures = a.maxFeaturesGiven ? a.maxFeatures : 500;
     fo.downscale = a.featureDownscale;

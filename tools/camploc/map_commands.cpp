@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <camploc/geometric/geo_map.h>
+#include <camploc/localizer/site_map.h>
 #include <camploc/mapping/geo_build.h>
 #include <camploc/mapping/survey.h>
 #include <camploc/mapping/topo_build.h>
@@ -204,13 +205,13 @@ void registerTopoCommands(CLI::App& app) {
         for (const std::string& n : reader->sectionNames()) {
             fmt::print("  section {:<20} {} bytes\n", n, reader->section(n)->size());
         }
-        Result<localize::TopoMap> topo = localize::readTopoMap(*reader);
-        if (!topo) {
-            failWith(topo.error());
+        Result<std::shared_ptr<const localize::SiteMap>> siteMap = localize::readSiteMap(*reader);
+        if (!siteMap) {
+            failWith(siteMap.error());
         }
-        fmt::print("site {}: {} places; topological model:", topo->site->name(),
-                   topo->site->placeCount());
-        for (const localize::TopoChannel& c : topo->model->channels()) {
+        const localize::SiteMap& m = **siteMap;
+        fmt::print("site {}: {} places; topological model:", m.site->name(), m.site->placeCount());
+        for (const localize::TopoChannel& c : m.topo->channels()) {
             int comps = 0;
             for (const localize::GaussianMixture& g : c.mixtures) {
                 comps += g.componentCount();
@@ -220,28 +221,24 @@ void registerTopoCommands(CLI::App& app) {
                        c.pca ? c.pca->outputSize() : c.descriptor.size(), comps);
         }
         fmt::print("\n");
-        Result<std::vector<std::unique_ptr<localize::GeometricModel>>> geo =
-            localize::readGeometricModels(*reader, *topo->site);
-        if (!geo) {
-            failWith(geo.error());
-        }
+        const std::vector<std::unique_ptr<localize::GeometricModel>>* geo = &m.geometric;
         int places = 0;
         for (std::size_t p = 0; p < geo->size(); ++p) {
-            const localize::GeometricModel* m = (*geo)[p].get();
-            if (m == nullptr) {
+            const localize::GeometricModel* g = (*geo)[p].get();
+            if (g == nullptr) {
                 continue;
             }
             ++places;
-            const localize::Place& place = topo->site->places()[p];
+            const localize::Place& place = m.site->places()[p];
             std::size_t keypoints = 0;
-            for (const localize::ReferenceView& v : m->views()) {
+            for (const localize::ReferenceView& v : g->views()) {
                 keypoints += v.features.keypoints.size();
             }
             const std::string section = localize::geometricSectionName(place.id);
             fmt::print(
                 "  geometric place {:>3} {:<20} {:>4} views {:>4} cells {:>7} keypoints "
                 "{:>9} bytes\n",
-                place.id, place.name, m->views().size(), m->cells().size(), keypoints,
+                place.id, place.name, g->views().size(), g->cells().size(), keypoints,
                 reader->section(section)->size());
         }
         fmt::print("geometric stage: {}\n",

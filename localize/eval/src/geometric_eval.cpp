@@ -108,7 +108,8 @@ std::vector<SitePose> levelPoses(const std::vector<cv::Matx33d>& r,
     return out;
 }
 
-PosedDataset loadStrechaFountain(const std::filesystem::path& folder, double downscale) {
+static PosedDataset loadStrechaFountainOrThrow(const std::filesystem::path& folder,
+                                               double downscale) {
     if (!(downscale > 0 && downscale <= 1)) {
         throw std::runtime_error(fmt::format("downscale must be in (0, 1], got {}", downscale));
     }
@@ -148,7 +149,17 @@ PosedDataset loadStrechaFountain(const std::filesystem::path& folder, double dow
     return d;
 }
 
-PosedDataset loadKittiSequence(const std::filesystem::path& folder) {
+Result<PosedDataset> loadStrechaFountain(const std::filesystem::path& folder, double downscale) {
+    // The readers below throw on the first bad line or file (ConfigError,
+    // std::runtime_error); the loader's callers get a Result like the rest.
+    try {
+        return loadStrechaFountainOrThrow(folder, downscale);
+    } catch (const std::exception& e) {
+        return fail(ErrorCode::kInvalidArgument, e.what());
+    }
+}
+
+static PosedDataset loadKittiSequenceOrThrow(const std::filesystem::path& folder) {
     PosedDataset d;
     d.name = "kitti-" + folder.filename().string();
     d.levelCameras = true;
@@ -176,6 +187,16 @@ PosedDataset loadKittiSequence(const std::filesystem::path& folder) {
         d.images[i].pose = poses[i];
     }
     return d;
+}
+
+Result<PosedDataset> loadKittiSequence(const std::filesystem::path& folder) {
+    // The readers below throw on the first bad line or file (ConfigError,
+    // std::runtime_error); the loader's callers get a Result like the rest.
+    try {
+        return loadKittiSequenceOrThrow(folder);
+    } catch (const std::exception& e) {
+        return fail(ErrorCode::kInvalidArgument, e.what());
+    }
 }
 
 std::vector<std::pair<std::vector<int>, std::vector<int>>> leaveOneOutFolds(int n) {
@@ -302,7 +323,8 @@ EvalSummary summarize(const std::vector<EvalSample>& samples) {
 // ---------------------------------------------------------------------------
 // Grid evaluation
 
-GridDataset loadSurveyGrid(const std::filesystem::path& surveyFolder, const std::string& grid) {
+static GridDataset loadSurveyGridOrThrow(const std::filesystem::path& surveyFolder,
+                                         const std::string& grid) {
     const SurveyManifest manifest = loadSurveyManifest(surveyFolder / "manifest.csv");
     GridDataset d;
     d.name = grid;
@@ -360,6 +382,17 @@ GridDataset loadSurveyGrid(const std::filesystem::path& surveyFolder, const std:
     d.intrinsics.cyPx = cam.required("cy_px").asDouble(-1e6, 1e6);
     cam.finish();
     return d;
+}
+
+Result<GridDataset> loadSurveyGrid(const std::filesystem::path& surveyFolder,
+                                   const std::string& grid) {
+    // The readers below throw on the first bad line or file (ConfigError,
+    // std::runtime_error); the loader's callers get a Result like the rest.
+    try {
+        return loadSurveyGridOrThrow(surveyFolder, grid);
+    } catch (const std::exception& e) {
+        return fail(ErrorCode::kInvalidArgument, e.what());
+    }
 }
 
 std::vector<std::pair<std::vector<int>, std::vector<int>>> stratifiedFolds(

@@ -48,21 +48,25 @@ Result<std::shared_ptr<const SiteMap>> makeSiteMap(
     return std::shared_ptr<const SiteMap>(std::move(map));
 }
 
+Result<std::shared_ptr<const SiteMap>> readSiteMap(const MapFileReader& reader) {
+    Result<TopoMap> topo = readTopoMap(reader);
+    if (!topo) {
+        return topo.error();
+    }
+    Result<std::vector<std::unique_ptr<GeometricModel>>> geometric =
+        readGeometricModels(reader, *topo->site);
+    if (!geometric) {
+        return geometric.error();
+    }
+    return makeSiteMap(std::move(topo).value(), std::move(geometric).value(), reader.name());
+}
+
 Result<std::shared_ptr<const SiteMap>> loadSiteMap(const std::filesystem::path& path) {
     Result<MapFileReader> reader = MapFileReader::open(path);
     if (!reader) {
         return reader.error();
     }
-    Result<TopoMap> topo = readTopoMap(*reader);
-    if (!topo) {
-        return topo.error();
-    }
-    Result<std::vector<std::unique_ptr<GeometricModel>>> geometric =
-        readGeometricModels(*reader, *topo->site);
-    if (!geometric) {
-        return geometric.error();
-    }
-    return makeSiteMap(std::move(topo).value(), std::move(geometric).value(), path);
+    return readSiteMap(*reader);  // the reader's name is the path
 }
 
 }  // namespace camploc::localize

@@ -327,4 +327,43 @@ GuidanceOutput Guidance::update(const GuidanceInput& in) {
     return out;
 }
 
+std::optional<RestrictedAlert> headingAlert(const SiteDescription& site,
+                                            const RoutePlanner& planner, std::size_t placeIndex,
+                                            const SitePose& pose, double lookAheadM,
+                                            double coneRad) {
+    if (placeIndex >= site.placeCount()) {
+        return std::nullopt;
+    }
+    const Eigen::Vector2d p(pose.xEastM, pose.yNorthM);
+    // The neighbour whose centroid lies closest to the heading, within the cone.
+    std::optional<std::size_t> best;
+    double bestOffRad = coneRad;
+    for (std::size_t n : site.neighbours(placeIndex)) {
+        const Place& place = site.places()[n];
+        if (!place.centroidM) {
+            continue;
+        }
+        const Eigen::Vector2d d = *place.centroidM - p;
+        if (d.norm() < 1e-9) {
+            continue;
+        }
+        const double off = std::abs(wrapAngleRad(std::atan2(d.y(), d.x()) - pose.yawRad));
+        if (off <= bestOffRad) {
+            bestOffRad = off;
+            best = n;
+        }
+    }
+    if (!best || !planner.restricted(*best)) {
+        return std::nullopt;
+    }
+    const Place& place = site.places()[*best];
+    const std::optional<double> signedM = place.signedEdgeDistanceM(p);
+    const double distM =
+        signedM ? std::max(0.0, -*signedM) : (*place.centroidM - p).norm();  // 0 inside
+    if (distM > lookAheadM) {
+        return std::nullopt;
+    }
+    return RestrictedAlert{true, distM == 0.0, place.id, distM};
+}
+
 }  // namespace camploc::localize

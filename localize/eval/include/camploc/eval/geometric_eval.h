@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <camploc/core/pose.h>
+#include <camploc/core/result.h>
 #include <camploc/geometric/geometric.h>
 
 namespace camploc::localize {
@@ -38,11 +39,11 @@ struct PosedDataset {
 /// Strecha fountain-P11: images/NNNN.jpg and gt_dense_cameras/NNNN.jpg.camera
 /// (K, distortion, R camera-to-world, centre, size). The vertical is the mean
 /// camera up axis; yaw is the optical axis's direction in the levelled plane.
-PosedDataset loadStrechaFountain(const std::filesystem::path& folder, double downscale);
+Result<PosedDataset> loadStrechaFountain(const std::filesystem::path& folder, double downscale);
 
 /// KITTI odometry sequence: image_l/NNNNNN.png, poses.txt (3x4 camera-to-world
 /// per frame), calib.txt (first line P0: fx, cx, fy, cy). Vertical as above.
-PosedDataset loadKittiSequence(const std::filesystem::path& folder);
+Result<PosedDataset> loadKittiSequence(const std::filesystem::path& folder);
 
 /// Converts camera-to-world rotations and centres (camera x right, y down,
 /// z forward) to planar poses: up = normalised mean of the cameras' -y axes,
@@ -114,7 +115,8 @@ struct GridDataset {
 /// Reads grid `grid` from `surveyFolder`/manifest.csv and the intrinsics from
 /// `surveyFolder`/camera.yaml. Throws std::runtime_error naming the file (and
 /// the grid names present when `grid` is not).
-GridDataset loadSurveyGrid(const std::filesystem::path& surveyFolder, const std::string& grid);
+Result<GridDataset> loadSurveyGrid(const std::filesystem::path& surveyFolder,
+                                   const std::string& grid);
 
 /// k folds stratified like the dissertation's ten-fold procedure: the images
 /// of each (cell, heading bin) are shuffled (seeded) and dealt round robin, so

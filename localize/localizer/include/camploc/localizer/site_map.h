@@ -11,6 +11,7 @@
 #include <camploc/core/result.h>
 #include <camploc/geometric/geometric.h>
 #include <camploc/site/geodesy.h>
+#include <camploc/site/map_file.h>
 #include <camploc/site/site.h>
 #include <camploc/topological/topo_map.h>
 #include <camploc/topological/topo_model.h>
@@ -35,8 +36,11 @@ struct SiteMap {
 Result<std::shared_ptr<const SiteMap>> makeSiteMap(
     TopoMap topo, std::vector<std::unique_ptr<GeometricModel>> geometric,
     const std::filesystem::path& path);
-/// Reads and validates a map file (site, topological model and, when the file
-/// has them, the geometric models).
+/// Reads and validates a map (site, topological model and, when the file has
+/// them, the geometric models) from an opened map file; errors name the file
+/// and section.
+Result<std::shared_ptr<const SiteMap>> readSiteMap(const MapFileReader& reader);
+/// Opens, reads and validates a map file (readSiteMap).
 Result<std::shared_ptr<const SiteMap>> loadSiteMap(const std::filesystem::path& path);
 
 }  // namespace camploc::localize

@@ -91,6 +91,17 @@ struct RestrictedAlert {
     double distanceM = 0.0;  ///< to the place's boundary, 0 inside
 };
 
+/// "About to enter" by heading: among the neighbours of place `placeIndex`
+/// that have a centroid, the one whose centroid lies closest to the pose's
+/// heading, within `coneRad` either side; an alert when that place is
+/// restricted (planner.restricted) and the pose is within `lookAheadM` of
+/// its extent (of its centroid when it has no extent). None otherwise, or
+/// for a place index the site does not have.
+std::optional<RestrictedAlert> headingAlert(const SiteDescription& site,
+                                            const RoutePlanner& planner, std::size_t placeIndex,
+                                            const SitePose& pose, double lookAheadM,
+                                            double coneRad);
+
 struct GuidanceOutput {
     GuidanceStatus status = GuidanceStatus::kNoGoal;
     bool uncertain = false;  ///< planned from the most likely place of a split belief
