@@ -22,7 +22,7 @@ packages=(
     opencv-doc
     # fuzzing: clang with libFuzzer and the sanitizer runtimes
     clang libclang-rt-14-dev
-    # the qemu bench (tests/bench): a real kernel with vcan and vivid
+    # the qemu bench (tests/qemu-bench): a real kernel with vcan and vivid
     qemu-system-x86 busybox-static cpio kmod iproute2
     # the CAN DBC check decodes with the npm package candied (tests/can.cmake)
     nodejs

@@ -2,11 +2,11 @@
 # Sourced by tools/demo.sh, tools/soak.sh and tools/bench-daemon.sh, so the
 # three measure the same data; they set $camploc (the tool) and $jobs first.
 # tools/demo.sh has why each option is what it is. The bench's camplocd camp
-# through vivid (tests/bench/scenarios/21-v4l2-daemon.prepare) sources it for
+# through vivid (tests/qemu-bench/scenarios/21-v4l2-daemon.prepare) sources it for
 # $sample_camp_stage1 only. Two camps keep other options on purpose, measured
 # worse with these (docs/topological.md, "The demo's map"): the guidance
 # drive test's (tests/daemon/make-guidance-drive.sh) and the bench's small
-# 320x120 camp (tests/bench/prepare-camp.sh).
+# 320x120 camp (tests/qemu-bench/prepare-camp.sh).
 
 sample_camp_scene=config/sites/sample-camp.scene.yaml
 # The demo's stage-1 map: the normalised HSV histogram with soft bins (which

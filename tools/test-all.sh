@@ -83,7 +83,7 @@ cmake --build build-fuzz -j "$jobs" --target camploc_fuzzers
 step "ctest: fuzz targets, fixed executions each (build-fuzz/)"
 ctest --test-dir build-fuzz --output-on-failure -j "$jobs" -L fuzz
 
-step "bench: real kernel drivers under qemu (tests/bench/bench.sh)"
-tests/bench/bench.sh --build build
+step "bench: real kernel drivers under qemu (tests/qemu-bench/bench.sh)"
+tests/qemu-bench/bench.sh --build build
 
 step "all test stages passed"

@@ -4,7 +4,7 @@
 // hal::convertYuyv, the code the V4L2 driver runs), in lock-step, no device.
 //
 // The survey and the drive are rendered in memory by the camp simulator at
-// the bench's settings (tests/bench/scenarios/21-v4l2-daemon.prepare: the
+// the bench's settings (tests/qemu-bench/scenarios/21-v4l2-daemon.prepare: the
 // survey 10 images per place along the tracks, overcast, no noise; the drive
 // the route `short` at 10 Hz, 8 m/s, 2 s stops), here at 320x120.
 //

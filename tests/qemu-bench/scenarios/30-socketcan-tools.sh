@@ -19,7 +19,7 @@ bench_vcan0
 # independently of the codec) and bench_command (a command frame's payload)
 # come from the camplocd scenarios' library; checked here against the
 # catalogue value of CRC-8/SAE-J1850 first.
-. "$CAMPLOC_ROOT/tests/bench/camplocd-lib.sh"
+. "$CAMPLOC_ROOT/tests/qemu-bench/camplocd-lib.sh"
 [[ $(bench_crc8 0x31 0x32 0x33 0x34 0x35 0x36 0x37 0x38 0x39) == 4B ]] || { echo "crc8 self-check failed"; exit 1; }
 id=$bench_command_id
 

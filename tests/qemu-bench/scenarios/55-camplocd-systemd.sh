@@ -14,7 +14,7 @@
 #   restarts it (Result=watchdog in the journal, NRestarts 1) and it is active
 #   again with a new main PID.
 set -euo pipefail
-. "$CAMPLOC_ROOT/tests/bench/camplocd-lib.sh"
+. "$CAMPLOC_ROOT/tests/qemu-bench/camplocd-lib.sh"
 bench_vcan0
 camp=$(bench_camp)
 

@@ -1,6 +1,6 @@
 # Scenario 1: camplocd itself on vcan0 (its SocketCAN transport), against
 # can-utils, on a small simulated camp rendered on the host
-# (40-camplocd-socketcan.prepare, tests/bench/prepare-camp.sh).
+# (40-camplocd-socketcan.prepare, tests/qemu-bench/prepare-camp.sh).
 # a) Lock-step replay of the drive twice: once with the candump-log transport
 #    (the reference), once publishing on vcan0 while `candump` records. Both
 #    logs are decoded (`camploc can decode --json`) and the pose messages
@@ -23,7 +23,7 @@
 #    no command counter; CommandAck's RejectedTotal is the count on CAN).
 #    SIGTERM: exit 0, last heartbeat in state stopping.
 set -euo pipefail
-. "$CAMPLOC_ROOT/tests/bench/camplocd-lib.sh"
+. "$CAMPLOC_ROOT/tests/qemu-bench/camplocd-lib.sh"
 bench_vcan0
 camp=$(bench_camp)
 w=/tmp/s40

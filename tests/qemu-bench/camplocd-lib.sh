@@ -3,12 +3,12 @@
 # the guest: the camp of prepare-camp.sh, configurations, waiting for the
 # daemon's log, decoding candump logs into JSON lines.
 
-# The camp rendered on the host by tests/bench/prepare-camp.sh (the .prepare
+# The camp rendered on the host by tests/qemu-bench/prepare-camp.sh (the .prepare
 # hook of each camplocd scenario).
 bench_camp() {
     local d="$BENCH_SHARE/prep/camp"
     if [[ ! -f "$d/complete" ]]; then
-        echo "bench: no camp in $d (tests/bench/prepare-camp.sh did not run)" >&2
+        echo "bench: no camp in $d (tests/qemu-bench/prepare-camp.sh did not run)" >&2
         return 1
     fi
     echo "$d"

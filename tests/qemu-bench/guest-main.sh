@@ -41,7 +41,7 @@ bench_vcan0() {
 export -f bench_vivid bench_vivid_node bench_vcan0
 for s in $BENCH_SCENARIOS; do
     t0=$(date +%s)
-    timeout "${BENCH_SCENARIO_TIMEOUT:-480}" bash -c ". '$CAMPLOC_ROOT/tests/bench/scenarios/$s.sh'" \
+    timeout "${BENCH_SCENARIO_TIMEOUT:-480}" bash -c ". '$CAMPLOC_ROOT/tests/qemu-bench/scenarios/$s.sh'" \
         >"$share/results/$s.log" 2>&1
     rc=$?
     t1=$(date +%s)

@@ -20,7 +20,7 @@
 #    left next to the log or in the writable folders the daemon uses, and
 #    every line of the log is a whole candump frame line (29-bit id, 8 bytes).
 set -euo pipefail
-. "$CAMPLOC_ROOT/tests/bench/camplocd-lib.sh"
+. "$CAMPLOC_ROOT/tests/qemu-bench/camplocd-lib.sh"
 bench_vcan0
 camp=$(bench_camp)
 w=/tmp/s41

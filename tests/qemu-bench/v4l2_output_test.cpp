@@ -1,7 +1,7 @@
 // The V4L2 output writer's host-side parts: BGR -> YUYV conversion (checked
 // against BT.601 reference values and against the capture driver's decoder)
 // and the errors of open(). Streaming into a real output node is tested by
-// the bench (tests/bench/scenarios/20-v4l2-loop.sh) under qemu with vivid.
+// the bench (tests/qemu-bench/scenarios/20-v4l2-loop.sh) under qemu with vivid.
 #include <cstdint>
 #include <vector>
 

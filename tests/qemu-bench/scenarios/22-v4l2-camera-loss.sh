@@ -10,7 +10,7 @@
 # camera is ok again, and a LocalizationStatus with a place comes within 30 s
 # of the writer feeding the drive again.
 set -euo pipefail
-. "$CAMPLOC_ROOT/tests/bench/vivid_loop.bash"
+. "$CAMPLOC_ROOT/tests/qemu-bench/vivid_loop.bash"
 prep="$BENCH_SHARE/prep/22-v4l2-camera-loss"
 
 bench_camplocd_on_vivid loss "$prep/site.map" "$prep/drive"

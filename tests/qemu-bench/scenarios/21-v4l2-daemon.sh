@@ -15,7 +15,7 @@
 #   through, and the median position error of those is at most the
 #   lock-step run's plus 1 m.
 set -euo pipefail
-. "$CAMPLOC_ROOT/tests/bench/vivid_loop.bash"
+. "$CAMPLOC_ROOT/tests/qemu-bench/vivid_loop.bash"
 prep="$BENCH_SHARE/prep/21-v4l2-daemon"
 read -r lock_frac lock_ok lock_n <"$prep/lockstep-fraction"
 frames=$(($(wc -l <"$prep/drive/index.tsv") - 1))
@@ -61,7 +61,7 @@ echo "camplocd through vivid names the place as well as the lock-step run (withi
 # stamps run about one played frame late (output queue and end-of-frame
 # stamps), so a pose is scored against the next frame's truth; the rest is
 # the scatter of a handful of poses.
-awk -f "$CAMPLOC_ROOT/tests/bench/continuous-poses.awk" /tmp/rt.csv >/tmp/rt-continuous
+awk -f "$CAMPLOC_ROOT/tests/qemu-bench/continuous-poses.awk" /tmp/rt.csv >/tmp/rt-continuous
 read -r lock_cn lock_cmed lock_cp90 lock_c3 <"$prep/lockstep-continuous"
 read -r rt_cn rt_cmed rt_cp90 rt_c3 </tmp/rt-continuous
 # How many of them are, to 1 cm, a lock-step pose of the frame they are

@@ -3,14 +3,14 @@
 # (vcan, vivid, systemd) inside a qemu virtual machine, because the build and
 # CI machines' own kernel has no CAN and no video drivers.
 #
-#   tests/bench/bench.sh [--build DIR] [--cache DIR] [--keep DIR] [--list] [SCENARIO...]
+#   tests/qemu-bench/bench.sh [--build DIR] [--cache DIR] [--keep DIR] [--list] [SCENARIO...]
 #
 # It takes Debian's own kernel package from the archive (downloaded and
 # unpacked into the cache, never installed as this machine's kernel), builds a
 # busybox initramfs, boots the guest with the host's root file system shared
 # read-only over virtio-9p (so the freshly built binaries and the host's
 # libraries and tools run unchanged), runs each scenario in
-# tests/bench/scenarios/ inside the guest, and prints what ran, its result and
+# tests/qemu-bench/scenarios/ inside the guest, and prints what ran, its result and
 # how long it took. Exits non-zero if any scenario fails or the guest does not
 # finish. Facts it relies on are in docs/bench.md.
 set -euo pipefail
