@@ -53,10 +53,3 @@ if(CAMPLOC_BUILD_TOOLS)
     set_tests_properties(cli.cameras PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "drivers: v4l2")
 endif()
-
-if(CAMPLOC_BUILD_BENCHMARKS)
-    add_executable(camera_benchmark benchmarks/camera_benchmark.cpp)
-    target_link_libraries(camera_benchmark PRIVATE camploc::hal opencv_imgcodecs opencv_imgproc
-        benchmark::benchmark)
-    camploc_target_defaults(camera_benchmark)
-endif()

@@ -92,14 +92,6 @@ if(CAMPLOC_BUILD_TOOLS)
         "250 kbit/s: 73 frames/s, 9563 bit/s = 3.83 % nominal, 11680 bit/s = 4.67 % worst case")
 endif()
 
-# Speed of the CAN + geodesy work per tick; prints figures, not run by ctest.
-if(CAMPLOC_BUILD_BENCHMARKS)
-    add_executable(can_benchmark benchmarks/can_benchmark.cpp)
-    target_link_libraries(can_benchmark PRIVATE camploc::daemon benchmark::benchmark
-        benchmark::benchmark_main)
-    camploc_target_defaults(can_benchmark)
-endif()
-
 # Guidance messages and goal commands (issue 9).
 camploc_add_test(can_guidance_test
     SOURCES can/guidance_can_test.cpp

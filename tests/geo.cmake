@@ -7,15 +7,6 @@ camploc_add_test(geo_dataset_test
     SOURCES geo/strecha_test.cpp
     DEPS camploc::eval
     LABELS dataset)
-# Speed (Google Benchmark; never run by ctest).
-if(CAMPLOC_BUILD_BENCHMARKS)
-    add_executable(geo_benchmark benchmarks/geo_benchmark.cpp)
-    target_link_libraries(geo_benchmark PRIVATE camploc::eval opencv_imgproc opencv_flann
-        benchmark::benchmark)
-    camploc_target_defaults(geo_benchmark)
-    # BM_IndexKnn measures stage 2's own search (localize/geometric/src/descriptor_index.h).
-    target_include_directories(geo_benchmark PRIVATE ${PROJECT_SOURCE_DIR}/localize/geometric/src)
-endif()
 # camploc eval geo through ctest.
 if(CAMPLOC_BUILD_TOOLS)
     add_test(NAME cli.eval_geo_help COMMAND camploc eval geo --help)

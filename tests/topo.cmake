@@ -18,12 +18,6 @@ if(CAMPLOC_BUILD_TOOLS)
     set_tests_properties(cli.eval_vpr_help PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "--dataset.*--winter-reference.*--place-size.*--local-contrast.*--pr-png.*--frames-csv")
 endif()
-if(CAMPLOC_BUILD_BENCHMARKS)
-    # Google Benchmark: per-frame cost of stage 1 (never run by ctest).
-    add_executable(topo_benchmark benchmarks/topo_benchmark.cpp)
-    target_link_libraries(topo_benchmark PRIVATE camploc::eval benchmark::benchmark)
-    camploc_target_defaults(topo_benchmark)
-endif()
 if(TARGET camploc_sim)
     # Stage 1 through the camera path: rendered survey, YUYV round-tripped
     # queries (hal's conversion), in memory.

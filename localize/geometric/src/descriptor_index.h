@@ -2,7 +2,7 @@
 // kd-trees over byte SIFT descriptors. Both give exactly the answers of
 // OpenCV's own cvflann::L2<uchar> and cvflann::Index::knnSearch (the same
 // neighbours, distances and order; tests/geo/descriptor_index_test.cpp),
-// faster: geo_benchmark BM_IndexKnn, rows own:1 against own:0.
+// faster: geometric_benchmark BM_IndexKnn, rows own:1 against own:0.
 #pragma once
 
 #include <cstddef>

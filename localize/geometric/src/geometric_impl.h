@@ -18,7 +18,7 @@ namespace camploc::localize {
 
 /// Descriptors as floats for cv::BFMatcher: the model keeps bytes (for the
 /// memory and the kd-trees), but OpenCV's brute-force NORM_L2 on bytes is
-/// several times slower than on floats (geo_benchmark BM_BruteForceMatch),
+/// several times slower than on floats (geometric_benchmark BM_BruteForceMatch),
 /// so brute-force matching converts first. A float matrix is returned as is.
 inline cv::Mat floatDescriptors(const cv::Mat& d) {
     if (d.type() == CV_32F) {

@@ -195,7 +195,7 @@ Result<GeometricModel> deserializeGeometricModel(const std::string& bytes);
 enum class SearchMode { kIndexed, kLinear };
 
 /// The robust estimator of the verification step (cv::findEssentialMat and
-/// cv::findHomography). kUsacFast is the default: measured (geo_benchmark
+/// cv::findHomography). kUsacFast is the default: measured (geometric_benchmark
 /// BM_RelativePose) it is the fastest of the three, and plain kRansac, which
 /// has no local optimisation, misses the half-degree rotation accuracy on the
 /// synthetic two-view test (0.7-0.9 degrees).

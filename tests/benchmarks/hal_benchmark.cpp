@@ -1,6 +1,6 @@
 // Camera-layer throughput: pixel conversion per frame and lock-step replay
 // rate. Prints figures; never run by ctest as a timing check.
-//   build/tests/camera_benchmark [--benchmark_filter=...]
+//   build/tests/hal_benchmark [--benchmark_filter=...]
 #include <filesystem>
 #include <vector>
 

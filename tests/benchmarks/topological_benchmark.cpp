@@ -1,7 +1,7 @@
 // Stage 1 per-frame cost: descriptor + PCA + per-place mixtures + HMM update
 // on a 640x240 colour frame, for 26 places (the dissertation's second map)
 // and 1000 places (synthetic models). Run:
-//   build/tests/topo_benchmark --benchmark_min_time=2
+//   build/tests/topological_benchmark --benchmark_min_time=2
 #include <random>
 #include <stdexcept>
 #include <string>

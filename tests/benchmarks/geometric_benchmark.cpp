@@ -16,7 +16,7 @@
 //                         1x / 4x / 16x reference views, with and without the
 //                         standpoint search
 //
-// Run on one core: taskset -c 1 ./build/tests/geo_benchmark (the program
+// Run on one core: taskset -c 1 ./build/tests/geometric_benchmark (the program
 // calls cv::setNumThreads(1)); CPU time is the figure to read on a shared
 // machine.
 //
