@@ -1,8 +1,5 @@
 # Layer 1: unit tests (GoogleTest), one executable per module.
-camploc_add_test(core_test
-    SOURCES unit/result_test.cpp unit/log_test.cpp unit/yaml_test.cpp unit/files_test.cpp
-        unit/camera_intrinsics_test.cpp
-    DEPS camploc::core)
+include(core.cmake)
 camploc_add_test(localize_base_test
     SOURCES unit/site_test.cpp unit/survey_test.cpp
     DEPS camploc::eval)
