@@ -1,8 +1,7 @@
 # Layer 1: unit tests (GoogleTest), one executable per module.
 include(core.cmake)
-camploc_add_test(localize_base_test
-    SOURCES unit/site_test.cpp unit/survey_test.cpp
-    DEPS camploc::eval)
+include(site.cmake)
+include(mapping.cmake)
 camploc_add_test(hal_base_test
     SOURCES unit/clock_test.cpp unit/recording_test.cpp unit/journal_log_sink_test.cpp
     DEPS camploc::hal opencv_imgcodecs)
@@ -14,7 +13,6 @@ camploc_add_test(daemon_config_test
 include(topo.cmake)
 include(daemon_runtime.cmake)
 include(fuzz.cmake)
-include(route.cmake)
 include(sim.cmake)
 include(can.cmake)
 

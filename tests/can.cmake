@@ -1,7 +1,4 @@
-# CAN transports, protocol, DBC check and geodesy (issue 5).
-camploc_add_test(can_geodesy_test
-    SOURCES can/geodesy_test.cpp
-    DEPS camploc::eval)
+# CAN transports, protocol and DBC check (issue 5).
 camploc_add_test(can_protocol_test
     SOURCES can/can_protocol_test.cpp can/can_publisher_test.cpp
     DEPS camploc::daemon)

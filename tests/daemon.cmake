@@ -26,6 +26,12 @@ if(CAMPLOC_BUILD_TOOLS)
         CAMPLOCD_PATH="$<TARGET_FILE:camplocd>")
     add_dependencies(daemon_process_test camplocd)
 
+    # Guidance on the sample camp through the GuidancePublisher and its CAN
+    # frames, fed ground-truth beliefs along simulated drives (issue 9).
+    camploc_add_test(daemon_guidance_publisher_test
+        SOURCES daemon/guidance_publisher_test.cpp
+        DEPS camploc::daemon camploc::sim)
+
     # Return-to-camp guidance through the real pipeline on the whole sample
     # camp (issue 9). Its survey, map and drives are rendered by `camploc`
     # in a fixture test, once per build tree (the script keeps them while

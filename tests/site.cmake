@@ -1,11 +1,12 @@
-# Tests of return-to-camp route planning and guidance.
-camploc_add_test(route_test SOURCES route/route_test.cpp DEPS camploc::eval)
-# Guidance on the sample camp through the GuidancePublisher and its CAN frames (issue 9).
-if(CAMPLOC_BUILD_TOOLS)
-    camploc_add_test(route_guidance_test
-        SOURCES route/guidance_drive_test.cpp
-        DEPS camploc::daemon camploc::sim)
-endif()
+# localize/site (camploc::site): the site description, return-to-camp route
+# planning and geodesy (issue 5).
+camploc_add_test(site_test
+    SOURCES site/site_test.cpp
+    DEPS camploc::site)
+camploc_add_test(route_test SOURCES site/route_test.cpp DEPS camploc::site)
+camploc_add_test(geodesy_test
+    SOURCES site/geodesy_test.cpp
+    DEPS camploc::site)
 # camploc route on the sample camp, through ctest with its expected output.
 if(CAMPLOC_BUILD_TOOLS)
     set(_route_scene ${PROJECT_SOURCE_DIR}/config/sites/sample-camp.scene.yaml)
