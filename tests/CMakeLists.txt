@@ -1,7 +1,9 @@
 # Layer 1: unit tests (GoogleTest), one executable per module.
 include(core.cmake)
 include(site.cmake)
+include(topological.cmake)
 include(mapping.cmake)
+include(eval.cmake)
 camploc_add_test(hal_base_test
     SOURCES unit/clock_test.cpp unit/recording_test.cpp unit/journal_log_sink_test.cpp
     DEPS camploc::hal opencv_imgcodecs)
@@ -10,7 +12,6 @@ camploc_add_test(daemon_config_test
     DEPS camploc::daemon)
 
 # Each area adds its tests from its own tests/<area>.cmake, included here.
-include(topo.cmake)
 include(daemon_runtime.cmake)
 include(fuzz.cmake)
 include(sim.cmake)

@@ -12,7 +12,7 @@ if(CAMPLOC_TSAN)
         FILTER "FixedRateLoop.*:SignalEvents.*" COUNT 4)
     # Descriptor extraction on a pool of std::threads (parallelFor), the
     # path of `camploc map build`.
-    camploc_add_thread_test(topo_parallel_extraction EXECUTABLE topo_test
+    camploc_add_thread_test(topo_parallel_extraction EXECUTABLE topo_map_file_test
         FILTER "TopoModel.RoundTripThroughTheMapFileGivesTheSameLikelihoods" COUNT 1)
     # One renderer shared by two threads.
     camploc_add_thread_test(sim_render_two_threads EXECUTABLE sim_test
