@@ -1,5 +1,5 @@
 // Speed of stage 2 (geometric localization) on a synthetic 20-cell x
-// 8-heading place of 640x240 frames (tests/geo/synthetic_place.h).
+// 8-heading place of 640x240 frames (tests/geometric/synthetic_place.h).
 //
 //   BM_Extract            SIFT extraction of one frame (features, downscale %,
 //                         octave layers)
@@ -35,7 +35,7 @@
 
 #include <camploc/geometric/geometric.h>
 
-#include "../geo/synthetic_place.h"
+#include "../geometric/synthetic_place.h"
 #include "descriptor_index.h"
 
 namespace {

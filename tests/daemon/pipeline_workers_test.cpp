@@ -31,7 +31,7 @@
 #include <camploc/topological/topo_map.h>
 #include <camploc/topological/topo_model.h>
 
-#include "../geo/synthetic_place.h"
+#include "../geometric/synthetic_place.h"
 
 namespace camploc::daemon {
 namespace {

@@ -1,7 +1,7 @@
 // Internal: the distance and the k-nearest result set of GeometricModel's
 // kd-trees over byte SIFT descriptors. Both give exactly the answers of
 // OpenCV's own cvflann::L2<uchar> and cvflann::Index::knnSearch (the same
-// neighbours, distances and order; tests/geo/descriptor_index_test.cpp),
+// neighbours, distances and order; tests/geometric/descriptor_index_test.cpp),
 // faster: geometric_benchmark BM_IndexKnn, rows own:1 against own:0.
 #pragma once
 

@@ -13,7 +13,7 @@
 #include <camploc/geometric/geo_map.h>
 #include <camploc/mapping/geo_build.h>
 
-#include "synthetic_place.h"
+#include "../geometric/synthetic_place.h"
 
 namespace camploc::localize {
 namespace {
