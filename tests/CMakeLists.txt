@@ -5,9 +5,7 @@ include(topological.cmake)
 include(geometric.cmake)
 include(mapping.cmake)
 include(eval.cmake)
-camploc_add_test(hal_base_test
-    SOURCES unit/clock_test.cpp unit/recording_test.cpp unit/journal_log_sink_test.cpp
-    DEPS camploc::hal opencv_imgcodecs)
+include(hal.cmake)
 camploc_add_test(daemon_config_test
     SOURCES unit/config_test.cpp
     DEPS camploc::daemon)
@@ -41,7 +39,6 @@ if(CAMPLOC_BUILD_TOOLS)
         COMMAND camplocd --check-config -c ${PROJECT_SOURCE_DIR}/config/camplocd.yaml)
     set_tests_properties(cli.camplocd_check_config PROPERTIES LABELS cli)
 endif()
-include(camera.cmake)
 include(qemu-bench.cmake)
 include(benchmarks.cmake)
 include(replay.cmake)

@@ -1,10 +1,8 @@
-# CAN transports, protocol and DBC check (issue 5).
+# The CAN protocol (daemon/can, camploc::can): codec, command receiver,
+# publisher, guidance messages, and the DBC check (issue 5).
 camploc_add_test(can_protocol_test
     SOURCES can/can_protocol_test.cpp can/can_publisher_test.cpp
     DEPS camploc::daemon)
-camploc_add_test(can_transport_test
-    SOURCES can/can_transport_test.cpp
-    DEPS camploc::hal)
 
 # The DBC cannot drift from the codec: can_dbc_frames writes the codec's
 # frames and values, candied (npm, pinned in dbc-check/package-lock.json,
