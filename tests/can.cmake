@@ -2,14 +2,14 @@
 # publisher, guidance messages, and the DBC check (issue 5).
 camploc_add_test(can_protocol_test
     SOURCES can/can_protocol_test.cpp can/can_publisher_test.cpp
-    DEPS camploc::daemon)
+    DEPS camploc::can)
 
 # The DBC cannot drift from the codec: can_dbc_frames writes the codec's
 # frames and values, candied (npm, pinned in dbc-check/package-lock.json,
 # installed by `npm ci` into the build tree) decodes them with
 # config/camploc.dbc, and check.js compares every signal.
 add_executable(can_dbc_frames can/dbc_frames.cpp)
-target_link_libraries(can_dbc_frames PRIVATE camploc::daemon)
+target_link_libraries(can_dbc_frames PRIVATE camploc::can)
 camploc_target_defaults(can_dbc_frames)
 find_program(CAMPLOC_NPM npm)
 find_program(CAMPLOC_NODE node)
@@ -90,7 +90,7 @@ endif()
 # Guidance messages and goal commands (issue 9).
 camploc_add_test(can_guidance_test
     SOURCES can/guidance_can_test.cpp
-    DEPS camploc::daemon)
+    DEPS camploc::can)
 if(CAMPLOC_BUILD_TOOLS)
     add_test(NAME cli.can_send_set_goal_tag
         COMMAND camploc can send set-goal --tag fuel --counter 4 --log ${_can_cli}/goal.log)
