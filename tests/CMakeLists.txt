@@ -6,12 +6,8 @@ include(geometric.cmake)
 include(mapping.cmake)
 include(eval.cmake)
 include(hal.cmake)
-camploc_add_test(daemon_config_test
-    SOURCES unit/config_test.cpp
-    DEPS camploc::daemon)
 
 # Each area adds its tests from its own tests/<area>.cmake, included here.
-include(daemon_runtime.cmake)
 include(fuzz.cmake)
 include(sim.cmake)
 include(can.cmake)
@@ -46,6 +42,7 @@ include(daemon.cmake)
 include(thread.cmake)
 include(package.cmake)
 include(badinput.cmake)
+include(systemd.cmake)
 
 # In the sanitizer build a sanitizer report fails every test registered
 # here, also where the exit status alone would not: a test with a

@@ -1,3 +1,21 @@
+# daemon (camploc::daemon): its configuration, runtime pieces and pipeline.
+camploc_add_test(daemon_config_test
+    SOURCES daemon/config_test.cpp
+    DEPS camploc::daemon)
+
+# Tests of the daemon's runtime pieces.
+camploc_add_test(daemon_runtime_test
+    SOURCES daemon/latency_test.cpp daemon/fixed_rate_loop_test.cpp daemon/mode_machine_test.cpp
+            daemon/systemd_notifier_test.cpp daemon/signals_test.cpp daemon/realtime_test.cpp
+    DEPS camploc::daemon)
+
+# Lock-step stage 2 on worker threads against the inline path, on synthetic
+# images (cheap enough for ThreadSanitizer).
+camploc_add_test(daemon_pipeline_workers_test
+    SOURCES daemon/pipeline_workers_test.cpp daemon/job_threads_test.cpp
+    DEPS camploc::daemon camploc::mapping opencv_imgproc)
+target_include_directories(daemon_pipeline_workers_test PRIVATE ${PROJECT_SOURCE_DIR}/daemon/src)
+
 # The running daemon (issue 8): the wired pipeline on a simulated drive, and
 # camplocd as a process (signals, reloads, systemd notification). The data is
 # made once per build tree by the camp simulator (tests/daemon/daemon_fixture.h).
