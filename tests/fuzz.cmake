@@ -28,22 +28,22 @@ if(CAMPLOC_FUZZ)
     endfunction()
 
     camploc_add_fuzzer(daemon_config SOURCES fuzz/daemon_config_fuzzer.cpp DEPS camploc::daemon)
-    camploc_add_fuzzer(site SOURCES fuzz/site_fuzzer.cpp DEPS camploc::eval)
+    camploc_add_fuzzer(site SOURCES fuzz/site_fuzzer.cpp DEPS camploc::site)
     camploc_add_fuzzer(recording_index SOURCES fuzz/recording_index_fuzzer.cpp DEPS camploc::hal)
     # Map seeds are small real map files of a few KB; inputs may grow to 16 KB.
     camploc_add_fuzzer(map_file SOURCES fuzz/map_file_fuzzer.cpp
-        DEPS camploc::eval ZLIB::ZLIB MAX_LEN 16384)
+        DEPS camploc::topological camploc::geometric ZLIB::ZLIB MAX_LEN 16384)
     camploc_add_fuzzer(candump SOURCES fuzz/candump_fuzzer.cpp DEPS camploc::hal)
-    camploc_add_fuzzer(can_command SOURCES fuzz/can_command_fuzzer.cpp DEPS camploc::daemon)
+    camploc_add_fuzzer(can_command SOURCES fuzz/can_command_fuzzer.cpp DEPS camploc::can)
 
     # Writes the generated seeds of map_file, candump and can_command:
     #   build-fuzz/tests/fuzz_make_seeds tests/fuzz/corpus
     add_executable(fuzz_make_seeds fuzz/make_seeds.cpp)
-    target_link_libraries(fuzz_make_seeds PRIVATE camploc::daemon)
+    target_link_libraries(fuzz_make_seeds PRIVATE camploc::can camploc::mapping)
     camploc_target_defaults(fuzz_make_seeds)
 endif()
 
 # The inputs the fuzz targets found, as unit tests in every build.
 camploc_add_test(fuzz_regression_test
     SOURCES fuzz/fuzz_regression_test.cpp
-    DEPS camploc::daemon)
+    DEPS camploc::can camploc::topological)
