@@ -1,4 +1,10 @@
-# Layer 1: unit tests (GoogleTest), one executable per module.
+# The tests mirror the modules: tests/<module>/ holds the tests of one
+# module and tests/<module>.cmake, included here, registers them (the
+# GoogleTest executables, each linking the module it tests, and the CLI
+# tests of the commands built on that module). The cross-cutting layers,
+# the Google Benchmark programs (benchmarks/) and the qemu bench
+# (qemu-bench/) follow the same pattern. Included rather than added as
+# subdirectories, so every test's build folder is this one (build/tests).
 include(core.cmake)
 include(site.cmake)
 include(topological.cmake)
@@ -6,11 +12,10 @@ include(geometric.cmake)
 include(mapping.cmake)
 include(eval.cmake)
 include(hal.cmake)
-
-# Each area adds its tests from its own tests/<area>.cmake, included here.
-include(fuzz.cmake)
-include(sim.cmake)
 include(can.cmake)
+include(daemon.cmake)
+include(sim.cmake)
+include(replay.cmake)
 
 # Command-line tools, tested through ctest with their expected output.
 if(CAMPLOC_BUILD_TOOLS)
@@ -35,14 +40,21 @@ if(CAMPLOC_BUILD_TOOLS)
         COMMAND camplocd --check-config -c ${PROJECT_SOURCE_DIR}/config/camplocd.yaml)
     set_tests_properties(cli.camplocd_check_config PROPERTIES LABELS cli)
 endif()
-include(qemu-bench.cmake)
-include(benchmarks.cmake)
-include(replay.cmake)
-include(daemon.cmake)
-include(thread.cmake)
-include(package.cmake)
+
+# Cross-cutting: the parsers under libFuzzer and their regression inputs,
+# damaged maps at start-up, the Debian package, the systemd unit.
+include(fuzz.cmake)
 include(badinput.cmake)
+include(package.cmake)
 include(systemd.cmake)
+
+# Programs that are not ctest tests: the Google Benchmark programs, and the
+# qemu bench's probe (tests/qemu-bench/bench.sh runs the bench).
+include(benchmarks.cmake)
+include(qemu-bench.cmake)
+
+# The threaded test cases again, for the ThreadSanitizer build.
+include(thread.cmake)
 
 # In the sanitizer build a sanitizer report fails every test registered
 # here, also where the exit status alone would not: a test with a
