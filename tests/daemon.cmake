@@ -1,6 +1,6 @@
 # daemon (camploc::daemon): its configuration, runtime pieces and pipeline.
 camploc_add_test(daemon_config_test
-    SOURCES daemon/config_test.cpp
+    SOURCES daemon/daemon_config_test.cpp
     DEPS camploc::daemon)
 
 # Tests of the daemon's runtime pieces.
