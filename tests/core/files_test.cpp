@@ -1,15 +1,16 @@
-#include <camploc/core/files.h>
-#include <gtest/gtest.h>
+#include <filesystem>
 
+#include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <filesystem>
+#include <camploc/core/files.h>
 
 namespace camploc {
 namespace {
 
 TEST(Files, AtomicWriteReplacesWholeFileAndLeavesNoTemporary) {
-    const auto dir = std::filesystem::temp_directory_path() / ("camploc-files-" + std::to_string(::getpid()));
+    const auto dir =
+        std::filesystem::temp_directory_path() / ("camploc-files-" + std::to_string(::getpid()));
     std::filesystem::create_directories(dir);
     const auto path = dir / "a.txt";
     ASSERT_TRUE(writeFileAtomically(path, "first").ok());

@@ -1,5 +1,6 @@
-#include <camploc/core/log.h>
 #include <gtest/gtest.h>
+
+#include <camploc/core/log.h>
 
 namespace camploc {
 namespace {

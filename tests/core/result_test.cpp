@@ -1,5 +1,6 @@
-#include <camploc/core/result.h>
 #include <gtest/gtest.h>
+
+#include <camploc/core/result.h>
 
 namespace camploc {
 namespace {

@@ -1,6 +1,7 @@
-#include <camploc/core/yaml.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <camploc/core/yaml.h>
 
 namespace camploc {
 namespace {
@@ -81,18 +82,19 @@ TEST(Yaml, MissingFileIsAClearError) {
 TEST(Yaml, EnumListsTheChoices) {
     YamlMap m = loadYamlString("driver: v4l3\n", "t.yaml");
     enum class D { kV4l2, kRecording };
-    EXPECT_THAT(errorOf([&] {
-                    m.required("driver").asEnum<D>({{"v4l2", D::kV4l2},
-                                                    {"recording", D::kRecording}});
-                }),
-                HasSubstr("expected one of v4l2, recording, found 'v4l3'"));
+    EXPECT_THAT(
+        errorOf([&] {
+            m.required("driver").asEnum<D>({{"v4l2", D::kV4l2}, {"recording", D::kRecording}});
+        }),
+        HasSubstr("expected one of v4l2, recording, found 'v4l3'"));
 }
 
 TEST(Yaml, SequenceItemsCarryTheirIndexInThePath) {
     YamlMap m = loadYamlString("xs: [1, 2, abc]\n", "t.yaml");
     const auto items = m.required("xs").items();
     ASSERT_EQ(items.size(), 3u);
-    EXPECT_THAT(errorOf([&] { items[2].asInt(0, 9); }), HasSubstr("xs[2]: expected a whole number"));
+    EXPECT_THAT(errorOf([&] { items[2].asInt(0, 9); }),
+                HasSubstr("xs[2]: expected a whole number"));
 }
 
 }  // namespace

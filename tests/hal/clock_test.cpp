@@ -1,5 +1,6 @@
-#include <camploc/hal/clock.h>
 #include <gtest/gtest.h>
+
+#include <camploc/hal/clock.h>
 
 namespace camploc::hal {
 namespace {

@@ -1,10 +1,11 @@
-#include <camploc/hal/journal_log_sink.h>
+#include <cstdlib>
+#include <string>
+
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <cstdlib>
-#include <string>
+#include <camploc/hal/journal_log_sink.h>
 
 namespace camploc::hal {
 namespace {

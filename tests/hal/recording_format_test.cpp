@@ -1,10 +1,11 @@
-#include <camploc/hal/recording.h>
+#include <fstream>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <opencv2/imgcodecs.hpp>
 #include <unistd.h>
 
-#include <fstream>
-#include <opencv2/imgcodecs.hpp>
+#include <camploc/hal/recording.h>
 
 namespace camploc::hal {
 namespace {
