@@ -1,20 +1,15 @@
-# CAN transports, protocol, DBC check and geodesy (issue 5).
-camploc_add_test(can_geodesy_test
-    SOURCES can/geodesy_test.cpp
-    DEPS camploc::eval)
+# The CAN protocol (daemon/can, camploc::can): codec, command receiver,
+# publisher, guidance messages, and the DBC check (issue 5).
 camploc_add_test(can_protocol_test
     SOURCES can/can_protocol_test.cpp can/can_publisher_test.cpp
-    DEPS camploc::daemon)
-camploc_add_test(can_transport_test
-    SOURCES can/can_transport_test.cpp
-    DEPS camploc::hal)
+    DEPS camploc::can)
 
 # The DBC cannot drift from the codec: can_dbc_frames writes the codec's
 # frames and values, candied (npm, pinned in dbc-check/package-lock.json,
 # installed by `npm ci` into the build tree) decodes them with
 # config/camploc.dbc, and check.js compares every signal.
 add_executable(can_dbc_frames can/dbc_frames.cpp)
-target_link_libraries(can_dbc_frames PRIVATE camploc::daemon)
+target_link_libraries(can_dbc_frames PRIVATE camploc::can)
 camploc_target_defaults(can_dbc_frames)
 find_program(CAMPLOC_NPM npm)
 find_program(CAMPLOC_NODE node)
@@ -92,18 +87,10 @@ if(CAMPLOC_BUILD_TOOLS)
         "250 kbit/s: 73 frames/s, 9563 bit/s = 3.83 % nominal, 11680 bit/s = 4.67 % worst case")
 endif()
 
-# Speed of the CAN + geodesy work per tick; prints figures, not run by ctest.
-if(CAMPLOC_BUILD_BENCHMARKS)
-    add_executable(can_benchmark benchmarks/can_benchmark.cpp)
-    target_link_libraries(can_benchmark PRIVATE camploc::daemon benchmark::benchmark
-        benchmark::benchmark_main)
-    camploc_target_defaults(can_benchmark)
-endif()
-
 # Guidance messages and goal commands (issue 9).
 camploc_add_test(can_guidance_test
     SOURCES can/guidance_can_test.cpp
-    DEPS camploc::daemon)
+    DEPS camploc::can)
 if(CAMPLOC_BUILD_TOOLS)
     add_test(NAME cli.can_send_set_goal_tag
         COMMAND camploc can send set-goal --tag fuel --counter 4 --log ${_can_cli}/goal.log)

@@ -1,3 +1,21 @@
+# daemon (camploc::daemon): its configuration, runtime pieces and pipeline.
+camploc_add_test(daemon_config_test
+    SOURCES daemon/daemon_config_test.cpp
+    DEPS camploc::daemon)
+
+# Tests of the daemon's runtime pieces.
+camploc_add_test(daemon_runtime_test
+    SOURCES daemon/latency_test.cpp daemon/fixed_rate_loop_test.cpp daemon/mode_machine_test.cpp
+            daemon/systemd_notifier_test.cpp daemon/signals_test.cpp daemon/realtime_test.cpp
+    DEPS camploc::daemon)
+
+# Lock-step stage 2 on worker threads against the inline path, on synthetic
+# images (cheap enough for ThreadSanitizer).
+camploc_add_test(daemon_pipeline_workers_test
+    SOURCES daemon/pipeline_workers_test.cpp daemon/job_threads_test.cpp
+    DEPS camploc::daemon camploc::mapping opencv_imgproc)
+target_include_directories(daemon_pipeline_workers_test PRIVATE ${PROJECT_SOURCE_DIR}/daemon/src)
+
 # The running daemon (issue 8): the wired pipeline on a simulated drive, and
 # camplocd as a process (signals, reloads, systemd notification). The data is
 # made once per build tree by the camp simulator (tests/daemon/daemon_fixture.h).
@@ -25,6 +43,12 @@ if(CAMPLOC_BUILD_TOOLS)
         CAMPLOC_DAEMON_FIXTURE_DIR="${_daemon_fixture}"
         CAMPLOCD_PATH="$<TARGET_FILE:camplocd>")
     add_dependencies(daemon_process_test camplocd)
+
+    # Guidance on the sample camp through the GuidancePublisher and its CAN
+    # frames, fed ground-truth beliefs along simulated drives (issue 9).
+    camploc_add_test(daemon_guidance_publisher_test
+        SOURCES daemon/guidance_publisher_test.cpp
+        DEPS camploc::daemon camploc::sim)
 
     # Return-to-camp guidance through the real pipeline on the whole sample
     # camp (issue 9). Its survey, map and drives are rendered by `camploc`
