@@ -1,8 +1,8 @@
 // Lock-step replay with stage 2 on worker threads (PipelineOptions::
 // lockStepWorkers) publishes exactly what the inline path publishes, also
 // across a reset-belief command and a map swap. The fixture is cheap enough
-// for ThreadSanitizer (label `thread`): a two-place site built from synthetic
-// images, no simulator rendering.
+// for ThreadSanitizer (label `thread`): the two-place map of synthetic images
+// in tests/localizer/synthetic_map.h, no simulator rendering.
 //
 // GCC 12 at -O2 with -fsanitize=thread reports a false -Wmaybe-uninitialized
 // when this file copies PipelineOptions (the disengaged
@@ -31,100 +31,13 @@
 #include <camploc/topological/topo_map.h>
 #include <camploc/topological/topo_model.h>
 
-#include "../geometric/synthetic_place.h"
+#include "../localizer/synthetic_map.h"
 
 namespace camploc::daemon {
 namespace {
 
-constexpr int kWidthPx = 320;
-constexpr int kHeightPx = 120;
-
-// Place 0 ("textured", grey shapes, with a geometric model of 2 cells x 2
-// headings) and place 1 ("blue", a blue-tinted other canvas, no model).
-struct SyntheticCamp {
-    geotest::SyntheticPlace textured{2, 2, kWidthPx, kHeightPx, 7};
-    geotest::SyntheticPlace other{2, 2, kWidthPx, kHeightPx, 11};
-
-    cv::Mat texturedView(int cell, int heading, double dxPx, unsigned seed) const {
-        cv::Mat bgr;
-        cv::cvtColor(textured.view(cell, heading, dxPx, 0.0, 0.0, 2.0, seed), bgr,
-                     cv::COLOR_GRAY2BGR);
-        return bgr;
-    }
-    cv::Mat blueView(int cell, int heading, double dxPx, unsigned seed) const {
-        const cv::Mat g = other.view(cell, heading, dxPx, 0.0, 0.0, 2.0, seed);
-        cv::Mat half = g * 0.4;
-        cv::Mat bgr;
-        cv::merge(std::vector<cv::Mat>{g, half, half}, bgr);
-        return bgr;
-    }
-};
-
-std::shared_ptr<const SiteMap> buildMap(const SyntheticCamp& camp) {
-    std::vector<localize::Place> places(2);
-    places[0].id = 1;
-    places[0].name = "textured";
-    places[1].id = 2;
-    places[1].name = "blue";
-    auto site = std::make_unique<localize::SiteDescription>(
-        "synthetic", localize::GeodeticOrigin{-75.1, 123.3, 3200.0}, places,
-        std::vector<std::pair<int, int>>{{1, 2}});
-
-    // Stage 1: a colour histogram, 6 training images per place.
-    const std::string descriptor = "colour-hist-1x1";
-    Result<localize::DescriptorConfig> config = localize::parseDescriptorName(descriptor);
-    EXPECT_TRUE(config.ok());
-    std::vector<cv::Mat> images;
-    std::vector<int> placeOfRow;
-    for (int p = 0; p < 2; ++p) {
-        for (int i = 0; i < 6; ++i) {
-            images.push_back(p == 0 ? camp.texturedView(i % 2, i / 2 % 2, 3.0 * i, 100 + i)
-                                    : camp.blueView(i % 2, i / 2 % 2, 3.0 * i, 200 + i));
-            placeOfRow.push_back(p);
-        }
-    }
-    Result<std::vector<Eigen::MatrixXd>> raw = localize::extractDescriptors(
-        {*config}, images.size(), [&](std::size_t i) -> Result<cv::Mat> { return images[i]; }, 1);
-    EXPECT_TRUE(raw.ok()) << raw.error().message;
-    localize::TopoTrainOptions train;
-    train.descriptors = {descriptor};
-    train.pcaComponents = 2;
-    train.gmm.components = 1;
-    train.threads = 1;
-    Result<localize::TopoModel> model = localize::trainTopoModel(*raw, placeOfRow, 2, train);
-    EXPECT_TRUE(model.ok()) << model.error().message;
-
-    // Stage 2 in the textured place: one posed view per cell and heading.
-    std::vector<localize::ReferenceView> views;
-    localize::FeatureOptions features;
-    for (int cell = 0; cell < 2; ++cell) {
-        for (int heading = 0; heading < 2; ++heading) {
-            localize::ReferenceView v;
-            v.pose.xEastM = 1.0 * cell;
-            v.pose.yNorthM = 0.0;
-            v.pose.yawRad = 0.5 * heading;
-            v.cell = cell;
-            v.headingBin = heading;
-            Result<localize::ImageFeatures> f = localize::extractFeatures(
-                camp.textured.view(cell, heading, 0.0, 0.0, 0.0, 0.0, 1), features);
-            EXPECT_TRUE(f.ok()) << f.error().message;
-            v.features = std::move(f).value();
-            views.push_back(std::move(v));
-        }
-    }
-    std::vector<std::unique_ptr<localize::GeometricModel>> geometric(2);
-    geometric[0] = std::make_unique<localize::GeometricModel>(
-        std::move(views), localize::CameraIntrinsics{160.0, 160.0, 160.0, 60.0},
-        localize::ModelOptions{}, localize::HeadingBins{0.0, 0.5});
-
-    localize::TopoMap topo;
-    topo.site = std::move(site);
-    topo.model = std::make_unique<localize::TopoModel>(std::move(model).value());
-    Result<std::shared_ptr<const SiteMap>> map =
-        makeSiteMap(std::move(topo), std::move(geometric), "synthetic.map");
-    EXPECT_TRUE(map.ok()) << map.error().message;
-    return *map;
-}
+using localize::testing::buildSyntheticMap;
+using localize::testing::SyntheticCamp;
 
 // A memory bus that records the clock at every send, as the candump log
 // stamps its lines.
@@ -212,7 +125,7 @@ TEST(PipelineWorkers, LockStepWithStage2WorkersPublishesWhatTheInlinePathPublish
     // pipeline's, so OpenCV runs single-threaded here.
     cv::setNumThreads(1);
     const SyntheticCamp camp;
-    const std::shared_ptr<const SiteMap> map = buildMap(camp);
+    const std::shared_ptr<const SiteMap> map = buildSyntheticMap(camp);
     ASSERT_NE(map, nullptr);
     // Textured, blue, textured again: stage 2 runs on the textured frames.
     std::vector<cv::Mat> frames;
