@@ -3,7 +3,7 @@
 camploc_add_library(hal
     SOURCES src/clock.cpp src/journal_log_sink.cpp src/recording.cpp
     PUBLIC_DEPS camploc::core
-    PRIVATE_DEPS opencv_imgcodecs PkgConfig::SYSTEMD ZLIB::ZLIB)
+    PRIVATE_DEPS opencv_imgcodecs PkgConfig::SYSTEMD)
 include(can.cmake)
 include(camera.cmake)
 include(v4l2_output.cmake)

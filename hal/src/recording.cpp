@@ -4,7 +4,6 @@
 #include <fmt/format.h>
 #include <unistd.h>
 #include <yaml-cpp/yaml.h>
-#include <zlib.h>
 
 #include <opencv2/imgcodecs.hpp>
 #include <cerrno>
@@ -13,6 +12,7 @@
 #include <cstring>
 #include <sstream>
 
+#include <camploc/core/binary_io.h>
 #include <camploc/core/files.h>
 #include <camploc/core/yaml.h>
 
@@ -23,11 +23,6 @@ namespace {
 constexpr const char* kIndexMagic = "# camploc-recording-index 1";
 constexpr const char* kHeaderFile = "recording.yaml";
 constexpr const char* kIndexFile = "index.tsv";
-
-std::uint32_t crc32Of(const std::string& text) {
-    return static_cast<std::uint32_t>(
-        ::crc32(0L, reinterpret_cast<const Bytef*>(text.data()), static_cast<uInt>(text.size())));
-}
 
 std::vector<std::string> splitTabs(const std::string& line) {
     std::vector<std::string> out;

@@ -5,4 +5,4 @@
 camploc_add_library(site
     SOURCES src/site.cpp src/geodesy.cpp src/route.cpp src/map_file.cpp
     PUBLIC_DEPS camploc::core PkgConfig::GEOGRAPHICLIB opencv_core
-    PRIVATE_DEPS opencv_imgproc ZLIB::ZLIB)
+    PRIVATE_DEPS opencv_imgproc)

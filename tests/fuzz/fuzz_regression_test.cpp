@@ -65,7 +65,7 @@ TEST(FuzzRegression, CommandWithReservedArgumentIsStillAcknowledged) {
 // build aborts here without the fix).
 TEST(FuzzRegression, MapWithOutOfRangeDescriptorIsRejectedWithoutOverflow) {
     namespace loc = camploc::localize;
-    loc::ByteWriter desc;
+    camploc::ByteWriter desc;
     desc.u32(1);  // section version
     desc.u64(2);  // places
     desc.u64(1);  // channels
@@ -77,7 +77,7 @@ TEST(FuzzRegression, MapWithOutOfRangeDescriptorIsRejectedWithoutOverflow) {
         desc.i32(v);
     }
     desc.f64(1.0);
-    loc::ByteWriter other;
+    camploc::ByteWriter other;
     other.u32(1);
     other.u8(0);  // topo.pca: no basis; topo.mixtures / topo.lost: truncated
     loc::MapFileWriter writer;

@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 
 #include <camploc/core/result.h>
-#include <camploc/site/map_file.h>
+#include <camploc/core/binary_io.h>
 
 namespace camploc::localize {
 
