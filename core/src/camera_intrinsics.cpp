@@ -1,6 +1,9 @@
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include <camploc/core/camera_intrinsics.h>
+#include <camploc/core/yaml.h>
 
 namespace camploc {
 
@@ -20,6 +23,22 @@ CameraIntrinsics CameraIntrinsics::forWidth(int widthPx) const {
 
 cv::Matx33d CameraIntrinsics::matrix() const {
     return cv::Matx33d(fxPx, 0.0, cxPx, 0.0, fyPx, cyPx, 0.0, 0.0, 1.0);
+}
+
+std::string intrinsicsBoundsText() {
+    using K = CameraIntrinsics;
+    return fmt::format("focal lengths in [{}, {}] px, principal point within {} px", K::kMinFocalPx,
+                       K::kMaxFocalPx, K::kMaxPrincipalPointPx);
+}
+
+CameraIntrinsics parseCameraIntrinsics(YamlMap& map) {
+    using K = CameraIntrinsics;
+    CameraIntrinsics k;
+    k.fxPx = map.required("fx_px").asDouble(K::kMinFocalPx, K::kMaxFocalPx);
+    k.fyPx = map.required("fy_px").asDouble(K::kMinFocalPx, K::kMaxFocalPx);
+    k.cxPx = map.required("cx_px").asDouble(-K::kMaxPrincipalPointPx, K::kMaxPrincipalPointPx);
+    k.cyPx = map.required("cy_px").asDouble(-K::kMaxPrincipalPointPx, K::kMaxPrincipalPointPx);
+    return k;
 }
 
 }  // namespace camploc

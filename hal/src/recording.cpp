@@ -178,13 +178,8 @@ Result<RecordingHeader> parseRecordingHeader(const std::string& text, const std:
         }
         if (auto i = m.optional("intrinsics")) {
             YamlMap im = i->asMap();
-            CameraIntrinsics k;
-            k.fxPx = im.required("fx_px").asDouble(1e-3, 1e6);
-            k.fyPx = im.required("fy_px").asDouble(1e-3, 1e6);
-            k.cxPx = im.required("cx_px").asDouble(-1e6, 1e6);
-            k.cyPx = im.required("cy_px").asDouble(-1e6, 1e6);
+            h.intrinsics = parseCameraIntrinsics(im);
             im.finish();
-            h.intrinsics = k;
         }
         m.finish();
         return h;

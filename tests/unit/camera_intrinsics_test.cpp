@@ -1,6 +1,11 @@
+#include <cmath>
+#include <limits>
+
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <camploc/core/camera_intrinsics.h>
+#include <camploc/core/yaml.h>
 
 namespace camploc {
 namespace {
@@ -26,6 +31,35 @@ TEST(CameraIntrinsics, ForWidthScalesOnlyAnotherWidth) {
     const CameraIntrinsics twice = kSurvey.forWidth(1280);
     EXPECT_DOUBLE_EQ(twice.fxPx, 600.0);
     EXPECT_DOUBLE_EQ(twice.cxPx, 639.5);
+}
+
+TEST(CameraIntrinsics, ValidMeansWithinTheBounds) {
+    EXPECT_TRUE(kSurvey.valid());
+    EXPECT_TRUE((CameraIntrinsics{300.0, 300.0, -50.0, 2000.0}.valid()))
+        << "a principal point outside the image is allowed";
+    EXPECT_FALSE(CameraIntrinsics{}.valid()) << "zero focal lengths";
+    EXPECT_FALSE((CameraIntrinsics{300.0, 2e6, 319.5, 119.5}.valid()));
+    EXPECT_FALSE((CameraIntrinsics{300.0, 300.0, 2e6, 119.5}.valid()));
+    const double inf = std::numeric_limits<double>::infinity();
+    EXPECT_FALSE((CameraIntrinsics{inf, 300.0, 319.5, 119.5}.valid()));
+    EXPECT_FALSE((CameraIntrinsics{300.0, 300.0, 319.5, std::nan("")}.valid()));
+}
+
+TEST(CameraIntrinsics, ParsedWithTheSameBounds) {
+    YamlMap ok = loadYamlString("{fx_px: 300, fy_px: 301, cx_px: 319.5, cy_px: 119.5}", "k.yaml");
+    const CameraIntrinsics k = parseCameraIntrinsics(ok);
+    EXPECT_EQ(k, (CameraIntrinsics{300.0, 301.0, 319.5, 119.5}));
+    EXPECT_TRUE(k.valid());
+
+    YamlMap zero = loadYamlString("{fx_px: 0, fy_px: 300, cx_px: 0, cy_px: 0}", "k.yaml");
+    try {
+        (void)parseCameraIntrinsics(zero);
+        ADD_FAILURE() << "a zero focal length is out of bounds";
+    } catch (const ConfigError& e) {
+        EXPECT_THAT(e.what(), ::testing::HasSubstr("fx_px: expected a number in [0.001, 1000000]"));
+    }
+    YamlMap missing = loadYamlString("{fx_px: 300, fy_px: 300, cx_px: 0}", "k.yaml");
+    EXPECT_THROW((void)parseCameraIntrinsics(missing), ConfigError);
 }
 
 }  // namespace

@@ -119,13 +119,8 @@ CameraConfig parseCameraConfig(YamlMap m, const std::filesystem::path& baseDir) 
     }
     if (auto v = m.optional("intrinsics")) {
         YamlMap im = v->asMap();
-        CameraIntrinsics k;
-        k.fxPx = im.required("fx_px").asDouble(1e-3, 1e6);
-        k.fyPx = im.required("fy_px").asDouble(1e-3, 1e6);
-        k.cxPx = im.required("cx_px").asDouble(-1e6, 1e6);
-        k.cyPx = im.required("cy_px").asDouble(-1e6, 1e6);
+        c.intrinsics = parseCameraIntrinsics(im);
         im.finish();
-        c.intrinsics = k;
     }
     if (auto v = m.optional("v4l2")) {
         YamlMap s = v->asMap();

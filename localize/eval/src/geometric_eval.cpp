@@ -354,10 +354,7 @@ GridDataset loadSurveyGrid(const std::filesystem::path& surveyFolder, const std:
     cam.ignore("height_px");
     cam.ignore("height_m");
     cam.ignore("pitch_deg");
-    d.intrinsics.fxPx = cam.required("fx_px").asDouble(1e-3, 1e6);
-    d.intrinsics.fyPx = cam.required("fy_px").asDouble(1e-3, 1e6);
-    d.intrinsics.cxPx = cam.required("cx_px").asDouble(-1e6, 1e6);
-    d.intrinsics.cyPx = cam.required("cy_px").asDouble(-1e6, 1e6);
+    d.intrinsics = parseCameraIntrinsics(cam);
     cam.finish();
     return d;
 }

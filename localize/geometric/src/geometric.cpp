@@ -418,7 +418,8 @@ GeometricModel::GeometricModel(std::vector<ReferenceView> views, CameraIntrinsic
       headingBins_(headingBins),
       impl_(std::make_unique<Impl>()) {
     if (!intrinsics_.valid()) {
-        throw std::invalid_argument("GeometricModel: camera intrinsics must have fx, fy > 0");
+        throw std::invalid_argument("GeometricModel: camera intrinsics need " +
+                                    intrinsicsBoundsText());
     }
     if (views_.empty()) {
         throw std::invalid_argument("GeometricModel: a place needs at least one reference view");

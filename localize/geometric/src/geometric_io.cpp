@@ -123,9 +123,8 @@ Result<GeometricModel> deserializeGeometricModel(const std::string& bytes) {
     if (!r.ok()) {
         return truncated("intrinsics");
     }
-    if (!(std::isfinite(k.fxPx) && std::isfinite(k.fyPx) && std::isfinite(k.cxPx) &&
-          std::isfinite(k.cyPx) && k.valid())) {
-        return corrupt("intrinsics are not finite positive focal lengths");
+    if (!k.valid()) {
+        return corrupt("intrinsics out of range (expected " + intrinsicsBoundsText() + ")");
     }
     ModelOptions o;
     o.selectionRule = r.u8() != 0;

@@ -174,7 +174,7 @@ Result<std::vector<std::unique_ptr<GeometricModel>>> buildGeometricModels(
     const FeatureOptions& features, const ModelOptions& model, const ProgressFn& progress) {
     if (!intrinsics.valid()) {
         return fail(ErrorCode::kInvalidArgument,
-                    "geometric models: camera intrinsics need fx_px, fy_px > 0");
+                    "geometric models: camera intrinsics need " + intrinsicsBoundsText());
     }
     // Posed images per place.
     std::vector<std::vector<std::size_t>> byPlace(site.placeCount());
@@ -296,10 +296,7 @@ SurveyCamera loadSurveyCamera(const std::filesystem::path& path) {
     }
     c.widthPx = static_cast<int>(cam.required("width_px").asInt(1, 100000));
     c.heightPx = static_cast<int>(cam.required("height_px").asInt(1, 100000));
-    c.intrinsics.fxPx = cam.required("fx_px").asDouble(1e-6, 1e7);
-    c.intrinsics.fyPx = cam.required("fy_px").asDouble(1e-6, 1e7);
-    c.intrinsics.cxPx = cam.required("cx_px").asDouble(-1e7, 1e7);
-    c.intrinsics.cyPx = cam.required("cy_px").asDouble(-1e7, 1e7);
+    c.intrinsics = parseCameraIntrinsics(cam);
     cam.ignore("height_m");
     cam.ignore("pitch_deg");
     cam.finish();

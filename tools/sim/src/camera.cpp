@@ -27,8 +27,8 @@ void CameraModel::validate() const {
     if (widthPx < 16 || heightPx < 16 || widthPx > 8192 || heightPx > 8192) {
         throw std::invalid_argument("camera size must be 16..8192 pixels a side");
     }
-    if (!(fxPx > 0) || !(fyPx > 0)) {
-        throw std::invalid_argument("camera focal lengths must be positive");
+    if (!valid()) {
+        throw std::invalid_argument("camera intrinsics need " + intrinsicsBoundsText());
     }
     if (!(heightM > 0.05) || heightM > 100) {
         throw std::invalid_argument("camera height must be in (0.05, 100] m");

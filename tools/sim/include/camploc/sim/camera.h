@@ -16,13 +16,14 @@
 
 namespace camploc::sim {
 
-struct CameraModel {
+/// The pinhole intrinsics (fxPx, fyPx, cxPx, cyPx: by default 90 degrees
+/// horizontal field of view at 640 px, the principal point at the centre),
+/// the image size and the camera's placement.
+struct CameraModel : CameraIntrinsics {
+    CameraModel() : CameraIntrinsics{320.0, 320.0, 319.5, 119.5} {}
+
     int widthPx = 640;
     int heightPx = 240;
-    double fxPx = 320.0;  ///< 90 degrees horizontal field of view at 640 px
-    double fyPx = 320.0;
-    double cxPx = 319.5;
-    double cyPx = 119.5;
     double heightM = 1.5;  ///< lens above the snow surface
     double pitchRad = 0.0;
 
@@ -30,9 +31,12 @@ struct CameraModel {
     /// square pixels and the principal point at the image centre.
     static CameraModel withFieldOfView(int widthPx, int heightPx, double horizontalFovDeg,
                                        double heightM = 1.5, double pitchDeg = 0.0);
-    CameraIntrinsics intrinsics() const { return {fxPx, fyPx, cxPx, cyPx}; }
-    /// Throws std::invalid_argument for a non-positive size or focal length.
+    const CameraIntrinsics& intrinsics() const { return *this; }
+    /// Throws std::invalid_argument for a size, intrinsics (CameraIntrinsics::
+    /// valid), height or pitch out of range.
     void validate() const;
+
+    bool operator==(const CameraModel&) const = default;
 };
 
 /// The camera's placement for one image: world-to-camera rotation and the
