@@ -23,10 +23,14 @@
 #include <camploc/hal/camera.h>
 
 #include "libcamera_source.h"
+#include "reopen_test_support.h"
 
 namespace camploc::hal {
 namespace {
 
+using reopen_test::attemptRunning;
+using reopen_test::logged;
+using reopen_test::nextWhile;
 using ::testing::HasSubstr;
 
 constexpr int kWidthPx = 8;
@@ -207,46 +211,13 @@ CameraConfig fakeConfig(std::int64_t initialMs = 100, std::int64_t maxMs = 400,
     return c;
 }
 
-bool attemptRunning(const Result<Frame>& f) {
-    return !f.ok() && (f.error().message.find("in progress") != std::string::npos ||
-                       f.error().message.find("started") != std::string::npos);
-}
-
-/// Calls next(0) while `keepGoing` says so, giving the reopener time between
-/// calls; bounded, so a reopener that never answers fails the test instead of
-/// hanging it.
-Result<Frame> nextWhile(FrameSource& src,
-                        const std::function<bool(const Result<Frame>&)>& keepGoing) {
-    for (int i = 0; i < 20'000; ++i) {
-        Result<Frame> f = src.next(0);
-        if (!keepGoing(f)) {
-            return f;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    ADD_FAILURE() << "the reopener did not finish its attempt after 20000 calls of next()";
-    return fail(ErrorCode::kUnavailable, "gave up");
-}
-
-bool logged(const MemoryLogSink& sink, const std::string& text) {
-    for (const MemoryLogSink::Entry& e : sink.entries()) {
-        if (e.message.find(text) != std::string::npos) {
-            return true;
-        }
-    }
-    return false;
-}
-
 /// The value every pixel of a fake frame has: the open that made its capture.
 int openOf(const Frame& f) {
     return f.image.at<cv::Vec3b>(0, 0)[0];
 }
 
-class LibcameraReopener : public ::testing::Test {
+class LibcameraReopener : public reopen_test::ReopenTest {
 protected:
-    void SetUp() override { previous_ = setLogSink(sink_); }
-    void TearDown() override { setLogSink(previous_); }
-
     std::unique_ptr<FrameSource> makeSource(const CameraConfig& config, Clock& clock) {
         return detail::makeLibcameraSource(config, clock, std::make_unique<FakeCameras>(device_));
     }
@@ -272,9 +243,6 @@ protected:
         EXPECT_EQ(src.status().state, SourceState::kLost);
     }
 
-    std::shared_ptr<MemoryLogSink> sink_ = std::make_shared<MemoryLogSink>();
-    std::shared_ptr<LogSink> previous_;
-    SimulatedClock clock_;
     FakeLibcamera device_;
 };
 
@@ -636,25 +604,7 @@ TEST_F(LibcameraReopener, AConfigurationErrorIsNotRetried) {
 
 TEST_F(LibcameraReopener, StatusIsReadableFromAnotherThreadWhileFramesAndLossesCome) {
     std::unique_ptr<FrameSource> src = startStreaming(fakeConfig());
-    std::atomic<bool> done{false};
-    std::latch firstRead(1);
-    bool monotonic = true;  // counters never go backwards as the reader sees them
-    std::thread reader([&] {
-        FrameSourceStatus last;
-        bool first = true;
-        while (!done) {
-            const FrameSourceStatus st = src->status();
-            const StreamInfo info = src->streamInfo();
-            monotonic = monotonic && st.framesDelivered >= last.framesDelivered &&
-                        st.reopenCount >= last.reopenCount && info.widthPx == kWidthPx;
-            last = st;
-            if (first) {
-                firstRead.count_down();
-                first = false;
-            }
-        }
-    });
-    firstRead.wait();
+    reopen_test::StatusReader reader(*src, kWidthPx);
     for (int round = 0; round < 3; ++round) {
         for (int i = 0; i < 20; ++i) {
             std::thread camera([&] { device_.deliver(); });  // libcamera's thread
@@ -668,9 +618,7 @@ TEST_F(LibcameraReopener, StatusIsReadableFromAnotherThreadWhileFramesAndLossesC
         clock_.advance(100 * kNsPerMillisecond);
         ASSERT_TRUE(nextWhile(*src, attemptRunning).ok());
     }
-    done = true;
-    reader.join();
-    EXPECT_TRUE(monotonic) << "status() read from another thread: counters only grow";
+    EXPECT_TRUE(reader.finish()) << "status() read from another thread: counters only grow";
     EXPECT_EQ(src->status().reopenCount, 3u);
     EXPECT_EQ(src->status().framesDelivered, 1u + 3u * 21u);
 }

@@ -17,11 +17,15 @@
 #include <camploc/core/log.h>
 #include <camploc/hal/camera.h>
 
+#include "reopen_test_support.h"
 #include "v4l2_source.h"
 
 namespace camploc::hal {
 namespace {
 
+using reopen_test::attemptRunning;
+using reopen_test::logged;
+using reopen_test::nextWhile;
 using ::testing::HasSubstr;
 
 constexpr int kWidthPx = 8;
@@ -96,41 +100,8 @@ CameraConfig fakeConfig(std::int64_t initialMs = 100, std::int64_t maxMs = 400) 
     return c;
 }
 
-bool attemptRunning(const Result<Frame>& f) {
-    return !f.ok() && (f.error().message.find("in progress") != std::string::npos ||
-                       f.error().message.find("started") != std::string::npos);
-}
-
-/// Calls next(0) while `keepGoing` says so, giving the reopener time between
-/// calls; bounded, so a reopener that never answers fails the test instead of
-/// hanging it.
-Result<Frame> nextWhile(FrameSource& src,
-                        const std::function<bool(const Result<Frame>&)>& keepGoing) {
-    for (int i = 0; i < 20'000; ++i) {
-        Result<Frame> f = src.next(0);
-        if (!keepGoing(f)) {
-            return f;
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(1));
-    }
-    ADD_FAILURE() << "the reopener did not finish its attempt after 20000 calls of next()";
-    return fail(ErrorCode::kUnavailable, "gave up");
-}
-
-bool logged(const MemoryLogSink& sink, const std::string& text) {
-    for (const MemoryLogSink::Entry& e : sink.entries()) {
-        if (e.message.find(text) != std::string::npos) {
-            return true;
-        }
-    }
-    return false;
-}
-
-class V4l2Reopener : public ::testing::Test {
+class V4l2Reopener : public reopen_test::ReopenTest {
 protected:
-    void SetUp() override { previous_ = setLogSink(sink_); }
-    void TearDown() override { setLogSink(previous_); }
-
     /// Starts a source on `opener` and takes one frame from it.
     std::unique_ptr<FrameSource> startStreaming(const CameraConfig& config,
                                                 detail::V4l2Opener opener) {
@@ -153,9 +124,6 @@ protected:
         EXPECT_EQ(src.status().state, SourceState::kLost);
     }
 
-    std::shared_ptr<MemoryLogSink> sink_ = std::make_shared<MemoryLogSink>();
-    std::shared_ptr<LogSink> previous_;
-    SimulatedClock clock_;
     FakeDevice device_;
 };
 
@@ -417,25 +385,7 @@ TEST_F(V4l2Reopener, StatusIsReadableFromAnotherThreadWhileTheLoopRuns) {
         return opened(std::make_unique<FakeCapture>(device_));
     };
     std::unique_ptr<FrameSource> src = startStreaming(fakeConfig(), opener);
-    std::atomic<bool> done{false};
-    std::latch firstRead(1);
-    bool monotonic = true;  // counters never go backwards as the reader sees them
-    std::thread reader([&] {
-        FrameSourceStatus last;
-        bool first = true;
-        while (!done) {
-            const FrameSourceStatus st = src->status();
-            const StreamInfo info = src->streamInfo();
-            monotonic = monotonic && st.framesDelivered >= last.framesDelivered &&
-                        st.reopenCount >= last.reopenCount && info.widthPx == kWidthPx;
-            last = st;
-            if (first) {
-                firstRead.count_down();
-                first = false;
-            }
-        }
-    });
-    firstRead.wait();
+    reopen_test::StatusReader reader(*src, kWidthPx);
     for (int round = 0; round < 3; ++round) {
         for (int i = 0; i < 20; ++i) {
             ASSERT_TRUE(src->next(0).ok());
@@ -445,9 +395,7 @@ TEST_F(V4l2Reopener, StatusIsReadableFromAnotherThreadWhileTheLoopRuns) {
         clock_.advance(100 * kNsPerMillisecond);
         ASSERT_TRUE(nextWhile(*src, attemptRunning).ok());
     }
-    done = true;
-    reader.join();
-    EXPECT_TRUE(monotonic) << "status() read from another thread: counters only grow";
+    EXPECT_TRUE(reader.finish()) << "status() read from another thread: counters only grow";
     EXPECT_EQ(src->status().reopenCount, 3u);
     EXPECT_EQ(src->status().framesDelivered, 1u + 3u * 21u);
 }

@@ -1,5 +1,6 @@
 // What the V4L2 and libcamera drivers share after a camera is lost (internal
-// to hal/): the reopen backoff and the reopener thread.
+// to hal/): the reopen backoff and the reopener thread (CameraReopener), and
+// the frame source's side of it (ReopeningSource).
 //
 // A source hands its lost capture to lost(); from then on its next() calls
 // step() instead of waiting for frames. step() never waits on the device: the
@@ -278,6 +279,134 @@ private:
 
     // Last: joined (stop()) before anything it uses is destroyed.
     std::jthread thread_;
+};
+
+/// The part of the V4L2 and libcamera frame sources that deals with losing
+/// the camera: the capture, the status, and the reopener that brings the
+/// capture back. A driver opens its capture in open() and takes it over in
+/// adopt(); in start() it calls openFirst(), in next() (while there is no
+/// capture) reopenStep(), on a loss captureLost(), and in stop()
+/// stopCapture(). Its destructor must call stop(): the reopener calls open()
+/// until it is joined.
+///
+/// Threading: as CameraReopener; status() from any thread. mutex_ guards
+/// status_ and whatever the driver shares with its own threads; capture_
+/// belongs to the caller's thread.
+template <class Opened, class Capture>
+class ReopeningSource : public FrameSource {
+public:
+    ReopeningSource(const ReopeningSource&) = delete;
+    ReopeningSource& operator=(const ReopeningSource&) = delete;
+
+    FrameSourceStatus status() const override {
+        std::lock_guard lock(mutex_);
+        return status_;
+    }
+
+protected:
+    /// As CameraReopener's: `source` names the camera in messages, the
+    /// backoff runs from `initialMs` doubling up to `maxMs` on `clock`, and
+    /// a failed reopen attempt whose error `isFinal` accepts is not retried.
+    ReopeningSource(std::string source, std::int64_t initialMs, std::int64_t maxMs, Clock& clock,
+                    std::function<bool(const Error&)> isFinal = {})
+        : reopener_(
+              std::move(source), initialMs, maxMs, clock, [this] { return open(); },
+              std::move(isFinal)) {}
+
+    /// Opens the camera: from start() (openFirst) and on the reopener thread,
+    /// never two at once. May block as long as the device takes.
+    virtual Result<Opened> open() = 0;
+    /// Takes over a capture open() made, on the caller's thread.
+    virtual void adopt(Opened opened) = 0;
+
+    const std::string& source() const { return reopener_.source(); }
+
+    /// start()'s open: starts the reopener and opens the camera. A camera
+    /// that is missing or fails to open is reported and then retried in the
+    /// background with backoff, as after a loss (state kLost: a camera may
+    /// appear after the daemon starts); a configuration problem
+    /// (isConfigurationError) is final (kFailed).
+    Status openFirst() {
+        reopener_.start();
+        Result<Opened> opened = open();
+        if (!opened) {
+            const Error& e = opened.error();
+            const bool permanent = isConfigurationError(e);
+            if (!permanent) {
+                reopener_.missing();
+            }
+            std::lock_guard lock(mutex_);
+            status_.lastError = e.message;
+            status_.state = permanent ? SourceState::kFailed : SourceState::kLost;
+            return e;
+        }
+        adopt(std::move(*opened));
+        return {};
+    }
+
+    /// Whether next() without a capture should step the reopener (the
+    /// camera is lost or being reopened), rather than report that the source
+    /// is not streaming.
+    bool reopening() const {
+        std::lock_guard lock(mutex_);
+        return status_.state == SourceState::kLost || status_.state == SourceState::kReopening;
+    }
+
+    /// One step of the reopen state machine (CameraReopener::step), never
+    /// waiting on the reopener: ok once a capture is back (adopted), else
+    /// next()'s error (kDeviceLost while there is no capture).
+    Status reopenStep() {
+        typename Reopener::Step s = reopener_.step(status().lastError);
+        if (s.opened) {
+            adopt(std::move(*s.opened));
+            std::lock_guard lock(mutex_);
+            ++status_.reopenCount;
+            return {};
+        }
+        std::lock_guard lock(mutex_);
+        status_.state = s.state;
+        if (!s.failure.empty()) {
+            status_.lastError = s.failure;
+        }
+        return s.error;
+    }
+
+    /// The camera went away: hands the capture to the reopener to close and
+    /// schedules the first reopen attempt. Returns next()'s kDeviceLost.
+    Error captureLost(const std::string& why) {
+        {
+            std::lock_guard lock(mutex_);
+            status_.state = SourceState::kLost;
+            status_.lastError = why;
+        }
+        return reopener_.lost(std::move(capture_), why);
+    }
+
+    /// The next reopen attempt starts without waiting out the backoff (a
+    /// camera was hot-plugged). Any thread.
+    void wakeReopener() { reopener_.wake(); }
+
+    /// Joins the reopener (at once when it is idle or backing off, after a
+    /// running open or close returns otherwise: a call into the device cannot
+    /// be interrupted) and releases the capture.
+    void stopCapture() {
+        reopener_.stop();
+        capture_.reset();
+    }
+
+    Logger log_{"camera"};
+    // The caller's thread only.
+    std::unique_ptr<Capture> capture_;
+    // Read by status() from any thread, under mutex_.
+    mutable std::mutex mutex_;
+    FrameSourceStatus status_;
+
+private:
+    using Reopener = CameraReopener<Opened, Capture>;
+
+    // Last: its thread is joined (by the driver's stop()) before anything it
+    // uses is destroyed.
+    Reopener reopener_;
 };
 
 }  // namespace camploc::hal::detail

@@ -410,20 +410,16 @@ private:
 /// by next(), which hands the capture to the reopener (camera_reopener.h):
 /// its release and the open attempts run on the reopener thread, so a slow
 /// libcamera call never stalls the caller's loop.
-class LibcameraSource final : public FrameSource, private LibcameraSink {
+class LibcameraSource final : public detail::ReopeningSource<LibcameraOpened, LibcameraCapture>,
+                              private LibcameraSink {
 public:
     LibcameraSource(const CameraConfig& config, Clock& clock,
                     std::unique_ptr<detail::LibcameraCameras> cameras)
-        : config_(config),
-          cameras_(std::move(cameras)),
-          log_("camera"),
-          reopener_(
-              "libcamera:" + config_.libcamera.camera, config_.libcamera.reopenInitialMs,
-              config_.libcamera.reopenMaxMs, clock, [this] { return open(); },
-              detail::isConfigurationError) {}
+        : ReopeningSource("libcamera:" + config.libcamera.camera, config.libcamera.reopenInitialMs,
+                          config.libcamera.reopenMaxMs, clock, detail::isConfigurationError),
+          config_(config),
+          cameras_(std::move(cameras)) {}
     ~LibcameraSource() override { stop(); }
-    LibcameraSource(const LibcameraSource&) = delete;
-    LibcameraSource& operator=(const LibcameraSource&) = delete;
 
     std::string_view driver() const override { return "libcamera"; }
 
@@ -433,33 +429,29 @@ public:
     Status start() override {
         stop();
         if (Status s = cameras_->start([this](const std::string& id) { onCameraAdded(id); }); !s) {
-            return setFailed(s.error());
+            log_.error("{}", s.error().message);
+            std::lock_guard lock(mutex_);
+            status_.state = SourceState::kFailed;
+            status_.lastError = s.error().message;
+            return s;
         }
         managerStarted_ = true;
-        reopener_.start();
-        Result<LibcameraOpened> opened = open();
-        if (!opened) {
-            const Error& e = opened.error();
-            if (detail::isConfigurationError(e)) {
-                return setFailed(e);
+        Status s = openFirst();
+        if (!s) {
+            if (detail::isConfigurationError(s.error())) {
+                log_.error("{}", s.error().message);
+            } else {
+                log_.warning("{}", s.error().message);
             }
-            reopener_.missing();
-            log_.warning("{}", e.message);
-            std::lock_guard lock(mutex_);
-            status_.state = SourceState::kLost;
-            status_.lastError = e.message;
-            return e;
         }
-        adopt(std::move(*opened));
-        return {};
+        return s;
     }
 
     Result<Frame> next(MonotonicNs timeoutNs) override {
         if (!capture_) {
-            const FrameSourceStatus st = status();
-            if (st.state != SourceState::kLost && st.state != SourceState::kReopening) {
+            if (!reopening()) {
                 return fail(ErrorCode::kUnavailable,
-                            fmt::format("libcamera: not streaming ({})", st.lastError));
+                            fmt::format("libcamera: not streaming ({})", status().lastError));
             }
             if (Status s = reopenStep(); !s) {
                 return s.error();
@@ -471,8 +463,10 @@ public:
                      [&] { return latest_.has_value() || disconnected_.has_value(); });
         if (disconnected_) {
             const std::string why = *disconnected_;
+            latest_.reset();
+            disconnected_.reset();
             lock.unlock();
-            return lost(why);
+            return captureLost(why);
         }
         if (!latest_) {
             return fail(ErrorCode::kUnavailable, "libcamera: no frame within the timeout");
@@ -492,8 +486,7 @@ public:
     /// Joins the reopener (at once, or after a running libcamera call
     /// returns), releases the camera and stops the manager.
     void stop() override {
-        reopener_.stop();
-        capture_.reset();
+        stopCapture();
         if (managerStarted_) {
             cameras_->stop();
             managerStarted_ = false;
@@ -504,10 +497,6 @@ public:
         status_.state = SourceState::kStopped;
     }
 
-    FrameSourceStatus status() const override {
-        std::lock_guard lock(mutex_);
-        return status_;
-    }
     StreamInfo streamInfo() const override {
         std::lock_guard lock(mutex_);
         StreamInfo info = info_;
@@ -516,14 +505,12 @@ public:
     }
 
 private:
-    using Reopener = detail::CameraReopener<LibcameraOpened, LibcameraCapture>;
-
     /// One open, from start() or on the reopener thread. Every older capture
     /// is destroyed by now (the reopener releases lost captures before it
     /// opens; stop() releases the current one before start() opens), so a
     /// frame or disconnect one left behind is stale, and whatever reaches the
     /// sink from here on is the new camera's.
-    Result<LibcameraOpened> open() {
+    Result<LibcameraOpened> open() override {
         {
             std::lock_guard lock(mutex_);
             latest_.reset();
@@ -533,16 +520,8 @@ private:
         return cameras_->open(config_, *this);
     }
 
-    Status setFailed(const Error& e) {
-        log_.error("{}", e.message);
-        std::lock_guard lock(mutex_);
-        status_.state = SourceState::kFailed;
-        status_.lastError = e.message;
-        return e;
-    }
-
     /// Takes over a capture open() made.
-    void adopt(LibcameraOpened o) {
+    void adopt(LibcameraOpened o) override {
         capture_ = std::move(o.capture);
         StreamInfo info;
         info.source = "libcamera:" + o.cameraId;
@@ -561,41 +540,12 @@ private:
         log_.info("{}: streaming {}", info.source, info.deviceFormat);
     }
 
-    /// Hands the disconnected capture to the reopener to release.
-    Error lost(const std::string& why) {
-        {
-            std::lock_guard lock(mutex_);
-            latest_.reset();
-            disconnected_.reset();
-            status_.state = SourceState::kLost;
-            status_.lastError = why;
-        }
-        return reopener_.lost(std::move(capture_), why);
-    }
-
-    /// One step of the reopen state machine, never waiting on the reopener.
-    Status reopenStep() {
-        Reopener::Step s = reopener_.step(status().lastError);
-        if (s.opened) {
-            adopt(std::move(*s.opened));
-            std::lock_guard lock(mutex_);
-            ++status_.reopenCount;
-            return {};
-        }
-        std::lock_guard lock(mutex_);
-        status_.state = s.state;
-        if (!s.failure.empty()) {
-            status_.lastError = s.failure;
-        }
-        return s.error;
-    }
-
     /// The manager's thread: a hot-plugged camera that may be ours wakes the
     /// backoff (an index selector matches any camera).
     void onCameraAdded(const std::string& id) {
         const std::string& selector = config_.libcamera.camera;
         if (isIndexSelector(selector) || id == selector) {
-            reopener_.wake();
+            wakeReopener();
         }
     }
 
@@ -613,7 +563,7 @@ private:
             std::lock_guard lock(mutex_);
             controls_ = std::move(controls);
         }
-        log_.info("{}: controls {}", reopener_.source(), text);
+        log_.info("{}: controls {}", source(), text);
     }
     void disconnected(std::string why) override {
         {
@@ -625,25 +575,18 @@ private:
 
     const CameraConfig config_;
     const std::unique_ptr<detail::LibcameraCameras> cameras_;
-    Logger log_;
 
     // The caller's thread only.
-    std::unique_ptr<LibcameraCapture> capture_;
     bool managerStarted_ = false;
 
     // Shared with the camera's thread, status() readers and the reopener
     // thread's open(), under mutex_.
-    mutable std::mutex mutex_;
     std::condition_variable cv_;
     std::optional<Result<Frame>> latest_;
     std::optional<std::string> disconnected_;  ///< why, once the camera went away
     std::vector<std::string> controls_;        ///< read back from the first request
-    FrameSourceStatus status_;
     StreamInfo info_;
     SequenceGapCounter gaps_;
-
-    // Last: its thread is joined before anything it uses is destroyed.
-    Reopener reopener_;
 };
 
 }  // namespace

@@ -141,52 +141,31 @@ private:
 /// attempts) runs on the reopener thread (camera_reopener.h); next() only
 /// steps its backoff on the injected clock and picks up a capture it made, so
 /// a slow or half-present device never stalls the caller's loop.
-class V4l2Source final : public FrameSource {
+class V4l2Source final : public detail::ReopeningSource<V4l2Opened, V4l2Capture> {
 public:
     V4l2Source(const CameraConfig& config, Clock& clock, V4l2Opener opener)
-        : config_(config),
+        // Every failed reopen is retried: a node that comes back half
+        // enumerated answers ENUM_FMT or S_FMT with odd errors for a while.
+        : ReopeningSource("v4l2:" + config.v4l2.device, config.v4l2.reopenInitialMs,
+                          config.v4l2.reopenMaxMs, clock),
+          config_(config),
           clock_(clock),
-          opener_(std::move(opener)),
-          log_("camera"),
-          // Every failed reopen is retried: a node that comes back half
-          // enumerated answers ENUM_FMT or S_FMT with odd errors for a while.
-          reopener_("v4l2:" + config_.v4l2.device, config_.v4l2.reopenInitialMs,
-                    config_.v4l2.reopenMaxMs, clock_, [this] { return opener_(config_); }) {}
+          opener_(std::move(opener)) {}
     ~V4l2Source() override { stop(); }
-    V4l2Source(const V4l2Source&) = delete;
-    V4l2Source& operator=(const V4l2Source&) = delete;
 
     std::string_view driver() const override { return "v4l2"; }
 
-    /// A device that is missing or fails to open is reported, and then
-    /// retried in the background with backoff, as after a loss (a USB camera
-    /// may appear after the daemon starts). A node that is not a usable
-    /// camera, or a format it does not offer, is a configuration error:
-    /// kFailed.
+    /// A device that is missing or fails to open is retried with backoff
+    /// (openFirst); a node that is not a usable camera, or a format it does
+    /// not offer, is kFailed.
     Status start() override {
         stop();
-        reopener_.start();
-        Result<V4l2Opened> opened = opener_(config_);
-        if (!opened) {
-            const Error& e = opened.error();
-            const bool permanent = detail::isConfigurationError(e);
-            if (!permanent) {
-                reopener_.missing();
-            }
-            std::lock_guard lock(mutex_);
-            status_.lastError = e.message;
-            status_.state = permanent ? SourceState::kFailed : SourceState::kLost;
-            return e;
-        }
-        adopt(std::move(*opened));
-        return {};
+        return openFirst();
     }
 
     Result<Frame> next(MonotonicNs timeoutNs) override {
         if (!capture_) {
-            // Only this thread writes the state: read without the lock.
-            const SourceState state = status_.state;
-            if (state != SourceState::kLost && state != SourceState::kReopening) {
+            if (!reopening()) {
                 return fail(ErrorCode::kUnavailable,
                             fmt::format("v4l2:{}: not streaming", config_.v4l2.device));
             }
@@ -198,11 +177,12 @@ public:
             (timeoutNs + kNsPerMillisecond - 1) / kNsPerMillisecond, 0, 60'000));
         Result<bool> ready = capture_->waitReadable(timeoutMs);
         if (!ready) {
-            return lost(ready.error());
+            return captureLost(ready.error().message);
         }
         Result<std::optional<DequeuedBuffer>> buf = capture_->dequeueNewest();
         if (!buf) {
-            return buf.error().code == ErrorCode::kDeviceLost ? lost(buf.error()) : buf.error();
+            return buf.error().code == ErrorCode::kDeviceLost ? captureLost(buf.error().message)
+                                                              : buf.error();
         }
         if (!buf->has_value()) {
             return fail(ErrorCode::kUnavailable,
@@ -211,7 +191,8 @@ public:
         const DequeuedBuffer b = **buf;
         Result<Frame> frame = makeFrame(b);
         if (Status s = capture_->requeue(b.index); !s) {
-            return s.error().code == ErrorCode::kDeviceLost ? lost(s.error()) : s.error();
+            return s.error().code == ErrorCode::kDeviceLost ? captureLost(s.error().message)
+                                                            : s.error();
         }
         if (!frame) {
             std::lock_guard lock(mutex_);
@@ -224,31 +205,21 @@ public:
     /// running open or teardown returns otherwise (a blocked ioctl cannot be
     /// interrupted). Releases the device.
     void stop() override {
-        reopener_.stop();
-        capture_.reset();
+        stopCapture();
         std::lock_guard lock(mutex_);
         status_.state = SourceState::kStopped;
     }
 
-    FrameSourceStatus status() const override {
-        std::lock_guard lock(mutex_);
-        return status_;
-    }
     StreamInfo streamInfo() const override {
         std::lock_guard lock(mutex_);
         return info_;
     }
 
 private:
-    const std::string& source() const { return reopener_.source(); }
-
-    std::string lastError() const {
-        std::lock_guard lock(mutex_);
-        return status_.lastError;
-    }
+    Result<V4l2Opened> open() override { return opener_(config_); }
 
     /// Takes over a capture the opener made.
-    void adopt(V4l2Opened o) {
+    void adopt(V4l2Opened o) override {
         capture_ = std::move(o.capture);
         format_ = o.format;
         pixelFormat_ = formatOf(o.format.fourcc);
@@ -311,44 +282,11 @@ private:
         return f;
     }
 
-    /// Hands the lost capture to the reopener to close and schedules the
-    /// first reopen attempt.
-    Error lost(const Error& e) {
-        {
-            std::lock_guard lock(mutex_);
-            status_.state = SourceState::kLost;
-            status_.lastError = e.message;
-        }
-        return reopener_.lost(std::move(capture_), e.message);
-    }
-
-    /// One step of the reopen state machine (CameraReopener::step), never
-    /// waiting on the reopener. Returns kDeviceLost while there is no capture.
-    Status reopenStep() {
-        Reopener::Step s = reopener_.step(lastError());
-        if (s.opened) {
-            adopt(std::move(*s.opened));
-            std::lock_guard lock(mutex_);
-            ++status_.reopenCount;
-            return {};
-        }
-        std::lock_guard lock(mutex_);
-        status_.state = s.state;
-        if (!s.failure.empty()) {
-            status_.lastError = s.failure;
-        }
-        return s.error;
-    }
-
-    using Reopener = detail::CameraReopener<V4l2Opened, V4l2Capture>;
-
     const CameraConfig config_;
     Clock& clock_;
     const V4l2Opener opener_;
-    Logger log_;
 
     // The caller's thread only.
-    std::unique_ptr<V4l2Capture> capture_;
     NegotiatedFormat format_;
     V4l2PixelFormat pixelFormat_ = V4l2PixelFormat::kAuto;
     SequenceGapCounter gaps_;
@@ -356,14 +294,9 @@ private:
     std::uint32_t lastRawSequence_ = 0;
     bool haveSequence_ = false;
 
-    // Read by status() and streamInfo() from any thread, under mutex_;
-    // written only by the caller's thread.
-    mutable std::mutex mutex_;
-    FrameSourceStatus status_;
+    // Read by streamInfo() from any thread, under mutex_; written only by
+    // the caller's thread.
     StreamInfo info_;
-
-    // Last: its thread is joined before anything it uses is destroyed.
-    Reopener reopener_;
 };
 
 std::vector<std::string> describeFormats(const V4l2DeviceInfo& d) {
