@@ -1,6 +1,4 @@
 #include <algorithm>
-#include <atomic>
-#include <chrono>
 #include <cmath>
 #include <exception>
 #include <mutex>
@@ -9,12 +7,12 @@
 #include <random>
 #include <set>
 #include <stdexcept>
-#include <thread>
 
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
 
 #include <camploc/core/files.h>
+#include <camploc/core/parallel.h>
 #include <camploc/sim/survey.h>
 #include <camploc/sim/textures.h>
 #include <camploc/site/site.h>
@@ -303,58 +301,28 @@ SurveySummary writeSurvey(const Renderer& renderer, const SurveyOptions& options
     for (const std::filesystem::path& d : dirs) {
         std::filesystem::create_directories(d);
     }
-    std::atomic<std::size_t> next{0};
-    std::atomic<std::size_t> done{0};
+    // An image that fails throws; its exception is kept (the first one, in
+    // time) and rethrown once every thread has stopped, as parallelFor must
+    // not throw. Progress is reported after every image (the printer thins it).
     std::mutex errorMutex;
     std::exception_ptr error;
-    auto worker = [&] {
-        for (;;) {
-            const std::size_t i = next.fetch_add(1);
-            if (i >= tasks.size()) {
-                return;
+    const auto renderOne = [&](std::size_t i) -> Status {
+        const SurveyTask& t = tasks[i];
+        try {
+            const cv::Mat img = renderer.render(*t.image.pose, t.conditions, t.seed);
+            writeImageFile(img, folder / t.image.image);
+            return {};
+        } catch (...) {
+            std::lock_guard lock(errorMutex);
+            if (!error) {
+                error = std::current_exception();
             }
-            try {
-                const SurveyTask& t = tasks[i];
-                const cv::Mat img = renderer.render(*t.image.pose, t.conditions, t.seed);
-                writeImageFile(img, folder / t.image.image);
-            } catch (...) {
-                std::lock_guard<std::mutex> lock(errorMutex);
-                if (!error) {
-                    error = std::current_exception();
-                }
-                next.store(tasks.size());
-                return;
-            }
-            done.fetch_add(1);
+            return fail(ErrorCode::kInternal,
+                        "survey image '" + t.image.image.string() + "' failed");
         }
     };
-    const int jobs = std::max(1, options.jobs);
-    std::vector<std::thread> threads;
-    for (int j = 0; j < jobs; ++j) {
-        threads.emplace_back(worker);
-    }
-    std::size_t reported = 0;
-    while (done.load() < tasks.size()) {
-        {
-            std::lock_guard<std::mutex> lock(errorMutex);
-            if (error) {
-                break;
-            }
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(200));
-        if (progress && done.load() != reported) {
-            reported = done.load();
-            progress(reported, tasks.size());
-        }
-    }
-    for (std::thread& t : threads) {
-        t.join();
-    }
-    if (error) {
+    if (!parallelFor(tasks.size(), std::max(1, options.jobs), renderOne, progress)) {
         std::rethrow_exception(error);
-    }
-    if (progress && reported != tasks.size()) {
-        progress(tasks.size(), tasks.size());
     }
     SurveySummary summary;
     std::vector<localize::SurveyImage> rows;
