@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <numbers>
 #include <random>
@@ -75,6 +76,45 @@ void setErrorPercentiles(Summary& s, const std::vector<double>& positionM,
     s.medianHeadingErrorDeg = quantile(headingDeg, 0.5);
     s.p90HeadingErrorDeg = quantile(headingDeg, 0.9);
     s.medianStageMs = quantile(ms, 0.5);
+}
+
+/// The features of every image, read in grey and passed through `prepare`
+/// (index, image: a resize, added noise) first; each image counts one step
+/// of `done` for `progress`. An unreadable image or a failed extraction
+/// throws, naming the image.
+std::vector<ImageFeatures> extractAllFeatures(const std::vector<PosedImage>& images,
+                                              const FeatureOptions& features,
+                                              const std::function<void(int, cv::Mat&)>& prepare,
+                                              int& done, int total, const EvalProgress& progress) {
+    std::vector<ImageFeatures> feats(images.size());
+    for (std::size_t i = 0; i < images.size(); ++i) {
+        const std::string name = images[i].image.string();
+        cv::Mat img = cv::imread(name, cv::IMREAD_GRAYSCALE);
+        if (img.empty()) {
+            throw std::runtime_error(fmt::format("{}: cannot read image", name));
+        }
+        prepare(static_cast<int>(i), img);
+        Result<ImageFeatures> f = extractFeatures(img, features);
+        if (!f) {
+            throw std::runtime_error(fmt::format("{}: {}", name, f.error().message));
+        }
+        feats[i] = std::move(f.value());
+        if (progress) {
+            progress(++done, total);
+        }
+    }
+    return feats;
+}
+
+/// What both evaluations record of a fix: the pose (continuous, else the
+/// cell-and-bin pose) and its error against the truth.
+template <typename Sample>
+void setPoseAndError(Sample& s, const GeometricFix& fix) {
+    s.continuous = fix.pose.has_value();
+    s.estimate = fix.pose ? *fix.pose : fix.binPose;
+    const PoseError err = poseError(s.estimate, s.truth);
+    s.positionErrorM = err.positionM;
+    s.headingErrorDeg = err.headingDeg;
 }
 
 }  // namespace
@@ -204,32 +244,19 @@ std::vector<EvalSample> evaluatePosedDataset(
     const PosedDataset& data,
     const std::vector<std::pair<std::vector<int>, std::vector<int>>>& folds,
     const FeatureOptions& features, const LocalizeOptions& options, const EvalProgress& progress) {
-    const int n = static_cast<int>(data.images.size());
-    std::vector<ImageFeatures> feats(n);
-    int total = n;
+    int total = static_cast<int>(data.images.size());
     for (const auto& f : folds) {
         total += static_cast<int>(f.second.size());
     }
     int done = 0;
-    for (int i = 0; i < n; ++i) {
-        cv::Mat img = cv::imread(data.images[i].image.string(), cv::IMREAD_GRAYSCALE);
-        if (img.empty()) {
-            throw std::runtime_error(
-                fmt::format("{}: cannot read image", data.images[i].image.string()));
-        }
-        if (data.downscale < 1.0) {
-            cv::resize(img, img, cv::Size(), data.downscale, data.downscale, cv::INTER_AREA);
-        }
-        Result<ImageFeatures> f = extractFeatures(img, features);
-        if (!f) {
-            throw std::runtime_error(
-                fmt::format("{}: {}", data.images[i].image.string(), f.error().message));
-        }
-        feats[i] = std::move(f.value());
-        if (progress) {
-            progress(++done, total);
-        }
-    }
+    const std::vector<ImageFeatures> feats = extractAllFeatures(
+        data.images, features,
+        [&](int, cv::Mat& img) {
+            if (data.downscale < 1.0) {
+                cv::resize(img, img, cv::Size(), data.downscale, data.downscale, cv::INTER_AREA);
+            }
+        },
+        done, total, progress);
     std::vector<EvalSample> out;
     for (const auto& [refs, queries] : folds) {
         std::vector<ReferenceView> views;
@@ -262,14 +289,9 @@ std::vector<EvalSample> evaluatePosedDataset(
             } else {
                 s.fix = true;
                 s.answeredReference = fix->cell;
-                const SitePose& est = fix->pose ? *fix->pose : fix->binPose;
-                s.continuous = fix->pose.has_value();
-                s.estimate = est;
-                const PoseError err = poseError(est, s.truth);
-                s.positionErrorM = err.positionM;
-                s.headingErrorDeg = err.headingDeg;
-                s.positionSigmaM = est.positionSigmaM();
-                s.headingSigmaDeg = radToDeg(est.yawSigmaRad());
+                setPoseAndError(s, *fix);
+                s.positionSigmaM = s.estimate.positionSigmaM();
+                s.headingSigmaDeg = radToDeg(s.estimate.yawSigmaRad());
             }
             out.push_back(std::move(s));
             if (progress) {
@@ -407,28 +429,16 @@ std::vector<GridSample> evaluateGrid(const GridDataset& data, const GridEvalOpti
                                      const EvalProgress& progress) {
     const int n = static_cast<int>(data.images.size());
     const auto folds = stratifiedFolds(data.cells, data.headingBins, grid.folds, grid.seed);
-    std::vector<ImageFeatures> feats(n);
     const int total = 2 * n;
     int done = 0;
-    for (int i = 0; i < n; ++i) {
-        cv::Mat img = cv::imread(data.images[i].image.string(), cv::IMREAD_GRAYSCALE);
-        if (img.empty()) {
-            throw std::runtime_error(
-                fmt::format("{}: cannot read image", data.images[i].image.string()));
-        }
-        if (grid.noiseVariance > 0) {
-            img = addGaussianNoise(img, grid.noiseVariance, grid.seed * 1000003u + i);
-        }
-        Result<ImageFeatures> f = extractFeatures(img, features);
-        if (!f) {
-            throw std::runtime_error(
-                fmt::format("{}: {}", data.images[i].image.string(), f.error().message));
-        }
-        feats[i] = std::move(f.value());
-        if (progress) {
-            progress(++done, total);
-        }
-    }
+    const std::vector<ImageFeatures> feats = extractAllFeatures(
+        data.images, features,
+        [&](int i, cv::Mat& img) {
+            if (grid.noiseVariance > 0) {
+                img = addGaussianNoise(img, grid.noiseVariance, grid.seed * 1000003u + i);
+            }
+        },
+        done, total, progress);
     std::vector<GridSample> out;
     for (std::size_t fi = 0; fi < folds.size(); ++fi) {
         const auto& [refs, queries] = folds[fi];
@@ -467,11 +477,7 @@ std::vector<GridSample> evaluateGrid(const GridDataset& data, const GridEvalOpti
                                     model.views()[v.view].cell, v.inliers, v.rotationInliers,
                                     v.rotationOnly ? 'r' : 't');
                 }
-                s.continuous = fix->pose.has_value();
-                s.estimate = fix->pose ? *fix->pose : fix->binPose;
-                const PoseError err = poseError(s.estimate, s.truth);
-                s.positionErrorM = err.positionM;
-                s.headingErrorDeg = err.headingDeg;
+                setPoseAndError(s, *fix);
             }
             out.push_back(std::move(s));
             if (progress) {
