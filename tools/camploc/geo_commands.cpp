@@ -124,6 +124,32 @@ void drawPlot(const localize::PosedDataset& data, const std::vector<localize::Ev
     }
 }
 
+/// The feature options both evaluations take from the command line alike
+/// (the feature count's default differs).
+localize::FeatureOptions featureOptionsFrom(const GeoEvalArgs& a, int maxFeatures) {
+    localize::FeatureOptions fo;
+    fo.maxFeatures = maxFeatures;
+    fo.downscale = a.featureDownscale;
+    fo.preSmoothSigmaPx = a.smoothSigmaPx;
+    return fo;
+}
+
+/// The localization options both evaluations take from the command line
+/// alike; each sets the ones only it has on top.
+localize::LocalizeOptions localizeOptionsFrom(const GeoEvalArgs& a) {
+    localize::LocalizeOptions lo;
+    lo.search =
+        a.search == "linear" ? localize::SearchMode::kLinear : localize::SearchMode::kIndexed;
+    lo.continuous = !a.noContinuous;
+    lo.maxVerifyViews = a.verifyViews;
+    lo.cellDecision =
+        a.cellDecision == "vote" ? localize::CellDecision::kVote : localize::CellDecision::kPose;
+    lo.interpolationPriorWeight = a.priorWeight;
+    lo.indexNeighbours = a.indexNeighbours;
+    lo.indexChecks = a.indexChecks;
+    return lo;
+}
+
 void runGeoEval(const GeoEvalArgs& a) {
     const std::filesystem::path root = datasetsRoot(a.datasetsDir);
     localize::PosedDataset data;
@@ -147,25 +173,13 @@ void runGeoEval(const GeoEvalArgs& a) {
         data = localize::loadKittiSequence(folder);
         folds = localize::alternateFolds(static_cast<int>(data.images.size()));
     }
-    localize::FeatureOptions fo;
-    fo.maxFeatures = a.maxFeatures;
-    fo.downscale = a.featureDownscale;
-    fo.preSmoothSigmaPx = a.smoothSigmaPx;
-    localize::LocalizeOptions lo;
-    lo.search =
-        a.search == "linear" ? localize::SearchMode::kLinear : localize::SearchMode::kIndexed;
-    lo.continuous = !a.noContinuous;
-    lo.maxVerifyViews = a.verifyViews;
-    lo.cellDecision =
-        a.cellDecision == "vote" ? localize::CellDecision::kVote : localize::CellDecision::kPose;
-    lo.interpolationPriorWeight = a.priorWeight;
+    const localize::FeatureOptions fo = featureOptionsFrom(a, a.maxFeatures);
+    localize::LocalizeOptions lo = localizeOptionsFrom(a);
     lo.maxTiltDeg = a.maxTiltDeg;
     lo.consensusYawDeg = a.consensusYawDeg;
     lo.positionSolve = a.resection == "on" || (a.resection == "auto" && data.levelCameras)
                            ? localize::LocalizeOptions::PositionSolve::kResectionOrBearings
                            : localize::LocalizeOptions::PositionSolve::kBearings;
-    lo.indexNeighbours = a.indexNeighbours;
-    lo.indexChecks = a.indexChecks;
     std::cerr << fmt::format(
         "eval geo: {} ({} images, {} folds), SIFT max {} features, {} search\n", data.name,
         data.images.size(), folds.size(), fo.maxFeatures, a.search);
@@ -313,22 +327,11 @@ void drawSummaryPlot(const std::string& csvPath, const std::string& path) {
 void runGridEval(const GeoEvalArgs& a) {
     const auto t0 = std::chrono::steady_clock::now();
     const localize::GridDataset data = localize::loadSurveyGrid(a.survey, a.grid);
-    localize::FeatureOptions fo;
-    fo.maxFeatures = a.maxFeaturesGiven ? a.maxFeatures : 500;
-    fo.downscale = a.featureDownscale;
-    fo.preSmoothSigmaPx = a.smoothSigmaPx;
-    localize::LocalizeOptions lo;
-    lo.search =
-        a.search == "linear" ? localize::SearchMode::kLinear : localize::SearchMode::kIndexed;
-    lo.continuous = !a.noContinuous;
-    lo.maxVerifyViews = a.verifyViews;
+    const localize::FeatureOptions fo =
+        featureOptionsFrom(a, a.maxFeaturesGiven ? a.maxFeatures : 500);
+    localize::LocalizeOptions lo = localizeOptionsFrom(a);
     lo.agreeingViews = a.agreeViews;
     lo.standpointCells = a.standpointCells;
-    lo.cellDecision =
-        a.cellDecision == "vote" ? localize::CellDecision::kVote : localize::CellDecision::kPose;
-    lo.interpolationPriorWeight = a.priorWeight;
-    lo.indexNeighbours = a.indexNeighbours;
-    lo.indexChecks = a.indexChecks;
     localize::GridEvalOptions go;
     go.folds = a.folds;
     go.seed = a.seed;
