@@ -6,19 +6,11 @@
 #include <fmt/format.h>
 
 #include <camploc/sim/conditions.h>
+#include <camploc/sim/random.h>
 
 namespace camploc::sim {
 
 namespace {
-
-// Portable uniform [0, 1) from the raw generator output (the standard
-// distributions' algorithms differ between library implementations).
-double unit(std::mt19937_64& rng) {
-    return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
-double quantize(double v, double step) {
-    return std::round(v / step) * step;
-}
 
 std::vector<std::string> split(const std::string& text, char sep) {
     std::vector<std::string> out;
@@ -187,11 +179,12 @@ Conditions randomConditions(const ConditionMix& mix, std::mt19937_64& rng) {
     Conditions c;
     // Draw every number in a fixed order whatever the outcome, so one
     // image's conditions never shift the stream for the next ones.
-    const double uSky = unit(rng), uSunEl = unit(rng), uSunAz = unit(rng), uEv = unit(rng);
-    const double uFlat = unit(rng), uFlatAmount = unit(rng), uSnow = unit(rng),
-                 uSnowAmount = unit(rng);
-    const double uNoise = unit(rng), uBlur = unit(rng), uBlurLen = unit(rng),
-                 uBlurAngle = unit(rng);
+    const double uSky = uniform01(rng), uSunEl = uniform01(rng), uSunAz = uniform01(rng),
+                 uEv = uniform01(rng);
+    const double uFlat = uniform01(rng), uFlatAmount = uniform01(rng), uSnow = uniform01(rng),
+                 uSnowAmount = uniform01(rng);
+    const double uNoise = uniform01(rng), uBlur = uniform01(rng), uBlurLen = uniform01(rng),
+                 uBlurAngle = uniform01(rng);
     c.exposureEv = quantize((2 * uEv - 1) * mix.exposureSpreadEv, 0.01);
     if (uNoise < mix.noiseFraction) {
         c.noiseVariance = kDissertationNoiseVariance;

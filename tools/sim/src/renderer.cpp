@@ -14,6 +14,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <camploc/sim/random.h>
 #include <camploc/sim/renderer.h>
 
 namespace camploc::sim {
@@ -31,10 +32,6 @@ constexpr double kGroundFadeM = 35.0;  // ground relief fades into flat snow wit
 constexpr double kDistanceBinsPerOctave = 100.0;  // ground distance bin = 100 log2(1 + d)
 constexpr int kDistanceBins = 1100;               // up to 2^11 - 1 = 2047 m
 constexpr std::uint16_t kSkyBin = 0xFFFF;
-
-double unit(std::mt19937_64& rng) {
-    return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
 
 // BGR light colour reaching a surface with normal n (site frame).
 struct Lighting {
@@ -147,6 +144,37 @@ struct DrawItem {
     double distanceM;
 };
 
+/// A face as the image sees it: its polygon in camera coordinates clipped to
+/// the near plane, projected to pixels, and the bounds of those pixels.
+struct FaceOutline {
+    std::vector<Vector2d> px;  ///< fewer than 3 when too little is in front of the camera
+    double minX = 1e300, maxX = -1e300, minY = 1e300, maxY = -1e300;
+};
+
+FaceOutline outlineOf(const Face& f, const CameraPose& cam, const CameraModel& camera) {
+    std::vector<Vector3d> pc;
+    pc.reserve(f.polygonM.size());
+    for (const Vector2d& ab : f.polygonM) {
+        pc.push_back(cam.toCamera(f.pointM(ab)));
+    }
+    const std::vector<Vector3d> clipped = clipNear(pc);
+    FaceOutline o;
+    if (clipped.size() < 3) {
+        return o;
+    }
+    o.px.reserve(clipped.size());
+    for (const Vector3d& p : clipped) {
+        const Vector2d q(camera.fxPx * p.x() / p.z() + camera.cxPx,
+                         camera.fyPx * p.y() / p.z() + camera.cyPx);
+        o.px.push_back(q);
+        o.minX = std::min(o.minX, q.x());
+        o.maxX = std::max(o.maxX, q.x());
+        o.minY = std::min(o.minY, q.y());
+        o.maxY = std::max(o.maxY, q.y());
+    }
+    return o;
+}
+
 }  // namespace
 
 std::uint64_t deriveSeed(std::uint64_t seed, std::uint64_t index) {
@@ -225,25 +253,12 @@ int Renderer::facesInView(const SitePose& pose) const {
         if (!f.twoSided && f.normal().dot(toFace) >= 0) {
             continue;
         }
-        std::vector<Vector3d> pc;
-        for (const Vector2d& ab : f.polygonM) {
-            pc.push_back(cam.toCamera(f.pointM(ab)));
-        }
-        const std::vector<Vector3d> clipped = clipNear(pc);
-        if (clipped.size() < 3) {
+        const FaceOutline o = outlineOf(f, cam, camera_);
+        if (o.px.size() < 3) {
             continue;
         }
-        double minX = 1e300, maxX = -1e300, minY = 1e300, maxY = -1e300;
-        for (const Vector3d& p : clipped) {
-            const double x = camera_.fxPx * p.x() / p.z() + camera_.cxPx;
-            const double y = camera_.fyPx * p.y() / p.z() + camera_.cyPx;
-            minX = std::min(minX, x);
-            maxX = std::max(maxX, x);
-            minY = std::min(minY, y);
-            maxY = std::max(maxY, y);
-        }
-        if (maxX >= -0.5 && minX <= camera_.widthPx - 0.5 && maxY >= -0.5 &&
-            minY <= camera_.heightPx - 0.5) {
+        if (o.maxX >= -0.5 && o.minX <= camera_.widthPx - 0.5 && o.maxY >= -0.5 &&
+            o.minY <= camera_.heightPx - 0.5) {
             ++count;
         }
     }
@@ -388,34 +403,17 @@ cv::Mat Renderer::render(const SitePose& pose, const Conditions& cond, std::uint
     Matrix3d K;
     K << camera_.fxPx, 0, camera_.cxPx, 0, camera_.fyPx, camera_.cyPx, 0, 0, 1;
     const cv::Rect imageRect(0, 0, W, H);
-    std::vector<Vector3d> pc;
     std::vector<cv::Point> pts;
     for (const DrawItem& item : items) {
         const Face& f = *item.face;
-        pc.clear();
-        for (const Vector2d& ab : f.polygonM) {
-            pc.push_back(cam.toCamera(f.pointM(ab)));
-        }
-        const std::vector<Vector3d> clipped = clipNear(pc);
-        if (clipped.size() < 3) {
+        const FaceOutline outline = outlineOf(f, cam, camera_);
+        if (outline.px.size() < 3) {
             continue;
         }
-        double minX = 1e300, maxX = -1e300, minY = 1e300, maxY = -1e300;
-        std::vector<Vector2d> proj;
-        proj.reserve(clipped.size());
-        for (const Vector3d& p : clipped) {
-            const Vector2d q(camera_.fxPx * p.x() / p.z() + camera_.cxPx,
-                             camera_.fyPx * p.y() / p.z() + camera_.cyPx);
-            proj.push_back(q);
-            minX = std::min(minX, q.x());
-            maxX = std::max(maxX, q.x());
-            minY = std::min(minY, q.y());
-            maxY = std::max(maxY, q.y());
-        }
-        const cv::Rect box = cv::Rect(cv::Point(static_cast<int>(std::floor(minX)),
-                                                static_cast<int>(std::floor(minY))),
-                                      cv::Point(static_cast<int>(std::ceil(maxX)) + 1,
-                                                static_cast<int>(std::ceil(maxY)) + 1)) &
+        const cv::Rect box = cv::Rect(cv::Point(static_cast<int>(std::floor(outline.minX)),
+                                                static_cast<int>(std::floor(outline.minY))),
+                                      cv::Point(static_cast<int>(std::ceil(outline.maxX)) + 1,
+                                                static_cast<int>(std::ceil(outline.maxY)) + 1)) &
                              imageRect;
         if (box.width <= 0 || box.height <= 0) {
             continue;
@@ -473,7 +471,7 @@ cv::Mat Renderer::render(const SitePose& pose, const Conditions& cond, std::uint
         cv::transform(warped, warped, tr);
         cv::Mat mask(box.size(), CV_8U, cv::Scalar(0));
         pts.clear();
-        for (const Vector2d& q : proj) {
+        for (const Vector2d& q : outline.px) {
             // fillConvexPoly with 4 fractional bits: pixel centres at integers.
             pts.emplace_back(static_cast<int>(std::lround((q.x() - box.x) * 16.0)),
                              static_cast<int>(std::lround((q.y() - box.y) * 16.0)));
@@ -517,16 +515,16 @@ cv::Mat Renderer::render(const SitePose& pose, const Conditions& cond, std::uint
     if (cond.streaks > 0) {
         std::mt19937_64 rng(deriveSeed(seed, 1));
         cv::Mat overlay(H, W, CV_8U, cv::Scalar(0));
-        const double wind = 0.15 * (2 * unit(rng) - 1);
+        const double wind = 0.15 * (2 * uniform01(rng) - 1);
         for (int i = 0; i < cond.streaks; ++i) {
-            const cv::Point2d p(unit(rng) * W, unit(rng) * H);
-            const double len = 8 + 40 * unit(rng);
-            const double a = wind + 0.1 * (2 * unit(rng) - 1);
+            const cv::Point2d p(uniform01(rng) * W, uniform01(rng) * H);
+            const double len = 8 + 40 * uniform01(rng);
+            const double a = wind + 0.1 * (2 * uniform01(rng) - 1);
             const cv::Point2d q = p + cv::Point2d(len * std::cos(a), len * std::sin(a));
             cv::line(overlay, cv::Point(static_cast<int>(p.x * 16), static_cast<int>(p.y * 16)),
                      cv::Point(static_cast<int>(q.x * 16), static_cast<int>(q.y * 16)),
-                     cv::Scalar(110 + 100 * unit(rng)), 1 + static_cast<int>(2 * unit(rng)),
-                     cv::LINE_AA, 4);
+                     cv::Scalar(110 + 100 * uniform01(rng)),
+                     1 + static_cast<int>(2 * uniform01(rng)), cv::LINE_AA, 4);
         }
         cv::Mat overlay3;
         cv::cvtColor(overlay, overlay3, cv::COLOR_GRAY2BGR);

@@ -14,6 +14,7 @@
 
 #include <camploc/core/pose.h>
 #include <camploc/core/yaml.h>
+#include <camploc/sim/random.h>
 #include <camploc/sim/scene.h>
 #include <camploc/sim/textures.h>
 
@@ -538,7 +539,7 @@ void buildGround(Scene& scene) {
     scene.groundGradient = cv::Mat(n, n, CV_32FC2, cv::Scalar::all(0));
     scene.groundAlbedo = cv::Mat(n, n, CV_32F, cv::Scalar(1.0));
     std::mt19937_64 rng(stableHash(scene.name + "/ground"));
-    auto unit = [&rng] { return static_cast<double>(rng() >> 11) * 0x1.0p-53; };
+    auto unit = [&rng] { return uniform01(rng); };
     const double dir = degToRad(scene.ground.rippleDirectionDeg);
     const double amp0 = scene.ground.rippleAmplitude;
     struct Wave {

@@ -13,6 +13,7 @@
 
 #include <camploc/core/files.h>
 #include <camploc/core/parallel.h>
+#include <camploc/sim/random.h>
 #include <camploc/sim/survey.h>
 #include <camploc/sim/textures.h>
 #include <camploc/site/site.h>
@@ -20,13 +21,6 @@
 namespace camploc::sim {
 
 namespace {
-
-double unit(std::mt19937_64& rng) {
-    return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
-double quantize(double v, double step) {
-    return std::round(v / step) * step;
-}
 
 SurveyTask placeTask(const localize::Place& place, int i, const SurveyOptions& options,
                      const Eigen::Vector2d& p, double yawDeg, const Conditions& conditions,
@@ -110,8 +104,8 @@ void planDrivePlaceImages(const Scene& scene, const ScenePlace& sp, const Survey
                     "{} m, {} m inside its edge)",
                     place.name, options.clearanceM, options.edgeMarginM));
             }
-            const double uEdge = unit(rng), uAlong = unit(rng), uAcross = unit(rng);
-            const double uDir = unit(rng);
+            const double uEdge = uniform01(rng), uAlong = uniform01(rng), uAcross = uniform01(rng);
+            const double uDir = uniform01(rng);
             Eigen::Vector2d dir(1.0, 0.0);
             double length = 0.0;
             if (!ends.empty()) {
@@ -131,7 +125,7 @@ void planDrivePlaceImages(const Scene& scene, const ScenePlace& sp, const Survey
             trackYawDeg = radToDeg(std::atan2(dir.y(), dir.x())) + (uDir < 0.5 ? 0.0 : 180.0);
         } while (!insidePlace(scene, place, p, options));
         const double yawDeg =
-            quantize(trackYawDeg + (2 * unit(rng) - 1) * options.driveHeadingSpreadDeg, 0.01);
+            quantize(trackYawDeg + (2 * uniform01(rng) - 1) * options.driveHeadingSpreadDeg, 0.01);
         const Conditions sensor = randomConditions(mix, rng);
         Conditions c = weather[static_cast<std::size_t>(i % options.drives)];
         c.noiseVariance = sensor.noiseVariance;
@@ -212,9 +206,10 @@ std::vector<SurveyTask> planSurvey(const Scene& scene, const SurveyOptions& opti
                             "structures by {} m, {} m inside its edge)",
                             place.name, options.clearanceM, options.edgeMarginM));
                     }
-                    p = {minX + (maxX - minX) * unit(rng), minY + (maxY - minY) * unit(rng)};
+                    p = {minX + (maxX - minX) * uniform01(rng),
+                         minY + (maxY - minY) * uniform01(rng)};
                 } while (!insidePlace(scene, place, p, options));
-                const double yawDeg = quantize(-180.0 + 360.0 * unit(rng), 0.01);
+                const double yawDeg = quantize(-180.0 + 360.0 * uniform01(rng), 0.01);
                 tasks.push_back(
                     placeTask(place, i, options, p, yawDeg, randomConditions(mix, rng), rng));
             }
@@ -226,9 +221,10 @@ std::vector<SurveyTask> planSurvey(const Scene& scene, const SurveyOptions& opti
                     for (int bin = 0; bin < g.headings; ++bin) {
                         for (int k = 0; k < options.imagesPerGridCellHeading; ++k) {
                             const Eigen::Vector2d c = g.cellCentreM(cell);
-                            const double jx = (2 * unit(grng) - 1) * options.gridJitterM;
-                            const double jy = (2 * unit(grng) - 1) * options.gridJitterM;
-                            const double jyaw = (2 * unit(grng) - 1) * options.gridJitterYawDeg;
+                            const double jx = (2 * uniform01(grng) - 1) * options.gridJitterM;
+                            const double jy = (2 * uniform01(grng) - 1) * options.gridJitterM;
+                            const double jyaw =
+                                (2 * uniform01(grng) - 1) * options.gridJitterYawDeg;
                             SurveyTask t;
                             t.image.image = fmt::format("images/{}/c{:02d}_h{}_{:02d}.{}", g.name,
                                                         cell, bin, k, options.imageExtension);

@@ -13,19 +13,15 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <camploc/sim/random.h>
 #include <camploc/sim/textures.h>
 
 namespace camploc::sim {
 
 namespace {
 
-// A uniform double in [0, 1) from the raw 64-bit output (portable, unlike
-// std::uniform_real_distribution whose algorithm is implementation-defined).
-double unit(std::mt19937_64& rng) {
-    return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
 double uniform(std::mt19937_64& rng, double lo, double hi) {
-    return lo + (hi - lo) * unit(rng);
+    return lo + (hi - lo) * uniform01(rng);
 }
 int uniformInt(std::mt19937_64& rng, int lo, int hi) {  // [lo, hi]
     return lo + static_cast<int>(rng() % static_cast<std::uint64_t>(hi - lo + 1));
