@@ -16,6 +16,7 @@
 #include <opencv2/flann.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <camploc/core/frame.h>
 #include <camploc/geometric/geometric.h>
 
 #include "geometric_impl.h"
@@ -26,13 +27,8 @@ namespace camploc::localize {
 // Features
 
 Result<ImageFeatures> extractFeatures(const cv::Mat& image, const FeatureOptions& options) {
-    if (image.empty()) {
-        return fail(ErrorCode::kInvalidArgument, "extractFeatures: empty image");
-    }
-    if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
-        return fail(ErrorCode::kInvalidArgument,
-                    fmt::format("extractFeatures: expected an 8-bit grey or BGR image, got type {}",
-                                image.type()));
+    if (Status s = checkFrameImage(image, "extractFeatures"); !s) {
+        return s.error();
     }
     if (!(options.downscale > 0.0 && options.downscale <= 1.0)) {
         return fail(

@@ -6,6 +6,7 @@
 #include <opencv2/imgproc.hpp>
 #include <opencv2/objdetect.hpp>
 
+#include <camploc/core/frame.h>
 #include <camploc/topological/descriptor.h>
 
 namespace camploc::localize {
@@ -455,13 +456,8 @@ std::vector<std::string> standardDescriptorNames() {
 }
 
 Result<std::vector<double>> computeDescriptor(const DescriptorConfig& c, const cv::Mat& image) {
-    if (image.empty()) {
-        return fail(ErrorCode::kInvalidArgument, "descriptor: empty image");
-    }
-    if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
-        return fail(ErrorCode::kInvalidArgument,
-                    fmt::format("descriptor: expected an 8-bit grey or BGR image, got type {}",
-                                image.type()));
+    if (Status s = checkFrameImage(image, "descriptor"); !s) {
+        return s.error();
     }
     if (c.kind == DescriptorKind::kHistogram &&
         (image.rows < c.gridRows || image.cols < c.gridCols)) {

@@ -1,12 +1,16 @@
 // The frame: what every camera driver hands out and every stage consumes.
 #pragma once
 
-#include <opencv2/core.hpp>
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
+
+#include <fmt/format.h>
+#include <opencv2/core.hpp>
 
 #include <camploc/core/pose.h>
+#include <camploc/core/result.h>
 #include <camploc/core/time.h>
 
 namespace camploc {
@@ -31,5 +35,21 @@ struct Frame {
     std::string source;         ///< driver and device, e.g. "v4l2:/dev/video0"
     std::optional<GroundTruth> truth;
 };
+
+/// Checks that `image` is what a Frame carries (non-empty, 8-bit, grey or
+/// BGR), for the stages that take one. The error (kInvalidArgument) starts
+/// with `who`: "<who>: empty image" or "<who>: expected an 8-bit grey or BGR
+/// image, got type <OpenCV type>".
+inline Status checkFrameImage(const cv::Mat& image, std::string_view who) {
+    if (image.empty()) {
+        return fail(ErrorCode::kInvalidArgument, fmt::format("{}: empty image", who));
+    }
+    if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
+        return fail(
+            ErrorCode::kInvalidArgument,
+            fmt::format("{}: expected an 8-bit grey or BGR image, got type {}", who, image.type()));
+    }
+    return {};
+}
 
 }  // namespace camploc
