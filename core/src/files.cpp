@@ -20,25 +20,31 @@ Error ioError(const std::filesystem::path& path, std::string_view what) {
 
 }  // namespace
 
+Status writeAll(int fd, std::string_view data, const std::filesystem::path& what) {
+    std::size_t done = 0;
+    while (done < data.size()) {
+        const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
+        if (n < 0 && errno == EINTR) {
+            continue;
+        }
+        if (n < 0) {
+            return ioError(what, "write");
+        }
+        done += static_cast<std::size_t>(n);
+    }
+    return {};
+}
+
 Status writeFileAtomically(const std::filesystem::path& path, std::string_view content) {
     const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd < 0) {
         return ioError(tmp, "open");
     }
-    std::size_t done = 0;
-    while (done < content.size()) {
-        const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
-        if (n < 0 && errno == EINTR) {
-            continue;
-        }
-        if (n < 0) {
-            Error e = ioError(tmp, "write");
-            ::close(fd);
-            ::unlink(tmp.c_str());
-            return e;
-        }
-        done += static_cast<std::size_t>(n);
+    if (Status s = writeAll(fd, content, tmp); !s) {
+        ::close(fd);
+        ::unlink(tmp.c_str());
+        return s;
     }
     if (::fsync(fd) != 0) {
         Error e = ioError(tmp, "fsync");

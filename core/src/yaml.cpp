@@ -1,13 +1,14 @@
-#include <camploc/core/yaml.h>
-
-#include <fmt/format.h>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
+
+#include <fmt/format.h>
+
+#include <camploc/core/parse.h>
+#include <camploc/core/yaml.h>
 
 namespace camploc {
 
@@ -47,18 +48,13 @@ double YamlValue::asDouble(double min, double max) const {
     if (!node_.IsScalar()) {
         fail(expected);
     }
-    const std::string& text = node_.Scalar();
-    // strtod, not yaml-cpp's conversion: it would accept ".nan" and ".inf".
-    errno = 0;
-    char* end = nullptr;
-    const double v = std::strtod(text.c_str(), &end);
-    if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || !std::isfinite(v)) {
+    // parseFiniteDouble, not yaml-cpp's conversion: it would accept ".nan"
+    // and ".inf".
+    const std::optional<double> v = parseFiniteDouble(node_.Scalar());
+    if (!v || *v < min || *v > max) {
         fail(expected);
     }
-    if (v < min || v > max) {
-        fail(expected);
-    }
-    return v;
+    return *v;
 }
 
 std::int64_t YamlValue::asInt(std::int64_t min, std::int64_t max) const {
@@ -66,15 +62,11 @@ std::int64_t YamlValue::asInt(std::int64_t min, std::int64_t max) const {
     if (!node_.IsScalar()) {
         fail(expected);
     }
-    const std::string& text = node_.Scalar();
-    errno = 0;
-    char* end = nullptr;
-    const long long v = std::strtoll(text.c_str(), &end, 10);
-    if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || v < min ||
-        v > max) {
+    const std::optional<std::int64_t> v = parseInt64(node_.Scalar());
+    if (!v || *v < min || *v > max) {
         fail(expected);
     }
-    return v;
+    return *v;
 }
 
 bool YamlValue::asBool() const {

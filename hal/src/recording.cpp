@@ -1,20 +1,20 @@
-#include <camploc/hal/recording.h>
-
-#include <fcntl.h>
-#include <fmt/format.h>
-#include <unistd.h>
-#include <yaml-cpp/yaml.h>
-
-#include <opencv2/imgcodecs.hpp>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
 
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <opencv2/imgcodecs.hpp>
+#include <unistd.h>
+#include <yaml-cpp/yaml.h>
+
 #include <camploc/core/binary_io.h>
 #include <camploc/core/files.h>
+#include <camploc/core/parse.h>
 #include <camploc/core/yaml.h>
+#include <camploc/hal/recording.h>
 
 namespace camploc::hal {
 
@@ -36,36 +36,6 @@ std::vector<std::string> splitTabs(const std::string& line) {
         start = tab + 1;
     }
     return out;
-}
-
-bool parseDouble(const std::string& s, double* v) {
-    errno = 0;
-    char* end = nullptr;
-    *v = std::strtod(s.c_str(), &end);
-    return !s.empty() && end == s.c_str() + s.size() && errno != ERANGE && std::isfinite(*v);
-}
-
-bool parseInt64(const std::string& s, long long* v) {
-    errno = 0;
-    char* end = nullptr;
-    *v = std::strtoll(s.c_str(), &end, 10);
-    return !s.empty() && end == s.c_str() + s.size() && errno != ERANGE;
-}
-
-Status writeAll(int fd, const std::string& data, const std::filesystem::path& what) {
-    std::size_t done = 0;
-    while (done < data.size()) {
-        const ssize_t n = ::write(fd, data.data() + done, data.size() - done);
-        if (n < 0 && errno == EINTR) {
-            continue;
-        }
-        if (n < 0) {
-            return fail(ErrorCode::kIo,
-                        fmt::format("{}: write failed: {}", what.string(), std::strerror(errno)));
-        }
-        done += static_cast<std::size_t>(n);
-    }
-    return {};
 }
 
 }  // namespace
@@ -94,36 +64,39 @@ Result<RecordingEntry> parseIndexLine(const std::string& line) {
         return fail(ErrorCode::kCorrupt, "CRC mismatch");
     }
     RecordingEntry e;
-    long long seq = 0;
-    long long ns = 0;
-    if (!parseInt64(f[0], &seq) || seq < 0) {
+    const std::optional<std::int64_t> seq = parseInt64(f[0]);
+    const std::optional<std::int64_t> ns = parseInt64(f[1]);
+    if (!seq || *seq < 0) {
         return fail(ErrorCode::kCorrupt, fmt::format("sequence: bad number '{}'", f[0]));
     }
-    if (!parseInt64(f[1], &ns)) {
+    if (!ns) {
         return fail(ErrorCode::kCorrupt, fmt::format("capture_ns: bad number '{}'", f[1]));
     }
     if (f[2].empty() || f[2].find("..") != std::string::npos || f[2].front() == '/') {
         return fail(ErrorCode::kCorrupt,
                     fmt::format("file: '{}' is not a path inside the recording", f[2]));
     }
-    e.sequence = static_cast<std::uint64_t>(seq);
-    e.captureNs = ns;
+    e.sequence = static_cast<std::uint64_t>(*seq);
+    e.captureNs = *ns;
     e.file = f[2];
     const bool anyTruth = !(f[3].empty() && f[4].empty() && f[5].empty() && f[6].empty());
     if (anyTruth) {
-        GroundTruth t;
-        double yawDeg = 0.0;
-        long long place = 0;
-        if (!parseDouble(f[3], &t.pose.xEastM) || !parseDouble(f[4], &t.pose.yNorthM) ||
-            !parseDouble(f[5], &yawDeg)) {
+        const std::optional<double> x = parseFiniteDouble(f[3]);
+        const std::optional<double> y = parseFiniteDouble(f[4]);
+        const std::optional<double> yawDeg = parseFiniteDouble(f[5]);
+        if (!x || !y || !yawDeg) {
             return fail(ErrorCode::kCorrupt, "x_m, y_m, yaw_deg: expected three numbers");
         }
-        if (!parseInt64(f[6], &place) || place < -1 || place > 250) {
+        const std::optional<std::int64_t> place = parseInt64(f[6]);
+        if (!place || *place < -1 || *place > 250) {
             return fail(ErrorCode::kCorrupt,
                         fmt::format("place_id: expected -1..250, found '{}'", f[6]));
         }
-        t.pose.yawRad = wrapAngleRad(degToRad(yawDeg));
-        t.placeId = static_cast<int>(place);
+        GroundTruth t;
+        t.pose.xEastM = *x;
+        t.pose.yNorthM = *y;
+        t.pose.yawRad = wrapAngleRad(degToRad(*yawDeg));
+        t.placeId = static_cast<int>(*place);
         t.conditions = f[7];
         e.truth = t;
     }

@@ -1,12 +1,10 @@
-#include <cerrno>
-#include <cmath>
-#include <cstdlib>
 #include <sstream>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include <camploc/core/files.h>
+#include <camploc/core/parse.h>
 #include <camploc/mapping/survey.h>
 
 namespace camploc::localize {
@@ -36,24 +34,18 @@ struct LineReader {
             fmt::format("{}:{}: {}: expected {}, found '{}'", file, line, column, expected, found));
     }
     double number(const char* column, const std::string& text, double min, double max) const {
-        errno = 0;
-        char* end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE ||
-            !std::isfinite(v) || v < min || v > max) {
+        const std::optional<double> v = parseFiniteDouble(text);
+        if (!v || *v < min || *v > max) {
             fail(column, fmt::format("a number in [{}, {}]", min, max), text);
         }
-        return v;
+        return *v;
     }
     int integer(const char* column, const std::string& text, int min, int max) const {
-        errno = 0;
-        char* end = nullptr;
-        const long v = std::strtol(text.c_str(), &end, 10);
-        if (text.empty() || end != text.c_str() + text.size() || errno == ERANGE || v < min ||
-            v > max) {
+        const std::optional<std::int64_t> v = parseInt64(text);
+        if (!v || *v < min || *v > max) {
             fail(column, fmt::format("a whole number in [{}, {}]", min, max), text);
         }
-        return static_cast<int>(v);
+        return static_cast<int>(*v);
     }
 };
 

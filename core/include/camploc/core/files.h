@@ -14,6 +14,10 @@ namespace camploc {
 /// fsync the folder. The error names the file and the failing call.
 Status writeFileAtomically(const std::filesystem::path& path, std::string_view content);
 
+/// Writes all of `data` to the open descriptor `fd`, through short writes
+/// and EINTR. The error (kIo) names `what` (the file) and the errno.
+Status writeAll(int fd, std::string_view data, const std::filesystem::path& what);
+
 /// Reads a whole file. The error names the file.
 Result<std::string> readFile(const std::filesystem::path& path);
 
