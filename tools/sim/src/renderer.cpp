@@ -12,6 +12,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include <Eigen/Core>
+#include <opencv2/core/eigen.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <camploc/sim/random.h>
@@ -336,12 +338,8 @@ cv::Mat Renderer::render(const SitePose& pose, const Conditions& cond, std::uint
         Matrix3d T = Matrix3d::Identity();
         T(1, 2) = -horizonRow_;
         const Matrix3d M = T * K * P;
-        cv::Mat Mcv(3, 3, CV_64F);
-        for (int i = 0; i < 3; ++i) {
-            for (int j = 0; j < 3; ++j) {
-                Mcv.at<double>(i, j) = M(i, j);
-            }
-        }
+        cv::Mat Mcv;
+        cv::eigen2cv(M, Mcv);
         const cv::Rect roi(0, horizonRow_, W, H - horizonRow_);
         cv::Mat warped;
         warpTiled(tile, Mcv, roi.size(), warped);
@@ -450,12 +448,8 @@ cv::Mat Renderer::render(const SitePose& pose, const Conditions& cond, std::uint
         T(0, 2) = -box.x;
         T(1, 2) = -box.y;
         const Matrix3d M = T * K * P;
-        cv::Mat Mcv(3, 3, CV_64F);
-        for (int i = 0; i < 3; ++i) {
-            for (int j = 0; j < 3; ++j) {
-                Mcv.at<double>(i, j) = M(i, j);
-            }
-        }
+        cv::Mat Mcv;
+        cv::eigen2cv(M, Mcv);
         cv::Mat warped;
         if (mat.stretch) {
             cv::warpPerspective(tex, warped, Mcv, box.size(), cv::INTER_LINEAR,
