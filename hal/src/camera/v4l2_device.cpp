@@ -40,11 +40,6 @@ std::vector<std::filesystem::path> byIdLinks() {
     return out;
 }
 
-std::string cString(const __u8* s, std::size_t n) {
-    const char* p = reinterpret_cast<const char*>(s);
-    return std::string(p, strnlen(p, n));
-}
-
 }  // namespace
 
 Result<std::filesystem::path> resolveV4l2Device(std::string_view nameOrPath) {
@@ -127,6 +122,11 @@ int xioctl(int fd, unsigned long request, void* arg) {
 
 bool isDeviceGone(int err) {
     return err == ENODEV || err == EIO || err == ENXIO;
+}
+
+std::string cString(const __u8* s, std::size_t n) {
+    const char* p = reinterpret_cast<const char*>(s);
+    return std::string(p, strnlen(p, n));
 }
 
 Result<V4l2Device> V4l2Device::open(const std::filesystem::path& path) {

@@ -126,4 +126,8 @@ private:
 /// errno values that mean the device has gone away.
 bool isDeviceGone(int err);
 
+/// A fixed-size, NUL-padded string field of a V4L2 structure (driver, card,
+/// description) as text.
+std::string cString(const __u8* s, std::size_t n);
+
 }  // namespace camploc::hal::detail

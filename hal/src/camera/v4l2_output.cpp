@@ -18,16 +18,12 @@ namespace camploc::hal {
 
 namespace {
 
+using detail::cString;
 using detail::isDeviceGone;
 using detail::xioctl;
 
 ErrorCode codeOf(int err) {
     return isDeviceGone(err) ? ErrorCode::kDeviceLost : ErrorCode::kIo;
-}
-
-std::string cString(const __u8* s, std::size_t n) {
-    const char* p = reinterpret_cast<const char*>(s);
-    return std::string(p, strnlen(p, n));
 }
 
 }  // namespace
