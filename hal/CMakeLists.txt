@@ -1,5 +1,5 @@
-# hal: every device and OS facility: the clock, the journal, recordings, and
-# (with their issues) camera drivers and CAN transports.
+# hal: every device and OS facility: the clock, the journal, recordings,
+# camera drivers and CAN transports.
 camploc_add_library(hal
     SOURCES src/clock.cpp src/journal_log_sink.cpp src/recording.cpp
     PUBLIC_DEPS camploc::core

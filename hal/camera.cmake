@@ -1,4 +1,4 @@
-# The camera layer (issue 4): frame-source interface, driver registry, pixel
+# The camera layer: frame-source interface, driver registry, pixel
 # conversion, and the v4l2, libcamera, recording and pattern drivers.
 target_sources(camploc_hal PRIVATE
     src/camera/frame_source.cpp

@@ -1,4 +1,4 @@
-# Bad input at start-up (issue 10): a damaged map given to `camploc map info`
+# Bad input at start-up: a damaged map given to `camploc map info`
 # exits non-zero with a message naming the file and what is wrong, and never
 # crashes. The damaged maps are made from a small real map of the fuzz seed
 # corpus (tests/fuzz/corpus/map_file/hu-grey.map) at test time.

@@ -1,4 +1,4 @@
-# The bench (issue 10): the checker program the qemu guest runs
+# The bench: the checker program the qemu guest runs
 # (tests/bench/bench.sh builds it with camploc and camplocd), and the unit
 # tests of the V4L2 output writer's host-side parts.
 add_executable(camploc-bench-probe bench/bench_probe.cpp)

@@ -1,4 +1,4 @@
-# Camera layer tests (issue 4): pixel conversion, configuration, registry and
+# Camera layer tests: pixel conversion, configuration, registry and
 # every driver. Device tests skip with a reason when the device is absent.
 camploc_add_test(camera_test
     SOURCES camera/pixel_convert_test.cpp camera/camera_config_test.cpp

@@ -1,4 +1,4 @@
-# CAN transports, protocol, DBC check and geodesy (issue 5).
+# CAN transports, protocol, DBC check and geodesy.
 camploc_add_test(can_geodesy_test
     SOURCES can/geodesy_test.cpp
     DEPS camploc::eval)
@@ -100,7 +100,7 @@ if(CAMPLOC_BUILD_BENCHMARKS)
     camploc_target_defaults(can_benchmark)
 endif()
 
-# Guidance messages and goal commands (issue 9).
+# Guidance messages and goal commands.
 camploc_add_test(can_guidance_test
     SOURCES can/guidance_can_test.cpp
     DEPS camploc::daemon)

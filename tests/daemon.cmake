@@ -1,4 +1,4 @@
-# The running daemon (issue 8): the wired pipeline on a simulated drive, and
+# The running daemon: the wired pipeline on a simulated drive, and
 # camplocd as a process (signals, reloads, systemd notification). The data is
 # made once per build tree by the camp simulator (tests/daemon/daemon_fixture.h).
 if(CAMPLOC_BUILD_TOOLS)
@@ -27,7 +27,7 @@ if(CAMPLOC_BUILD_TOOLS)
     add_dependencies(daemon_process_test camplocd)
 
     # Return-to-camp guidance through the real pipeline on the whole sample
-    # camp (issue 9). Its survey, map and drives are rendered by `camploc`
+    # camp. Its survey, map and drives are rendered by `camploc`
     # in a fixture test, once per build tree (the script keeps them while
     # its inputs are unchanged): 520 survey images and 2193 drive frames,
     # about 3 CPU minutes in a RelWithDebInfo build; the test itself replays

@@ -1,4 +1,4 @@
-# Stage 2, geometric localization (issue 7).
+# Stage 2, geometric localization.
 camploc_add_test(geo_test
     SOURCES geo/geometric_test.cpp
     DEPS camploc::eval opencv_imgproc opencv_calib3d opencv_features2d ZLIB::ZLIB)

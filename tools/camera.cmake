@@ -1,3 +1,3 @@
-# camploc record / camploc cameras (issue 4, camera layer).
+# camploc record / camploc cameras: the camera layer's commands.
 target_sources(camploc PRIVATE camploc/camera_commands.cpp)
 target_link_libraries(camploc PRIVATE camploc::hal)

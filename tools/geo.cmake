@@ -1,3 +1,3 @@
-# camploc eval geo (issue 7).
+# camploc eval geo.
 target_sources(camploc PRIVATE camploc/geo_commands.cpp camploc/geo_drive_commands.cpp)
 target_link_libraries(camploc PRIVATE opencv_imgproc opencv_imgcodecs)

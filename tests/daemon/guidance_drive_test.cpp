@@ -1,4 +1,4 @@
-// Return-to-camp guidance through the daemon's real pipeline (issue 9): the
+// Return-to-camp guidance through the daemon's real pipeline: the
 // simulated sample camp rendered and localized frame by frame in lock-step
 // replay (the recording driver, DaemonRunner, stage 1 on the whole camp's
 // map), the goal from the configuration (`guidance: {goal: fuel}`), and the

@@ -1,4 +1,4 @@
-// Stage 1 through the camera path (issue 6): a map surveyed from rendered BGR
+// Stage 1 through the camera path: a map surveyed from rendered BGR
 // images localizing frames that went through the YUYV 4:2:2 encoding and
 // decoding every V4L2 camera of ours delivers (hal::convertBgrToYuyv, then
 // hal::convertYuyv, the code the V4L2 driver runs), in lock-step, no device.

@@ -286,7 +286,8 @@ void drawSummaryPlot(const std::string& csvPath, const std::string& path) {
         cv::putText(img, fmt::format("{:.0f}%", 100 * v), {10, yPx(v) + 5},
                     cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     }
-    // The targets: red with noise, green without.
+    // The stage-2 grid targets (docs/geometric.md): location 95% and
+    // orientation 90% with noise in red, 99% and 98% without in green.
     const std::pair<double, cv::Scalar> targets[] = {{0.95, cv::Scalar(0, 0, 200)},
                                                      {0.90, cv::Scalar(0, 0, 200)},
                                                      {0.99, cv::Scalar(0, 150, 0)},
