@@ -1,5 +1,5 @@
 # The CAN protocol (daemon/can, camploc::can): codec, command receiver,
-# publisher, guidance messages, and the DBC check (issue 5).
+# publisher, guidance messages, and the DBC check.
 camploc_add_test(can_protocol_test
     SOURCES can/can_protocol_test.cpp can/can_publisher_test.cpp
     DEPS camploc::can)
@@ -87,7 +87,7 @@ if(CAMPLOC_BUILD_TOOLS)
         "250 kbit/s: 73 frames/s, 9563 bit/s = 3.83 % nominal, 11680 bit/s = 4.67 % worst case")
 endif()
 
-# Guidance messages and goal commands (issue 9).
+# Guidance messages and goal commands.
 camploc_add_test(can_guidance_test
     SOURCES can/guidance_can_test.cpp
     DEPS camploc::can)

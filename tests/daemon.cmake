@@ -16,7 +16,7 @@ camploc_add_test(daemon_pipeline_workers_test
     DEPS camploc::daemon camploc::mapping opencv_imgproc)
 target_include_directories(daemon_pipeline_workers_test PRIVATE ${PROJECT_SOURCE_DIR}/daemon/src)
 
-# The running daemon (issue 8): the wired pipeline on a simulated drive, and
+# The running daemon: the wired pipeline on a simulated drive, and
 # camplocd as a process (signals, reloads, systemd notification). The data is
 # made once per build tree by the camp simulator (tests/daemon/daemon_fixture.h).
 if(CAMPLOC_BUILD_TOOLS)
@@ -45,13 +45,13 @@ if(CAMPLOC_BUILD_TOOLS)
     add_dependencies(daemon_process_test camplocd)
 
     # Guidance on the sample camp through the GuidancePublisher and its CAN
-    # frames, fed ground-truth beliefs along simulated drives (issue 9).
+    # frames, fed ground-truth beliefs along simulated drives.
     camploc_add_test(daemon_guidance_publisher_test
         SOURCES daemon/guidance_publisher_test.cpp
         DEPS camploc::daemon camploc::sim)
 
     # Return-to-camp guidance through the real pipeline on the whole sample
-    # camp (issue 9). Its survey, map and drives are rendered by `camploc`
+    # camp. Its survey, map and drives are rendered by `camploc`
     # in a fixture test, once per build tree (the script keeps them while
     # its inputs are unchanged): 520 survey images and 2193 drive frames,
     # about 3 CPU minutes in a RelWithDebInfo build; the test itself replays

@@ -1,5 +1,4 @@
-# Stage 2, geometric localization (localize/geometric, camploc::geometric;
-# issue 7).
+# Stage 2, geometric localization (localize/geometric, camploc::geometric).
 camploc_add_test(geo_test
     SOURCES geometric/geometric_test.cpp
     DEPS camploc::geometric opencv_imgproc opencv_calib3d opencv_features2d ZLIB::ZLIB)

@@ -4,7 +4,7 @@ camploc_add_test(hal_base_test
     SOURCES hal/clock_test.cpp hal/recording_format_test.cpp hal/journal_log_sink_test.cpp
     DEPS camploc::hal opencv_imgcodecs)
 
-# Camera layer tests (issue 4): pixel conversion, configuration, registry and
+# Camera layer tests: pixel conversion, configuration, registry and
 # every driver. Device tests skip with a reason when the device is absent.
 camploc_add_test(camera_test
     SOURCES hal/pixel_convert_test.cpp hal/camera_config_test.cpp
@@ -19,7 +19,7 @@ if(CAMPLOC_HAVE_LIBCAMERA)
     target_sources(camera_test PRIVATE hal/libcamera_reopen_test.cpp)
 endif()
 
-# The CAN transports (SocketCAN, candump logs, the in-memory bus; issue 5).
+# The CAN transports (SocketCAN, candump logs, the in-memory bus).
 camploc_add_test(can_transport_test
     SOURCES hal/can_transport_test.cpp
     DEPS camploc::hal)

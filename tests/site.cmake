@@ -1,5 +1,5 @@
 # localize/site (camploc::site): the site description, return-to-camp route
-# planning and geodesy (issue 5).
+# planning and geodesy.
 camploc_add_test(site_test
     SOURCES site/site_test.cpp
     DEPS camploc::site)

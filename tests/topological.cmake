@@ -1,5 +1,5 @@
 # Stage 1, topological localization (localize/topological,
-# camploc::topological; issue 6).
+# camploc::topological).
 camploc_add_test(topo_test
     SOURCES topological/descriptor_test.cpp topological/pca_gmm_test.cpp
             topological/hmm_test.cpp

@@ -37,6 +37,27 @@ Frame frameOf(const cv::Mat& image, std::uint64_t sequence) {
     return f;
 }
 
+/// The synthetic map, built once for the suite. OpenCV runs single-threaded
+/// so that the results do not depend on its thread pool.
+class LocalizerTest : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        cv::setNumThreads(1);
+        camp_ = std::make_unique<SyntheticCamp>();
+        map_ = buildSyntheticMap(*camp_);
+    }
+    static void TearDownTestSuite() {
+        map_.reset();
+        camp_.reset();
+    }
+    void SetUp() override { ASSERT_NE(map_, nullptr) << "the synthetic map builds"; }
+
+    static inline std::unique_ptr<SyntheticCamp> camp_;
+    static inline std::shared_ptr<const SiteMap> map_;
+    const SyntheticCamp& camp = *camp_;
+    const std::shared_ptr<const SiteMap>& map = map_;
+};
+
 TEST(StageOptions, FollowTheSettings) {
     LocalizerSettings s;
     s.classifier = ClassifierKind::kMaximumLikelihood;
@@ -59,11 +80,7 @@ TEST(StageOptions, FollowTheSettings) {
         << "the deadline is the request's, set when it runs";
 }
 
-TEST(Localizer, QueryIntrinsicsAreTheConfiguredOnesOrTheSurveysScaled) {
-    cv::setNumThreads(1);
-    const SyntheticCamp camp;
-    const std::shared_ptr<const SiteMap> map = buildSyntheticMap(camp);
-    ASSERT_NE(map, nullptr);
+TEST_F(LocalizerTest, QueryIntrinsicsAreTheConfiguredOnesOrTheSurveysScaled) {
     const GeometricModel& model = *map->geometric[0];
     const CameraIntrinsics configured{500.0, 501.0, 320.0, 120.0};
     EXPECT_EQ(queryIntrinsicsFor(configured, model, 640), configured);
@@ -75,11 +92,7 @@ TEST(Localizer, QueryIntrinsicsAreTheConfiguredOnesOrTheSurveysScaled) {
         << "invalid configured intrinsics fall back to the survey's";
 }
 
-TEST(Localizer, Stage2RunsOnTheConfidentPlaceThatHasAModel) {
-    cv::setNumThreads(1);
-    const SyntheticCamp camp;
-    const std::shared_ptr<const SiteMap> map = buildSyntheticMap(camp);
-    ASSERT_NE(map, nullptr);
+TEST_F(LocalizerTest, Stage2RunsOnTheConfidentPlaceThatHasAModel) {
     Localizer loc(map, lowGate());
     std::optional<PlaceBelief> belief;
     for (int i = 0; i < 4; ++i) {
@@ -107,11 +120,7 @@ TEST(Localizer, Stage2RunsOnTheConfidentPlaceThatHasAModel) {
     EXPECT_FALSE(Localizer(map, off).stage2Place(belief)) << "stage 2 switched off";
 }
 
-TEST(Localizer, InlineAndStepByStepDecideTheSame) {
-    cv::setNumThreads(1);
-    const SyntheticCamp camp;
-    const std::shared_ptr<const SiteMap> map = buildSyntheticMap(camp);
-    ASSERT_NE(map, nullptr);
+TEST_F(LocalizerTest, InlineAndStepByStepDecideTheSame) {
     Localizer inlined(map, lowGate());
     Localizer stepwise(map, lowGate());
     int fixes = 0;
@@ -149,11 +158,7 @@ TEST(Localizer, InlineAndStepByStepDecideTheSame) {
     EXPECT_GE(fixes, 4) << "stage 2 fixes most textured frames of the synthetic place";
 }
 
-TEST(Localizer, JudgesRefusalsAndFixesOfAPlaceTheBeliefHasLeft) {
-    cv::setNumThreads(1);
-    const SyntheticCamp camp;
-    const std::shared_ptr<const SiteMap> map = buildSyntheticMap(camp);
-    ASSERT_NE(map, nullptr);
+TEST_F(LocalizerTest, JudgesRefusalsAndFixesOfAPlaceTheBeliefHasLeft) {
     const Localizer loc(map, lowGate());
     PlaceBelief textured;
     textured.bestIndex = 0;
@@ -180,11 +185,7 @@ TEST(Localizer, JudgesRefusalsAndFixesOfAPlaceTheBeliefHasLeft) {
         << "a tick without a new belief publishes a late fix";
 }
 
-TEST(Localizer, ACopyKeepsTheBeliefAndResetForgetsIt) {
-    cv::setNumThreads(1);
-    const SyntheticCamp camp;
-    const std::shared_ptr<const SiteMap> map = buildSyntheticMap(camp);
-    ASSERT_NE(map, nullptr);
+TEST_F(LocalizerTest, ACopyKeepsTheBeliefAndResetForgetsIt) {
     Localizer a(map, lowGate());
     for (int i = 0; i < 4; ++i) {
         ASSERT_TRUE(a.observe(camp.blueView(i % 2, 0, 1.0 + i, 400 + i)).ok());

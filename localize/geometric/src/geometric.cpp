@@ -16,6 +16,7 @@
 #include <opencv2/flann.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include <camploc/core/frame.h>
 #include <camploc/geometric/geometric.h>
 
 #include "geometric_impl.h"
@@ -26,13 +27,8 @@ namespace camploc::localize {
 // Features
 
 Result<ImageFeatures> extractFeatures(const cv::Mat& image, const FeatureOptions& options) {
-    if (image.empty()) {
-        return fail(ErrorCode::kInvalidArgument, "extractFeatures: empty image");
-    }
-    if (image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
-        return fail(ErrorCode::kInvalidArgument,
-                    fmt::format("extractFeatures: expected an 8-bit grey or BGR image, got type {}",
-                                image.type()));
+    if (Status s = checkFrameImage(image, "extractFeatures"); !s) {
+        return s.error();
     }
     if (!(options.downscale > 0.0 && options.downscale <= 1.0)) {
         return fail(
@@ -418,7 +414,8 @@ GeometricModel::GeometricModel(std::vector<ReferenceView> views, CameraIntrinsic
       headingBins_(headingBins),
       impl_(std::make_unique<Impl>()) {
     if (!intrinsics_.valid()) {
-        throw std::invalid_argument("GeometricModel: camera intrinsics must have fx, fy > 0");
+        throw std::invalid_argument("GeometricModel: camera intrinsics need " +
+                                    intrinsicsBoundsText());
     }
     if (views_.empty()) {
         throw std::invalid_argument("GeometricModel: a place needs at least one reference view");
