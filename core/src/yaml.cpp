@@ -39,8 +39,8 @@ void YamlValue::fail(std::string_view expected) const {
 }
 
 void YamlValue::failMessage(std::string_view message) const {
-    throw ConfigError(fmt::format("{}: {}: {}", location(), path_.empty() ? "(top level)" : path_,
-                                  message));
+    throw ConfigError(
+        fmt::format("{}: {}: {}", location(), path_.empty() ? "(top level)" : path_, message));
 }
 
 double YamlValue::asDouble(double min, double max) const {
@@ -108,7 +108,9 @@ std::vector<YamlValue> YamlValue::items() const {
     return out;
 }
 
-YamlMap YamlValue::asMap() const { return YamlMap(*this); }
+YamlMap YamlValue::asMap() const {
+    return YamlMap(*this);
+}
 
 YamlMap::YamlMap(const YamlValue& value) : value_(value) {
     if (!value_.isMap()) {
@@ -124,8 +126,7 @@ bool YamlMap::has(std::string_view key) const {
 YamlValue YamlMap::child(std::string_view key) const {
     const std::string path =
         value_.path().empty() ? std::string(key) : value_.path() + "." + std::string(key);
-    return YamlValue(value_.node()[std::string(key)],
-                     value_.filePtr(), path);
+    return YamlValue(value_.node()[std::string(key)], value_.filePtr(), path);
 }
 
 YamlValue YamlMap::required(std::string_view key) {

@@ -44,8 +44,8 @@ std::string formatIndexLine(const RecordingEntry& e) {
     std::string line = fmt::format("{}\t{}\t{}\t", e.sequence, e.captureNs, e.file);
     if (e.truth) {
         line += fmt::format("{:.6f}\t{:.6f}\t{:.6f}\t{}\t{}\t", e.truth->pose.xEastM,
-                            e.truth->pose.yNorthM, radToDeg(e.truth->pose.yawRad),
-                            e.truth->placeId, e.truth->conditions);
+                            e.truth->pose.yNorthM, radToDeg(e.truth->pose.yawRad), e.truth->placeId,
+                            e.truth->conditions);
     } else {
         line += "\t\t\t\t\t";
     }
@@ -141,8 +141,8 @@ Result<RecordingHeader> parseRecordingHeader(const std::string& text, const std:
         h.source = m.required("source").asString();
         h.widthPx = static_cast<int>(m.required("width_px").asInt(1, 16384));
         h.heightPx = static_cast<int>(m.required("height_px").asInt(1, 16384));
-        h.pixelFormat = m.required("pixel_format").asEnum<std::string>(
-            {{"bgr8", "bgr8"}, {"gray8", "gray8"}});
+        h.pixelFormat =
+            m.required("pixel_format").asEnum<std::string>({{"bgr8", "bgr8"}, {"gray8", "gray8"}});
         h.frameRateHz = m.required("frame_rate_hz").asDouble(0.0, 1000.0);
         h.imageCodec =
             m.required("image_codec").asEnum<std::string>({{"png", "png"}, {"jpg", "jpg"}});
@@ -161,8 +161,7 @@ Result<RecordingHeader> parseRecordingHeader(const std::string& text, const std:
     }
 }
 
-RecordingWriter::RecordingWriter(std::filesystem::path folder, RecordingHeader header,
-                                 int indexFd)
+RecordingWriter::RecordingWriter(std::filesystem::path folder, RecordingHeader header, int indexFd)
     : folder_(std::move(folder)), header_(std::move(header)), indexFd_(indexFd) {}
 
 RecordingWriter::RecordingWriter(RecordingWriter&& o) noexcept
@@ -184,7 +183,9 @@ RecordingWriter& RecordingWriter::operator=(RecordingWriter&& o) noexcept {
     return *this;
 }
 
-RecordingWriter::~RecordingWriter() { (void)close(); }
+RecordingWriter::~RecordingWriter() {
+    (void)close();
+}
 
 Result<RecordingWriter> RecordingWriter::create(const std::filesystem::path& folder,
                                                 const RecordingHeader& header) {
@@ -260,9 +261,9 @@ Status RecordingWriter::close() {
     const bool synced = ::fdatasync(fd) == 0;
     const bool closed = ::close(fd) == 0;
     if (!synced || !closed) {
-        return fail(ErrorCode::kIo, fmt::format("{}: closing the index failed: {}",
-                                                (folder_ / kIndexFile).string(),
-                                                std::strerror(errno)));
+        return fail(ErrorCode::kIo,
+                    fmt::format("{}: closing the index failed: {}", (folder_ / kIndexFile).string(),
+                                std::strerror(errno)));
     }
     return {};
 }
@@ -272,9 +273,8 @@ Result<RecordingReader> RecordingReader::open(const std::filesystem::path& folde
     r.folder_ = folder;
     Result<std::string> headerText = readFile(folder / kHeaderFile);
     if (!headerText) {
-        return fail(ErrorCode::kNotFound,
-                    fmt::format("{} is not a recording: {}", folder.string(),
-                                headerText.error().message));
+        return fail(ErrorCode::kNotFound, fmt::format("{} is not a recording: {}", folder.string(),
+                                                      headerText.error().message));
     }
     Result<RecordingHeader> header =
         parseRecordingHeader(*headerText, (folder / kHeaderFile).string());
@@ -312,9 +312,9 @@ Result<RecordingReader> RecordingReader::open(const std::filesystem::path& folde
         }
         Result<RecordingEntry> e = parseIndexLine(line);
         if (!e) {
-            r.warnings_.push_back(fmt::format(
-                "{}:{}: {}; stopping at the last complete frame ({} frames)",
-                indexPath.string(), lineNo, e.error().message, r.entries_.size()));
+            r.warnings_.push_back(
+                fmt::format("{}:{}: {}; stopping at the last complete frame ({} frames)",
+                            indexPath.string(), lineNo, e.error().message, r.entries_.size()));
             break;
         }
         r.entries_.push_back(std::move(*e));
@@ -342,7 +342,7 @@ Result<Frame> RecordingReader::loadFrame(std::size_t i) const {
         return fail(std::filesystem::exists(path, ec) ? ErrorCode::kCorrupt : ErrorCode::kNotFound,
                     fmt::format("{}: {}", path.string(),
                                 std::filesystem::exists(path, ec) ? "cannot decode the image"
-                                                                   : "image file is missing"));
+                                                                  : "image file is missing"));
     }
     f.captureNs = e.captureNs;
     f.sequence = e.sequence;

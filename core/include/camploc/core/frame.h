@@ -30,9 +30,9 @@ struct GroundTruth {
 /// so copying a Frame is cheap and the pixels live as long as any copy.
 struct Frame {
     cv::Mat image;
-    MonotonicNs captureNs = 0;  ///< capture time, CLOCK_MONOTONIC (or simulated)
-    std::uint64_t sequence = 0; ///< driver sequence number; gaps mean drops
-    std::string source;         ///< driver and device, e.g. "v4l2:/dev/video0"
+    MonotonicNs captureNs = 0;   ///< capture time, CLOCK_MONOTONIC (or simulated)
+    std::uint64_t sequence = 0;  ///< driver sequence number; gaps mean drops
+    std::string source;          ///< driver and device, e.g. "v4l2:/dev/video0"
     std::optional<GroundTruth> truth;
 };
 

@@ -7,8 +7,8 @@
 
 #include <Eigen/Core>
 
-#include <camploc/core/result.h>
 #include <camploc/core/binary_io.h>
+#include <camploc/core/result.h>
 
 namespace camploc::localize {
 
