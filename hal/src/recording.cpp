@@ -166,6 +166,7 @@ RecordingWriter::RecordingWriter(std::filesystem::path folder, RecordingHeader h
 
 RecordingWriter::RecordingWriter(RecordingWriter&& o) noexcept
     : syncEvery(o.syncEvery),
+      syncEachFrame(o.syncEachFrame),
       folder_(std::move(o.folder_)),
       header_(std::move(o.header_)),
       indexFd_(std::exchange(o.indexFd_, -1)),
@@ -175,6 +176,7 @@ RecordingWriter& RecordingWriter::operator=(RecordingWriter&& o) noexcept {
     if (this != &o) {
         (void)close();
         syncEvery = o.syncEvery;
+        syncEachFrame = o.syncEachFrame;
         folder_ = std::move(o.folder_);
         header_ = std::move(o.header_);
         indexFd_ = std::exchange(o.indexFd_, -1);
@@ -237,11 +239,26 @@ Status RecordingWriter::append(const Frame& frame) {
         return fail(ErrorCode::kIo, fmt::format("cannot encode frame {} as {}", frame.sequence,
                                                 header_.imageCodec));
     }
-    if (Status s = writeFileAtomically(
-            folder_ / e.file,
-            std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
-        !s) {
-        return s;
+    const std::string_view bytes(reinterpret_cast<const char*>(encoded.data()), encoded.size());
+    if (syncEachFrame) {
+        if (Status s = writeFileAtomically(folder_ / e.file, bytes); !s) {
+            return s;
+        }
+    } else {
+        const std::filesystem::path path = folder_ / e.file;
+        const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+        if (fd < 0) {
+            return fail(ErrorCode::kIo,
+                        fmt::format("{}: open: {}", path.string(), std::strerror(errno)));
+        }
+        Status s = writeAll(fd, bytes, path);
+        if (::close(fd) != 0 && s) {
+            s = fail(ErrorCode::kIo,
+                     fmt::format("{}: close: {}", path.string(), std::strerror(errno)));
+        }
+        if (!s) {
+            return s;
+        }
     }
     if (Status s = writeAll(indexFd_, formatIndexLine(e) + "\n", folder_ / kIndexFile); !s) {
         return s;
@@ -258,7 +275,8 @@ Status RecordingWriter::close() {
         return {};
     }
     const int fd = std::exchange(indexFd_, -1);
-    const bool synced = ::fdatasync(fd) == 0;
+    // Without per-frame syncs the images are made durable here, together.
+    const bool synced = (syncEachFrame ? ::fdatasync(fd) : ::syncfs(fd)) == 0;
     const bool closed = ::close(fd) == 0;
     if (!synced || !closed) {
         return fail(ErrorCode::kIo,

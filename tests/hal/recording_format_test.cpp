@@ -109,6 +109,35 @@ TEST(Recording, WritesAndReadsFramesLosslessly) {
     std::filesystem::remove_all(dir);
 }
 
+TEST(Recording, WithoutPerFrameSyncsTheSameRecordingIsWritten) {
+    const auto dir = tempDir("rec-nosync");
+    {
+        Result<RecordingWriter> w = RecordingWriter::create(dir, header());
+        ASSERT_TRUE(w.ok()) << w.error().message;
+        w->syncEachFrame = false;
+        RecordingWriter moved = std::move(*w);
+        for (std::uint64_t i = 0; i < 4; ++i) {
+            ASSERT_TRUE(moved.append(makeFrame(i, true)).ok());
+        }
+        ASSERT_TRUE(moved.close().ok());
+    }
+    Result<RecordingReader> r = RecordingReader::open(dir);
+    ASSERT_TRUE(r.ok()) << r.error().message;
+    EXPECT_TRUE(r->warnings().empty());
+    ASSERT_EQ(r->entries().size(), 4u);
+    for (std::size_t i = 0; i < 4; ++i) {
+        Result<Frame> f = r->loadFrame(i);
+        ASSERT_TRUE(f.ok()) << f.error().message;
+        EXPECT_EQ(cv::norm(f->image, makeFrame(i, true).image, cv::NORM_INF), 0.0)
+            << "frame " << i << " must come back byte for byte";
+    }
+    for (const auto& e : std::filesystem::directory_iterator(dir / "frames")) {
+        EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos)
+            << "expected no temporary files, found " << e.path();
+    }
+    std::filesystem::remove_all(dir);
+}
+
 TEST(Recording, TruncatedIndexStopsAtLastCompleteFrameWithAWarning) {
     const auto dir = tempDir("rec-trunc");
     {

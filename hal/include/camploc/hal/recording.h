@@ -40,7 +40,7 @@ struct RecordingHeader {
     std::string pixelFormat = "bgr8";  ///< "bgr8" or "gray8"
     double frameRateHz = 0.0;          ///< nominal; 0 when unknown
     std::optional<CameraIntrinsics> intrinsics;
-    std::string site;        ///< site name the ground truth refers to, or empty
+    std::string site;                ///< site name the ground truth refers to, or empty
     std::string imageCodec = "png";  ///< "png" (lossless) or "jpg"
 };
 
@@ -77,6 +77,11 @@ public:
     const std::filesystem::path& folder() const { return folder_; }
 
     int syncEvery = 30;
+    /// false: each image is written in place without its own fsync (and the
+    /// folder's), and close() syncs the recording's file system once
+    /// (syncfs). For offline writers that can redo a half-written recording
+    /// from their inputs (camploc import); a camera capture keeps true.
+    bool syncEachFrame = true;
 
 private:
     RecordingWriter(std::filesystem::path folder, RecordingHeader header, int indexFd);
