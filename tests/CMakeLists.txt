@@ -17,6 +17,7 @@ include(can.cmake)
 include(daemon.cmake)
 include(sim.cmake)
 include(replay.cmake)
+include(import.cmake)
 
 # Command-line tools, tested through ctest with their expected output.
 if(CAMPLOC_BUILD_TOOLS)

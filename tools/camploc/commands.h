@@ -35,5 +35,7 @@ void registerGeoCommands(CLI::App& app);
 void registerGeoDriveCommands(CLI::App& app);
 void registerRouteCommands(CLI::App& app);
 void registerReplayCommands(CLI::App& app);  // replay report
+/// camploc import: posed image sequences into a survey folder and/or a recording.
+void registerImportCommands(CLI::App& app);
 
 }  // namespace camploc::tools

@@ -34,6 +34,7 @@ int main(int argc, char** argv) {
     tools::registerGeoDriveCommands(app);
     tools::registerRouteCommands(app);
     tools::registerReplayCommands(app);
+    tools::registerImportCommands(app);
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
