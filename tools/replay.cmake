@@ -1,7 +1,7 @@
 # The replay report (camploc replay report): the computation in the pure
 # library camploc::replay (tools/replay/), the decoding and plot in the tool.
 camploc_add_library(replay
-    SOURCES replay/src/report.cpp
+    SOURCES replay/src/report.cpp replay/src/tum.cpp
     PUBLIC_DEPS camploc::core
     PRIVATE_DEPS fmt::fmt)
 target_include_directories(camploc_replay PUBLIC

@@ -16,6 +16,7 @@
 #include <camploc/core/files.h>
 #include <camploc/hal/recording.h>
 #include <camploc/replay/report.h>
+#include <camploc/replay/tum.h>
 #include <camploc/site/map_file.h>
 #include <camploc/site/site.h>
 
@@ -35,6 +36,8 @@ struct ReplayReportArgs {
     std::string markdown;
     std::string csv;
     std::string png;
+    std::string tum;
+    std::string tumGt;
     double toleranceMs = 0;
     double kidnapJumpM = 5.0;
     std::int64_t playedFromNs = -1;  ///< -1: not played through a device
@@ -215,6 +218,15 @@ void runReport(const ReplayReportArgs& a) {
     if (!a.csv.empty()) {
         writeText(a.csv, replay::formatReportCsv(r));
     }
+    if (!a.tum.empty()) {
+        const std::vector<replay::TumPose> est = replay::estimatedTrajectory(r);
+        const std::vector<replay::TumPose> gt = replay::truthTrajectory(r);
+        const std::string gtPath = a.tumGt.empty() ? a.tum + ".gt" : a.tumGt;
+        writeText(a.tum, replay::formatTum(est));
+        writeText(gtPath, replay::formatTum(gt));
+        fmt::print("TUM trajectories: {} ({} estimated poses), {} (their ground truth)\n", a.tum,
+                   est.size(), gtPath);
+    }
     if (!a.png.empty()) {
         drawMap(
             site, r,
@@ -245,6 +257,12 @@ void registerReplayCommands(CLI::App& app) {
     report->add_option("--markdown", a->markdown, "write the summary as a Markdown table");
     report->add_option("--csv", a->csv, "write one CSV row per recorded frame");
     report->add_option("--png", a->png, "write the camp map with true and estimated trajectories");
+    report->add_option("--tum", a->tum,
+                       "write the estimated trajectory in TUM format (timestamp tx ty tz qx qy "
+                       "qz qw; every frame with a site position and heading, at its capture "
+                       "time) and its ground truth beside it (FILE.gt, or --tum-gt)");
+    report->add_option("--tum-gt", a->tumGt,
+                       "where --tum writes the ground truth of the same frames (default FILE.gt)");
     report
         ->add_option("--tolerance-ms", a->toleranceMs,
                      "largest capture-time difference for a match (0: half the frame interval)")
