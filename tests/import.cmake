@@ -12,3 +12,17 @@ if(CAMPLOC_BUILD_TOOLS)
         set_tests_properties(cli.import_${_case} PROPERTIES LABELS cli TIMEOUT 120)
     endforeach()
 endif()
+# Public recordings through camplocd (tools/real-video.sh): import, map
+# build, lock-step replay, replay report. Label `dataset`; they skip when
+# ../shared/datasets is absent. Small enough for the sanitizer build: KITTI's
+# 25 odd frames and 250 Nordland frames.
+if(CAMPLOC_BUILD_TOOLS)
+    foreach(_case kitti nordland)
+        add_test(NAME real_video.${_case}
+            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/import/real_video_test.sh $<TARGET_FILE:camploc>
+                $<TARGET_FILE:camplocd> ${PROJECT_SOURCE_DIR}
+                ${CMAKE_CURRENT_BINARY_DIR}/real-video-${_case} ${_case})
+        set_tests_properties(real_video.${_case} PROPERTIES LABELS dataset TIMEOUT 1200
+            SKIP_RETURN_CODE 77 PASS_REGULAR_EXPRESSION "ok: real video through camplocd")
+    endforeach()
+endif()

@@ -575,13 +575,6 @@ std::vector<int> placeOfFrames(const Sequence& s, const ImportArgs& a) {
             place[i] = static_cast<int>(i) / a.placeEveryFrames;
         }
     }
-    const int last = place.empty() ? 0 : place.back();
-    if (last > 250) {
-        importError(
-            fmt::format("{} places along the route, a site holds at most 251 (ids 0..250, "
-                        "published on CAN): cut longer places",
-                        last + 1));
-    }
     return place;
 }
 
@@ -801,6 +794,19 @@ void runImport(const ImportArgs& a) {
         selectFrames(a.surveyFrames, s.frames.size(), "--survey-frames");
     const std::vector<std::size_t> driveFrames =
         selectFrames(a.driveFrames, s.frames.size(), "--drive-frames");
+    int last = 0;
+    for (std::size_t i : surveyFrames) {
+        last = a.survey.empty() ? last : std::max(last, place[i]);
+    }
+    for (std::size_t i : driveFrames) {
+        last = a.recording.empty() ? last : std::max(last, place[i]);
+    }
+    if (last > 250) {
+        importError(
+            fmt::format("place {} along the route: a site holds ids 0..250 (published "
+                        "on CAN); cut longer places or import fewer frames",
+                        last));
+    }
     std::vector<int> surveyPlaces;
     if (!a.survey.empty()) {
         for (std::size_t i : surveyFrames) {
