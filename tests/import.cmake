@@ -5,7 +5,7 @@ if(CAMPLOC_BUILD_TOOLS)
     set_tests_properties(cli.import_help PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "kitti \\| tum \\| csv \\| images.*--survey-frames.*--drive-frames.*--place-every-m.*--utm-zone.*--rate-hz")
     foreach(_case tum_good csv_latlon csv_utm missing_kitti_poses missing_image unsorted_tum
-            unsorted_csv count_tum count_kitti bad_range no_rate)
+            unsorted_csv count_tum count_kitti kitti_layout bad_range no_rate)
         add_test(NAME cli.import_${_case}
             COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/import/import_cli.sh $<TARGET_FILE:camploc>
                 ${CMAKE_CURRENT_BINARY_DIR}/import-cli ${_case})

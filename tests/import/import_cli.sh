@@ -151,11 +151,26 @@ count_tum)
         "$camploc" import --format tum --input traj.txt --images img --camera camera.yaml --survey survey
     ;;
 count_kitti)
-    images seq/image_l 3
-    printf '700 0 600 0 0 700 180 0 0 0 1 0\n' > seq/calib.txt
+    # KITTI's own layout: image_0/, and calib.txt lines named "P0:", "P1:".
+    images seq/image_0 3
+    printf 'P0: 700 0 600 0 0 700 180 0 0 0 1 0\nP1: 700 0 600 -380 0 700 180 0 0 0 1 0\n' > seq/calib.txt
     for i in 0 1; do echo "1 0 0 0 0 1 0 0 0 0 1 $i"; done > seq/poses.txt
-    expect_error "poses.txt: 2 poses, but .*image_l has 3 images; expected one pose per image" \
+    expect_error "poses.txt: 2 poses, but .*image_0 has 3 images; expected one pose per image" \
         "$camploc" import --format kitti --input seq --survey survey
+    ;;
+kitti_layout)
+    # KITTI's own layout: image_0/, calib.txt lines named "P0:" ...; the
+    # first projection matrix gives the intrinsics.
+    images seq/image_0 2
+    printf 'P0: 700 0 600 0 0 710 180 0 0 0 1 0\nP1: 1 0 0 0 0 1 0 0 0 0 1 0\n' > seq/calib.txt
+    for i in 0 1; do echo "1 0 0 0 0 1 0 0 0 0 1 $i"; done > seq/poses.txt
+    "$camploc" import --format kitti --input seq --survey survey --recording drive --rate-hz 10
+    grep -q 'fx_px: 700$' survey/camera.yaml && grep -q 'fy_px: 710$' survey/camera.yaml &&
+        grep -q 'cx_px: 600$' survey/camera.yaml && grep -q 'cy_px: 180$' survey/camera.yaml ||
+        { echo "FAIL: expected fx 700 fy 710 cx 600 cy 180 from P0"; cat survey/camera.yaml; exit 1; }
+    grep -q 'image_0/000001.pgm' survey/manifest.csv || { echo "FAIL: expected image_0's images"; exit 1; }
+    check_near "frame 1 y (m)" "$(field survey/manifest.csv 3 4)" 1 1e-6
+    echo "ok: kitti layout import"
     ;;
 bad_range)
     images img 4

@@ -171,11 +171,16 @@ Sequence loadKitti(const fs::path& folder) {
     if (!d) {
         importError(d.error().message);
     }
-    const std::vector<fs::path> files = listImages(folder / "image_l");
+    // image_l/ in the datasets' copy, image_0/ in KITTI's own layout.
+    const fs::path imageFolder =
+        fs::is_directory(folder / "image_l") || !fs::is_directory(folder / "image_0")
+            ? folder / "image_l"
+            : folder / "image_0";
+    const std::vector<fs::path> files = listImages(imageFolder);
     if (files.size() != d->images.size()) {
         importError(fmt::format("{}: {} poses, but {} has {} images; expected one pose per image",
                                 (folder / "poses.txt").string(), d->images.size(),
-                                (folder / "image_l").string(), files.size()));
+                                imageFolder.string(), files.size()));
     }
     Sequence s;
     s.name = d->name;
@@ -200,7 +205,7 @@ Sequence loadKitti(const fs::path& folder) {
     }
     for (std::size_t i = 0; i < d->images.size(); ++i) {
         SeqFrame f;
-        f.image = fs::absolute(d->images[i].image);
+        f.image = files[i];
         f.pose = d->images[i].pose;
         f.where = fmt::format("{}:{}", (folder / "poses.txt").string(), i + 1);
         if (!times.empty()) {

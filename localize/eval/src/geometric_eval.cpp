@@ -25,7 +25,10 @@ namespace camploc::localize {
 
 namespace {
 
-std::vector<double> readNumbers(const std::filesystem::path& path) {
+/// Every whitespace-separated number of a file. With `skipLabels`, tokens
+/// ending in ':' are skipped: KITTI's own calib.txt starts each line with
+/// its matrix's name ("P0: 707.09 0 601.89 ...").
+std::vector<double> readNumbers(const std::filesystem::path& path, bool skipLabels = false) {
     std::ifstream in(path);
     if (!in) {
         throw std::runtime_error(fmt::format("{}: cannot open", path.string()));
@@ -33,6 +36,9 @@ std::vector<double> readNumbers(const std::filesystem::path& path) {
     std::vector<double> out;
     std::string token;
     while (in >> token) {
+        if (skipLabels && token.size() > 1 && token.back() == ':') {
+            continue;
+        }
         try {
             std::size_t used = 0;
             out.push_back(std::stod(token, &used));
@@ -203,7 +209,7 @@ static PosedDataset loadKittiSequenceOrThrow(const std::filesystem::path& folder
     PosedDataset d;
     d.name = "kitti-" + folder.filename().string();
     d.levelCameras = true;
-    const std::vector<double> calib = readNumbers(folder / "calib.txt");
+    const std::vector<double> calib = readNumbers(folder / "calib.txt", true);
     if (calib.size() < 12) {
         throw std::runtime_error(
             fmt::format("{}: expected a 3x4 projection matrix", (folder / "calib.txt").string()));
