@@ -132,7 +132,7 @@ docs/formats.md describes both outputs.
 
 | format | input | poses | times |
 |---|---|---|---|
-| \`kitti\` | \`--input DIR\`: \`image_l/*.png\`, \`poses.txt\` (3x4 camera-to-world per line), \`calib.txt\` (P0: fx, cx, fy, cy), optional \`times.txt\` | levelled to the plane (up = mean camera -y) | \`times.txt\` or \`--rate-hz\` |
+| \`kitti\` | \`--input DIR\`: \`image_l/*.png\` (or KITTI's own \`image_0/\`), \`poses.txt\` (3x4 camera-to-world per line), \`calib.txt\` (the first 3x4 matrix, with or without its \`P0:\` label: fx, cx, fy, cy), optional \`times.txt\` | levelled to the plane (up = mean camera -y) | \`times.txt\` or \`--rate-hz\` |
 | \`tum\` | \`--input FILE\` (\`timestamp tx ty tz qx qy qz qw\`), \`--images DIR\` (name order) or \`--image-list FILE\` (\`path\` or \`timestamp path\` per line), \`--camera FILE\` (required) | camera-to-world, camera x right, y down, z forward; levelled like KITTI | the trajectory's |
 | \`csv\` | \`--input FILE\` with a header naming \`image\`, \`timestamp_s\`, \`heading_deg\` (true, clockwise from north) and either \`easting_m,northing_m\` (with \`--utm-zone\`, e.g. \`33n\`, or \`n\`/\`s\` for UPS) or \`latitude_deg,longitude_deg\`; optional \`height_m\` | GeographicLib: UTM/UPS to geodetic, geodetic to the site frame (\`SiteGeodesy::toSite\`), the heading to a yaw by a point 1 m along it (geodesic direct problem) | the CSV's |
 | \`images\` | \`--images DIR\` or \`--image-list FILE\` | none | \`--rate-hz\` |
@@ -162,6 +162,11 @@ differs from the image count (exit 1).
 | | equal to \`camploc eval vpr\` | equal | eval vpr: $vtol within +-2, $vexact exact | $([[ $ntol == "$vtol" && $nexact == "$vexact" ]] && echo "equal" || echo "differs") |
 | Nordland, 2000 frames | import (\`--survey\`) | < 10 s | $2 s | $(ok "$2" "<=" 10) |
 | | import (\`--recording\`, frames re-encoded) | < 10 s | $3 s | $(ok "$3" "<=" 10) |
+
+The import times are wall times of one run on a shared two-core machine
+(they vary between runs: 0.3-0.7 s and 1.2-1.8 s were seen); the recording
+writes each frame without its own fsync and syncs once at the end
+(\`RecordingWriter::syncEachFrame\`), which with a sync per frame took 23 s.
 
 KITTI wrong places: ${kmiss:-none}. Places are cut every 20 m along the
 route (\`--place-every-m 20\`), so a frame a few decimetres past a border
