@@ -4,6 +4,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <unordered_map>
 
 #include <fmt/format.h>
 
@@ -185,6 +186,56 @@ void YamlMap::finish() const {
     }
 }
 
+std::vector<std::pair<std::string, YamlValue>> YamlMap::entries() {
+    std::vector<std::pair<std::string, YamlValue>> out;
+    out.reserve(value_.node().size());
+    for (const auto& kv : value_.node()) {
+        std::string key = keyText(kv.first, value_);
+        const std::string path = value_.path().empty() ? key : value_.path() + "." + key;
+        seen_.insert(key);
+        out.emplace_back(std::move(key), YamlValue(kv.second, value_.filePtr(), path));
+    }
+    return out;
+}
+
+namespace {
+
+// yaml-cpp 0.7 keeps every pair of a map with a repeated key, and a lookup
+// finds the first, so an override appended at the end of a file would be
+// ignored without a word. This walks the whole document once (a hash of the
+// keys per map, so linear in its size) and refuses a repeated key, naming
+// the lines of both.
+void refuseDuplicateKeys(const YAML::Node& node, const std::string& name, const std::string& path) {
+    if (node.IsSequence()) {
+        for (std::size_t i = 0; i < node.size(); ++i) {
+            refuseDuplicateKeys(node[i], name, fmt::format("{}[{}]", path, i));
+        }
+        return;
+    }
+    if (!node.IsMap()) {
+        return;
+    }
+    std::unordered_map<std::string, YAML::Mark> firstSeen;
+    firstSeen.reserve(node.size());
+    for (const auto& kv : node) {
+        if (!kv.first.IsScalar()) {
+            continue;  // reported as "expected a plain key" where it is read
+        }
+        const std::string& key = kv.first.Scalar();
+        const std::string keyPath = path.empty() ? key : path + "." + key;
+        const YAML::Mark mark = kv.first.Mark();
+        const auto [it, inserted] = firstSeen.emplace(key, mark);
+        if (!inserted) {
+            throw ConfigError(fmt::format(
+                "{}:{}:{}: {}: duplicate key '{}' (first at line {}); each key may appear once",
+                name, mark.line + 1, mark.column + 1, keyPath, key, it->second.line + 1));
+        }
+        refuseDuplicateKeys(kv.second, name, keyPath);
+    }
+}
+
+}  // namespace
+
 YamlMap loadYamlString(const std::string& text, const std::string& name) {
     YAML::Node root;
     try {
@@ -193,6 +244,7 @@ YamlMap loadYamlString(const std::string& text, const std::string& name) {
         throw ConfigError(fmt::format("{}:{}:{}: YAML syntax error: {}", name, e.mark.line + 1,
                                       e.mark.column + 1, e.msg));
     }
+    refuseDuplicateKeys(root, name, "");
     YamlValue top(root, std::make_shared<const std::string>(name), "");
     if (!root.IsMap()) {
         throw ConfigError(fmt::format("{}: expected a map of keys at the top level", name));

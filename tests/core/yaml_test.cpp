@@ -97,5 +97,30 @@ TEST(Yaml, SequenceItemsCarryTheirIndexInThePath) {
                 HasSubstr("xs[2]: expected a whole number"));
 }
 
+TEST(Yaml, DuplicateKeyIsRefusedNamingBothLines) {
+    EXPECT_EQ(errorOf([] { loadYamlString("a: 1\nb: 2\na: 3\n", "t.yaml"); }),
+              "t.yaml:3:1: a: duplicate key 'a' (first at line 1); each key may appear once");
+    // In a nested map and in a map inside a list, with the key's path.
+    EXPECT_EQ(errorOf([] { loadYamlString("top:\n  x: 1\n  y: 2\n  x: 1\n", "t.yaml"); }),
+              "t.yaml:4:3: top.x: duplicate key 'x' (first at line 2); each key may appear once");
+    EXPECT_THAT(errorOf([] { loadYamlString("l:\n  - {n: a, n: b}\n", "t.yaml"); }),
+                HasSubstr("t.yaml:2:12: l[0].n: duplicate key 'n' (first at line 2)"));
+    // The same key in two different maps is fine.
+    EXPECT_EQ(errorOf([] { loadYamlString("a: {x: 1}\nb: {x: 2}\n", "t.yaml"); }), "(no error)");
+}
+
+TEST(Yaml, EntriesAreInDocumentOrderAndCountAsRead) {
+    YamlMap m = loadYamlString("z: 1\na: 2\nm: {k: 3}\n", "t.yaml");
+    const auto entries = m.entries();
+    ASSERT_EQ(entries.size(), 3u);
+    EXPECT_EQ(entries[0].first, "z");
+    EXPECT_EQ(entries[1].first, "a");
+    EXPECT_EQ(entries[2].first, "m");
+    EXPECT_EQ(entries[1].second.asInt(0, 9), 2);
+    EXPECT_EQ(entries[2].second.path(), "m");
+    EXPECT_TRUE(entries[2].second.isMap());
+    EXPECT_NO_THROW(m.finish()) << "entries() marks every key as read";
+}
+
 }  // namespace
 }  // namespace camploc

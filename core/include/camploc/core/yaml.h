@@ -105,6 +105,10 @@ public:
     std::optional<YamlValue> optional(std::string_view key);
     /// Keys in document order.
     std::vector<std::string> keys() const;
+    /// Every key with its value, in document order, all marked as read. One
+    /// pass over the map: looking each key up instead (required(key) for
+    /// each of keys()) is quadratic, since yaml-cpp searches a map linearly.
+    std::vector<std::pair<std::string, YamlValue>> entries();
     /// Marks a key as read without reading it.
     void ignore(std::string_view key) { seen_.insert(std::string(key)); }
     /// Throws if the map holds a key that was never read, naming it and the
@@ -118,8 +122,9 @@ private:
     std::set<std::string, std::less<>> seen_;
 };
 
-/// Parses a YAML file whose top level must be a map. Syntax errors and a
-/// missing file become ConfigError naming the file (and line).
+/// Parses a YAML file whose top level must be a map. Syntax errors, a key
+/// repeated in one map (naming both lines) and a missing file become
+/// ConfigError naming the file (and line).
 YamlMap loadYamlFile(const std::filesystem::path& path);
 /// Parses YAML text; `name` stands for the file in messages.
 YamlMap loadYamlString(const std::string& text, const std::string& name);
