@@ -7,7 +7,8 @@
 log:
   # debug | info | notice | warning | error
   level: info
-  # Per-component overrides, by log category.
+  # Per-component overrides, by log category: camera, can.commands, daemon,
+  # daemon.pipeline (any other is refused).
   categories:
     daemon: info
 
@@ -66,7 +67,7 @@ localizer:
                                # from the bearings of the agreeing views (docs/geometric.md)
   # The mode machine (daemon/mode_machine.h).
   confident_above: 0.8         # best-place posterior that counts as confident
-  unconfident_below: 0.5       # below this counts towards "lost"
+  unconfident_below: 0.5       # below this counts towards "lost"; <= confident_above
   ticks_to_confirm: 2          # confident ticks to leave localizing / lost
   ticks_to_lose: 5             # unconfident ticks to declare lost
 

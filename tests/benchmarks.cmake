@@ -2,6 +2,11 @@
 # they print figures and are never run by ctest. Not the qemu bench, which
 # is tests/qemu-bench/.
 if(CAMPLOC_BUILD_BENCHMARKS)
+    # Reading large YAML maps (configuration sections): linear in the keys.
+    add_executable(core_benchmark benchmarks/core_benchmark.cpp)
+    target_link_libraries(core_benchmark PRIVATE camploc::core benchmark::benchmark)
+    camploc_target_defaults(core_benchmark)
+
     # Camera-layer throughput: pixel conversion and lock-step replay.
     add_executable(hal_benchmark benchmarks/hal_benchmark.cpp)
     target_link_libraries(hal_benchmark PRIVATE camploc::hal opencv_imgcodecs opencv_imgproc

@@ -3,6 +3,7 @@
 #include <charconv>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <camploc/can/can_protocol_config.h>
 #include <camploc/core/files.h>
@@ -28,8 +29,14 @@ LogConfig readLog(YamlMap m) {
     }
     if (auto v = m.optional("categories")) {
         YamlMap cats = v->asMap();
-        for (const std::string& key : cats.keys()) {
-            c.categories[key] = readLevel(cats.required(key));
+        // One pass over the map (entries()), so thousands of keys stay cheap.
+        for (const auto& [key, value] : cats.entries()) {
+            if (std::find(kLogCategories.begin(), kLogCategories.end(), key) ==
+                kLogCategories.end()) {
+                value.failMessage(fmt::format("unknown log category '{}' (known: {})", key,
+                                              fmt::join(kLogCategories, ", ")));
+            }
+            c.categories.insert_or_assign(key, readLevel(value));
         }
         cats.finish();
     }
@@ -78,14 +85,24 @@ LocalizerConfig readLocalizer(YamlMap m) {
     if (auto v = m.optional("stage2_resection")) {
         c.stage2Resection = v->asBool();
     }
-    if (auto v = m.optional("confident_above")) {
-        c.mode.confidentAbove = v->asDouble(0.0, 1.0);
+    const std::optional<YamlValue> confident = m.optional("confident_above");
+    if (confident) {
+        c.mode.confidentAbove = confident->asDouble(0.0, 1.0);
     }
-    if (auto v = m.optional("unconfident_below")) {
-        c.mode.unconfidentBelow = v->asDouble(0.0, 1.0);
-        if (c.mode.unconfidentBelow > c.mode.confidentAbove) {
-            v->failMessage("unconfident_below must not be above confident_above");
-        }
+    const std::optional<YamlValue> unconfident = m.optional("unconfident_below");
+    if (unconfident) {
+        c.mode.unconfidentBelow = unconfident->asDouble(0.0, 1.0);
+    }
+    // Checked once both are known, whichever of them the file sets: a
+    // confident_above under the default unconfident_below is as wrong as the
+    // other way round.
+    if (c.mode.unconfidentBelow > c.mode.confidentAbove) {
+        const std::string msg = fmt::format(
+            "localizer.unconfident_below ({}{}) must not be above localizer.confident_above "
+            "({}{})",
+            c.mode.unconfidentBelow, unconfident ? "" : ", the default", c.mode.confidentAbove,
+            confident ? "" : ", the default");
+        (confident ? *confident : *unconfident).failMessage(msg);
     }
     if (auto v = m.optional("ticks_to_confirm")) {
         c.mode.ticksToConfirm = static_cast<int>(v->asInt(1, 1000));

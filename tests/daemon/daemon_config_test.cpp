@@ -48,8 +48,34 @@ TEST(DaemonConfig, UnknownKeysAreErrorsAtEveryLevel) {
     EXPECT_THAT(errorOf("map: m\nmapp: n\n"), HasSubstr("unknown key 'mapp'"));
     EXPECT_THAT(errorOf("map: m\nloop: {rate_hz: 10, jitter: 1}\n"),
                 HasSubstr("loop.jitter: unknown key 'jitter' (accepted here: rate_hz)"));
-    EXPECT_THAT(errorOf("map: m\nlog: {categories: {can: chatty}}\n"),
-                HasSubstr("log.categories.can: expected one of debug"));
+    EXPECT_THAT(errorOf("map: m\nlog: {categories: {daemon: chatty}}\n"),
+                HasSubstr("log.categories.daemon: expected one of debug"));
+}
+
+TEST(DaemonConfig, UnknownLogCategoryIsRefusedNamingTheKnownOnes) {
+    EXPECT_EQ(errorOf("map: m\nlog:\n  categories:\n    daemon: debug\n    camra: debug\n"),
+              "/etc/camploc/camplocd.yaml:5:12: log.categories.camra: unknown log category "
+              "'camra' (known: camera, can.commands, daemon, daemon.pipeline)");
+    const DaemonConfig c = parseDaemonConfig(
+        "map: m\nlog: {categories: {camera: warning, can.commands: error, daemon: debug, "
+        "daemon.pipeline: notice}}\n",
+        "/etc/camploc/camplocd.yaml");
+    EXPECT_EQ(c.log.levelFor("camera"), LogLevel::kWarning);
+    EXPECT_EQ(c.log.levelFor("can.commands"), LogLevel::kError);
+    EXPECT_EQ(c.log.levelFor("daemon"), LogLevel::kDebug);
+    EXPECT_EQ(c.log.levelFor("daemon.pipeline"), LogLevel::kNotice);
+}
+
+TEST(DaemonConfig, DuplicateKeyIsRefusedNamingBothLines) {
+    // An override appended at the end must not be ignored silently.
+    EXPECT_EQ(errorOf("map: m\nloop:\n  rate_hz: 10\nlocalizer: {}\nloop:\n  rate_hz: 5\n"),
+              "/etc/camploc/camplocd.yaml:5:1: loop: duplicate key 'loop' (first at line 2); "
+              "each key may appear once");
+    EXPECT_EQ(errorOf("map: m\nloop:\n  rate_hz: 10\n  rate_hz: 5\n"),
+              "/etc/camploc/camplocd.yaml:4:3: loop.rate_hz: duplicate key 'rate_hz' (first at "
+              "line 3); each key may appear once");
+    EXPECT_THAT(errorOf("map: m\nlog: {categories: {daemon: info, daemon: debug}}\n"),
+                HasSubstr("log.categories.daemon: duplicate key 'daemon' (first at line 2)"));
 }
 
 TEST(DaemonConfig, ExampleConfigurationHasTheRoverDevices) {
@@ -132,7 +158,20 @@ TEST(DaemonConfig, LocalizerAndRealtimeSectionsAreValidated) {
     EXPECT_THAT(errorOf("map: m\nlocalizer: {stage2_feature_downscale: 2}\n"),
                 HasSubstr("localizer.stage2_feature_downscale: expected"));
     EXPECT_THAT(errorOf("map: m\nlocalizer: {confident_above: 0.5, unconfident_below: 0.7}\n"),
-                HasSubstr("unconfident_below must not be above confident_above"));
+                HasSubstr("localizer.unconfident_below (0.7) must not be above "
+                          "localizer.confident_above (0.5)"));
+    // Against a default: confident_above under the default unconfident_below
+    // (0.5), and unconfident_below over the default confident_above (0.8).
+    EXPECT_EQ(errorOf("map: m\nlocalizer:\n  confident_above: 0.3\n"),
+              "/etc/camploc/camplocd.yaml:3:20: localizer.confident_above: "
+              "localizer.unconfident_below (0.5, the default) must not be above "
+              "localizer.confident_above (0.3)");
+    EXPECT_THAT(errorOf("map: m\nlocalizer: {unconfident_below: 0.9}\n"),
+                HasSubstr("localizer.unconfident_below (0.9) must not be above "
+                          "localizer.confident_above (0.8, the default)"));
+    EXPECT_EQ(errorOf("map: m\nlocalizer: {confident_above: 0.3, unconfident_below: 0.3}\n"),
+              "(no error)")
+        << "equal thresholds are consistent";
     EXPECT_THAT(errorOf("map: m\nlocalizer: {stage_2: true}\n"),
                 HasSubstr("localizer.stage_2: unknown key 'stage_2'"));
     EXPECT_THAT(errorOf("map: m\nrealtime: {fifo_priority: 120}\n"),

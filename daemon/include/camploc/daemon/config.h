@@ -6,9 +6,11 @@
 // replays a recording with the CAN output written to a candump log.
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include <camploc/can/can_protocol.h>
@@ -64,6 +66,13 @@ struct GuidanceConfig {
     /// overrides it; it survives a map swap (SIGHUP) like a commanded goal.
     std::optional<GoalSetting> goal;
 };
+
+/// The log categories the daemon's components log under (`log.categories`
+/// accepts these only, so a misspelt one is refused rather than ignored):
+/// the camera drivers and their reopener, the CAN command receiver, the
+/// daemon's runner and its per-tick pipeline.
+inline constexpr std::array<std::string_view, 4> kLogCategories{"camera", "can.commands", "daemon",
+                                                                "daemon.pipeline"};
 
 struct DaemonConfig {
     std::filesystem::path sourceFile;  ///< the file this was read from
