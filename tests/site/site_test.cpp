@@ -100,5 +100,55 @@ TEST(Site, RejectsBadDescriptionsWithAClearMessage) {
     EXPECT_THAT(errorOf(unknown), HasSubstr("unknown key 'tag'"));
 }
 
+// A site of two places with the given extents (flow sequences of corners)
+// and optional centroids.
+std::string twoPlaces(const std::string& extentA, const std::string& extentB,
+                      const std::string& centroidA = "") {
+    return "site:\n  name: t\n  origin: {latitude_deg: 75.1, longitude_deg: -42.32, height_m: "
+           "2900}\nplaces:\n  - {id: 1, name: bay-1, extent_m: " +
+           extentA + (centroidA.empty() ? "" : ", centroid_m: " + centroidA) +
+           "}\n  - {id: 2, name: bay-2, extent_m: " + extentB + "}\nedges:\n  - [1, 2]\n";
+}
+
+TEST(Site, AdjacentExtentsThatShareAnEdgeLoad) {
+    // Garage bays side by side: they touch along x = 4 (one corner 5 mm off,
+    // within the 1 cm tolerance), and a concave L next to a square.
+    EXPECT_EQ(errorOf(twoPlaces("[[0, 0], [4, 0], [4, 6], [0, 6]]",
+                                "[[4, 0], [8, 0], [8, 6], [4.005, 6]]", "[2, 3]")),
+              "(no error)");
+    EXPECT_EQ(errorOf(twoPlaces("[[0, 0], [6, 0], [6, 2], [2, 2], [2, 6], [0, 6]]",
+                                "[[2, 2], [6, 2], [6, 6], [2, 6]]")),
+              "(no error)");
+}
+
+TEST(Site, OverlappingExtentsAreRefusedNamingBothPlaces) {
+    EXPECT_THAT(
+        errorOf(twoPlaces("[[0, 0], [4, 0], [4, 6], [0, 6]]", "[[3, 0], [8, 0], [8, 6], [3, 6]]")),
+        HasSubstr("places 'bay-1' and 'bay-2': extents overlap (6 m^2 shared"));
+    // One inside the other, and a concave extent whose notch the other fills
+    // only partly (overlapping its arm).
+    EXPECT_THAT(errorOf(twoPlaces("[[0, 0], [10, 0], [10, 10], [0, 10]]",
+                                  "[[2, 2], [3, 2], [3, 3], [2, 3]]")),
+                HasSubstr("places 'bay-1' and 'bay-2': extents overlap"));
+    EXPECT_THAT(errorOf(twoPlaces("[[0, 0], [6, 0], [6, 2], [2, 2], [2, 6], [0, 6]]",
+                                  "[[1, 1], [5, 1], [5, 5], [1, 5]]")),
+                HasSubstr("places 'bay-1' and 'bay-2': extents overlap"));
+}
+
+TEST(Site, DegenerateExtentsAreRefusedNamingThePlace) {
+    // A bow-tie: corners not in order around the polygon.
+    EXPECT_THAT(errorOf(twoPlaces("[[0, 0], [4, 0], [0, 6], [4, 6]]",
+                                  "[[10, 0], [14, 0], [14, 6], [10, 6]]")),
+                HasSubstr("place 'bay-1': extent crosses itself (edges 2 and 4"));
+    // Zero area: three corners on one line.
+    EXPECT_THAT(errorOf(twoPlaces("[[0, 0], [2, 0], [4, 0]]", "[[10, 0], [14, 0], [14, 6]]")),
+                HasSubstr("place 'bay-1': extent has zero area"));
+    // The centroid outside its extent.
+    EXPECT_THAT(errorOf(twoPlaces("[[0, 0], [4, 0], [4, 6], [0, 6]]",
+                                  "[[10, 0], [14, 0], [14, 6], [10, 6]]", "[12, 3]")),
+                HasSubstr("place 'bay-1': centroid [12, 3] is outside its extent (8 m from its "
+                          "edge)"));
+}
+
 }  // namespace
 }  // namespace camploc::localize

@@ -31,6 +31,129 @@ std::optional<double> Place::signedEdgeDistanceM(const Eigen::Vector2d& p) const
         poly, cv::Point2f(static_cast<float>(p.x()), static_cast<float>(p.y())), true);
 }
 
+namespace {
+
+std::vector<cv::Point2f> cvPolygon(const std::vector<Eigen::Vector2d>& corners) {
+    std::vector<cv::Point2f> poly;  // the OpenCV polygon functions take float contours
+    poly.reserve(corners.size());
+    for (const Eigen::Vector2d& c : corners) {
+        poly.emplace_back(static_cast<float>(c.x()), static_cast<float>(c.y()));
+    }
+    return poly;
+}
+
+// Twice the signed area of triangle (a, b, c): > 0 when c is left of a->b.
+double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c) {
+    return (b.x() - a.x()) * (c.y() - a.y()) - (b.y() - a.y()) * (c.x() - a.x());
+}
+
+// Signed distance (m) of r from the line p->q, positive on its left.
+double sideDistance(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& r) {
+    const double len = (q - p).norm();
+    return len > 0.0 ? cross(p, q, r) / len : 0.0;
+}
+
+// Whether segments ab and cd cross properly: the ends of each lie more than
+// `tolM` away on either side of the other's line (edges that only touch, or
+// run along each other, do not cross).
+bool segmentsCross(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                   const Eigen::Vector2d& d, double tolM) {
+    const auto opposite = [tolM](double u, double v) {
+        return (u > tolM && v < -tolM) || (u < -tolM && v > tolM);
+    };
+    return opposite(sideDistance(a, b, c), sideDistance(a, b, d)) &&
+           opposite(sideDistance(c, d, a), sideDistance(c, d, b));
+}
+
+// Whether segments ab and cd cross or touch: each one's ends are not
+// strictly on one side of the other's line. Ends within `tolM` of the other
+// line count as on it.
+bool segmentsMeet(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& c,
+                  const Eigen::Vector2d& d, double tolM) {
+    const auto side = [tolM](const Eigen::Vector2d& p, const Eigen::Vector2d& q,
+                             const Eigen::Vector2d& r) {
+        const double v = sideDistance(p, q, r);
+        return v > tolM ? 1 : (v < -tolM ? -1 : 0);
+    };
+    const int s1 = side(a, b, c);
+    const int s2 = side(a, b, d);
+    const int s3 = side(c, d, a);
+    const int s4 = side(c, d, b);
+    if (s1 * s2 > 0 || s3 * s4 > 0) {
+        return false;
+    }
+    if (s1 != 0 || s2 != 0 || s3 != 0 || s4 != 0) {
+        return true;  // a proper crossing, or one end on the other segment
+    }
+    // Collinear: meeting when their projections on the line overlap.
+    const Eigen::Vector2d u = (b - a).normalized();
+    const double c0 = (c - a).dot(u);
+    const double d0 = (d - a).dot(u);
+    const double len = (b - a).norm();
+    return std::max(c0, d0) >= -tolM && std::min(c0, d0) <= len + tolM;
+}
+
+// The index of a pair of non-adjacent edges of `poly` that meet (a bow-tie
+// or a polygon that touches itself), or nullopt for a simple polygon.
+// OpenCV has no simplicity test (cv::isContourConvex answers only for convex
+// ones), hence this pairwise check; extents have a handful of corners.
+std::optional<std::pair<std::size_t, std::size_t>> selfIntersection(
+    const std::vector<Eigen::Vector2d>& poly, double tolM) {
+    const std::size_t n = poly.size();
+    for (std::size_t i = 0; i < n; ++i) {
+        for (std::size_t j = i + 1; j < n; ++j) {
+            if (j == i + 1 || (i == 0 && j == n - 1)) {
+                continue;  // neighbours share a corner
+            }
+            if (segmentsMeet(poly[i], poly[(i + 1) % n], poly[j], poly[(j + 1) % n], tolM)) {
+                return std::make_pair(i, j);
+            }
+        }
+    }
+    return std::nullopt;
+}
+
+// The area (m^2) shared by two simple extents, or, when one is not convex
+// (cv::intersectConvexConvex needs both convex), a positive value when they
+// overlap by more than `tolM` (an edge of one crosses an edge of the other,
+// or a corner of one lies inside the other) and 0 otherwise.
+double overlapAreaM2(const std::vector<Eigen::Vector2d>& a, const std::vector<Eigen::Vector2d>& b,
+                     double tolM) {
+    const std::vector<cv::Point2f> pa = cvPolygon(a);
+    const std::vector<cv::Point2f> pb = cvPolygon(b);
+    if (cv::isContourConvex(pa) && cv::isContourConvex(pb)) {
+        std::vector<cv::Point2f> shared;
+        return static_cast<double>(cv::intersectConvexConvex(pa, pb, shared, true));
+    }
+    const auto inside = [tolM](const std::vector<cv::Point2f>& poly, const Eigen::Vector2d& p) {
+        return cv::pointPolygonTest(
+                   poly, cv::Point2f(static_cast<float>(p.x()), static_cast<float>(p.y())), true) >
+               tolM;
+    };
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        const Eigen::Vector2d mid = 0.5 * (a[i] + a[(i + 1) % a.size()]);
+        if (inside(pb, a[i]) || inside(pb, mid)) {
+            return 1.0;
+        }
+    }
+    for (std::size_t i = 0; i < b.size(); ++i) {
+        const Eigen::Vector2d mid = 0.5 * (b[i] + b[(i + 1) % b.size()]);
+        if (inside(pa, b[i]) || inside(pa, mid)) {
+            return 1.0;
+        }
+    }
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        for (std::size_t j = 0; j < b.size(); ++j) {
+            if (segmentsCross(a[i], a[(i + 1) % a.size()], b[j], b[(j + 1) % b.size()], tolM)) {
+                return 1.0;
+            }
+        }
+    }
+    return 0.0;
+}
+
+}  // namespace
+
 SiteDescription::SiteDescription(std::string name, GeodeticOrigin origin, std::vector<Place> places,
                                  std::vector<std::pair<int, int>> edgesById,
                                  std::vector<EdgeDetail> details)
@@ -77,6 +200,28 @@ SiteDescription::SiteDescription(std::string name, GeodeticOrigin origin, std::v
             bad(fmt::format("place '{}': extent needs at least 3 corners, has {}", p.name,
                             p.extentM.size()));
         }
+        if (p.extentM.size() >= 3) {
+            if (const auto crossing = selfIntersection(p.extentM, kExtentToleranceM)) {
+                bad(fmt::format(
+                    "place '{}': extent crosses itself (edges {} and {}, counted from 1, meet); "
+                    "list its corners in order around it",
+                    p.name, crossing->first + 1, crossing->second + 1));
+            }
+            const double area = std::abs(cv::contourArea(cvPolygon(p.extentM)));
+            if (area <= kMinExtentAreaM2) {
+                bad(fmt::format("place '{}': extent has zero area ({:.3g} m^2, at most {} m^2)",
+                                p.name, area, kMinExtentAreaM2));
+            }
+            if (p.centroidM) {
+                const double d = *p.signedEdgeDistanceM(*p.centroidM);
+                if (d < -kExtentToleranceM) {
+                    bad(
+                        fmt::format("place '{}': centroid [{}, {}] is outside its extent ({:.3g} m "
+                                    "from its edge)",
+                                    p.name, p.centroidM->x(), p.centroidM->y(), -d));
+                }
+            }
+        }
         std::set<std::string> gridNames;
         for (const SurveyGrid& g : p.grids) {
             if (g.name.empty() || !gridNames.insert(g.name).second) {
@@ -87,6 +232,24 @@ SiteDescription::SiteDescription(std::string name, GeodeticOrigin origin, std::v
                     fmt::format("place '{}', grid '{}': spacing, rows, cols and headings must be "
                                 "positive",
                                 p.name, g.name));
+            }
+        }
+    }
+    // Extents may touch (garage bays side by side share an edge) but not
+    // overlap: a point would then be in two places.
+    for (std::size_t i = 0; i < places_.size(); ++i) {
+        for (std::size_t j = i + 1; j < places_.size(); ++j) {
+            const Place& a = places_[i];
+            const Place& b = places_[j];
+            if (a.extentM.size() < 3 || b.extentM.size() < 3) {
+                continue;
+            }
+            const double shared = overlapAreaM2(a.extentM, b.extentM, kExtentToleranceM);
+            if (shared > kMaxExtentOverlapM2) {
+                bad(
+                    fmt::format("places '{}' and '{}': extents overlap ({:.3g} m^2 shared; they "
+                                "may touch but not overlap)",
+                                a.name, b.name, shared));
             }
         }
     }

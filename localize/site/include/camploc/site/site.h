@@ -84,14 +84,25 @@ struct EdgeDetail {
     std::vector<Eigen::Vector2d> waypointsM;  ///< in order from the first place to the second
 };
 
+/// Tolerances of the extent checks. Extents that share an edge (garage bays
+/// side by side) touch, they do not overlap: corners within 1 cm of another
+/// extent's edge count as on it, and a shared area up to 0.01 m^2 (a strip 1
+/// cm wide along a 1 m edge: rounding, not a second place) is allowed.
+inline constexpr double kExtentToleranceM = 0.01;
+inline constexpr double kMaxExtentOverlapM2 = 0.01;
+/// An extent of this area or less is degenerate (corners on one line).
+inline constexpr double kMinExtentAreaM2 = 0.01;
+
 /// An immutable, validated site description. Places are addressed by index
 /// (their position in places()) inside the localizer and by id outside it.
 class SiteDescription {
 public:
     /// Validates: unique ids in [0, 250] and unique non-empty names, edges
     /// between distinct existing places without duplicates, origin in range,
-    /// grids with positive sizes. Throws std::invalid_argument naming the
-    /// offending place or edge.
+    /// grids with positive sizes; extents that do not cross themselves, have
+    /// an area, hold their place's centroid and do not overlap each other
+    /// (touching is fine; see kExtentToleranceM). Throws
+    /// std::invalid_argument naming the offending place(s) or edge.
     /// `details`, when given, has one entry per edge (same order).
     SiteDescription(std::string name, GeodeticOrigin origin, std::vector<Place> places,
                     std::vector<std::pair<int, int>> edgesById,
