@@ -27,9 +27,11 @@ if(CAMPLOC_BUILD_TOOLS)
         COMMAND camploc config check ${PROJECT_SOURCE_DIR}/config/camplocd.yaml)
     set_tests_properties(cli.config_check_example PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "camplocd.yaml: valid \\(loop 10 Hz, log level info")
+    # A non-zero exit and the message (expect-error.sh checks both).
     add_test(NAME cli.config_check_bad
-        COMMAND camploc config check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-unknown-key.yaml)
-    set_tests_properties(cli.config_check_bad PROPERTIES LABELS cli WILL_FAIL TRUE)
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/badinput/expect-error.sh "bad-unknown-key.yaml:5:3: loop.rate: unknown key 'rate'"
+            $<TARGET_FILE:camploc> config check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-unknown-key.yaml)
+    set_tests_properties(cli.config_check_bad PROPERTIES LABELS cli)
     add_test(NAME cli.config_check_bad_message
         COMMAND camploc config check ${CMAKE_CURRENT_SOURCE_DIR}/data/bad-unknown-key.yaml)
     set_tests_properties(cli.config_check_bad_message PROPERTIES LABELS cli
@@ -37,9 +39,23 @@ if(CAMPLOC_BUILD_TOOLS)
     add_test(NAME cli.camplocd_version COMMAND camplocd --version)
     set_tests_properties(cli.camplocd_version PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "^camplocd ${PROJECT_VERSION}")
+    # --check-config opens and validates the map too: a good one passes
+    # (exit 0, saying so), a missing one is a map error (exit 3, named). The
+    # example configurations name maps that exist only on a rover or after
+    # tools/demo.sh; `camploc config check` checks their syntax above.
     add_test(NAME cli.camplocd_check_config
-        COMMAND camplocd --check-config -c ${PROJECT_SOURCE_DIR}/config/camplocd.yaml)
-    set_tests_properties(cli.camplocd_check_config PROPERTIES LABELS cli)
+        COMMAND camplocd --check-config -c ${CMAKE_CURRENT_SOURCE_DIR}/data/camplocd-check-good.yaml)
+    set_tests_properties(cli.camplocd_check_config PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "map .*hu-grey.map is valid: site .*; camera and CAN not opened")
+    add_test(NAME cli.camplocd_check_config_missing_map
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/badinput/expect-error.sh "camplocd: map: .*no-such.map"
+            $<TARGET_FILE:camplocd> --check-config
+            -c ${CMAKE_CURRENT_SOURCE_DIR}/data/camplocd-missing-map.yaml)
+    set_tests_properties(cli.camplocd_check_config_missing_map PROPERTIES LABELS cli)
+    add_test(NAME cli.camplocd_check_config_missing_map_exit_code
+        COMMAND sh -c "\"$0\" --check-config -c \"$1\" >/dev/null 2>&1; test $? -eq 3"
+            $<TARGET_FILE:camplocd> ${CMAKE_CURRENT_SOURCE_DIR}/data/camplocd-missing-map.yaml)
+    set_tests_properties(cli.camplocd_check_config_missing_map_exit_code PROPERTIES LABELS cli)
 endif()
 
 # Cross-cutting: the parsers under libFuzzer and their regression inputs,

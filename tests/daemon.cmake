@@ -97,12 +97,17 @@ if(CAMPLOC_BUILD_TOOLS)
     add_test(NAME cli.camplocd_help COMMAND camplocd --help)
     set_tests_properties(cli.camplocd_help PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "--max-ticks.*Exit codes:.*3  the map")
+    # The syntax of the replay example (its map exists only after
+    # tools/demo.sh, and camplocd --check-config also opens the map).
     add_test(NAME cli.camplocd_check_replay_config
-        COMMAND camplocd --check-config -c ${PROJECT_SOURCE_DIR}/config/camplocd-replay.yaml)
-    set_tests_properties(cli.camplocd_check_replay_config PROPERTIES LABELS cli)
+        COMMAND camploc config check ${PROJECT_SOURCE_DIR}/config/camplocd-replay.yaml)
+    set_tests_properties(cli.camplocd_check_replay_config PROPERTIES LABELS cli
+        PASS_REGULAR_EXPRESSION "camplocd-replay.yaml: valid")
+    # A non-zero exit and the message (expect-error.sh checks both).
     add_test(NAME cli.camplocd_missing_map
-        COMMAND camplocd -c ${CMAKE_CURRENT_SOURCE_DIR}/data/camplocd-missing-map.yaml)
-    set_tests_properties(cli.camplocd_missing_map PROPERTIES LABELS cli WILL_FAIL TRUE)
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/badinput/expect-error.sh "map: .*no-such.map"
+            $<TARGET_FILE:camplocd> -c ${CMAKE_CURRENT_SOURCE_DIR}/data/camplocd-missing-map.yaml)
+    set_tests_properties(cli.camplocd_missing_map PROPERTIES LABELS cli)
     add_test(NAME cli.camplocd_missing_map_message
         COMMAND camplocd -c ${CMAKE_CURRENT_SOURCE_DIR}/data/camplocd-missing-map.yaml)
     set_tests_properties(cli.camplocd_missing_map_message PROPERTIES LABELS cli

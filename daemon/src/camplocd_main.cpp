@@ -64,7 +64,10 @@ int main(int argc, char** argv) {
     bool checkOnly = false;
     std::uint64_t maxTicks = 0;
     app.add_option("-c,--config", configPath, "configuration file")->capture_default_str();
-    app.add_flag("--check-config", checkOnly, "validate the configuration and exit");
+    app.add_flag("--check-config", checkOnly,
+                 "validate the configuration, open and validate the map it names (and the "
+                 "guidance goal against the map's site), then exit; the camera and CAN are not "
+                 "opened");
     app.add_option("--max-ticks", maxTicks, "stop after this many loop ticks (0 = no limit)");
     app.set_version_flag("-V,--version", std::string("camplocd ") + daemon::kVersion);
     CLI11_PARSE(app, argc, argv);
@@ -82,6 +85,24 @@ int main(int argc, char** argv) {
              config.loop.rateHz, config.mapPath.string(), config.camera.driver,
              hal::toString(config.can.transport), config.can.interface);
     if (checkOnly) {
+        // What a start would check before opening any device: the map and
+        // the configured goal on its site.
+        Result<std::shared_ptr<const daemon::SiteMap>> map = daemon::loadSiteMap(config.mapPath);
+        if (!map) {
+            std::cerr << "camplocd: map: " << map.error().message << "\n";
+            return kExitMap;
+        }
+        try {
+            daemon::resolveGuidanceGoal(config.guidance, *(*map)->site);
+        } catch (const ConfigError& e) {
+            std::cerr << "camplocd: configuration error: " << e.what() << "\n";
+            return kExitConfig;
+        }
+        log.info(
+            "map {} is valid: site {}, {} places, {} with a geometric model; camera and "
+            "CAN not opened (--check-config)",
+            config.mapPath.string(), (*map)->site->name(), (*map)->site->placeCount(),
+            (*map)->geometricPlaces());
         return kExitOk;
     }
     try {
