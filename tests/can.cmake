@@ -58,9 +58,11 @@ if(CAMPLOC_BUILD_TOOLS)
     add_test(NAME cli.can_decode_missing_file COMMAND camploc can decode ${_can_cli}/nonexistent.log)
     set_tests_properties(cli.can_decode_missing_file PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "nonexistent.log")
+    # A non-zero exit and the message (expect-error.sh checks both).
     add_test(NAME cli.can_decode_missing_file_fails
-        COMMAND camploc can decode ${_can_cli}/nonexistent.log)
-    set_tests_properties(cli.can_decode_missing_file_fails PROPERTIES LABELS cli WILL_FAIL TRUE)
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/badinput/expect-error.sh "nonexistent.log"
+            $<TARGET_FILE:camploc> can decode ${_can_cli}/nonexistent.log)
+    set_tests_properties(cli.can_decode_missing_file_fails PROPERTIES LABELS cli)
     add_test(NAME cli.can_send_log_setup COMMAND ${CMAKE_COMMAND} -E rm -f ${_can_cli}/commands.log)
     set_tests_properties(cli.can_send_log_setup PROPERTIES FIXTURES_SETUP can_cli_cmds LABELS cli)
     add_test(NAME cli.can_send_pause COMMAND camploc can send pause --log ${_can_cli}/commands.log)

@@ -25,8 +25,11 @@ if(CAMPLOC_BUILD_TOOLS)
         COMMAND camploc eval geo --dataset strecha --datasets ${CMAKE_CURRENT_BINARY_DIR}/no-datasets)
     set_tests_properties(cli.eval_geo_missing_datasets PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "fountain-P11: dataset folder not found")
-    add_test(NAME cli.eval_geo_bad_dataset COMMAND camploc eval geo --dataset mars)
-    set_tests_properties(cli.eval_geo_bad_dataset PROPERTIES LABELS cli WILL_FAIL TRUE)
+    # A non-zero exit and the message (expect-error.sh checks both).
+    add_test(NAME cli.eval_geo_bad_dataset
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/badinput/expect-error.sh "mars not in .*strecha.*kitti"
+            $<TARGET_FILE:camploc> eval geo --dataset mars)
+    set_tests_properties(cli.eval_geo_bad_dataset PROPERTIES LABELS cli)
 endif()
 if(CAMPLOC_BUILD_TOOLS)
     # camploc eval geo-drive on a two-place camp made by the test itself.

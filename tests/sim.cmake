@@ -18,9 +18,13 @@ if(CAMPLOC_BUILD_TOOLS)
         --conditions overcast+noise)
     set_tests_properties(cli.sim_render PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "640x240 at \\(0.00, -80.00\\) yaw 45.0 deg, place 24")
-    add_test(NAME cli.sim_bad_scene COMMAND camploc sim site
-        ${CMAKE_CURRENT_SOURCE_DIR}/data/sim-bad-key.scene.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/x.yaml)
-    set_tests_properties(cli.sim_bad_scene PROPERTIES LABELS cli WILL_FAIL TRUE)
+    # A non-zero exit and the message naming the file, line and key
+    # (expect-error.sh checks both).
+    add_test(NAME cli.sim_bad_scene
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/badinput/expect-error.sh "sim-bad-key.scene.yaml:8:.*structures\\[0\\]\\.two_sidded: unknown key"
+            $<TARGET_FILE:camploc> sim site ${CMAKE_CURRENT_SOURCE_DIR}/data/sim-bad-key.scene.yaml
+            -o ${CMAKE_CURRENT_BINARY_DIR}/x.yaml)
+    set_tests_properties(cli.sim_bad_scene PROPERTIES LABELS cli)
     add_test(NAME cli.sim_bad_scene_message COMMAND camploc sim site
         ${CMAKE_CURRENT_SOURCE_DIR}/data/sim-bad-key.scene.yaml -o ${CMAKE_CURRENT_BINARY_DIR}/x.yaml)
     set_tests_properties(cli.sim_bad_scene_message PROPERTIES LABELS cli

@@ -22,6 +22,9 @@ if(CAMPLOC_BUILD_TOOLS)
     add_test(NAME cli.route_bad_goal COMMAND camploc route ${_route_scene} --goal bakery)
     set_tests_properties(cli.route_bad_goal PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION
         "sample-camp.scene.yaml: --goal 'bakery' is neither a place \\(name or id\\) nor a tag")
-    add_test(NAME cli.route_bad_goal_fails COMMAND camploc route ${_route_scene} --goal bakery)
-    set_tests_properties(cli.route_bad_goal_fails PROPERTIES LABELS cli WILL_FAIL TRUE)
+    # A non-zero exit and the message (expect-error.sh checks both).
+    add_test(NAME cli.route_bad_goal_fails
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/badinput/expect-error.sh "--goal 'bakery' is neither a place"
+            $<TARGET_FILE:camploc> route ${_route_scene} --goal bakery)
+    set_tests_properties(cli.route_bad_goal_fails PROPERTIES LABELS cli)
 endif()
