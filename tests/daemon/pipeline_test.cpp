@@ -7,8 +7,10 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <set>
 #include <sstream>
 
+#include <Eigen/Core>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -111,7 +113,7 @@ double quantile(std::vector<double> v, double q) {
     return v[static_cast<std::size_t>(q * (v.size() - 1))];
 }
 
-TEST(DaemonPipeline, LockStepDriveMatchesGroundTruthAndIsDeterministic) {
+TEST(DaemonPipeline, LockStepDriveDecodesAndIsDeterministic) {
     const std::shared_ptr<const SiteMap> map = testing::fixtureMapWithGeometry();
     ASSERT_EQ(map->geometricPlaces(), 1u) << "the snow-patio grid gives one stage-2 model";
     const LockStepRun first = runLockStep(map, "lockstep-1");
@@ -132,6 +134,8 @@ TEST(DaemonPipeline, LockStepDriveMatchesGroundTruthAndIsDeterministic) {
         << "the last heartbeat says the daemon stopped";
 
     int inWindow = 0, correct = 0, poses = 0;
+    std::map<int, int> truePlaceFrames;  // frames per true place, in the window
+    std::set<int> answeredPlaces;        // the places the daemon named, in the window
     std::vector<double> posErr, yawErr;
     for (std::size_t i = 0; i < truth.size(); ++i) {
         const DecodedTick& t = decoded.ticks[i];
@@ -142,6 +146,10 @@ TEST(DaemonPipeline, LockStepDriveMatchesGroundTruthAndIsDeterministic) {
             continue;  // the whiteout and the few frames it takes to recover
         }
         ++inWindow;
+        ++truePlaceFrames[g.placeId];
+        if (t.status->placeId) {
+            answeredPlaces.insert(*t.status->placeId);
+        }
         if (t.status->placeId && *t.status->placeId == g.placeId) {
             ++correct;
         }
@@ -153,21 +161,38 @@ TEST(DaemonPipeline, LockStepDriveMatchesGroundTruthAndIsDeterministic) {
         }
     }
     const double fraction = static_cast<double>(correct) / std::max(1, inWindow);
+    // The best constant answer: always the place the drive spends most frames in.
+    int mostFrequent = 0;
+    for (const auto& [place, frames] : truePlaceFrames) {
+        mostFrequent = std::max(mostFrequent, frames);
+    }
+    const double constantFraction = static_cast<double>(mostFrequent) / std::max(1, inWindow);
     const double p50 = quantile(posErr, 0.5), p90 = quantile(posErr, 0.9);
     const double y50 = quantile(yawErr, 0.5), y90 = quantile(yawErr, 0.9);
     fmt::print(
         "lock-step drive: {} frames, place correct {}/{} ({:.3f}) outside the whiteout; {} "
         "metric poses, position error p50 {:.2f} m p90 {:.2f} m, heading error p50 {:.1f} deg "
-        "p90 {:.1f} deg; stage 2 runs {} fixes {} refusals {}\n",
+        "p90 {:.1f} deg; stage 2 runs {} fixes {} refusals {}; the best constant answer (the "
+        "most frequent place) is correct on {}/{} ({:.3f}); {} distinct places answered\n",
         truth.size(), correct, inWindow, fraction, poses, p50, p90, y50, y90,
-        first.stats.stage2Runs, first.stats.stage2Fixes, first.stats.stage2Refusals);
-    // Floor a little below the value measured on this fixture (the printed
-    // line): 73/234 = 0.312. Stage 1 names main-dome on every frame of this
-    // drive (with hmm, ml and bayes alike), the sample camp's known weakness
-    // (docs/topological.md: near chance on simulated places), so stage 2,
-    // which needs a confident snow-patio, never runs here; the patio-only
-    // test below exercises it on the same drive.
-    EXPECT_GE(fraction, 0.28) << "fraction of frames with the correct place";
+        first.stats.stage2Runs, first.stats.stage2Fixes, first.stats.stage2Refusals, mostFrequent,
+        inWindow, constantFraction, answeredPlaces.size());
+    // No place-accuracy floor here: on this fixture stage 1 is worse than a
+    // constant answer. Measured (the printed line): it names main-dome on
+    // every frame (one distinct place; with hmm, ml and bayes alike), correct
+    // on 73/234 = 0.312, while always answering the most frequent place is
+    // correct on 89/234 = 0.380 (the sample camp's known weakness,
+    // docs/topological.md: near chance on simulated places). The former
+    // floor, 0.28, passed a daemon that ignores the camera, so this test
+    // asserts decoding and determinism only; stage 2,
+    // which needs a confident snow-patio, never runs here. The patio-only
+    // test below asserts accuracy against ground truth, above its constant
+    // answer. What this drive can check: every place named is a place of
+    // the site.
+    for (const int id : answeredPlaces) {
+        EXPECT_TRUE(map->site->indexOfId(id).has_value())
+            << "place id " << id << " not in the site";
+    }
 }
 
 TEST(DaemonPipeline, LockStepStage2OnThePatioGivesPosesWithinMeasuredBounds) {
@@ -185,6 +210,7 @@ TEST(DaemonPipeline, LockStepStage2OnThePatioGivesPosesWithinMeasuredBounds) {
     const int patioId = 24;
     int patioFrames = 0, poses = 0, continuous = 0, unsourced = 0;
     std::vector<double> posErr, yawErr;
+    std::vector<SitePose> posedTruth;  // the truth of the frames with a published pose
     for (std::size_t i = 0; i < truth.size(); ++i) {
         const DecodedTick& t = decoded.ticks[i];
         if (truth[i].truth->placeId != patioId) {
@@ -194,6 +220,7 @@ TEST(DaemonPipeline, LockStepStage2OnThePatioGivesPosesWithinMeasuredBounds) {
         if (t.position && t.position->xEastM && t.heading && t.heading->yawRad) {
             ++poses;
             const SitePose& g = truth[i].truth->pose;
+            posedTruth.push_back(g);
             posErr.push_back(
                 std::hypot(*t.position->xEastM - g.xEastM, *t.position->yNorthM - g.yNorthM));
             yawErr.push_back(headingErrorDeg(*t.heading->yawRad, g.yawRad));
@@ -214,6 +241,28 @@ TEST(DaemonPipeline, LockStepStage2OnThePatioGivesPosesWithinMeasuredBounds) {
     }
     const double p50 = quantile(posErr, 0.5), p90 = quantile(posErr, 0.9);
     const double y50 = quantile(yawErr, 0.5), y90 = quantile(yawErr, 0.9);
+    // The best constant answer on the same frames: always the mean position
+    // and the circular mean heading of the truth.
+    Eigen::Vector2d meanPos = Eigen::Vector2d::Zero();
+    double sinSum = 0.0, cosSum = 0.0;
+    for (const SitePose& g : posedTruth) {
+        meanPos += Eigen::Vector2d(g.xEastM, g.yNorthM);
+        sinSum += std::sin(g.yawRad);
+        cosSum += std::cos(g.yawRad);
+    }
+    meanPos /= std::max<double>(1.0, static_cast<double>(posedTruth.size()));
+    const double meanYaw = std::atan2(sinSum, cosSum);
+    std::vector<double> constPosErr, constYawErr;
+    for (const SitePose& g : posedTruth) {
+        constPosErr.push_back((Eigen::Vector2d(g.xEastM, g.yNorthM) - meanPos).norm());
+        constYawErr.push_back(headingErrorDeg(meanYaw, g.yawRad));
+    }
+    const double c50 = quantile(constPosErr, 0.5), c90 = quantile(constPosErr, 0.9);
+    const double cy90 = quantile(constYawErr, 0.9);
+    fmt::print(
+        "patio map: the constant answer (mean position and heading) has position error p50 "
+        "{:.2f} m p90 {:.2f} m, heading error p90 {:.1f} deg\n",
+        c50, c90, cy90);
     fmt::print(
         "patio map: {} patio frames, {} metric poses ({} continuous); position error p50 {:.2f} m "
         "p90 {:.2f} m, "
@@ -230,9 +279,25 @@ TEST(DaemonPipeline, LockStepStage2OnThePatioGivesPosesWithinMeasuredBounds) {
     // (Before resection, from the bearings: 0.31 / 0.72 m, 0.7 / 2.5 deg.)
     EXPECT_GE(poses, 18) << "metric poses on the patio frames";
     EXPECT_GE(continuous, 18) << "continuous poses on the patio frames";
-    EXPECT_LE(p50, 0.1) << "median position error, metres";
-    EXPECT_LE(p90, 0.4) << "90th percentile of the position error, metres";
-    EXPECT_LE(y90, 1.5) << "90th percentile of the heading error, degrees";
+    constexpr double kP50BoundM = 0.1, kP90BoundM = 0.4, kY90BoundDeg = 1.5;
+    EXPECT_LE(p50, kP50BoundM) << "median position error, metres";
+    EXPECT_LE(p90, kP90BoundM) << "90th percentile of the position error, metres";
+    EXPECT_LE(y90, kY90BoundDeg) << "90th percentile of the heading error, degrees";
+    // The position bounds must stand clearly beyond what the constant answer
+    // reaches on the same frames (at most half its error), or a daemon
+    // publishing one fixed pose would pass them. Measured: the mean position
+    // has errors p50 1.58 m, p90 2.17 m against the bounds 0.1 / 0.4 m.
+    EXPECT_LE(2 * kP50BoundM, c50) << "the p50 bound is not clearly below the constant answer's";
+    EXPECT_LE(2 * kP90BoundM, c90) << "the p90 bound is not clearly below the constant answer's";
+    // The heading bound is no accuracy claim: every posed patio frame of this
+    // drive looks the same way, so the constant heading meets it (measured
+    // p90 0.0 deg). It guards against a regression only; this asserts that
+    // the drive still cannot tell, so a drive that turns on the patio makes
+    // this fail and the bound can then be checked against the constant.
+    EXPECT_LT(cy90, kY90BoundDeg)
+        << "the drive now turns on the patio: assert the heading bound above the constant "
+           "answer's error ("
+        << cy90 << " deg) instead";
 }
 
 TEST(DaemonPipeline, ModeMachineDegradesOnCameraLossRecoversAndObeysResetCommand) {

@@ -8,7 +8,8 @@
 #    down would show as a burst if they had been queued), the first heartbeat
 #    after `up` has an uptime at least the one before `down` plus the time
 #    the link was down minus 1 s (it was made after `up`, not queued), the
-#    LocalizationStatus counter jumps (frames made while down were dropped),
+#    LocalizationStatus or the Heartbeat counter jumps (frames made while down
+#    were dropped; both cannot have dropped a multiple of 16),
 #    and no pose frame after `up` has an EstimateAge beyond the largest seen
 #    before `down` plus 0.5 s.
 # b) SIGHUP with a corrupted map file (its section checksums no longer match):
@@ -96,7 +97,22 @@ awk -v a="$up_after" -v b="$up_before" -v d="$down_s" 'BEGIN { exit !(a >= b + d
 c_before=$(awk -F'\t' '$1 == "before" && $3 == "LocalizationStatus" { c = $4 } END { print c }' "$w/a.tsv")
 c_after=$(awk -F'\t' '$1 == "after" && $3 == "LocalizationStatus" { print $4; exit }' "$w/a.tsv")
 echo "LocalizationStatus counter: $c_before before down, $c_after after up"
-((c_after != (c_before + 1) % 16)) || echo "note: the counter continued without a jump (16 * k frames dropped?)"
+# Frames made while down were dropped, so the counters jump. One 4-bit counter
+# alone would also continue when a multiple of 16 frames was dropped; the ~30
+# LocalizationStatus and ~3 Heartbeat frames of the 3 s outage cannot both be
+# multiples of 16, so at least one of the two must jump.
+h_before=$(awk -F'\t' '$1 == "before" && $3 == "Heartbeat" { c = $4 } END { print c }' "$w/a.tsv")
+h_after=$(awk -F'\t' '$1 == "after" && $3 == "Heartbeat" { print $4; exit }' "$w/a.tsv")
+echo "Heartbeat counter: $h_before before down, $h_after after up"
+[[ -n $c_before && -n $c_after && -n $h_before && -n $h_after ]] || {
+    echo "FAIL: expected LocalizationStatus and Heartbeat frames before down and after up"
+    exit 1
+}
+if ((c_after == (c_before + 1) % 16 && h_after == (h_before + 1) % 16)); then
+    echo "FAIL: the LocalizationStatus and Heartbeat counters continued without a jump across" \
+        "the outage; expected the frames made while vcan0 was down to be dropped (a queue was sent)"
+    exit 1
+fi
 age_before=$(awk -F'\t' '$1 == "before" && $3 == "LocalizationStatus" && $6 > m { m = $6 } END { print m + 0 }' "$w/a.tsv")
 age_after=$(awk -F'\t' '$1 == "after" && $2 < 4 && $3 == "LocalizationStatus" && $6 > m { m = $6 } END { print m + 0 }' "$w/a.tsv")
 echo "largest EstimateAge: before down $age_before s, in the 4 s after up $age_after s"
