@@ -257,8 +257,9 @@ TEST(Camplocd, NotifiesSystemdAndStopsCleanlyOnSigterm) {
     d.signal(SIGTERM);
     EXPECT_EQ(d.waitExit(10s), 0) << "SIGTERM: exit 0 (the bound is a generous timeout)\n"
                                   << d.stderrText();
-    std::this_thread::sleep_for(100ms);
-    EXPECT_GE(countContaining(notify.all(), "STOPPING=1"), 1);
+    // The daemon has exited, so STOPPING=1 is sent: wait for the reader to
+    // receive it, however loaded the machine.
+    EXPECT_TRUE(notify.waitFor("STOPPING=1", 30s)) << "STOPPING=1 at shutdown";
     const std::vector<can::Heartbeat> hb = heartbeats(d.canLog());
     ASSERT_FALSE(hb.empty());
     EXPECT_EQ(hb.back().state, can::DaemonState::kStopping)
@@ -457,14 +458,23 @@ TEST(DaemonRunner, WatchdogIsNotFedWhileTheLoopStalls) {
     EXPECT_TRUE(notify.waitFor("WATCHDOG=1", 30s)) << "a running loop feeds the watchdog";
     camera.setStall(true);
     ASSERT_TRUE(camera.waitBlocked(30s));
-    notify.drain();
-    // Several watchdog intervals with the loop stuck in the camera.
+    // Counted where they are sent, not where they are received: a ping sent
+    // just before the loop blocked may still be on its way through the
+    // socket. The loop thread sends every ping and is now blocked in the
+    // camera (waitBlocked synchronises with it), so the count cannot change
+    // until the stall ends.
+    const std::uint64_t beforeStall = notifier.watchdogPings();
+    // Several watchdog intervals (200 ms) with the loop stuck in the camera;
+    // on a slow machine fewer, which changes nothing above.
     std::this_thread::sleep_for(1s);
-    const std::vector<std::string> during = notify.drain();
-    EXPECT_EQ(countContaining(during, "WATCHDOG=1"), 0)
+    EXPECT_EQ(notifier.watchdogPings(), beforeStall)
         << "no watchdog ping while the loop is stalled";
     camera.setStall(false);
-    EXPECT_TRUE(notify.waitFor("WATCHDOG=1", 30s)) << "pings resume with the loop";
+    const auto end = std::chrono::steady_clock::now() + 30s;
+    while (notifier.watchdogPings() == beforeStall && std::chrono::steady_clock::now() < end) {
+        std::this_thread::sleep_for(10ms);
+    }
+    EXPECT_GT(notifier.watchdogPings(), beforeStall) << "pings resume with the loop";
     runner.requestStop();
     loop.join();
     EXPECT_GE(notifier.watchdogPings(), 2u);

@@ -5,6 +5,7 @@
 // stalled loop stops feeding it and systemd restarts the service.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <string>
 #include <string_view>
@@ -35,7 +36,8 @@ public:
     Status reloading();
     Status stopping();
 
-    std::uint64_t watchdogPings() const { return pings_; }
+    /// Pings sent so far; safe to read from another thread (tests watch it).
+    std::uint64_t watchdogPings() const { return pings_.load(); }
 
 private:
     Status send(const std::string& message);
@@ -43,7 +45,7 @@ private:
     bool enabled_ = false;
     MonotonicNs watchdogNs_ = 0;
     MonotonicNs lastPingNs_ = 0;
-    std::uint64_t pings_ = 0;
+    std::atomic<std::uint64_t> pings_{0};
 };
 
 }  // namespace camploc::daemon
