@@ -14,6 +14,7 @@
 // the fix.
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -188,6 +189,29 @@ struct Score {
     }
 };
 
+/// The share of the drive's frames inside a place that the best constant
+/// answer (always the place with most frames) names right: an accuracy floor
+/// must stand clearly above it.
+double constantAnswerShare() {
+    const Camp& c = camp();
+    std::map<int, int> frames;
+    int inside = 0;
+    for (const int place : c.drivePlace) {
+        if (place >= 0) {
+            ++frames[place];
+            ++inside;
+        }
+    }
+    int best = 0;
+    for (const auto& [place, n] : frames) {
+        best = std::max(best, n);
+    }
+    return inside ? static_cast<double>(best) / inside : 0.0;
+}
+
+/// Margin an accuracy floor keeps above the best constant answer.
+constexpr double kFloorMarginOverConstant = 0.1;
+
 Score scoreLogLikelihoods(const localize::TopoModel& model,
                           const std::vector<std::vector<double>>& lls) {
     const Camp& c = camp();
@@ -325,7 +349,15 @@ TEST(CameraPath, Diagnosis) {
                    score(m, c.drive).text(), score(m, rt).text());
     }
     // Measured: 65.8 % -> 0.0 % (HMM), every YUYV frame an outlier.
-    EXPECT_GT(plain.hmm(), 0.5) << "rendered frames localize (measured 65.8 %)";
+    // The floor was 0.5, only 6.5 points above the best constant answer
+    // (always the place with most frames: 43.5 % of this drive's frames).
+    constexpr double kRenderedFloor = 0.6;
+    EXPECT_GT(plain.hmm(), kRenderedFloor) << "rendered frames localize (measured 65.8 %)";
+    fmt::print("the best constant answer names {:.1f} % of the drive's frames right\n",
+               100 * constantAnswerShare());
+    EXPECT_GE(kRenderedFloor, constantAnswerShare() + kFloorMarginOverConstant)
+        << "the floor must stand clearly above the best constant answer ("
+        << 100 * constantAnswerShare() << " %)";
     EXPECT_LT(yuyv.hmm(), 0.05) << "the finding: YUYV frames do not (measured 0 %)";
 }
 
@@ -342,7 +374,11 @@ TEST(CameraPath, SoftHistogramLocalizesYuyvFramesAsWellAsRenderedOnes) {
     const Score yuyv = score(m, rt);
     fmt::print("colour-hist-1x1-hsv-norm-soft, floor 0.1: rendered {}; YUYV {}\n", plain.text(),
                yuyv.text());
-    EXPECT_GE(plain.hmm(), 0.7) << "rendered frames (measured 82.0 %)";
+    constexpr double kRenderedFloor = 0.7;
+    EXPECT_GE(plain.hmm(), kRenderedFloor) << "rendered frames (measured 82.0 %)";
+    EXPECT_GE(kRenderedFloor, constantAnswerShare() + kFloorMarginOverConstant)
+        << "the floor must stand clearly above the best constant answer ("
+        << 100 * constantAnswerShare() << " %)";
     EXPECT_NEAR(yuyv.hmm(), plain.hmm(), 0.05)
         << "YUYV frames within 5 points of rendered ones (measured 83.9 vs 82.0 %)";
     EXPECT_NEAR(yuyv.ml(), plain.ml(), 0.05) << "ML too (measured 83.2 vs 82.6 %)";
