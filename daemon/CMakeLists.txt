@@ -13,7 +13,7 @@ camploc_add_library(daemon
         src/config.cpp
         # the tick: the pipeline and the parts it is made of
         src/pipeline.cpp src/stage2_scheduler.cpp src/command_dispatcher.cpp
-        src/health_reporter.cpp src/guidance_publisher.cpp
+        src/health_reporter.cpp src/guidance_publisher.cpp src/can_fault_log.cpp
         # the run loop around it: camera, CAN, signals, systemd
         src/daemon_runner.cpp src/fixed_rate_loop.cpp src/latency.cpp src/mode_machine.cpp
         src/realtime.cpp src/signals.cpp src/systemd_notifier.cpp

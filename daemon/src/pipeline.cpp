@@ -80,6 +80,7 @@ Pipeline::Pipeline(PipelineOptions options, std::shared_ptr<const SiteMap> map, 
       publisher_(options_.protocol),
       commands_(options_.protocol, options_.log),
       health_(publisher_, clock_.nowNs()),
+      canFaults_(bus_.name()),
       stage2_(stage2Mode(options_), options_.lockStepClock == nullptr) {
     rebuildLocalizer();
     rebuildGuidance(options_.goal);  // the configured goal, from the first tick
@@ -407,6 +408,7 @@ void Pipeline::completeTick(TickState& st, std::optional<Stage2Scheduler::Done> 
         }
         publishHealth(nowNs, state, false);
     }
+    canFaults_.update(bus_.status(), steadyNowNs(), log_);
 }
 
 void Pipeline::publishHealth(MonotonicNs nowNs, can::DaemonState state, bool final) {
@@ -442,11 +444,12 @@ std::string Pipeline::statusLine() const {
     }
     return fmt::format(
         "{}{} {}, {:.1f} frames/s, tick p99 {:.1f} ms, capture-to-publish p99 {:.1f} ms, "
-        "deadline misses {}, frame drops {}{}",
+        "deadline misses {}, frame drops {}{}{}",
         paused_ ? "paused, " : "", toString(modes_.mode()), place, health_.frameRateHz(),
         stats_.tickToPublish.quantileNs(0.99) / 1e6, stats_.captureToPublish.quantileNs(0.99) / 1e6,
         stats_.deadlineMisses, stats_.cameraDrops,
-        reloadError_ ? ", reload failed: " + *reloadError_ : std::string());
+        reloadError_ ? ", reload failed: " + *reloadError_ : std::string(),
+        canFaults_.summary().empty() ? std::string() : ", " + canFaults_.summary());
 }
 
 }  // namespace camploc::daemon

@@ -225,7 +225,7 @@ TEST(Codec, HeartbeatAndDiagnosticsRoundTrip) {
     EXPECT_FALSE(n->state || n->uptimeS || n->camera || n->frameRateHz || n->deadlineMisses ||
                  n->busState);
 
-    CanDiagnostics c{7, 96, 255, 70000, 2, 5};
+    CanDiagnostics c{7, 96, 255, 70000, 2, 5, 40};
     const Result<CanDiagnostics> dc = decodeCanDiagnostics(*encode(c, kConfig));
     ASSERT_TRUE(dc.ok());
     EXPECT_EQ(dc->txErrorCounter, 96);
@@ -233,6 +233,10 @@ TEST(Codec, HeartbeatAndDiagnosticsRoundTrip) {
     EXPECT_EQ(dc->txDropped, 64255) << "saturates at 64255";
     EXPECT_EQ(dc->busOffCount, 2);
     EXPECT_EQ(dc->errorPassiveCount, 5);
+    EXPECT_EQ(dc->linkDownCount, 13) << "LinkDownCount (4 bits) saturates at 13";
+    const Result<CanDiagnostics> dn = decodeCanDiagnostics(*encode(CanDiagnostics{}, kConfig));
+    ASSERT_TRUE(dn.ok());
+    EXPECT_FALSE(dn->linkDownCount.has_value()) << "0xF is not available";
 }
 
 TEST(Codec, DecodeAnyNamesEverySignal) {

@@ -119,7 +119,7 @@ int main(int argc, char** argv) {
                       hal::CanBusState::kErrorWarning},
             c);
         add(frames, "heartbeat NA", Heartbeat{}, c);
-        add(frames, "diagnostics", CanDiagnostics{5, 17, 3, 1234, 1, 2}, c);
+        add(frames, "diagnostics", CanDiagnostics{5, 17, 3, 1234, 1, 2, 3}, c);
         add(frames, "diagnostics NA", CanDiagnostics{}, c);
         add(frames, "ack accepted", CommandAck{1, AckResult::kAccepted, 2, 9, 42, 0}, c);
         add(frames, "ack rejected", CommandAck{2, AckResult::kBadCrc, {}, {}, {}, 3}, c);

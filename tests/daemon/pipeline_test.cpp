@@ -3,14 +3,18 @@
 // and stage-2 models; the CAN output is decoded and compared with the
 // recording's ground truth.
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <deque>
 #include <fstream>
 #include <map>
 #include <sstream>
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <linux/can.h>
+#include <linux/can/error.h>
 
 #include <camploc/can/can_protocol.h>
 #include <camploc/can/goal_tags.h>
@@ -22,6 +26,7 @@
 #include <camploc/hal/candump.h>
 #include <camploc/hal/memory_bus.h>
 #include <camploc/hal/recording.h>
+#include <camploc/hal/socketcan_bus.h>
 
 #include "daemon_fixture.h"
 #include "replay_fixture.h"
@@ -472,6 +477,179 @@ TEST(DaemonPipeline, HeartbeatAtOneHertzAndAtOnceWhenTheCameraStateChanges) {
                                                                  {35, can::CameraState::kOk}};
     EXPECT_EQ(heartbeats, expected)
         << "heartbeats (tick:camera state) were " << seen << "; expected 0:0 10:0 15:4 25:0 35:0";
+}
+
+/// The CAN_RAW socket under SocketCanBus, played by the test: it records
+/// what is written, fails writes with ENETDOWN while the link is down, and
+/// delivers error frames as the kernel would (CAN_RAW_ERR_FILTER).
+class ScriptedCanSocket final : public hal::CanSocketOps {
+public:
+    bool up = true;
+    std::vector<hal::CanFrame> written;
+    std::deque<hal::CanFrame> rx;
+
+    int write(std::span<const std::byte> frame) override {
+        if (!up) {
+            return ENETDOWN;
+        }
+        Result<hal::CanFrame> f = hal::decodeKernelFrame(frame);
+        if (f.ok()) {
+            written.push_back(*f);
+        }
+        return 0;
+    }
+    ssize_t read(std::span<std::byte> buffer, hal::CanRxMeta* meta) override {
+        if (!up) {
+            return -ENETDOWN;
+        }
+        if (rx.empty()) {
+            return -EAGAIN;
+        }
+        const std::size_t n = hal::encodeKernelFrame(rx.front(), buffer);
+        rx.pop_front();
+        *meta = {};
+        return static_cast<ssize_t>(n);
+    }
+    bool interfaceUp() override { return up; }
+    int reopen() override { return 0; }
+};
+
+hal::CanFrame controllerError(std::uint32_t cls, std::uint8_t ctrl = 0, std::uint8_t tec = 0) {
+    hal::CanFrame f;
+    f.error = true;
+    f.id = cls;
+    f.length = 8;
+    f.data[1] = ctrl;
+    f.data[6] = tec;
+    return f;
+}
+
+// Error-passive, bus-off and restart arrive as error frames through the
+// socket seam, then the link goes down for 2 s and comes back: the daemon
+// keeps ticking, the heartbeat's BusState follows the controller, the
+// CanDiagnostics after the recovery count each fault (LinkDownCount,
+// BusOffCount, ErrorPassiveCount), the journal says when each fault started
+// and ended, and the first tick after the link is back sends one tick's
+// frames, not a backlog.
+TEST(DaemonPipeline, CanControllerFaultsAndLinkLossAreCountedOnTheHeartbeatAndLogged) {
+    Result<std::shared_ptr<const SiteMap>> map = loadSiteMap(fixture().map);
+    ASSERT_TRUE(map.ok()) << map.error().message;
+    auto sink = std::make_shared<MemoryLogSink>();
+    const std::shared_ptr<LogSink> previous = setLogSink(sink);
+    auto socket = std::make_unique<ScriptedCanSocket>();
+    ScriptedCanSocket& sock = *socket;
+    hal::SocketCanBus bus("can7", false, std::move(socket));
+    hal::SimulatedClock clock(kNsPerSecond);
+    PipelineOptions o;
+    o.localizer.stage2Worker = false;
+    Pipeline pipeline(o, *map, bus, clock);
+
+    struct Seen {
+        int tick;
+        std::optional<hal::CanBusState> busState;
+    };
+    std::vector<Seen> heartbeats;
+    std::vector<std::pair<int, can::CanDiagnostics>> diagnostics;
+    std::map<int, int> framesPerTick;
+    std::map<int, int> statusPerTick;
+    for (int i = 0; i < 80; ++i) {
+        if (i == 10) {
+            sock.rx.push_back(
+                controllerError(CAN_ERR_CRTL | CAN_ERR_CNT, CAN_ERR_CRTL_TX_PASSIVE, 130));
+        } else if (i == 20) {
+            sock.rx.push_back(controllerError(CAN_ERR_BUSOFF));
+        } else if (i == 30) {
+            sock.rx.push_back(controllerError(CAN_ERR_RESTARTED));
+        } else if (i == 40) {
+            sock.up = false;  // ip link set can7 down
+        } else if (i == 60) {
+            sock.up = true;
+        }
+        const std::size_t before = sock.written.size();
+        TickInput in;
+        in.camera = can::CameraState::kOk;
+        pipeline.tick(std::move(in));
+        for (std::size_t k = before; k < sock.written.size(); ++k) {
+            const hal::CanFrame& f = sock.written[k];
+            ++framesPerTick[i];
+            const std::uint32_t pgn = can::parseJ1939Id(f.id).pgn;
+            if (pgn == can::kPgnHeartbeat) {
+                Result<can::Heartbeat> hb = can::decodeHeartbeat(f);
+                ASSERT_TRUE(hb.ok()) << hb.error().message;
+                heartbeats.push_back({i, hb->busState});
+            } else if (pgn == can::kPgnCanDiagnostics) {
+                Result<can::CanDiagnostics> d = can::decodeCanDiagnostics(f);
+                ASSERT_TRUE(d.ok()) << d.error().message;
+                diagnostics.emplace_back(i, *d);
+            } else if (pgn == can::kPgnLocalizationStatus) {
+                ++statusPerTick[i];
+            }
+        }
+        clock.advance(100 * kNsPerMillisecond);
+    }
+    setLogSink(previous);
+
+    std::string seen;
+    for (const Seen& h : heartbeats) {
+        seen += fmt::format("{}:{} ", h.tick,
+                            h.busState ? std::string(hal::toString(*h.busState)) : "NA");
+    }
+    // Heartbeats at ticks 0, 10, ... 30; none while the link is down (40-59);
+    // at 60 again (1 s since the last one sent is long past).
+    const auto stateAt = [&](int tick) -> std::optional<hal::CanBusState> {
+        for (const Seen& h : heartbeats) {
+            if (h.tick == tick) {
+                return h.busState;
+            }
+        }
+        return std::nullopt;
+    };
+    EXPECT_EQ(stateAt(10), hal::CanBusState::kErrorPassive)
+        << "heartbeats (tick:BusState): " << seen << "; expected error-passive at tick 10";
+    EXPECT_EQ(stateAt(20), hal::CanBusState::kBusOff)
+        << "heartbeats: " << seen << "; expected bus-off at tick 20";
+    EXPECT_EQ(stateAt(30), hal::CanBusState::kErrorActive)
+        << "heartbeats: " << seen << "; expected error-active again after the restart";
+    for (int i = 40; i < 60; ++i) {
+        EXPECT_EQ(framesPerTick[i], 0) << "tick " << i << ": frames written while the link is down";
+    }
+    ASSERT_TRUE(stateAt(60).has_value())
+        << "heartbeats: " << seen << "; expected one in the first tick after the link is back";
+    ASSERT_FALSE(diagnostics.empty());
+    const auto after = std::find_if(diagnostics.begin(), diagnostics.end(),
+                                    [](const auto& d) { return d.first >= 60; });
+    ASSERT_NE(after, diagnostics.end()) << "no CanDiagnostics after the link came back";
+    EXPECT_EQ(after->first, 60) << "CanDiagnostics in the first tick after the link is back";
+    EXPECT_EQ(after->second.linkDownCount, 1) << "CanDiagnostics LinkDownCount after one outage";
+    EXPECT_EQ(after->second.busOffCount, 1) << "CanDiagnostics BusOffCount";
+    EXPECT_EQ(after->second.errorPassiveCount, 1) << "CanDiagnostics ErrorPassiveCount";
+    EXPECT_EQ(after->second.txErrorCounter, 130) << "from the error frame's CAN_ERR_CNT";
+    // No backlog: the first tick after the outage sends one LocalizationStatus
+    // (the newest estimate), like any other tick, and no more frames than a
+    // tick with health frames before the outage (tick 30).
+    EXPECT_EQ(statusPerTick[60], 1) << "LocalizationStatus frames in the first tick after up";
+    EXPECT_LE(framesPerTick[60], framesPerTick[30])
+        << "frames in the first tick after up (tick 30, with health frames, sent "
+        << framesPerTick[30] << ")";
+    EXPECT_GT(bus.status().txFailed, 0u) << "sends while the link was down are counted";
+
+    std::string journal;
+    for (const MemoryLogSink::Entry& e : sink->entries()) {
+        if (e.category == "daemon.pipeline") {
+            journal += e.message + "\n";
+        }
+    }
+    for (const char* expected :
+         {"CAN can7: controller error-passive", "CAN can7: controller bus-off",
+          "CAN can7: controller restarted after bus-off",
+          "CAN can7: controller back to error-active", "CAN can7: link down",
+          "CAN can7: link up again after"}) {
+        EXPECT_NE(journal.find(expected), std::string::npos)
+            << "expected \"" << expected << "\" in the log; it has:\n"
+            << journal;
+    }
+    EXPECT_NE(pipeline.statusLine().find("CAN can7: error-active, 0 dropped"), std::string::npos)
+        << "the status line names the CAN faults: " << pipeline.statusLine();
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // socket, the real kernel socket where the kernel has CAN, and configuration.
 #include <cerrno>
 #include <cstdlib>
+#include <cstring>
 #include <deque>
 #include <filesystem>
 #include <fstream>
@@ -13,12 +14,15 @@
 #include <gtest/gtest.h>
 #include <linux/can.h>
 #include <linux/can/error.h>
+#include <net/if.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <camploc/hal/can_config.h>
 #include <camploc/hal/candump.h>
 #include <camploc/hal/memory_bus.h>
 #include <camploc/hal/socketcan_bus.h>
+#include <camploc/hal/unique_fd.h>
 
 namespace camploc::hal {
 namespace {
@@ -497,6 +501,64 @@ TEST(KernelCanSocket, LoopbackOnVirtualCan) {
     ASSERT_TRUE(got.has_value()) << "frame not received on " << iface;
     EXPECT_EQ(got->id, 0x0CFF5080u);
     EXPECT_GT(got->timestampNs, 0) << "kernel timestamp";
+}
+
+// Error frames through the real kernel: a second CAN_RAW socket writes
+// error-flagged frames (CAN_ERR_FLAG) on a vcan interface, which delivers
+// them like a controller's: SocketCanBus subscribed to them
+// (CAN_RAW_ERR_FILTER) and folds error-passive, bus-off and the restart into
+// its status. Skips without SocketCAN (as above); the qemu bench runs it.
+TEST(KernelCanSocket, InjectedErrorFramesOnVirtualCanReachTheStatus) {
+    const char* env = std::getenv("CAMPLOC_CAN_TEST_INTERFACE");
+    const std::string iface = env != nullptr ? env : "vcan0";
+    Result<std::unique_ptr<SocketCanBus>> bus = SocketCanBus::open(iface, false);
+    if (!bus.ok() &&
+        (bus.error().code == ErrorCode::kUnsupported || bus.error().code == ErrorCode::kNotFound)) {
+        GTEST_SKIP() << "no SocketCAN here: " << bus.error().message;
+    }
+    ASSERT_TRUE(bus.ok()) << bus.error().message;
+    UniqueFd raw(::socket(PF_CAN, SOCK_RAW, CAN_RAW));
+    ASSERT_TRUE(raw.valid()) << "socket(PF_CAN): " << std::strerror(errno);
+    sockaddr_can addr{};
+    addr.can_family = AF_CAN;
+    addr.can_ifindex = static_cast<int>(::if_nametoindex(iface.c_str()));
+    ASSERT_NE(addr.can_ifindex, 0) << iface;
+    ASSERT_EQ(::bind(raw.get(), reinterpret_cast<sockaddr*>(&addr), sizeof addr), 0)
+        << "bind " << iface << ": " << std::strerror(errno);
+    const auto inject = [&](canid_t cls, std::uint8_t ctrl, std::uint8_t tec) {
+        can_frame f{};
+        f.can_id = CAN_ERR_FLAG | cls;
+        f.len = CAN_ERR_DLC;
+        f.data[1] = ctrl;
+        f.data[6] = tec;
+        ASSERT_EQ(::write(raw.get(), &f, sizeof f), static_cast<ssize_t>(sizeof f))
+            << "write of an error frame on " << iface << ": " << std::strerror(errno);
+    };
+    inject(CAN_ERR_CRTL | CAN_ERR_CNT, CAN_ERR_CRTL_TX_PASSIVE, 140);
+    inject(CAN_ERR_BUSOFF, 0, 0);
+    inject(CAN_ERR_RESTARTED, 0, 0);
+    int errorFrames = 0;
+    std::string states;
+    for (int i = 0; i < 2000 && errorFrames < 3; ++i) {
+        Result<std::optional<CanFrame>> r = (*bus)->receive();
+        ASSERT_TRUE(r.ok()) << r.error().message;
+        if (r->has_value() && (*r)->error) {
+            ++errorFrames;
+            states += std::string(toString((*bus)->status().state)) + " ";
+        } else if (!r->has_value()) {
+            ::usleep(1000);
+        }
+    }
+    ASSERT_EQ(errorFrames, 3) << "error frames received on " << iface << "; expected 3";
+    EXPECT_EQ(states, "error-passive bus-off error-active ")
+        << "the state after each error frame; expected error-passive, bus-off, error-active";
+    const CanBusStatus st = (*bus)->status();
+    EXPECT_EQ(st.errorPassiveCount, 1u);
+    EXPECT_EQ(st.busOffCount, 1u);
+    EXPECT_EQ(st.restartedCount, 1u);
+    EXPECT_TRUE(st.errorCountersKnown);
+    EXPECT_EQ(st.txErrorCounter, 140) << "from CAN_ERR_CNT";
+    EXPECT_EQ(st.framesReceived, 0u) << "error frames are not data frames";
 }
 
 TEST(KernelCanSocket, MissingSupportOrInterfaceIsAClearError) {

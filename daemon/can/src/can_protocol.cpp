@@ -70,13 +70,14 @@ constexpr std::array kHeartbeat = {kCounter, kHbState,  kHbUptime, kHbCamera,
                                    kHbRate,  kHbMisses, kHbBus,    kCrc};
 
 // 0xFF54 CanDiagnostics.
+constexpr SignalSpec kCdLinkDown{"LinkDownCount", 4, 4, 1, 0, false, ""};
 constexpr SignalSpec kCdTec{"TxErrorCounter", 8, 8, 1, 0, false, ""};
 constexpr SignalSpec kCdRec{"RxErrorCounter", 16, 8, 1, 0, false, ""};
 constexpr SignalSpec kCdDropped{"TxDropped", 24, 16, 1, 0, false, ""};
 constexpr SignalSpec kCdBusOff{"BusOffCount", 40, 8, 1, 0, false, ""};
 constexpr SignalSpec kCdPassive{"ErrorPassiveCount", 48, 8, 1, 0, false, ""};
-constexpr std::array kCanDiagnostics = {kCounter,  kCdTec,     kCdRec, kCdDropped,
-                                        kCdBusOff, kCdPassive, kCrc};
+constexpr std::array kCanDiagnostics = {kCounter,   kCdLinkDown, kCdTec,     kCdRec,
+                                        kCdDropped, kCdBusOff,   kCdPassive, kCrc};
 
 // 0xFF55 CommandAck.
 constexpr SignalSpec kAkResult{"Result", 4, 4, 1, 0, false, ""};
@@ -657,7 +658,7 @@ Result<hal::CanFrame> encode(const Heartbeat& m, const ProtocolConfig& c) {
 Result<hal::CanFrame> encode(const CanDiagnostics& m, const ProtocolConfig& c) {
     const auto nonNeg = [](const auto& v) { return !v || *v >= 0; };
     if (!nonNeg(m.txErrorCounter) || !nonNeg(m.rxErrorCounter) || !nonNeg(m.txDropped) ||
-        !nonNeg(m.busOffCount) || !nonNeg(m.errorPassiveCount)) {
+        !nonNeg(m.busOffCount) || !nonNeg(m.errorPassiveCount) || !nonNeg(m.linkDownCount)) {
         return fail(ErrorCode::kInvalidArgument, "CanDiagnostics: negative counter");
     }
     return FrameBuilder(kPgnCanDiagnostics, c.priorityHealth, c.sourceAddress)
@@ -667,6 +668,7 @@ Result<hal::CanFrame> encode(const CanDiagnostics& m, const ProtocolConfig& c) {
         .set(kCdDropped, opt(m.txDropped), Range::kSaturate)
         .set(kCdBusOff, opt(m.busOffCount), Range::kSaturate)
         .set(kCdPassive, opt(m.errorPassiveCount), Range::kSaturate)
+        .set(kCdLinkDown, opt(m.linkDownCount), Range::kSaturate)
         .finish(true);
 }
 
@@ -822,6 +824,7 @@ Result<CanDiagnostics> decodeCanDiagnostics(const hal::CanFrame& f) {
     m.txDropped = r->getInt<std::int64_t>(kCdDropped);
     m.busOffCount = r->getInt<std::int64_t>(kCdBusOff);
     m.errorPassiveCount = r->getInt<std::int64_t>(kCdPassive);
+    m.linkDownCount = r->getInt<std::int64_t>(kCdLinkDown);
     return m;
 }
 

@@ -112,7 +112,9 @@ std::vector<hal::CanFrame> CanPublisher::healthFrames(const HealthReport& r, Mon
     d.busOffCount = static_cast<std::int64_t>(std::min<std::uint64_t>(r.bus.busOffCount, 1u << 30));
     d.errorPassiveCount =
         static_cast<std::int64_t>(std::min<std::uint64_t>(r.bus.errorPassiveCount, 1u << 30));
-    emit(out, d, CanDiagnostics{d.counter, {}, {}, {}, {}, {}});
+    d.linkDownCount =
+        static_cast<std::int64_t>(std::min<std::uint64_t>(r.bus.linkDownCount, 1u << 30));
+    emit(out, d, CanDiagnostics{d.counter, {}, {}, {}, {}, {}, {}});
     return out;
 }
 

@@ -33,6 +33,7 @@
 #include <camploc/core/frame.h>
 #include <camploc/core/log.h>
 #include <camploc/core/result.h>
+#include <camploc/daemon/can_fault_log.h>
 #include <camploc/daemon/command_dispatcher.h>
 #include <camploc/daemon/config.h>
 #include <camploc/daemon/guidance_publisher.h>
@@ -192,6 +193,9 @@ private:
     can::CanPublisher publisher_;
     CommandDispatcher commands_;
     HealthReporter health_;
+    /// Logs the transport's faults as they start and end (link, controller
+    /// state, full transmit queue); its summary goes on the status line.
+    CanFaultLog canFaults_;
     /// Return-to-camp guidance for the current map; its frames go out while a
     /// goal is set (set-goal / clear-goal commands).
     std::unique_ptr<GuidancePublisher> guidance_;

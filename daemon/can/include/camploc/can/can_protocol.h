@@ -257,6 +257,9 @@ struct CanDiagnostics {
     std::optional<std::int64_t> txDropped;    ///< since start; saturates at 64255
     std::optional<std::int64_t> busOffCount;  ///< saturates at 250
     std::optional<std::int64_t> errorPassiveCount;
+    /// Times the link went down (ENETDOWN, interface gone) since start;
+    /// saturates at 13.
+    std::optional<std::int64_t> linkDownCount;
 };
 
 /// Guidance status, as localize::GuidanceStatus (same values).
