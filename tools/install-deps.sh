@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
 # Installs everything camploc needs to build, test and run, from Debian 12's
-# archive only. Idempotent: packages already present are left as they are.
+# archive only, and puts the qemu bench's kernel into the bench cache
+# (tests/qemu-bench/fetch-kernel.sh), so that no test downloads anything.
+# Idempotent: packages already present and a kernel already in the cache are
+# left as they are.
 #
 #   tools/install-deps.sh            build, test and run dependencies
 #   tools/install-deps.sh --check    print what is missing, install nothing
 set -euo pipefail
+here=$(cd "$(dirname "$0")" && pwd)
 
 packages=(
     # toolchain
@@ -22,8 +26,11 @@ packages=(
     opencv-doc
     # fuzzing: clang with libFuzzer and the sanitizer runtimes
     clang libclang-rt-14-dev
-    # the qemu bench (tests/qemu-bench): a real kernel with vcan and vivid
-    qemu-system-x86 busybox-static cpio kmod iproute2
+    # the qemu bench (tests/qemu-bench): a real kernel with vcan, vivid and
+    # kvaser_pci; the commands bench.sh and its scenarios run (apt, dpkg-deb,
+    # flock, timeout, gzip, sha256sum are in Debian's essential set); dbus for
+    # the systemd guest; jq reads camploc's JSON output
+    qemu-system-x86 busybox-static cpio kmod iproute2 jq dbus
     # the CAN DBC check decodes with the npm package candied (tests/can.cmake)
     nodejs
 )
@@ -38,24 +45,34 @@ for p in "${packages[@]}"; do
     fi
 done
 
+fetch_kernel="$here/../tests/qemu-bench/fetch-kernel.sh"
 if [[ "${1:-}" == "--check" ]]; then
+    status=0
     if ((${#missing[@]})); then
         echo "missing: ${missing[*]}"
-        exit 1
+        status=1
     fi
-    echo "all dependencies installed"
-    exit 0
+    if ! "$fetch_kernel" --check >/dev/null; then
+        echo "missing: the qemu bench's kernel (tests/qemu-bench/fetch-kernel.sh)"
+        status=1
+    fi
+    if ((status == 0)); then
+        echo "all dependencies installed"
+    fi
+    exit "$status"
 fi
 
 if ((${#missing[@]} == 0)); then
     echo "install-deps: all ${#packages[@]} packages already installed"
-    exit 0
+else
+    sudo=""
+    if [[ $(id -u) -ne 0 ]]; then
+        sudo="sudo"
+    fi
+    echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
+    $sudo apt-get update -q
+    DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
 fi
-
-sudo=""
-if [[ $(id -u) -ne 0 ]]; then
-    sudo="sudo"
-fi
-echo "install-deps: installing ${#missing[@]} packages: ${missing[*]}"
-$sudo apt-get update -q
-DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q --no-install-recommends "${missing[@]}"
+# The bench's kernel, into the cache of the user who runs the bench (the
+# download needs no root; apt-get update, if needed, runs with sudo).
+"$fetch_kernel"

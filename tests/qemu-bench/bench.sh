@@ -5,14 +5,14 @@
 #
 #   tests/qemu-bench/bench.sh [--build DIR] [--cache DIR] [--keep DIR] [--list] [SCENARIO...]
 #
-# It takes Debian's own kernel package from the archive (downloaded and
-# unpacked into the cache, never installed as this machine's kernel), builds a
-# busybox initramfs, boots the guest with the host's root file system shared
-# read-only over virtio-9p (so the freshly built binaries and the host's
-# libraries and tools run unchanged), runs each scenario in
-# tests/qemu-bench/scenarios/ inside the guest, and prints what ran, its result and
-# how long it took. Exits non-zero if any scenario fails or the guest does not
-# finish. Facts it relies on are in docs/bench.md.
+# It takes Debian's own kernel package from the cache (put there by
+# tools/install-deps.sh, never installed as this machine's kernel; the bench
+# downloads nothing), builds a busybox initramfs, boots the guest with the
+# host's root file system shared read-only over virtio-9p (so the freshly
+# built binaries and the host's libraries and tools run unchanged), runs
+# each scenario in tests/qemu-bench/scenarios/ inside the guest, and prints
+# what ran, its result and how long it took. Exits non-zero if any scenario
+# fails or the guest does not finish. Facts it relies on are in docs/bench.md.
 set -euo pipefail
 
 here=$(cd "$(dirname "$0")" && pwd)
@@ -29,7 +29,7 @@ while (($#)); do
         --cache) cache="$2"; shift 2 ;;
         --keep) keep_dir="$2"; shift 2 ;;
         --list) list=1; shift ;;
-        -h|--help) sed -n '2,16p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+        -h|--help) sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
         -*) echo "bench: unknown option $1 (see --help)" >&2; exit 2 ;;
         *) selected+=("$1"); shift ;;
     esac
@@ -85,13 +85,16 @@ for b in tools/camploc daemon/camplocd tests/camploc-bench-probe; do
     fi
 done
 
-# --- 1. the kernel: Debian's linux-image package, unpacked into the cache ---
+# --- 1. the kernel: Debian's linux-image package, unpacked into the cache by
+#        tools/install-deps.sh (tests/qemu-bench/fetch-kernel.sh); nothing is
+#        downloaded here ---
 # The cache is shared by every bench on this machine (two worktrees, CI and a
 # developer), so whatever a run writes into it happens under an exclusive
-# flock on "$cache/lock" and appears under its final name only when complete
-# (built under a temporary name in the cache, then mv, which is atomic within
-# one file system). A run that waits for the lock finds the other's result
-# and reuses it. Each run's own files live in its run folder (mktemp below).
+# flock on "$cache/lock" (fetch-kernel.sh takes the same lock) and appears
+# under its final name only when complete (built under a temporary name in
+# the cache, then mv, which is atomic within one file system). A run that
+# waits for the lock finds the other's result and reuses it. Each run's own
+# files live in its run folder (mktemp below).
 mkdir -p "$cache"
 cleanup=()  # temporary files and folders of this run, removed on exit
 trap 'rm -rf "${cleanup[@]}"' EXIT
@@ -103,26 +106,12 @@ lock_cache() {
     fi
 }
 lock_cache
-kpkg=$(apt-cache depends linux-image-amd64 2>/dev/null | awk '/Depends: linux-image-[0-9]/ {print $2; exit}')
-if [[ -z "$kpkg" ]]; then
-    log "apt has no package lists yet; running apt-get update"
-    apt-get update -q >/dev/null
-    kpkg=$(apt-cache depends linux-image-amd64 | awk '/Depends: linux-image-[0-9]/ {print $2; exit}')
-fi
+kpkg=$(cat "$cache/kernel-package" 2>/dev/null || true)
 kdir="$cache/$kpkg"
-if [[ ! -f "$kdir/.unpacked" ]]; then
-    log "fetching kernel package $kpkg from the Debian archive"
-    ktmp=$(mktemp -d "$cache/.unpack-$kpkg.XXXXXX")
-    cleanup+=("$ktmp")
-    mkdir "$ktmp/dl"
-    (cd "$ktmp/dl" && apt-get download -o APT::Sandbox::User=root "$kpkg" >/dev/null)
-    dpkg-deb -x "$ktmp"/dl/"$kpkg"_*.deb "$ktmp/root"
-    kver=$(ls "$ktmp/root/lib/modules" | head -n 1)
-    depmod -b "$ktmp/root" "$kver"
-    touch "$ktmp/root/.unpacked"
-    rm -rf "$kdir"  # an unfinished unpack by an older version of this script
-    mv "$ktmp/root" "$kdir"
-    rm -rf "$ktmp"
+if [[ -z $kpkg || ! -f "$kdir/.unpacked" ]]; then
+    echo "bench: no kernel in the bench cache $cache; run tools/install-deps.sh" >&2
+    echo "  (or tests/qemu-bench/fetch-kernel.sh --cache $cache): the bench downloads nothing" >&2
+    exit 2
 fi
 kver=$(ls "$kdir/lib/modules" | head -n 1)
 vmlinuz="$kdir/boot/vmlinuz-$kver"
