@@ -157,8 +157,21 @@ TEST(V4l2Source, StreamsFromVivid) {
                 EXPECT_GT(f->sequence, lastSeq) << "sequence numbers must increase";
                 EXPECT_GT(f->captureNs, lastNs) << "driver timestamps must increase";
             }
-            EXPECT_LE(f->captureNs, clock.nowNs()) << "CLOCK_MONOTONIC capture time in the past";
-            EXPECT_GT(f->captureNs, clock.nowNs() - 2 * kNsPerSecond);
+            // The driver passes the device's CLOCK_MONOTONIC stamp through.
+            // vivid stamps each frame with its nominal time (stream start
+            // plus whole frame periods), which can be up to a period ahead
+            // of the moment its thread filled the buffer (seen in the qemu
+            // guest: 30 ms at 25 Hz), so the stamp is allowed two periods
+            // into the future. The lower bound only tells the clocks apart
+            // (a CLOCK_REALTIME or zero stamp is decades off); how old a
+            // frame is when it is handed out depends on the machine's load.
+            const MonotonicNs periodNs =
+                info.frameRateHz > 0 ? static_cast<MonotonicNs>(kNsPerSecond / info.frameRateHz)
+                                     : kNsPerSecond / 10;
+            EXPECT_LE(f->captureNs, clock.nowNs() + 2 * periodNs)
+                << "a CLOCK_MONOTONIC capture time, at most two frame periods ahead";
+            EXPECT_GT(f->captureNs, clock.nowNs() - 60 * kNsPerSecond)
+                << "a CLOCK_MONOTONIC capture time (not CLOCK_REALTIME, not zero)";
             lastSeq = f->sequence;
             lastNs = f->captureNs;
         }
@@ -183,8 +196,15 @@ TEST(V4l2Source, VividNewestFrameAfterASlowConsumerCountsDrops) {
     clock.sleepUntil(clock.nowNs() + 500 * kNsPerMillisecond);  // ~15 frames at 30 Hz
     Result<Frame> f = src->next(2 * kNsPerSecond);
     ASSERT_TRUE(f.ok()) << f.error().message;
-    EXPECT_LT(clock.nowNs() - f->captureNs, 200 * kNsPerMillisecond)
-        << "the newest frame must be handed out, not an old queued one";
+    // The device filled every free buffer during the stall and then dropped
+    // frames (V4L2 drivers do not overwrite a filled buffer), so the newest
+    // frame it has is from early in the stall, however fast the machine is.
+    // What the driver promises is to hand out the newest of the filled
+    // buffers, not the oldest: the one right after `first` would be
+    // first + 1.
+    EXPECT_GE(f->sequence, first->sequence + 2)
+        << "the newest filled buffer must be handed out, not the oldest queued one (sequence "
+        << first->sequence << " before the stall, " << f->sequence << " after it)";
     EXPECT_GE(src->status().framesDropped, f->sequence - first->sequence - 1)
         << "frames skipped while the consumer was busy are drops";
 }
