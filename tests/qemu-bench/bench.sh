@@ -201,16 +201,21 @@ boot() {  # boot MODE SCENARIO...
         echo "BENCH_SCENARIO_TIMEOUT='${CAMPLOC_BENCH_SCENARIO_TIMEOUT:-480}'"
     } >"$run/env"
     cp "$here/guest-main.sh" "$run/guest-main.sh"
-    local extra=""
+    local extra="" devices=()
     if [[ $mode == systemd ]]; then
         extra="systemd.unit=bench.target systemd.show_status=0 systemd.log_level=warning"
+    else
+        # Two emulated SJA1000 controllers (Kvaser PCIcan) on one emulated CAN
+        # bus: can0 and can1 once the guest loads kvaser_pci.
+        devices=(-object can-bus,id=canbus0 -device kvaser_pci,canbus=canbus0
+                 -device kvaser_pci,canbus=canbus0)
     fi
     log "booting kernel $kver ($mode): $*"
     local t0 rc
     t0=$(date +%s)
     set +e
     timeout "$timeout_s" qemu-system-x86_64 -machine q35 -m 1536 -smp 2 -nographic -no-reboot \
-        -kernel "$vmlinuz" -initrd "$initrd" \
+        -kernel "$vmlinuz" -initrd "$initrd" "${devices[@]}" \
         -append "console=ttyS0 quiet panic=-1 loglevel=3 bench.mode=$mode $extra" \
         -virtfs local,path=/,mount_tag=host,security_model=none,readonly=on,multidevs=remap \
         -virtfs local,path="$run",mount_tag=bench,security_model=none,multidevs=remap \
