@@ -91,7 +91,8 @@ cp "$w/rt.err" "$BENCH_SHARE/results/42-daemon.log" 2>/dev/null || true
 grep -E "CAN can0" "$w/rt.err" || true
 ip -details -statistics link show can1 | grep -A1 -E "RX:|re-started"
 rx_camploc=$(grep -c ' can1 [0-9A-F]\{8\}#' "$w/rx.log" || true)
-echo "can1 (the stand-in) received $rx_camploc of camplocd's frames ($(wc -l <"$w/tx.log") sent on can0)"
+tx_camploc=$(grep -c ' can0 [0-9A-F]\{8\}#' "$w/tx.log" || true)
+echo "can1 (the stand-in) received $rx_camploc of the $tx_camploc frames camplocd sent on can0"
 ((rx_camploc > 0)) || { echo "FAIL: can1 received none of camplocd's frames"; exit 1; }
 bench_decode "$w/tx.log" >"$w/rx.json"
 # The stand-in's own flood frames (id 0x124) are not camploc's: message null.
