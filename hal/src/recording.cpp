@@ -1,7 +1,9 @@
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 #include <fcntl.h>
@@ -38,7 +40,47 @@ std::vector<std::string> splitTabs(const std::string& line) {
     return out;
 }
 
+/// a + b for b >= 0, saturating at the largest time (for messages).
+MonotonicNs addSaturating(MonotonicNs a, MonotonicNs b) {
+    return a > std::numeric_limits<MonotonicNs>::max() - b ? std::numeric_limits<MonotonicNs>::max()
+                                                           : a + b;
+}
+
+/// Why `e` cannot follow `prev` on a recording's timeline, or empty.
+std::string timelineProblem(const RecordingEntry& prev, const RecordingEntry& e,
+                            MonotonicNs maxStepNs) {
+    const MonotonicNs latestNs = addSaturating(prev.captureNs, maxStepNs);
+    if (e.sequence <= prev.sequence) {
+        return fmt::format("sequence {} is not after the previous frame's {} (expected {} or more)",
+                           e.sequence, prev.sequence, prev.sequence + 1);
+    }
+    if (e.captureNs <= prev.captureNs) {
+        return fmt::format("capture_ns {} is not after the previous frame's {} (expected {} .. {})",
+                           e.captureNs, prev.captureNs, addSaturating(prev.captureNs, 1), latestNs);
+    }
+    // Unsigned: the difference of two int64 times can exceed int64.
+    const std::uint64_t stepNs =
+        static_cast<std::uint64_t>(e.captureNs) - static_cast<std::uint64_t>(prev.captureNs);
+    if (stepNs > static_cast<std::uint64_t>(maxStepNs)) {
+        return fmt::format(
+            "capture_ns {} is {:.3f} s after the previous frame's {} (expected {} .. {}, at most "
+            "{:.3f} s later)",
+            e.captureNs, static_cast<double>(stepNs) / 1e9, prev.captureNs, prev.captureNs + 1,
+            latestNs, static_cast<double>(maxStepNs) / 1e9);
+    }
+    return {};
+}
+
 }  // namespace
+
+MonotonicNs maxCaptureStepNs(const RecordingHeader& header) {
+    constexpr MonotonicNs kFloorNs = 10 * kNsPerSecond;
+    constexpr double kPeriods = 100.0;
+    if (!(header.frameRateHz > 0.0)) {
+        return kFloorNs;
+    }
+    return std::max(kFloorNs, static_cast<MonotonicNs>(kPeriods * 1e9 / header.frameRateHz));
+}
 
 std::string formatIndexLine(const RecordingEntry& e) {
     std::string line = fmt::format("{}\t{}\t{}\t", e.sequence, e.captureNs, e.file);
@@ -288,6 +330,7 @@ Result<RecordingReader> RecordingReader::open(const std::filesystem::path& folde
         return index.error();
     }
     const std::string& text = *index;
+    std::vector<RecordingEntry> parsed;
     std::size_t pos = 0;
     int lineNo = 0;
     while (pos < text.size()) {
@@ -297,7 +340,7 @@ Result<RecordingReader> RecordingReader::open(const std::filesystem::path& folde
             r.warnings_.push_back(fmt::format(
                 "{}:{}: incomplete last line (the recording was cut off); stopping at the last "
                 "complete frame ({} frames)",
-                indexPath.string(), lineNo, r.entries_.size()));
+                indexPath.string(), lineNo, parsed.size()));
             break;
         }
         const std::string line = text.substr(pos, nl - pos);
@@ -314,14 +357,50 @@ Result<RecordingReader> RecordingReader::open(const std::filesystem::path& folde
         if (!e) {
             r.warnings_.push_back(
                 fmt::format("{}:{}: {}; stopping at the last complete frame ({} frames)",
-                            indexPath.string(), lineNo, e.error().message, r.entries_.size()));
+                            indexPath.string(), lineNo, e.error().message, parsed.size()));
             break;
         }
-        r.entries_.push_back(std::move(*e));
+        e->indexLine = static_cast<std::size_t>(lineNo);
+        parsed.push_back(std::move(*e));
     }
     if (lineNo == 0) {
         return fail(ErrorCode::kCorrupt,
                     fmt::format("{}: empty index, expected '{}'", indexPath.string(), kIndexMagic));
+    }
+    // The timeline: each frame must follow the last one kept, so a single bad
+    // line is skipped instead of moving every later frame's time. The first
+    // frame is judged by the two after it: when it does not fit the second
+    // but the second fits the third, the first is the odd one out.
+    const MonotonicNs maxStepNs = maxCaptureStepNs(r.header_);
+    std::size_t skipped = 0;
+    const auto skip = [&](const RecordingEntry& e, const std::string& why) {
+        r.warnings_.push_back(fmt::format("{}:{}: frame {} ({}): {}; frame skipped",
+                                          indexPath.string(), e.indexLine, e.file, e.sequence,
+                                          why));
+        ++skipped;
+    };
+    std::size_t first = 0;
+    if (parsed.size() >= 3) {
+        const std::string why = timelineProblem(parsed[0], parsed[1], maxStepNs);
+        if (!why.empty() && timelineProblem(parsed[1], parsed[2], maxStepNs).empty()) {
+            skip(parsed[0], "does not fit the frames after it: the next " + why);
+            first = 1;
+        }
+    }
+    for (std::size_t i = first; i < parsed.size(); ++i) {
+        if (!r.entries_.empty()) {
+            if (const std::string why = timelineProblem(r.entries_.back(), parsed[i], maxStepNs);
+                !why.empty()) {
+                skip(parsed[i], why);
+                continue;
+            }
+        }
+        r.entries_.push_back(std::move(parsed[i]));
+    }
+    if (skipped > 0) {
+        r.warnings_.push_back(fmt::format(
+            "{}: {} of {} frames skipped for their sequence or capture time (each named above)",
+            indexPath.string(), skipped, parsed.size()));
     }
     return r;
 }
@@ -343,6 +422,13 @@ Result<Frame> RecordingReader::loadFrame(std::size_t i) const {
                     fmt::format("{}: {}", path.string(),
                                 std::filesystem::exists(path, ec) ? "cannot decode the image"
                                                                   : "image file is missing"));
+    }
+    if (f.image.cols != header_.widthPx || f.image.rows != header_.heightPx) {
+        return fail(ErrorCode::kCorrupt,
+                    fmt::format("{} (index.tsv:{}, sequence {}): image is {}x{}, the header says "
+                                "{}x{}; frame refused",
+                                path.string(), e.indexLine, e.sequence, f.image.cols, f.image.rows,
+                                header_.widthPx, header_.heightPx));
     }
     f.captureNs = e.captureNs;
     f.sequence = e.sequence;

@@ -170,6 +170,59 @@ TEST(DaemonPipeline, LockStepDriveMatchesGroundTruthAndIsDeterministic) {
     EXPECT_GE(fraction, 0.28) << "fraction of frames with the correct place";
 }
 
+TEST(DaemonPipeline, OneFrameFarAheadLeavesEstimateAgeAndHeartbeatNormal) {
+    // The first 40 frames (8 s) of the drive, frame 10 written 10^18 ns ahead
+    // of its time with a valid CRC: the reader skips it, so the lock-step
+    // clock never jumps and every later frame is fresh.
+    Result<hal::RecordingReader> drive = hal::RecordingReader::open(fixture().drive);
+    ASSERT_TRUE(drive.ok()) << drive.error().message;
+    ASSERT_GE(drive->entries().size(), 40u);
+    const std::filesystem::path dir = fixture().dir / "jump-drive";
+    std::filesystem::remove_all(dir);
+    Result<hal::RecordingWriter> w = hal::RecordingWriter::create(dir, drive->header());
+    ASSERT_TRUE(w.ok()) << w.error().message;
+    for (std::size_t i = 0; i < 40; ++i) {
+        Result<Frame> f = drive->loadFrame(i);
+        ASSERT_TRUE(f.ok()) << f.error().message;
+        if (i == 10) {
+            f->captureNs += 1'000'000'000'000'000'000;
+        }
+        ASSERT_TRUE(w->append(*f).ok());
+    }
+    ASSERT_TRUE(w->close().ok());
+
+    Result<std::shared_ptr<const SiteMap>> map = loadSiteMap(fixture().map);
+    ASSERT_TRUE(map.ok()) << map.error().message;
+    DaemonConfig config;
+    config.camera = replayCamera();
+    config.camera.recording.path = dir;
+    config.can.transport = hal::CanTransport::kCandumpLog;
+    config.can.logOutput = fixture().dir / "jump-drive.log";
+    config.localizer.stage2Worker = false;
+    const LockStepRun run = testing::runLockStepReplay(config, *map);
+    EXPECT_TRUE(run.summary.endOfRecording);
+    const DecodedLog decoded = decodeLog(run.log);
+    EXPECT_EQ(decoded.ticks.size(), 40u) << "39 frames replayed plus the final status";
+    ASSERT_FALSE(decoded.ticks.empty());
+    for (std::size_t i = 0; i + 1 < decoded.ticks.size(); ++i) {
+        const DecodedTick& t = decoded.ticks[i];
+        ASSERT_TRUE(t.status && t.status->estimateAgeS) << "tick " << i;
+        EXPECT_LT(*t.status->estimateAgeS, 1.0)
+            << "tick " << i << ": EstimateAge " << *t.status->estimateAgeS
+            << " s; expected under 1 s on a lock-step replay";
+    }
+    // 39 frames at 5 Hz span 7.8 s: a heartbeat at the start and one a
+    // second after it, plus the final one when the daemon stops.
+    int running = 0;
+    for (const can::Heartbeat& hb : decoded.heartbeats) {
+        running += hb.state != can::DaemonState::kStopping ? 1 : 0;
+    }
+    EXPECT_GE(running, 7) << "heartbeats while running: expected one a second over 7.8 s";
+    ASSERT_FALSE(decoded.heartbeats.empty());
+    EXPECT_EQ(decoded.heartbeats.back().state, can::DaemonState::kStopping);
+    std::filesystem::remove_all(dir);
+}
+
 TEST(DaemonPipeline, LockStepStage2OnThePatioGivesPosesWithinMeasuredBounds) {
     Result<std::shared_ptr<const SiteMap>> map = loadSiteMap(fixture().patioMap);
     ASSERT_TRUE(map.ok()) << map.error().message;

@@ -2,6 +2,7 @@
 // lock-step and real-time replay, with truncated and corrupt inputs.
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -10,6 +11,7 @@
 #include <unistd.h>
 
 #include <camploc/hal/camera.h>
+#include <camploc/hal/recording.h>
 
 namespace camploc::hal {
 namespace {
@@ -66,6 +68,97 @@ std::unique_ptr<FrameSource> makeReplay(const std::filesystem::path& path, Repla
         FrameSourceRegistry::withBuiltinDrivers().create(c, clock);
     EXPECT_TRUE(s.ok()) << s.error().message;
     return s.ok() ? std::move(*s) : nullptr;
+}
+
+/// Writes a recording of `n` frames at 10 Hz (no ground truth) through the
+/// real writer, after `edit` has changed frame i's fields.
+std::filesystem::path makeRecordingWith(const std::string& name, int n,
+                                        const std::function<void(int, Frame&)>& edit) {
+    const auto dir = tempDir(name);
+    RecordingHeader h;
+    h.source = "test";
+    h.widthPx = 32;
+    h.heightPx = 24;
+    h.frameRateHz = 10.0;
+    Result<RecordingWriter> w = RecordingWriter::create(dir, h);
+    EXPECT_TRUE(w.ok()) << w.error().message;
+    for (int i = 0; i < n; ++i) {
+        Frame f;
+        f.image = testImage(static_cast<std::uint64_t>(i));
+        f.sequence = static_cast<std::uint64_t>(i);
+        f.captureNs = kFirstNs + i * kPeriodNs;
+        edit(i, f);
+        const Status st = w->append(f);
+        EXPECT_TRUE(st.ok()) << st.error().message;
+    }
+    EXPECT_TRUE(w->close().ok());
+    return dir;
+}
+
+/// The sequences of every frame a lock-step replay hands out, checking that
+/// the clock moves by one period per frame (never more than `maxStepNs`).
+std::vector<std::uint64_t> lockStepSequences(const std::filesystem::path& dir,
+                                             MonotonicNs maxStepNs) {
+    SimulatedClock clock;
+    auto src = makeReplay(dir, ReplayMode::kLockStep, clock);
+    std::vector<std::uint64_t> got;
+    if (!src || !src->start().ok()) {
+        ADD_FAILURE() << dir << ": replay does not start";
+        return got;
+    }
+    MonotonicNs lastNs = clock.nowNs();
+    for (int calls = 0; calls < 100; ++calls) {
+        Result<Frame> f = src->next(0);
+        if (!f) {
+            if (src->status().state == SourceState::kEnded) {
+                break;
+            }
+            continue;
+        }
+        got.push_back(f->sequence);
+        EXPECT_LE(clock.nowNs() - lastNs, maxStepNs)
+            << "frame " << f->sequence << " moved the clock from " << lastNs << " to "
+            << clock.nowNs() << "; expected at most " << maxStepNs << " ns per frame";
+        EXPECT_EQ(f->captureNs, clock.nowNs()) << "frame " << f->sequence;
+        lastNs = clock.nowNs();
+    }
+    return got;
+}
+
+/// The same through a real-time replay whose consumer takes a frame every
+/// period: every frame's time has come and none is in the future.
+std::vector<std::uint64_t> realTimeSequences(const std::filesystem::path& dir) {
+    SimulatedClock clock;
+    auto src = makeReplay(dir, ReplayMode::kRealTime, clock);
+    std::vector<std::uint64_t> got;
+    if (!src || !src->start().ok()) {
+        ADD_FAILURE() << dir << ": replay does not start";
+        return got;
+    }
+    for (int calls = 0; calls < 100 && src->status().state != SourceState::kEnded; ++calls) {
+        Result<Frame> f = src->next(0);
+        if (f) {
+            got.push_back(f->sequence);
+            EXPECT_LE(f->captureNs, clock.nowNs())
+                << "frame " << f->sequence << " carries a time after the clock's";
+            EXPECT_LE(clock.nowNs(), calls * kPeriodNs)
+                << "the replay moved the clock ahead of the consumer at frame " << f->sequence;
+        }
+        clock.advance(kPeriodNs);
+    }
+    return got;
+}
+
+std::string joinedWarnings(const std::filesystem::path& dir) {
+    Result<RecordingReader> r = RecordingReader::open(dir);
+    if (!r) {
+        return "cannot open: " + r.error().message;
+    }
+    std::string out;
+    for (const std::string& w : r->warnings()) {
+        out += w + "\n";
+    }
+    return out;
 }
 
 /// FNV-1a over everything a frame carries.
@@ -258,6 +351,106 @@ TEST(RecordingSource, CorruptFrameIsReportedAndTheReplayGoesOn) {
     EXPECT_EQ(got, (std::vector<std::uint64_t>{0, 1, 3, 4}));
     EXPECT_EQ(errors, 1);
     EXPECT_EQ(src->status().framesDropped, 1u) << "the undecodable frame is a gap";
+    std::filesystem::remove_all(dir);
+}
+
+TEST(RecordingSource, TimestampFarAheadIsSkippedAndDoesNotMoveTheClock) {
+    // Frame 3 (index line 5) is 10^18 ns ahead, with a valid CRC.
+    const auto dir = makeRecordingWith("jump", 8, [](int i, Frame& f) {
+        if (i == 3) {
+            f.captureNs += 1'000'000'000'000'000'000;
+        }
+    });
+    const std::vector<std::uint64_t> kept{0, 1, 2, 4, 5, 6, 7};
+    EXPECT_EQ(lockStepSequences(dir, 2 * kPeriodNs), kept) << "lock-step skips frame 3";
+    EXPECT_EQ(realTimeSequences(dir), kept) << "real time skips frame 3";
+    const std::string w = joinedWarnings(dir);
+    EXPECT_THAT(w, HasSubstr("index.tsv:5: frame frames/00000003.png (3): capture_ns "
+                             "1000000007300000000 is"));
+    EXPECT_THAT(w, HasSubstr("(expected 7200000001 .. 17200000000, at most 10.000 s later); "
+                             "frame skipped"));
+    std::filesystem::remove_all(dir);
+}
+
+TEST(RecordingSource, BackwardOrRepeatedTimesAndSequencesAreEachSkippedAndNamed) {
+    const auto dir = makeRecordingWith("backward", 12, [](int i, Frame& f) {
+        if (i == 3) {
+            f.captureNs -= kPeriodNs;  // the same time as frame 2
+        } else if (i == 5) {
+            f.captureNs -= 3 * kPeriodNs;  // before frame 4
+        } else if (i == 6) {
+            f.captureNs -= 3 * kPeriodNs;  // a run: still before frame 4
+        } else if (i == 8) {
+            f.sequence = 7;  // repeats frame 7's sequence
+        } else if (i == 9) {
+            f.sequence = 2;  // goes back
+        }
+    });
+    const std::vector<std::uint64_t> kept{0, 1, 2, 4, 7, 10, 11};
+    EXPECT_EQ(lockStepSequences(dir, 4 * kPeriodNs), kept);
+    EXPECT_EQ(realTimeSequences(dir), kept);
+    const std::string w = joinedWarnings(dir);
+    EXPECT_THAT(w, HasSubstr("index.tsv:5: frame frames/00000003.png (3): capture_ns 7200000000 "
+                             "is not after the previous frame's 7200000000"));
+    EXPECT_THAT(w, HasSubstr("index.tsv:7: frame frames/00000005.png (5): capture_ns 7200000000 "
+                             "is not after the previous frame's 7400000000"));
+    EXPECT_THAT(w, HasSubstr("index.tsv:8: frame frames/00000006.png (6): capture_ns 7300000000 "
+                             "is not after the previous frame's 7400000000"))
+        << "the second frame of a run is named too";
+    EXPECT_THAT(w, HasSubstr("index.tsv:10: frame frames/00000008.png (7): sequence 7 is not "
+                             "after the previous frame's 7 (expected 8 or more)"));
+    EXPECT_THAT(w, HasSubstr("index.tsv:11: frame frames/00000009.png (2): sequence 2 is not "
+                             "after the previous frame's 7"));
+    EXPECT_THAT(w, HasSubstr("5 of 12 frames skipped"));
+    std::filesystem::remove_all(dir);
+}
+
+TEST(RecordingSource, FirstFrameFarOffIsSkippedNotTheRest) {
+    const auto dir = makeRecordingWith("first-off", 5, [](int i, Frame& f) {
+        if (i == 0) {
+            f.captureNs = 1'000'000'000'000'000'000;
+        }
+    });
+    const std::vector<std::uint64_t> kept{1, 2, 3, 4};
+    EXPECT_EQ(lockStepSequences(dir, kPeriodNs), kept);
+    EXPECT_EQ(realTimeSequences(dir), kept);
+    EXPECT_THAT(joinedWarnings(dir),
+                HasSubstr("index.tsv:2: frame frames/00000000.png (0): does not fit the frames "
+                          "after it"));
+    std::filesystem::remove_all(dir);
+}
+
+TEST(RecordingSource, FrameOfAnotherSizeThanTheHeaderIsRefusedInBothModes) {
+    const auto dir = makeRecordingWith("size", 6, [](int i, Frame& f) {
+        if (i == 2 || i == 3) {
+            f.image = cv::Mat(12, 16, CV_8UC3, cv::Scalar(1, 2, 3));
+        }
+    });
+    for (const ReplayMode mode : {ReplayMode::kLockStep, ReplayMode::kRealTime}) {
+        SimulatedClock clock;
+        auto src = makeReplay(dir, mode, clock);
+        ASSERT_TRUE(src && src->start().ok());
+        std::vector<std::uint64_t> got;
+        std::vector<std::string> errors;
+        for (int calls = 0; calls < 20 && src->status().state != SourceState::kEnded; ++calls) {
+            Result<Frame> f = src->next(0);
+            if (f) {
+                got.push_back(f->sequence);
+                EXPECT_EQ(f->image.size(), cv::Size(32, 24));
+            } else if (f.error().code != ErrorCode::kUnavailable) {
+                errors.push_back(f.error().message);
+            }
+            if (mode == ReplayMode::kRealTime) {
+                clock.advance(kPeriodNs);
+            }
+        }
+        EXPECT_EQ(got, (std::vector<std::uint64_t>{0, 1, 4, 5}))
+            << "frames 2 and 3 (16x12) must not be handed out";
+        ASSERT_EQ(errors.size(), 2u) << "each refused frame is named";
+        EXPECT_THAT(errors[0], HasSubstr("frames/00000002.png (index.tsv:4, sequence 2): image is "
+                                         "16x12, the header says 32x24; frame refused"));
+        EXPECT_THAT(errors[1], HasSubstr("frames/00000003.png (index.tsv:5, sequence 3)"));
+    }
     std::filesystem::remove_all(dir);
 }
 

@@ -11,7 +11,11 @@
 //              clock; frames the consumer did not take in time are skipped
 //              and counted as drops, as a real camera drops them.
 // Drops are counted from sequence gaps between the frames handed out, so a
-// recording that itself had drops reports them in both modes.
+// recording that itself had drops reports them in both modes. The recording
+// reader has already skipped the frames whose sequence or time breaks the
+// timeline (each named in a warning, logged at start()), so neither mode can
+// be moved by one bad line; a frame whose image is not the header's size is
+// refused when it is reached (a warning, and an error for that call).
 #include <algorithm>
 #include <cctype>
 #include <limits>
@@ -338,6 +342,10 @@ public:
             return fail(ErrorCode::kUnavailable, f.error().message);
         }
         if (!f) {
+            // A frame that cannot be decoded or has another size than the
+            // header's is refused: the tick gets no frame, and each one is
+            // named here (the consumer may rate-limit its own report).
+            log_.warning("{}", f.error().message);
             status_.lastError = f.error().message;
             return f.error();
         }

@@ -15,6 +15,13 @@
 // loss the index can end in a partial line; the reader checks every line's
 // CRC and stops at the first line that is incomplete or fails it, keeping the
 // frames before it and reporting a warning. See docs/formats.md.
+//
+// The timeline: the reader skips, with a warning naming the index line, every
+// frame whose sequence number is not after the last frame kept, whose
+// capture time is not after it, or whose capture time is more than
+// maxCaptureStepNs(header) after it, so one bad line cannot move the replay's
+// clock. The replay driver refuses a frame whose image size is not the
+// header's.
 #pragma once
 
 #include <cstdint>
@@ -40,7 +47,7 @@ struct RecordingHeader {
     std::string pixelFormat = "bgr8";  ///< "bgr8" or "gray8"
     double frameRateHz = 0.0;          ///< nominal; 0 when unknown
     std::optional<CameraIntrinsics> intrinsics;
-    std::string site;        ///< site name the ground truth refers to, or empty
+    std::string site;                ///< site name the ground truth refers to, or empty
     std::string imageCodec = "png";  ///< "png" (lossless) or "jpg"
 };
 
@@ -49,7 +56,13 @@ struct RecordingEntry {
     MonotonicNs captureNs = 0;
     std::string file;  ///< relative to the recording folder
     std::optional<GroundTruth> truth;
+    std::size_t indexLine = 0;  ///< line of index.tsv it was read from (0: not read)
 };
+
+/// The largest forward step of capture_ns between two consecutive frames of a
+/// recording: 100 frame periods of the header's rate, at least 10 s (10 s
+/// when the rate is unknown). A frame further ahead is skipped on reading.
+MonotonicNs maxCaptureStepNs(const RecordingHeader& header);
 
 /// Formats one index line (without the newline), CRC included.
 std::string formatIndexLine(const RecordingEntry& entry);
@@ -91,8 +104,9 @@ private:
 class RecordingReader {
 public:
     /// Reads the header and the index. A truncated or corrupt index line ends
-    /// the trusted entries there, with a warning; a missing or corrupt header
-    /// is an error.
+    /// the trusted entries there, with a warning; a frame whose sequence or
+    /// capture time breaks the timeline is skipped, with a warning naming it;
+    /// a missing or corrupt header is an error.
     static Result<RecordingReader> open(const std::filesystem::path& folder);
 
     const RecordingHeader& header() const { return header_; }
@@ -103,7 +117,9 @@ public:
     const std::filesystem::path& folder() const { return folder_; }
 
     /// Loads entry i's image as a Frame (image, time, sequence, truth). A
-    /// missing or undecodable image is an error naming the file.
+    /// missing or undecodable image is an error naming the file (kNotFound,
+    /// kCorrupt); an image of another size than the header's is a kCorrupt
+    /// error naming the file, the index line and both sizes.
     Result<Frame> loadFrame(std::size_t i) const;
 
 private:
