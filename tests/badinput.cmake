@@ -14,9 +14,11 @@ if(CAMPLOC_BUILD_TOOLS)
         PASS_REGULAR_EXPRESSION "site fuzz-camp: 4 places; topological model: hu-grey")
     foreach(_case
             "truncated|truncated.map: section 'site': truncated \\(declares [0-9]+ bytes\\)"
-            "wrong-version|wrong-version.map: map file version 2, this build reads version 1"
+            "wrong-version|wrong-version.map: map file version 2 is newer than this build reads \\(1\\); update camploc"
+            "old-version|old-version.map: map file version 0, this build reads version 1; rebuild"
             "corrupt|corrupt.map: section 'site': checksum mismatch"
-            "empty|empty.map: not a camploc map file \\(only 0 bytes")
+            "empty|empty.map: not a camploc map file \\(only 0 bytes"
+            "dir|dir.map: is a directory, not a map file")
         string(FIND "${_case}" "|" _bar)
         string(SUBSTRING "${_case}" 0 ${_bar} _name)
         math(EXPR _bar "${_bar} + 1")

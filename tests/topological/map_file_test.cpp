@@ -237,7 +237,9 @@ TEST(TopoModel, HogChannelRoundTripsAndOlderSectionVersionsStillLoad) {
     ASSERT_TRUE(v5.ok());
     Result<TopoModel> future = TopoModel::readSections(*v5, 2);
     ASSERT_FALSE(future.ok()) << "a newer version than this build knows is refused";
-    EXPECT_THAT(future.error().message, HasSubstr("version 5, expected 1 to 4"));
+    EXPECT_THAT(future.error().message,
+                HasSubstr("section 'topo.descriptors': version 5 is newer than this build reads "
+                          "(1 to 4); update camploc"));
 }
 
 }  // namespace

@@ -100,9 +100,17 @@ Result<GeometricModel> deserializeGeometricModel(const std::string& bytes) {
     ByteReader r(body, "geometric model");
     (void)r.raw(kMagic.size());
     const std::uint32_t version = r.u32();
+    if (version > kVersion) {
+        return corrupt(fmt::format(
+            "version {} is newer than this build reads ({}); update camploc to a release that "
+            "reads it",
+            version, kVersion));
+    }
     if (version != kVersion) {
-        return corrupt(
-            fmt::format("unsupported version {} (this build reads {})", version, kVersion));
+        return corrupt(fmt::format(
+            "unsupported version {} (this build reads {}); rebuild the map with 'camploc map "
+            "build'",
+            version, kVersion));
     }
     const std::uint32_t crc = crc32Of(body);
     if (crc != storedCrc) {

@@ -55,6 +55,13 @@ Status MapFileWriter::write(const std::filesystem::path& path) const {
 // --- MapFileReader ---
 
 Result<MapFileReader> MapFileReader::open(const std::filesystem::path& path) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(path, ec)) {
+        return fail(ErrorCode::kInvalidArgument,
+                    fmt::format("{}: is a directory, not a map file (give the .map file "
+                                "'camploc map build --out' wrote)",
+                                path.string()));
+    }
     Result<std::string> bytes = readFile(path);
     if (!bytes) {
         return bytes.error();
@@ -76,6 +83,12 @@ Result<MapFileReader> MapFileReader::parse(std::string_view bytes, const std::st
     ByteReader header(bytes.substr(kMapFileMagic.size(), 8), name);
     const std::uint32_t version = header.u32();
     const std::uint32_t count = header.u32();
+    if (version > kMapFileVersion) {
+        return fail(ErrorCode::kUnsupported,
+                    fmt::format("{}: map file version {} is newer than this build reads ({}); "
+                                "update camploc to a release that reads it",
+                                name, version, kMapFileVersion));
+    }
     if (version != kMapFileVersion) {
         return fail(ErrorCode::kUnsupported,
                     fmt::format("{}: map file version {}, this build reads version {}; rebuild "

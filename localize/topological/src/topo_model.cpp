@@ -180,9 +180,16 @@ Result<TopoModel> TopoModel::readSections(const MapFileReader& reader,
     std::uint32_t descVersion = 0;
     for (ByteReader* r : all) {
         const std::uint32_t v = r->u32();
-        if (r->ok() && (v < kOldestTopoSectionVersion || v > kTopoSectionVersion)) {
-            r->setError(fmt::format("version {}, expected {} to {}", v, kOldestTopoSectionVersion,
-                                    kTopoSectionVersion));
+        if (r->ok() && v > kTopoSectionVersion) {
+            r->setError(
+                fmt::format("version {} is newer than this build reads ({} to {}); "
+                            "update camploc to a release that reads it",
+                            v, kOldestTopoSectionVersion, kTopoSectionVersion));
+        } else if (r->ok() && v < kOldestTopoSectionVersion) {
+            r->setError(
+                fmt::format("version {}, expected {} to {}; rebuild the map with "
+                            "'camploc map build'",
+                            v, kOldestTopoSectionVersion, kTopoSectionVersion));
         }
         if (r == &desc) {
             descVersion = v;
@@ -235,12 +242,17 @@ Result<TopoModel> TopoModel::readSections(const MapFileReader& reader,
     if (lost.ok()) {
         lost.f64s(thr.data(), thr.size());
     }
+    // The section that failed first is the bad one; only then the trailing
+    // bytes, which a section stopped early by another's error always has.
     for (ByteReader* r : all) {
-        if (r->ok() && !r->atEnd()) {
-            r->setError(fmt::format("{} unexpected trailing bytes", r->remaining()));
-        }
         if (Status s = r->status(); !s) {
             return s.error();
+        }
+    }
+    for (ByteReader* r : all) {
+        if (!r->atEnd()) {
+            r->setError(fmt::format("{} unexpected trailing bytes", r->remaining()));
+            return r->status().error();
         }
     }
     return TopoModel(places, std::move(channels), std::move(thr));
