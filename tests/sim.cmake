@@ -6,6 +6,14 @@ camploc_add_test(sim_test
 # The camploc sim commands, through ctest with their expected output.
 if(CAMPLOC_BUILD_TOOLS)
     set(_scene ${PROJECT_SOURCE_DIR}/config/sites/sample-camp.scene.yaml)
+    # Output folders and files: a non-empty folder needs --force, which
+    # clears only the command's own files; an output that is an input is
+    # refused (sim, map build, record, replay report, route).
+    add_test(NAME cli.output_refusals
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sim/output_refusals_cli.sh $<TARGET_FILE:camploc>
+            ${_scene} ${CMAKE_CURRENT_BINARY_DIR}/output-refusals)
+    set_tests_properties(cli.output_refusals PROPERTIES LABELS cli TIMEOUT 300
+        PASS_REGULAR_EXPRESSION "ok: all output refusals hold")
     add_test(NAME cli.sim_help COMMAND camploc sim --help)
     set_tests_properties(cli.sim_help PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "survey.*drive.*render.*contact-sheet")

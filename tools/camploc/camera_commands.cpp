@@ -20,6 +20,7 @@
 #include <camploc/hal/v4l2_output.h>
 
 #include "commands.h"
+#include "outputs.h"
 
 namespace camploc::tools {
 
@@ -157,9 +158,16 @@ int runRecord(const RecordOptions& o) {
     quietLibcamera();
     const hal::CameraConfig config = cameraConfigFrom(o);
     const std::filesystem::path out = o.out;
-    std::error_code ec;
-    if (o.force && std::filesystem::exists(out / "recording.yaml", ec)) {
-        std::filesystem::remove_all(out, ec);
+    std::vector<InputPath> inputs{{"--config", o.configFile}};
+    if (config.driver == "recording") {
+        inputs.push_back({"--input", config.recording.path});
+    }
+    try {
+        prepareOutputFolder("--out", out, o.force, {"recording.yaml", "index.tsv", "frames"},
+                            inputs);
+    } catch (const std::exception& e) {
+        fmt::print(stderr, "camploc record: {}\n", e.what());
+        return 1;
     }
     // A lock-step replay runs on a simulated clock (as fast as it can be
     // written); everything else on the system's monotonic clock.
@@ -340,7 +348,10 @@ void registerCameraCommands(CLI::App& app) {
     auto o = std::make_shared<RecordOptions>();
     CLI::App* record =
         app.add_subcommand("record", "record frames from a camera driver into a recording folder");
-    record->add_option("-o,--out", o->out, "recording folder to create (must not exist)")
+    record
+        ->add_option("-o,--out", o->out,
+                     "recording folder to create (must not exist or be empty, or see --force; "
+                     "never the --input)")
         ->required();
     record->add_option("-c,--config", o->configFile,
                        "YAML file with a 'camera:' section (e.g. the daemon configuration)");
@@ -364,7 +375,10 @@ void registerCameraCommands(CLI::App& app) {
     record->add_option("--codec", o->codec, "frame images: png (lossless, default) or jpg")
         ->check(CLI::IsMember({"png", "jpg"}));
     record->add_option("--site", o->site, "site name the recording belongs to");
-    record->add_flag("--force", o->force, "replace the output folder if it is a recording");
+    record->add_flag("--force", o->force,
+                     "replace the recording in the output folder: first remove what a recording "
+                     "holds there (recording.yaml, index.tsv, frames/); any other file there is "
+                     "refused");
     record->callback([o] { exitCode() = runRecord(*o); });
 
     auto all = std::make_shared<bool>(false);

@@ -17,6 +17,7 @@
 #include <camploc/localizer/site_map.h>
 
 #include "commands.h"
+#include "outputs.h"
 
 namespace camploc::tools {
 
@@ -39,6 +40,14 @@ struct GeoDriveArgs {
 };
 
 void runGeoDrive(const GeoDriveArgs& a) {
+    if (!a.csv.empty()) {
+        const std::filesystem::path drive(a.drive);
+        refuseOutputThatIsAnInput("--csv", a.csv,
+                                  {{"--map", a.map},
+                                   {"--drive", drive / "recording.yaml"},
+                                   {"--drive", drive / "index.tsv"},
+                                   {"--drive", drive / "frames"}});
+    }
     Result<std::shared_ptr<const localize::SiteMap>> map = localize::loadSiteMap(a.map);
     if (!map) {
         throw std::runtime_error(map.error().message);

@@ -16,6 +16,7 @@
 #include <camploc/topological/topo_map.h>
 
 #include "commands.h"
+#include "outputs.h"
 #include "progress.h"
 
 namespace camploc::tools {
@@ -59,7 +60,11 @@ void registerTopoCommands(CLI::App& app) {
         map->add_subcommand("build", "build a map file (site + topological model) from a survey");
     build->add_option("--survey", a->survey, "survey manifest (CSV, docs/formats.md)")->required();
     build->add_option("--site", a->site, "site description (YAML)")->required();
-    build->add_option("--out", a->out, "map file to write")->required();
+    build
+        ->add_option("--out", a->out,
+                     "map file to write (replaced if it exists; never one of the inputs: the "
+                     "manifest, the site, the camera file or a survey image)")
+        ->required();
     build->add_option("--descriptor", a->descriptors,
                       "descriptor(s); several are fused (e.g. colour-hist-1x1 hu-rgb)");
     build->add_option("--weight", a->weights, "fusion weight per descriptor (default 1)");
@@ -109,6 +114,16 @@ void registerTopoCommands(CLI::App& app) {
     build->callback([a] {
         const localize::SiteDescription site = localize::loadSiteDescription(a->site);
         const localize::SurveyManifest survey = localize::loadSurveyManifest(a->survey);
+        // Checked before the training, which can take minutes.
+        std::vector<InputPath> inputs{{"--survey", a->survey}, {"--site", a->site}};
+        if (a->geometric) {
+            inputs.push_back({"--camera", a->camera.empty() ? survey.folder / "camera.yaml"
+                                                            : std::filesystem::path(a->camera)});
+        }
+        for (const localize::SurveyImage& img : survey.images) {
+            inputs.push_back({"survey image", survey.imagePath(img)});
+        }
+        refuseOutputThatIsAnInput("--out", a->out, inputs);
         localize::TopoTrainOptions o;
         o.descriptors = a->descriptors;
         o.weights = a->weights;

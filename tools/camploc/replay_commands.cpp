@@ -21,6 +21,7 @@
 
 #include "camp_map_drawing.h"
 #include "commands.h"
+#include "outputs.h"
 #include "replay_can_log.h"
 
 namespace camploc::tools {
@@ -167,6 +168,19 @@ void fillBorderDistances(const localize::SiteDescription& site,
 void runReport(const ReplayReportArgs& a) {
     if (a.map.empty() == a.site.empty()) {
         throw std::runtime_error("replay report: give exactly one of --map and --site");
+    }
+    const std::filesystem::path folder(a.recording);
+    const std::vector<InputPath> inputs{{"--can", a.canLog},
+                                        {"--map", a.map},
+                                        {"--site", a.site},
+                                        {"--recording", folder / "recording.yaml"},
+                                        {"--recording", folder / "index.tsv"},
+                                        {"--recording", folder / "frames"}};
+    for (const auto& [option, path] : {std::pair{"--markdown", &a.markdown},
+                                       std::pair{"--csv", &a.csv}, std::pair{"--png", &a.png}}) {
+        if (!path->empty()) {
+            refuseOutputThatIsAnInput(option, *path, inputs);
+        }
     }
     const localize::SiteDescription site = readSite(a);
     const ReplayCanLog log = decodeReplayCanLog(a.canLog);

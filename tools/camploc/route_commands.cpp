@@ -25,6 +25,7 @@
 
 #include "camp_map_drawing.h"
 #include "commands.h"
+#include "outputs.h"
 
 namespace camploc::tools {
 
@@ -168,6 +169,9 @@ void drawMap(const localize::SiteDescription& site, const localize::Route& route
 }
 
 void runRoute(const RouteArgs& a) {
+    if (!a.png.empty()) {
+        refuseOutputThatIsAnInput("--png", a.png, {{"site", a.site}});
+    }
     const localize::SiteDescription site = loadSiteOrScene(a.site);
     const localize::RoutePlanner planner(site);
     const localize::SiteGeodesy geo(site.origin());

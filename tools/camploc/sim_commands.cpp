@@ -16,6 +16,7 @@
 #include <camploc/sim/survey.h>
 
 #include "commands.h"
+#include "outputs.h"
 
 namespace camploc::tools {
 
@@ -87,7 +88,7 @@ void registerSurvey(CLI::App* sim) {
         std::string scene, out, places, format = "png";
         sim::SurveyOptions options;
         CameraArgs camera;
-        bool noGrids = false, noPlaces = false, clean = false;
+        bool noGrids = false, noPlaces = false, clean = false, force = false;
         std::string sampling = "random";
     };
     auto a = std::make_shared<Args>();
@@ -95,7 +96,11 @@ void registerSurvey(CLI::App* sim) {
         "survey",
         "render a survey (place images + geometric grids), its manifest and site description");
     cmd->add_option("scene", a->scene, "scene file (YAML)")->required();
-    cmd->add_option("-o,--out", a->out, "output folder")->required();
+    cmd->add_option("-o,--out", a->out, "output folder (absent or empty, or see --force)")
+        ->required();
+    cmd->add_flag("--force", a->force,
+                  "write into a non-empty output folder: first remove what a survey writes "
+                  "there (images/, manifest.csv, site.yaml, camera.yaml) and nothing else");
     cmd->add_option("--images-per-place", a->options.imagesPerPlace, "random images per place")
         ->capture_default_str()
         ->check(CLI::Range(0, 100000));
@@ -164,6 +169,9 @@ void registerSurvey(CLI::App* sim) {
     a->camera.add(cmd);
     cmd->callback([a] {
         const std::unique_ptr<sim::Scene> scene = sim::loadScene(a->scene);
+        prepareOutputFolder("--out", a->out, a->force,
+                            {"images", "manifest.csv", "site.yaml", "camera.yaml"},
+                            {{"scene", a->scene}});
         const sim::Renderer renderer(*scene, a->camera.model());
         sim::SurveyOptions o = a->options;
         o.places = splitList(a->places);
@@ -195,13 +203,18 @@ void registerDrive(CLI::App* sim) {
         std::vector<std::string> whiteout;
         sim::DriveOptions options;
         CameraArgs camera;
+        bool force = false;
     };
     auto a = std::make_shared<Args>();
     CLI::App* cmd = sim->add_subcommand(
         "drive", "render a drive along a route of places into a recording with ground truth");
     cmd->add_option("scene", a->scene, "scene file (YAML)")->required();
-    cmd->add_option("-o,--out", a->out, "recording folder (must not exist or be empty)")
+    cmd->add_option("-o,--out", a->out,
+                    "recording folder (must not exist or be empty, or see --force)")
         ->required();
+    cmd->add_flag("--force", a->force,
+                  "replace the recording in the output folder: first remove what a drive writes "
+                  "there (recording.yaml, index.tsv, frames/); any other file there is refused");
     auto* route = cmd->add_option("--route", a->route,
                                   "comma-separated place names; '*name' teleports there "
                                   "(a kidnapping)");
@@ -254,6 +267,8 @@ void registerDrive(CLI::App* sim) {
                     fmt::format("--whiteout: expected START_S:END_S, found '{}'", w));
             }
         }
+        prepareOutputFolder("--out", a->out, a->force, {"recording.yaml", "index.tsv", "frames"},
+                            {{"scene", a->scene}});
         const sim::CameraModel camera = a->camera.model();
         Result<std::vector<sim::DriveFrame>> frames = sim::planDrive(*scene, camera, o);
         if (!frames.ok()) {
@@ -304,6 +319,7 @@ void registerRender(CLI::App* sim) {
         pose.yawRad = wrapAngleRad(degToRad(a->yawDeg));
         const sim::Conditions c = conditionsOrThrow(a->conditions);
         const cv::Mat img = renderer.render(pose, c, a->seed);
+        refuseOutputThatIsAnInput("--out", a->out, {{"scene", a->scene}});
         sim::writeImageFile(img, a->out);
         fmt::print("{}: {}x{} at ({:.2f}, {:.2f}) yaw {:.1f} deg, place {}, conditions {}\n",
                    a->out, img.cols, img.rows, a->xM, a->yM, a->yawDeg,
@@ -355,6 +371,7 @@ void registerContactSheet(CLI::App* sim) {
         if (!sheet.ok()) {
             throw std::invalid_argument(sheet.error().message);
         }
+        refuseOutputThatIsAnInput("--out", a->out, {{"scene", a->scene}});
         sim::writeImageFile(*sheet, a->out);
         fmt::print("{}: {} tiles, {}x{} pixels\n", a->out, tiles.size(), sheet->cols, sheet->rows);
     });
@@ -370,6 +387,7 @@ void registerSite(CLI::App* sim) {
     cmd->callback([scene, out] {
         const std::unique_ptr<sim::Scene> s = sim::loadScene(*scene);
         const localize::SiteDescription site = s->siteDescription();
+        refuseOutputThatIsAnInput("--out", *out, {{"scene", *scene}});
         localize::saveSiteDescription(site, *out);
         fmt::print("{}: site {} with {} places and {} edges\n", *out, site.name(),
                    site.placeCount(), site.edges().size());
