@@ -374,7 +374,7 @@ Result<RecordingReader> RecordingReader::open(const std::filesystem::path& folde
     const MonotonicNs maxStepNs = maxCaptureStepNs(r.header_);
     std::size_t skipped = 0;
     const auto skip = [&](const RecordingEntry& e, const std::string& why) {
-        r.warnings_.push_back(fmt::format("{}:{}: frame {} ({}): {}; frame skipped",
+        r.warnings_.push_back(fmt::format("{}:{}: {} (sequence {}): {}; frame skipped",
                                           indexPath.string(), e.indexLine, e.file, e.sequence,
                                           why));
         ++skipped;

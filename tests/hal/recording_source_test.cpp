@@ -365,7 +365,7 @@ TEST(RecordingSource, TimestampFarAheadIsSkippedAndDoesNotMoveTheClock) {
     EXPECT_EQ(lockStepSequences(dir, 2 * kPeriodNs), kept) << "lock-step skips frame 3";
     EXPECT_EQ(realTimeSequences(dir), kept) << "real time skips frame 3";
     const std::string w = joinedWarnings(dir);
-    EXPECT_THAT(w, HasSubstr("index.tsv:5: frame frames/00000003.png (3): capture_ns "
+    EXPECT_THAT(w, HasSubstr("index.tsv:5: frames/00000003.png (sequence 3): capture_ns "
                              "1000000007300000000 is"));
     EXPECT_THAT(w, HasSubstr("(expected 7200000001 .. 17200000000, at most 10.000 s later); "
                              "frame skipped"));
@@ -390,16 +390,16 @@ TEST(RecordingSource, BackwardOrRepeatedTimesAndSequencesAreEachSkippedAndNamed)
     EXPECT_EQ(lockStepSequences(dir, 4 * kPeriodNs), kept);
     EXPECT_EQ(realTimeSequences(dir), kept);
     const std::string w = joinedWarnings(dir);
-    EXPECT_THAT(w, HasSubstr("index.tsv:5: frame frames/00000003.png (3): capture_ns 7200000000 "
+    EXPECT_THAT(w, HasSubstr("index.tsv:5: frames/00000003.png (sequence 3): capture_ns 7200000000 "
                              "is not after the previous frame's 7200000000"));
-    EXPECT_THAT(w, HasSubstr("index.tsv:7: frame frames/00000005.png (5): capture_ns 7200000000 "
+    EXPECT_THAT(w, HasSubstr("index.tsv:7: frames/00000005.png (sequence 5): capture_ns 7200000000 "
                              "is not after the previous frame's 7400000000"));
-    EXPECT_THAT(w, HasSubstr("index.tsv:8: frame frames/00000006.png (6): capture_ns 7300000000 "
+    EXPECT_THAT(w, HasSubstr("index.tsv:8: frames/00000006.png (sequence 6): capture_ns 7300000000 "
                              "is not after the previous frame's 7400000000"))
         << "the second frame of a run is named too";
-    EXPECT_THAT(w, HasSubstr("index.tsv:10: frame frames/00000008.png (7): sequence 7 is not "
+    EXPECT_THAT(w, HasSubstr("index.tsv:10: frames/00000008.png (sequence 7): sequence 7 is not "
                              "after the previous frame's 7 (expected 8 or more)"));
-    EXPECT_THAT(w, HasSubstr("index.tsv:11: frame frames/00000009.png (2): sequence 2 is not "
+    EXPECT_THAT(w, HasSubstr("index.tsv:11: frames/00000009.png (sequence 2): sequence 2 is not "
                              "after the previous frame's 7"));
     EXPECT_THAT(w, HasSubstr("5 of 12 frames skipped"));
     std::filesystem::remove_all(dir);
@@ -415,7 +415,7 @@ TEST(RecordingSource, FirstFrameFarOffIsSkippedNotTheRest) {
     EXPECT_EQ(lockStepSequences(dir, kPeriodNs), kept);
     EXPECT_EQ(realTimeSequences(dir), kept);
     EXPECT_THAT(joinedWarnings(dir),
-                HasSubstr("index.tsv:2: frame frames/00000000.png (0): does not fit the frames "
+                HasSubstr("index.tsv:2: frames/00000000.png (sequence 0): does not fit the frames "
                           "after it"));
     std::filesystem::remove_all(dir);
 }
