@@ -370,7 +370,10 @@ Result<RecordingReader> RecordingReader::open(const std::filesystem::path& folde
     // The timeline: each frame must follow the last one kept, so a single bad
     // line is skipped instead of moving every later frame's time. The first
     // frame is judged by the two after it: when it does not fit the second
-    // but the second fits the third, the first is the odd one out.
+    // but the second fits the third, the first is the odd one out. A frame
+    // too far ahead that the next two frames follow within the bound is a
+    // gap in the recording (the camera was lost for a while), kept with a
+    // warning: one frame alone cannot move the clock, three in a row can.
     const MonotonicNs maxStepNs = maxCaptureStepNs(r.header_);
     std::size_t skipped = 0;
     const auto skip = [&](const RecordingEntry& e, const std::string& why) {
@@ -387,12 +390,26 @@ Result<RecordingReader> RecordingReader::open(const std::filesystem::path& folde
             first = 1;
         }
     }
+    const auto followedOn = [&](std::size_t i) {
+        return i + 2 < parsed.size() &&
+               timelineProblem(parsed[i], parsed[i + 1], maxStepNs).empty() &&
+               timelineProblem(parsed[i + 1], parsed[i + 2], maxStepNs).empty();
+    };
     for (std::size_t i = first; i < parsed.size(); ++i) {
         if (!r.entries_.empty()) {
-            if (const std::string why = timelineProblem(r.entries_.back(), parsed[i], maxStepNs);
-                !why.empty()) {
-                skip(parsed[i], why);
-                continue;
+            const RecordingEntry& prev = r.entries_.back();
+            if (const std::string why = timelineProblem(prev, parsed[i], maxStepNs); !why.empty()) {
+                const bool onlyAhead =
+                    parsed[i].sequence > prev.sequence && parsed[i].captureNs > prev.captureNs;
+                if (!onlyAhead || !followedOn(i)) {
+                    skip(parsed[i], why);
+                    continue;
+                }
+                r.warnings_.push_back(fmt::format(
+                    "{}:{}: {} (sequence {}): {}; the frames after it follow on, so it is kept as "
+                    "a gap in the recording",
+                    indexPath.string(), parsed[i].indexLine, parsed[i].file, parsed[i].sequence,
+                    why));
             }
         }
         r.entries_.push_back(std::move(parsed[i]));

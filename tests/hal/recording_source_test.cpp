@@ -372,6 +372,23 @@ TEST(RecordingSource, TimestampFarAheadIsSkippedAndDoesNotMoveTheClock) {
     std::filesystem::remove_all(dir);
 }
 
+TEST(RecordingSource, AGapThatTheNextFramesFollowIsKeptWithAWarning) {
+    // The camera was lost for a minute before frame 4: frames 4-7 are 60 s
+    // later and follow each other, so they are a gap, not one bad time.
+    const auto dir = makeRecordingWith("gap", 8, [](int i, Frame& f) {
+        if (i >= 4) {
+            f.captureNs += 60 * kNsPerSecond;
+        }
+    });
+    const std::vector<std::uint64_t> all{0, 1, 2, 3, 4, 5, 6, 7};
+    EXPECT_EQ(lockStepSequences(dir, 61 * kNsPerSecond), all);
+    EXPECT_THAT(joinedWarnings(dir),
+                HasSubstr("index.tsv:6: frames/00000004.png (sequence 4): capture_ns 67400000000 "
+                          "is 60.100 s after the previous frame's 7300000000"));
+    EXPECT_THAT(joinedWarnings(dir), HasSubstr("so it is kept as a gap in the recording"));
+    std::filesystem::remove_all(dir);
+}
+
 TEST(RecordingSource, BackwardOrRepeatedTimesAndSequencesAreEachSkippedAndNamed) {
     const auto dir = makeRecordingWith("backward", 12, [](int i, Frame& f) {
         if (i == 3) {

@@ -204,6 +204,8 @@ int runRecord(const RecordOptions& o) {
     MonotonicNs lastProgressNs = 0;
     MonotonicNs lastFrameNs = startNs;
     std::uint64_t errors = 0;
+    std::uint64_t sequenceOffset = 0;
+    std::optional<std::uint64_t> lastSequence;
     const bool tty = ::isatty(2) != 0;
     bool interrupted = false;
     while (true) {
@@ -266,6 +268,15 @@ int runRecord(const RecordOptions& o) {
                        frameSize.height);
             continue;
         }
+        // A reopened camera starts its sequence over; a recording's sequence
+        // must keep increasing (a reader skips a frame whose sequence does
+        // not), so the new run continues after the last frame written.
+        f->sequence += sequenceOffset;
+        if (lastSequence && f->sequence <= *lastSequence) {
+            sequenceOffset += *lastSequence + 1 - f->sequence;
+            f->sequence = *lastSequence + 1;
+        }
+        lastSequence = f->sequence;
         if (Status s = writer->append(*f); !s) {
             fmt::print(stderr, "\ncamploc record: {}\n", s.error().message);
             return 1;
