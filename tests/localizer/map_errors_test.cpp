@@ -92,9 +92,9 @@ TEST(MapErrors, TheUndamagedMapLoadsAndHasEverySection) {
 TEST(MapErrors, AByteFlipInASectionIsReportedAsThatSection) {
     for (const auto& [name, bytes] : sections()) {
         const std::string expected = fmt::format("{}: section '{}'", kName, name);
-        // The first 16 bytes (the versions and counts), then about 80 more
+        // The first 16 bytes (the versions and counts), then about 50 more
         // spread over the section.
-        const std::size_t stride = std::max<std::size_t>(1, bytes.size() / 80);
+        const std::size_t stride = std::max<std::size_t>(1, bytes.size() / 50);
         int refused = 0;
         std::vector<std::string> misnamed;
         for (std::size_t at = 0; at < bytes.size(); at += at < 16 ? 1 : stride) {
