@@ -5,6 +5,7 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <camploc/core/files.h>
@@ -35,7 +36,28 @@ Status writeAll(int fd, std::string_view data, const std::filesystem::path& what
     return {};
 }
 
+namespace {
+
+// A device or FIFO is written where it is (see the header).
+Status writeInPlace(const std::filesystem::path& path, std::string_view content) {
+    const int fd = ::open(path.c_str(), O_WRONLY | O_TRUNC | O_CLOEXEC);
+    if (fd < 0) {
+        return ioError(path, "open");
+    }
+    Status s = writeAll(fd, content, path);
+    if (::close(fd) != 0 && s) {
+        return ioError(path, "close");
+    }
+    return s;
+}
+
+}  // namespace
+
 Status writeFileAtomically(const std::filesystem::path& path, std::string_view content) {
+    struct stat st {};
+    if (::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode)) {
+        return writeInPlace(path, content);
+    }
     const std::filesystem::path tmp = path.string() + ".tmp." + std::to_string(::getpid());
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
     if (fd < 0) {
@@ -65,6 +87,114 @@ Status writeFileAtomically(const std::filesystem::path& path, std::string_view c
         ::close(dfd);
     }
     return {};
+}
+
+namespace {
+
+class PosixAppendFile final : public AppendFile {
+public:
+    explicit PosixAppendFile(std::filesystem::path path) : path_(std::move(path)) {}
+    ~PosixAppendFile() override { close(); }
+    off_t open() override {
+        close();
+        fd_ = ::open(path_.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+        if (fd_ < 0) {
+            return -1;
+        }
+        struct stat st {};
+        if (::fstat(fd_, &st) != 0) {
+            const int err = errno;
+            close();
+            errno = err;
+            return -1;
+        }
+        return S_ISREG(st.st_mode) ? st.st_size : 0;
+    }
+    ssize_t write(std::string_view data) override {
+        ssize_t n = -1;
+        do {
+            n = ::write(fd_, data.data(), data.size());
+        } while (n < 0 && errno == EINTR);
+        return n;
+    }
+    int truncate(off_t size) override { return ::ftruncate(fd_, size); }
+    void close() override {
+        if (fd_ >= 0) {
+            ::close(fd_);
+            fd_ = -1;
+        }
+    }
+
+private:
+    std::filesystem::path path_;
+    int fd_ = -1;
+};
+
+}  // namespace
+
+std::unique_ptr<AppendFile> makeAppendFile(const std::filesystem::path& path) {
+    return std::make_unique<PosixAppendFile>(path);
+}
+
+LineAppender::LineAppender(std::filesystem::path path, std::unique_ptr<AppendFile> file,
+                           std::int64_t retryIntervalNs)
+    : path_(std::move(path)), file_(std::move(file)), retryIntervalNs_(retryIntervalNs) {}
+
+Result<LineAppender> LineAppender::open(const std::filesystem::path& path,
+                                        std::int64_t retryIntervalNs) {
+    LineAppender a(path, makeAppendFile(path), retryIntervalNs);
+    const off_t size = a.file_->open();
+    if (size < 0) {
+        return ioError(path, "open");
+    }
+    a.open_ = true;
+    a.wholeSize_ = size;
+    return a;
+}
+
+Status LineAppender::failure(const char* call, int err, std::int64_t nowNs) {
+    if (!status_.failing) {
+        status_.failing = true;
+        status_.failingSinceNs = nowNs;
+    }
+    ++status_.failures;
+    ++status_.linesLost;
+    status_.lastError = fmt::format("{}: {} failed: {}", path_.string(), call, std::strerror(err));
+    return fail(ErrorCode::kIo, status_.lastError);
+}
+
+Status LineAppender::append(std::string_view line, std::int64_t nowNs) {
+    if (status_.failing && nowNs - lastAttemptNs_ < retryIntervalNs_) {
+        ++status_.linesLost;
+        return fail(ErrorCode::kIo, status_.lastError + " (line dropped; retrying)");
+    }
+    lastAttemptNs_ = nowNs;
+    if (!open_) {
+        const off_t size = file_->open();
+        if (size < 0) {
+            return failure("open", errno, nowNs);
+        }
+        open_ = true;
+        wholeSize_ = size;
+    }
+    if (needsRepair_) {
+        if (file_->truncate(wholeSize_) != 0) {
+            return failure("ftruncate", errno, nowNs);
+        }
+        needsRepair_ = false;
+    }
+    const ssize_t n = file_->write(line);
+    if (n == static_cast<ssize_t>(line.size())) {
+        wholeSize_ += n;
+        status_.failing = false;
+        return {};
+    }
+    const int err = n < 0 ? errno : ENOSPC;  // a short write: the disk filled up mid-line
+    if (n > 0) {
+        // Cut the partial line off again, now or before the next line.
+        needsRepair_ = file_->truncate(wholeSize_) != 0;
+    }
+    return failure("write", err, nowNs);
 }
 
 Result<std::string> readFile(const std::filesystem::path& path) {
