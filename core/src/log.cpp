@@ -1,7 +1,7 @@
-#include <camploc/core/log.h>
-
 #include <atomic>
 #include <cstdio>
+
+#include <camploc/core/log.h>
 
 namespace camploc {
 
@@ -17,11 +17,16 @@ std::atomic<std::shared_ptr<LogSink>>& sinkSlot() {
 
 std::string_view toString(LogLevel level) {
     switch (level) {
-        case LogLevel::kDebug: return "debug";
-        case LogLevel::kInfo: return "info";
-        case LogLevel::kNotice: return "notice";
-        case LogLevel::kWarning: return "warning";
-        case LogLevel::kError: return "error";
+        case LogLevel::kDebug:
+            return "debug";
+        case LogLevel::kInfo:
+            return "info";
+        case LogLevel::kNotice:
+            return "notice";
+        case LogLevel::kWarning:
+            return "warning";
+        case LogLevel::kError:
+            return "error";
     }
     return "unknown";
 }
@@ -38,8 +43,8 @@ bool parseLogLevel(std::string_view text, LogLevel* level) {
 }
 
 void StderrLogSink::write(const LogRecord& record) {
-    std::string line = fmt::format("{} {}: {}", toString(record.level), record.category,
-                                   record.message);
+    std::string line =
+        fmt::format("{} {}: {}", toString(record.level), record.category, record.message);
     if (record.fields != nullptr) {
         for (const LogField& f : *record.fields) {
             line += fmt::format(" {}={}", f.key, f.value);
@@ -69,7 +74,9 @@ std::shared_ptr<LogSink> setLogSink(std::shared_ptr<LogSink> sink) {
     return sinkSlot().exchange(std::move(sink));
 }
 
-std::shared_ptr<LogSink> logSink() { return sinkSlot().load(); }
+std::shared_ptr<LogSink> logSink() {
+    return sinkSlot().load();
+}
 
 LogLevel LogConfig::levelFor(std::string_view category) const {
     auto it = categories.find(category);
@@ -83,22 +90,37 @@ void Logger::emit(LogLevel level, const std::string& message,
 }
 
 std::string RepeatLimiter::filter(const std::string& key, const std::string& message,
-                                  std::int64_t nowNs) {
+                                  std::int64_t nowNs, std::uint64_t count) {
+    if (last_.empty()) {
+        sinceNs_ = nowNs;
+        total_ = 0;
+    }
+    total_ += count;
     if (key != last_) {
         last_ = key;
         lastLoggedNs_ = nowNs;
-        suppressed_ = 0;
-        return message;
+        suppressed_ = count - 1;
+        return fmt::format("{}: {}", subject_, message);
     }
-    ++suppressed_;
+    suppressed_ += count;
     if (nowNs - lastLoggedNs_ < intervalNs_) {
         return {};
     }
-    std::string out = fmt::format("{} (again {} times in the last {:.0f} s)", message, suppressed_,
-                                  static_cast<double>(nowNs - lastLoggedNs_) / 1e9);
+    std::string out =
+        fmt::format("{}: {} more {} in the last {:.0f} s (latest: {})", subject_, suppressed_,
+                    noun_, static_cast<double>(nowNs - lastLoggedNs_) / 1e9, message);
     lastLoggedNs_ = nowNs;
     suppressed_ = 0;
     return out;
+}
+
+std::string RepeatLimiter::cleared(std::int64_t nowNs) {
+    if (last_.empty()) {
+        return {};
+    }
+    last_.clear();
+    return fmt::format("{}: back after {:.0f} s, {} {}", subject_,
+                       static_cast<double>(nowNs - sinceNs_) / 1e9, total_, noun_);
 }
 
 }  // namespace camploc

@@ -232,16 +232,17 @@ bool DaemonRunner::tickOnce(MonotonicNs tickStartSteadyNs) {
     if (frame) {
         in.frame = std::move(frame).value();
         lastFrameSteadyNs_ = steadyNowNs();
-        cameraErrors_.reset();
+        if (std::string line = cameraErrors_.cleared(clock_.nowNs()); !line.empty()) {
+            log_.notice("{}", line);
+        }
     } else if (camera_.status().state == hal::SourceState::kEnded) {
         summary_.endOfRecording = true;
         return false;
     } else if (frame.error().code != ErrorCode::kUnavailable) {
         // A lost camera fails every tick: the first failure, another kind
-        // of failure, and one line per 10 s with the count.
-        if (std::string line =
-                cameraErrors_.filter(std::string(toString(frame.error().code)),
-                                     "camera: " + frame.error().message, steadyNowNs());
+        // of failure, one line a minute with the count, and the recovery.
+        if (std::string line = cameraErrors_.filter(std::string(toString(frame.error().code)),
+                                                    frame.error().message, clock_.nowNs());
             !line.empty()) {
             log_.warning("{}", line);
         }

@@ -57,31 +57,39 @@ TEST(LogLevel, ParsesEveryNameAndRejectsOthers) {
     EXPECT_EQ(l, LogLevel::kError) << "a failed parse must leave the level unchanged";
 }
 
-TEST(RepeatLimiter, PassesFirstAndNewConditionsThenOneSummaryPerInterval) {
+TEST(RepeatLimiter, PassesFirstAndNewConditionsThenOneCountPerIntervalAndTheRecovery) {
     constexpr std::int64_t kSecond = 1'000'000'000;
-    RepeatLimiter limiter(10 * kSecond);
+    // An injected clock: ten ticks a second, the time passed in.
+    RepeatLimiter limiter("camera", "frames failed", 60 * kSecond);
     EXPECT_EQ(limiter.filter("device-lost", "lost; next reopen in 700 ms", 0),
-              "lost; next reopen in 700 ms")
+              "camera: lost; next reopen in 700 ms")
         << "the first one passes";
-    // Ten ticks a second for 9.9 s, each with another message: all silent.
+    EXPECT_TRUE(limiter.active());
+    // Ten ticks a second for 59.9 s, each with another message: all silent.
     int passed = 0;
-    for (int t = 1; t < 100; ++t) {
+    for (int t = 1; t < 600; ++t) {
         passed += !limiter
                        .filter("device-lost", fmt::format("lost; next reopen in {} ms", 700 - t),
                                t * kSecond / 10)
                        .empty();
     }
     EXPECT_EQ(passed, 0) << "expected the repeats of one key inside the interval to stay silent";
-    EXPECT_EQ(limiter.filter("device-lost", "lost; next reopen in 500 ms", 10 * kSecond),
-              "lost; next reopen in 500 ms (again 100 times in the last 10 s)")
-        << "expected one line with the latest message and the count after the interval";
-    EXPECT_EQ(limiter.filter("device-lost", "lost", 10 * kSecond + 1), "")
+    EXPECT_EQ(limiter.filter("device-lost", "lost; next reopen in 90 ms", 60 * kSecond),
+              "camera: 600 more frames failed in the last 60 s (latest: lost; next reopen in 90 "
+              "ms)")
+        << "expected one line with the count and the latest message after the interval";
+    EXPECT_EQ(limiter.filter("device-lost", "lost", 60 * kSecond + 1), "")
         << "expected the interval to restart at that line";
-    EXPECT_EQ(limiter.filter("io", "EIO", 10 * kSecond + 2), "EIO")
+    EXPECT_EQ(limiter.filter("io", "EIO", 60 * kSecond + 2), "camera: EIO")
         << "expected another key to pass at once";
-    limiter.reset();
-    EXPECT_EQ(limiter.filter("io", "EIO", 10 * kSecond + 3), "EIO")
-        << "expected the key to pass at once after reset()";
+    EXPECT_EQ(limiter.cleared(63 * kSecond), "camera: back after 63 s, 603 frames failed")
+        << "expected the recovery line with the time since the first occurrence and the total";
+    EXPECT_FALSE(limiter.active());
+    EXPECT_EQ(limiter.cleared(64 * kSecond), "") << "expected no second recovery line";
+    EXPECT_EQ(limiter.filter("io", "EIO", 65 * kSecond), "camera: EIO")
+        << "expected the key to pass at once after cleared()";
+    EXPECT_EQ(limiter.cleared(66 * kSecond), "camera: back after 1 s, 1 frames failed")
+        << "expected the count and the time to restart with a new condition";
 }
 
 }  // namespace

@@ -472,5 +472,93 @@ TEST(DaemonRunner, WatchdogIsNotFedWhileTheLoopStalls) {
     ::unsetenv("WATCHDOG_USEC");
 }
 
+/// A lock-step frame source (test-only) that moves the clock 100 ms per
+/// frame, fails with the device lost for frames [lostFrom, lostTo) as a
+/// reopening driver does (kLost, a message that changes every time), and
+/// ends after `total` frames.
+class FlakyLockStepSource final : public hal::FrameSource {
+public:
+    FlakyLockStepSource(hal::SimulatedClock& clock, int total, int lostFrom, int lostTo)
+        : clock_(clock), total_(total), lostFrom_(lostFrom), lostTo_(lostTo) {}
+    std::string_view driver() const override { return "flaky"; }
+    Status start() override { return {}; }
+    Result<Frame> next(MonotonicNs) override {
+        if (i_ >= total_) {
+            state_ = hal::SourceState::kEnded;
+            return fail(ErrorCode::kUnavailable, "end of the frames");
+        }
+        clock_.advance(100 * kNsPerMillisecond);
+        const int i = i_++;
+        if (i >= lostFrom_ && i < lostTo_) {
+            state_ = hal::SourceState::kLost;
+            return fail(ErrorCode::kDeviceLost,
+                        fmt::format("/dev/video9 is gone; next reopen in {} ms", 700 - i % 7));
+        }
+        state_ = hal::SourceState::kStreaming;
+        Frame f;
+        f.image = cv::Mat(240, 640, CV_8UC3, cv::Scalar(200, 200, 200 - (i % 50)));
+        f.captureNs = clock_.nowNs();
+        f.sequence = static_cast<std::uint64_t>(i);
+        return f;
+    }
+    void stop() override {}
+    hal::FrameSourceStatus status() const override {
+        hal::FrameSourceStatus s;
+        s.state = state_;
+        return s;
+    }
+    hal::StreamInfo streamInfo() const override { return {}; }
+
+private:
+    hal::SimulatedClock& clock_;
+    int total_;
+    int lostFrom_;
+    int lostTo_;
+    int i_ = 0;
+    hal::SourceState state_ = hal::SourceState::kStreaming;
+};
+
+TEST(DaemonRunner, ALostCameraLogsTheFirstFailureACountPerMinuteAndTheRecovery) {
+    Result<std::shared_ptr<const SiteMap>> map = loadSiteMap(fixture().map);
+    ASSERT_TRUE(map.ok()) << map.error().message;
+    // 10 frames, then the camera lost for 1300 ticks (130 s at 10 Hz on the
+    // lock-step clock), then 10 frames again.
+    hal::SimulatedClock clock(kNsPerSecond);
+    FlakyLockStepSource camera(clock, 1320, 10, 1310);
+    hal::MemoryBus bus("mem0", 1 << 20);
+    SystemdNotifier notifier;
+    DaemonConfig config;
+    config.localizer.stage2 = false;
+    RunOptions options;
+    options.lockStepClock = &clock;
+    auto sink = std::make_shared<MemoryLogSink>();
+    const std::shared_ptr<LogSink> previous = setLogSink(sink);
+    {
+        DaemonRunner runner(config, *map, camera, bus, clock, notifier, nullptr, options);
+        const RunSummary summary = runner.run();
+        EXPECT_TRUE(summary.endOfRecording);
+    }
+    setLogSink(previous);
+    std::vector<std::string> lines;
+    for (const MemoryLogSink::Entry& e : sink->entries()) {
+        if (e.message.rfind("camera: ", 0) == 0) {
+            lines.push_back(e.message);
+        }
+    }
+    std::string all;
+    for (const std::string& l : lines) {
+        all += "  " + l + "\n";
+    }
+    // The first failure at once, a count at 60 s and 120 s, the recovery.
+    ASSERT_EQ(lines.size(), 4u) << "expected 4 camera lines for 1300 failed ticks, got:\n" << all;
+    EXPECT_EQ(lines[0], "camera: /dev/video9 is gone; next reopen in 697 ms") << all;
+    EXPECT_NE(lines[1].find("camera: 600 more frames missed in the last 60 s (latest: "),
+              std::string::npos)
+        << all;
+    EXPECT_NE(lines[2].find("camera: 600 more frames missed in the last 60 s"), std::string::npos)
+        << all;
+    EXPECT_EQ(lines[3], "camera: back after 130 s, 1300 frames missed") << all;
+}
+
 }  // namespace
 }  // namespace camploc::daemon

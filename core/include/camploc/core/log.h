@@ -6,8 +6,6 @@
 // hal/ when it runs under systemd). Levels come from configuration (LogConfig).
 #pragma once
 
-#include <fmt/format.h>
-
 #include <cstdint>
 #include <map>
 #include <memory>
@@ -16,6 +14,8 @@
 #include <string_view>
 #include <utility>
 #include <vector>
+
+#include <fmt/format.h>
 
 namespace camploc {
 
@@ -82,26 +82,43 @@ struct LogConfig {
     LogLevel levelFor(std::string_view category) const;
 };
 
-/// Keeps a condition that repeats every tick (a camera that stays lost fails
-/// each read) from flooding the log. A condition is named by a key (e.g. the
-/// error code), since its message may change each time ("next reopen in 616
-/// ms"): the first occurrence and any other key pass at once; the same key
-/// again passes once per interval, with its latest message and how many
-/// times it came meanwhile. Not thread-safe (one per caller).
+/// Keeps a condition that repeats every tick (a lost camera fails each read,
+/// a full disk each log write) from flooding the log, and says when it ends.
+/// A condition is named by a key (e.g. the error code), since its message
+/// may change each time ("next reopen in 616 ms"):
+/// - the first occurrence, and any other key, pass at once:
+///   "camera: device-lost: next reopen in 700 ms";
+/// - the same key again passes once per interval, with how many came
+///   meanwhile and the latest message: "camera: 600 more frames failed in
+///   the last 60 s (latest: next reopen in 90 ms)";
+/// - cleared() after any occurrence gives the recovery line: "camera: back
+///   after 63 s, 630 frames failed".
+/// `subject` starts every line, `noun` counts the occurrences ("frames
+/// failed", "lines lost"). Times are from any clock that only moves forward.
+/// Not thread-safe (one per caller).
 class RepeatLimiter {
 public:
-    explicit RepeatLimiter(std::int64_t intervalNs) : intervalNs_(intervalNs) {}
-    /// The text to log now, or an empty string to stay silent.
-    std::string filter(const std::string& key, const std::string& message, std::int64_t nowNs);
-    /// Forgets the last message (the condition ended), so its next
-    /// occurrence passes at once.
-    void reset() { last_.clear(); }
+    RepeatLimiter(std::string subject, std::string noun, std::int64_t intervalNs)
+        : subject_(std::move(subject)), noun_(std::move(noun)), intervalNs_(intervalNs) {}
+    /// `count` occurrences at once (e.g. the log lines lost in one tick): the
+    /// text to log now, or an empty string to stay silent.
+    std::string filter(const std::string& key, const std::string& message, std::int64_t nowNs,
+                       std::uint64_t count = 1);
+    /// The condition ended: the recovery line when it had occurred since the
+    /// last cleared(), else an empty string. Its next occurrence passes at once.
+    std::string cleared(std::int64_t nowNs);
+    /// True between an occurrence and cleared().
+    bool active() const { return !last_.empty(); }
 
 private:
+    std::string subject_;
+    std::string noun_;
     std::int64_t intervalNs_;
-    std::string last_;
+    std::string last_;  ///< the key of the current condition; empty: none
+    std::int64_t sinceNs_ = 0;
     std::int64_t lastLoggedNs_ = 0;
     std::uint64_t suppressed_ = 0;
+    std::uint64_t total_ = 0;
 };
 
 class Logger {

@@ -105,7 +105,9 @@ private:
     MonotonicNs lastStatusSteadyNs_ = 0;
     MonotonicNs lastLogSteadyNs_ = 0;
     MonotonicNs lastFrameSteadyNs_ = 0;
-    RepeatLimiter cameraErrors_{10 * kNsPerSecond};
+    /// Camera failures, rate-limited on the runner's clock (lock-step: the
+    /// recording's).
+    RepeatLimiter cameraErrors_{"camera", "frames missed", 60 * kNsPerSecond};
 
     // A reload in progress: loaded on reloadThread_, taken at a tick boundary.
     std::jthread reloadThread_;
