@@ -35,6 +35,7 @@ std::vector<hal::CanFrame> HealthReporter::frames(MonotonicNs nowNs, const Healt
     missesAtLast_ = in.deadlineMissesTotal;
     h.bus = in.bus;
     h.lastFix = in.lastFix;
+    h.fault = in.fault;
     return publisher_.healthFrames(h, nowNs);
 }
 

@@ -142,7 +142,16 @@ void Pipeline::publish(const std::vector<hal::CanFrame>& frames) {
     for (const hal::CanFrame& f : frames) {
         if (Status s = bus_.send(f); !s) {
             ++stats_.sendFailures;
-            log_.debug("CAN send failed: {}", s.error().message);
+            // kIo is the candump log's write: checkBus() reports it with the
+            // bus status's log fields.
+            if (s.error().code != ErrorCode::kIo) {
+                sendFailedThisTick_ = true;
+                if (std::string line = sendErrors_.filter(std::string(toString(s.error().code)),
+                                                          s.error().message, clock_.nowNs());
+                    !line.empty()) {
+                    log_.warning("{}", line);
+                }
+            }
         }
     }
 }
@@ -397,15 +406,40 @@ void Pipeline::completeTick(TickState& st, std::optional<Stage2Scheduler::Done> 
     }
     outcome_.poseLate = late;
 
+    checkBus(nowNs);
     cameraState_ = st.camera;
     if (health_.due(nowNs, cameraState_)) {
         can::DaemonState state = can::DaemonState::kRunning;
         if (paused_) {
             state = can::DaemonState::kPaused;
-        } else if (!mi.cameraHealthy || st.reloadFailed) {
+        } else if (!mi.cameraHealthy || st.reloadFailed || logFailing_) {
             state = can::DaemonState::kDegraded;
         }
         publishHealth(nowNs, state, false);
+    }
+}
+
+void Pipeline::checkBus(MonotonicNs nowNs) {
+    if (!sendFailedThisTick_) {
+        if (std::string line = sendErrors_.cleared(nowNs); !line.empty()) {
+            log_.notice("{}", line);
+        }
+    }
+    sendFailedThisTick_ = false;
+    const hal::CanBusStatus bus = bus_.status();
+    logFailing_ = bus.logFailing;
+    logError_ = bus.logError;
+    if (bus.logLinesLost > logLinesLostSeen_) {
+        const std::uint64_t lost = bus.logLinesLost - logLinesLostSeen_;
+        logLinesLostSeen_ = bus.logLinesLost;
+        if (std::string line = logErrors_.filter("write", bus.logError, nowNs, lost);
+            !line.empty()) {
+            log_.error("{}", line);
+        }
+    } else if (!bus.logFailing) {
+        if (std::string line = logErrors_.cleared(nowNs); !line.empty()) {
+            log_.notice("{}", line);
+        }
     }
 }
 
@@ -417,6 +451,9 @@ void Pipeline::publishHealth(MonotonicNs nowNs, can::DaemonState state, bool fin
     h.deadlineMissesTotal = stats_.deadlineMisses;
     h.bus = bus_.status();
     h.lastFix = lastFix_;
+    h.fault = logFailing_    ? can::DaemonFault::kCanLogWrite
+              : reloadError_ ? can::DaemonFault::kReloadFailed
+                             : can::DaemonFault::kNone;
     publish(final ? health_.finalReport(nowNs, h) : health_.report(nowNs, h));
 }
 
@@ -442,11 +479,12 @@ std::string Pipeline::statusLine() const {
     }
     return fmt::format(
         "{}{} {}, {:.1f} frames/s, tick p99 {:.1f} ms, capture-to-publish p99 {:.1f} ms, "
-        "deadline misses {}, frame drops {}{}",
+        "deadline misses {}, frame drops {}{}{}",
         paused_ ? "paused, " : "", toString(modes_.mode()), place, health_.frameRateHz(),
         stats_.tickToPublish.quantileNs(0.99) / 1e6, stats_.captureToPublish.quantileNs(0.99) / 1e6,
         stats_.deadlineMisses, stats_.cameraDrops,
-        reloadError_ ? ", reload failed: " + *reloadError_ : std::string());
+        reloadError_ ? ", reload failed: " + *reloadError_ : std::string(),
+        logFailing_ ? ", CAN log failing: " + logError_ : std::string());
 }
 
 }  // namespace camploc::daemon

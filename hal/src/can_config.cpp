@@ -41,12 +41,12 @@ CanConfig parseCanConfig(YamlMap map) {
     };
     std::optional<YamlValue> log = map.optional("log");
     if (log) {
-        if (config.transport != CanTransport::kCandumpLog) {
-            log->failMessage("'log' applies only to transport 'candump'");
-        }
         YamlMap logMap = log->asMap();
         config.logOutput = resolve(logMap.required("output").asNonEmptyString());
         if (auto in = logMap.optional("input")) {
+            if (config.transport != CanTransport::kCandumpLog) {
+                in->failMessage("'log.input' applies only to transport 'candump'");
+            }
             config.logInput = resolve(in->asNonEmptyString());
         }
         logMap.finish();
@@ -60,7 +60,9 @@ CanConfig parseCanConfig(YamlMap map) {
     return config;
 }
 
-Result<std::unique_ptr<CanBus>> openCanBus(const CanConfig& config, const Clock& clock) {
+namespace {
+
+Result<std::unique_ptr<CanBus>> openTransport(const CanConfig& config, const Clock& clock) {
     switch (config.transport) {
         case CanTransport::kSocketCan: {
             Result<std::unique_ptr<SocketCanBus>> bus =
@@ -87,6 +89,24 @@ Result<std::unique_ptr<CanBus>> openCanBus(const CanConfig& config, const Clock&
                 std::make_unique<MemoryBus>(config.interface, config.memoryTxQueue, config.fd));
     }
     return fail(ErrorCode::kInternal, "unknown CAN transport");
+}
+
+}  // namespace
+
+Result<std::unique_ptr<CanBus>> openCanBus(const CanConfig& config, const Clock& clock) {
+    Result<std::unique_ptr<CanBus>> bus = openTransport(config, clock);
+    if (!bus || config.transport == CanTransport::kCandumpLog || config.logOutput.empty()) {
+        return bus;
+    }
+    // socketcan or memory with a log: a copy of what was sent, beside the bus.
+    Result<LineAppender> file = LineAppender::open(config.logOutput, kNsPerSecond);
+    if (!file) {
+        return fail(ErrorCode::kIo,
+                    fmt::format("cannot open CAN log for writing: {}", file.error().message));
+    }
+    return std::unique_ptr<CanBus>(std::make_unique<LoggedCanBus>(
+        std::move(bus).value(),
+        CandumpLogWriter(config.interface, std::move(file).value(), clock)));
 }
 
 }  // namespace camploc::hal

@@ -196,9 +196,21 @@ Result<CandumpRecord> parseCandumpLine(std::string_view line) {
 
 // --- CandumpLogBus ---
 
-CandumpLogBus::CandumpLogBus(CandumpLogOptions options, const Clock& clock, UniqueFd out,
+Status CandumpLogWriter::write(const CanFrame& frame) {
+    const MonotonicNs now = clock_.nowNs();
+    return out_.append(formatCandumpLine(frame, interface_, now) + "\n", now);
+}
+
+void CandumpLogWriter::addTo(CanBusStatus& status) const {
+    const AppendStatus& a = out_.status();
+    status.logFailing = a.failing;
+    status.logLinesLost = a.linesLost;
+    status.logError = a.lastError;
+}
+
+CandumpLogBus::CandumpLogBus(CandumpLogOptions options, std::optional<CandumpLogWriter> out,
                              UniqueFd in)
-    : options_(std::move(options)), clock_(clock), out_(std::move(out)), in_(std::move(in)) {}
+    : options_(std::move(options)), out_(std::move(out)), in_(std::move(in)) {}
 
 Result<std::unique_ptr<CandumpLogBus>> CandumpLogBus::open(const CandumpLogOptions& options,
                                                            const Clock& clock) {
@@ -207,15 +219,14 @@ Result<std::unique_ptr<CandumpLogBus>> CandumpLogBus::open(const CandumpLogOptio
                     fmt::format("candump interface name '{}' must be one non-empty word",
                                 options.interface));
     }
-    UniqueFd out;
+    std::optional<CandumpLogWriter> out;
     if (!options.outputPath.empty()) {
-        out.reset(
-            ::open(options.outputPath.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644));
-        if (!out.valid()) {
+        Result<LineAppender> file = LineAppender::open(options.outputPath, options.retryIntervalNs);
+        if (!file) {
             return fail(ErrorCode::kIo,
-                        fmt::format("cannot open CAN log {} for writing: {}",
-                                    options.outputPath.string(), std::strerror(errno)));
+                        fmt::format("cannot open CAN log for writing: {}", file.error().message));
         }
+        out.emplace(options.interface, std::move(file).value(), clock);
     }
     UniqueFd in;
     if (!options.inputPath.empty()) {
@@ -228,7 +239,7 @@ Result<std::unique_ptr<CandumpLogBus>> CandumpLogBus::open(const CandumpLogOptio
         }
     }
     return std::unique_ptr<CandumpLogBus>(
-        new CandumpLogBus(options, clock, std::move(out), std::move(in)));
+        new CandumpLogBus(options, std::move(out), std::move(in)));
 }
 
 Status CandumpLogBus::send(const CanFrame& frame) {
@@ -236,20 +247,38 @@ Status CandumpLogBus::send(const CanFrame& frame) {
         tracker_.onTxFailed();
         return valid;
     }
-    if (!out_.valid()) {
+    if (!out_) {
         tracker_.onSent();
         return {};
     }
-    const std::string line = formatCandumpLine(frame, options_.interface, clock_.nowNs()) + "\n";
-    const ssize_t n = ::write(out_.get(), line.data(), line.size());
-    if (n != static_cast<ssize_t>(line.size())) {
+    if (Status s = out_->write(frame); !s) {
         tracker_.onTxFailed();
-        return fail(ErrorCode::kIo,
-                    fmt::format("writing CAN log {}: {}", options_.outputPath.string(),
-                                n < 0 ? std::strerror(errno) : "short write"));
+        return fail(ErrorCode::kIo, "writing CAN log " + s.error().message);
     }
     tracker_.onSent();
     return {};
+}
+
+CanBusStatus CandumpLogBus::status() const {
+    CanBusStatus s = tracker_.status();
+    if (out_) {
+        out_->addTo(s);
+    }
+    return s;
+}
+
+Status LoggedCanBus::send(const CanFrame& frame) {
+    Status s = inner_.send(frame);
+    if (s) {
+        (void)log_.write(frame);  // counted in status(); the frame is on the bus
+    }
+    return s;
+}
+
+CanBusStatus LoggedCanBus::status() const {
+    CanBusStatus s = inner_.status();
+    log_.addTo(s);
+    return s;
 }
 
 Result<std::optional<CanFrame>> CandumpLogBus::receive() {

@@ -210,6 +210,7 @@ TEST(Codec, HeartbeatAndDiagnosticsRoundTrip) {
     h.frameRateHz = 9.8;
     h.deadlineMisses = 3;
     h.busState = hal::CanBusState::kErrorPassive;
+    h.fault = DaemonFault::kCanLogWrite;
     const Result<Heartbeat> d = decodeHeartbeat(*encode(h, kConfig));
     ASSERT_TRUE(d.ok());
     EXPECT_EQ(d->state, DaemonState::kPaused);
@@ -218,12 +219,13 @@ TEST(Codec, HeartbeatAndDiagnosticsRoundTrip) {
     EXPECT_NEAR(*d->frameRateHz, 9.8, 1e-9);
     EXPECT_EQ(d->deadlineMisses, 3);
     EXPECT_EQ(d->busState, hal::CanBusState::kErrorPassive);
+    EXPECT_EQ(d->fault, DaemonFault::kCanLogWrite) << "expected Fault 2 (CAN log write failed)";
     h.uptimeS = 5'000'000;
     EXPECT_EQ(decodeHeartbeat(*encode(h, kConfig))->uptimeS, 1048573) << "uptime saturates";
     const Result<Heartbeat> n = decodeHeartbeat(*encode(Heartbeat{}, kConfig));
     ASSERT_TRUE(n.ok());
     EXPECT_FALSE(n->state || n->uptimeS || n->camera || n->frameRateHz || n->deadlineMisses ||
-                 n->busState);
+                 n->busState || n->fault);
 
     CanDiagnostics c{7, 96, 255, 70000, 2, 5};
     const Result<CanDiagnostics> dc = decodeCanDiagnostics(*encode(c, kConfig));

@@ -116,9 +116,17 @@ int main(int argc, char** argv) {
         add(frames, "status NA", LocalizationStatus{}, c);
         add(frames, "heartbeat",
             Heartbeat{2, DaemonState::kRunning, 93784, CameraState::kOk, 10.0, 1,
-                      hal::CanBusState::kErrorWarning},
+                      hal::CanBusState::kErrorWarning, DaemonFault::kNone},
             c);
         add(frames, "heartbeat NA", Heartbeat{}, c);
+        add(frames, "heartbeat CAN log write failed",
+            Heartbeat{3, DaemonState::kDegraded, 120, CameraState::kOk, 9.8, 0,
+                      hal::CanBusState::kErrorActive, DaemonFault::kCanLogWrite},
+            c);
+        add(frames, "heartbeat reload failed",
+            Heartbeat{4, DaemonState::kDegraded, 121, CameraState::kOk, 10.0, 0,
+                      hal::CanBusState::kErrorActive, DaemonFault::kReloadFailed},
+            c);
         add(frames, "diagnostics", CanDiagnostics{5, 17, 3, 1234, 1, 2}, c);
         add(frames, "diagnostics NA", CanDiagnostics{}, c);
         add(frames, "ack accepted", CommandAck{1, AckResult::kAccepted, 2, 9, 42, 0}, c);

@@ -3,6 +3,7 @@
 // and stage-2 models; the CAN output is decoded and compared with the
 // recording's ground truth.
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -472,6 +473,126 @@ TEST(DaemonPipeline, HeartbeatAtOneHertzAndAtOnceWhenTheCameraStateChanges) {
                                                                  {35, can::CameraState::kOk}};
     EXPECT_EQ(heartbeats, expected)
         << "heartbeats (tick:camera state) were " << seen << "; expected 0:0 10:0 15:4 25:0 35:0";
+}
+
+/// The CAN log's file in memory (test-only): a disk that can be made full,
+/// with the first write after that cut short (the disk filling mid-line).
+class DiskFile final : public AppendFile {
+public:
+    std::string content;
+    bool full = false;
+    bool cutNext = false;  ///< the next write while full writes 7 bytes
+    off_t open() override { return static_cast<off_t>(content.size()); }
+    ssize_t write(std::string_view data) override {
+        if (full && cutNext) {
+            cutNext = false;
+            content.append(data.substr(0, 7));
+            return 7;
+        }
+        if (full) {
+            errno = ENOSPC;
+            return -1;
+        }
+        content.append(data);
+        return static_cast<ssize_t>(data.size());
+    }
+    int truncate(off_t size) override {
+        content.resize(static_cast<std::size_t>(size));
+        return 0;
+    }
+    void close() override {}
+};
+
+TEST(DaemonPipeline, AFailingCanLogDegradesTheHeartbeatWhileTheBusKeepsEveryFrame) {
+    Result<std::shared_ptr<const SiteMap>> map = loadSiteMap(fixture().map);
+    ASSERT_TRUE(map.ok()) << map.error().message;
+    hal::SimulatedClock clock(kNsPerSecond);
+    hal::MemoryBus memory("mem0", 1 << 16);
+    auto file = std::make_unique<DiskFile>();
+    DiskFile& disk = *file;
+    hal::LoggedCanBus bus(
+        memory, hal::CandumpLogWriter(
+                    "can0", LineAppender("disk.log", std::move(file), kNsPerSecond), clock));
+    auto sink = std::make_shared<MemoryLogSink>();
+    const std::shared_ptr<LogSink> previous = setLogSink(sink);
+    PipelineOptions o;
+    o.localizer.stage2Worker = false;
+    struct Beat {
+        int tick;
+        can::DaemonState state;
+        can::DaemonFault fault;
+    };
+    std::vector<Beat> beats;
+    int ticksWithoutStatus = 0;
+    {
+        Pipeline pipeline(o, *map, bus, clock);
+        // 10 Hz ticks: the disk is full for ticks 10-34 (2.5 s), the first
+        // write then cut short.
+        for (int i = 0; i < 50; ++i) {
+            if (i == 10) {
+                disk.full = true;
+                disk.cutNext = true;
+            }
+            if (i == 35) {
+                disk.full = false;
+            }
+            TickInput in;
+            in.camera = can::CameraState::kOk;
+            pipeline.tick(std::move(in));
+            int statuses = 0;
+            for (const hal::CanFrame& f : memory.drainTransmitted()) {
+                const std::uint32_t pgn = can::parseJ1939Id(f.id).pgn;
+                statuses += pgn == can::kPgnLocalizationStatus;
+                if (pgn == can::kPgnHeartbeat) {
+                    Result<can::Heartbeat> hb = can::decodeHeartbeat(f);
+                    ASSERT_TRUE(hb.ok()) << hb.error().message;
+                    ASSERT_TRUE(hb->state && hb->fault) << "tick " << i << ": state/fault n/a";
+                    beats.push_back({i, *hb->state, *hb->fault});
+                }
+            }
+            ticksWithoutStatus += statuses == 0;
+            clock.advance(100 * kNsPerMillisecond);
+        }
+    }
+    setLogSink(previous);
+    EXPECT_EQ(ticksWithoutStatus, 0)
+        << "expected a LocalizationStatus on the bus in every tick, the failing log too";
+
+    std::string seen;
+    for (const Beat& b : beats) {
+        seen +=
+            fmt::format("{}:{}/{} ", b.tick, static_cast<int>(b.state), static_cast<int>(b.fault));
+    }
+    // Heartbeats at 1 Hz: ticks 0 (running), 10, 20, 30 (degraded, fault 2:
+    // the log failed in tick 10 before its heartbeat), 40 (running again:
+    // the retry in tick 36 or later wrote).
+    const std::string expected = "0:1/0 10:3/2 20:3/2 30:3/2 40:1/0 ";
+    EXPECT_EQ(seen, expected) << "heartbeats (tick:state/fault) were " << seen << "; expected "
+                              << expected;
+
+    // Only whole lines, each a candump line; the cut line is gone.
+    ASSERT_FALSE(disk.content.empty());
+    EXPECT_EQ(disk.content.back(), '\n') << "expected the log to end with a whole line";
+    std::istringstream lines(disk.content);
+    std::string line;
+    int count = 0;
+    int bad = 0;
+    while (std::getline(lines, line)) {
+        ++count;
+        bad += !hal::parseCandumpLine(line).ok();
+    }
+    EXPECT_EQ(bad, 0) << "expected every line of the log to parse, " << bad << " of " << count
+                      << " did not";
+
+    std::vector<std::string> logLines;
+    for (const MemoryLogSink::Entry& e : sink->entries()) {
+        if (e.message.find("CAN log") != std::string::npos) {
+            logLines.push_back(e.message);
+        }
+    }
+    ASSERT_EQ(logLines.size(), 2u) << "expected the failure once and the recovery once";
+    EXPECT_EQ(logLines[0], "CAN log: disk.log: write failed: No space left on device");
+    EXPECT_NE(logLines[1].find("CAN log: back after "), std::string::npos) << logLines[1];
 }
 
 }  // namespace

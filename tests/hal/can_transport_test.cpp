@@ -522,11 +522,18 @@ TEST(CanConfig, ParsesTransportsAndRejectsMistakes) {
         parseCanConfig(loadYamlString("transport: socketcan\nfd: true\n", "x.yaml"));
     EXPECT_EQ(s.transport, CanTransport::kSocketCan);
     EXPECT_TRUE(s.fd);
+    EXPECT_EQ(parseCanConfig(loadYamlString("transport: socketcan\nlog: {output: a}\n", "c/x.yaml"))
+                  .logOutput,
+              fs::path("c/a"))
+        << "a log beside a SocketCAN bus";
     try {
-        parseCanConfig(loadYamlString("transport: socketcan\nlog: {output: a}\n", "x.yaml"));
-        FAIL() << "log with socketcan accepted";
+        parseCanConfig(
+            loadYamlString("transport: socketcan\nlog: {output: a, input: b}\n", "x.yaml"));
+        FAIL() << "log.input with socketcan accepted";
     } catch (const ConfigError& e) {
-        EXPECT_NE(std::string(e.what()).find("candump"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("'log.input' applies only to transport 'candump'"),
+                  std::string::npos)
+            << e.what();
     }
     EXPECT_THROW(parseCanConfig(loadYamlString("transport: serial\n", "x.yaml")), ConfigError);
     EXPECT_THROW(parseCanConfig(loadYamlString("transport: candump\n", "x.yaml")), ConfigError);
@@ -539,6 +546,52 @@ TEST(CanConfig, ParsesTransportsAndRejectsMistakes) {
     ASSERT_TRUE(mem.ok());
     ASSERT_TRUE((*mem)->send(dataFrame(1, {})).ok());
     EXPECT_EQ((*mem)->send(dataFrame(1, {})).error().code, ErrorCode::kBusy);
+}
+
+TEST(LoggedCanBus, AMemoryBusWithALogKeepsACopyAndAFullLogNeverFailsASend) {
+    const fs::path dir = tempDir("loggedbus");
+    SimulatedClock clock(3'000'000'000);
+    CanConfig config;
+    config.transport = CanTransport::kMemory;
+    config.interface = "mem0";
+    config.logOutput = dir / "copy.log";
+    Result<std::unique_ptr<CanBus>> bus = openCanBus(config, clock);
+    ASSERT_TRUE(bus.ok()) << bus.error().message;
+    ASSERT_TRUE((*bus)->send(dataFrame(0x0CFF5080, {0xAA})).ok());
+    EXPECT_EQ(readText(dir / "copy.log"), "(0000000003.000000) mem0 0CFF5080#AA\n");
+    EXPECT_FALSE((*bus)->status().logFailing);
+
+    config.logOutput = "/dev/full";
+    Result<std::unique_ptr<CanBus>> full = openCanBus(config, clock);
+    ASSERT_TRUE(full.ok()) << full.error().message;
+    for (int i = 0; i < 20; ++i) {
+        EXPECT_TRUE((*full)->send(dataFrame(0x0CFF5080, {0xAA})).ok())
+            << "expected the memory bus to take frame " << i << " while its log is full";
+        clock.advance(100'000'000);
+    }
+    const CanBusStatus st = (*full)->status();
+    EXPECT_EQ(st.framesSent, 20u) << "expected every frame on the bus";
+    EXPECT_TRUE(st.logFailing);
+    EXPECT_EQ(st.logLinesLost, 20u) << "expected all 20 log lines counted lost";
+    EXPECT_NE(st.logError.find("/dev/full: write failed: No space left on device"),
+              std::string::npos)
+        << st.logError;
+}
+
+TEST(CandumpLogBus, AFullDiskFailsTheSendWithThePathAndErrno) {
+    SimulatedClock clock(1'000'000'000);
+    CandumpLogOptions options;
+    options.outputPath = "/dev/full";
+    Result<std::unique_ptr<CandumpLogBus>> bus = CandumpLogBus::open(options, clock);
+    ASSERT_TRUE(bus.ok()) << bus.error().message;
+    const Status s = (*bus)->send(dataFrame(0x0CFF5080, {0xAA}));
+    ASSERT_FALSE(s.ok());
+    EXPECT_EQ(s.error().code, ErrorCode::kIo);
+    EXPECT_NE(s.error().message.find("/dev/full: write failed: No space left on device"),
+              std::string::npos)
+        << s.error().message;
+    EXPECT_TRUE((*bus)->status().logFailing);
+    EXPECT_EQ((*bus)->status().txFailed, 1u);
 }
 
 }  // namespace

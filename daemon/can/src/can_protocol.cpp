@@ -66,8 +66,9 @@ constexpr SignalSpec kHbCamera{"CameraState", 28, 4, 1, 0, false, ""};
 constexpr SignalSpec kHbRate{"FrameRate", 32, 8, 0.2, 0, false, "Hz"};
 constexpr SignalSpec kHbMisses{"DeadlineMisses", 40, 8, 1, 0, false, ""};
 constexpr SignalSpec kHbBus{"BusState", 48, 3, 1, 0, false, ""};
-constexpr std::array kHeartbeat = {kCounter, kHbState,  kHbUptime, kHbCamera,
-                                   kHbRate,  kHbMisses, kHbBus,    kCrc};
+constexpr SignalSpec kHbFault{"Fault", 52, 4, 1, 0, false, ""};
+constexpr std::array kHeartbeat = {kCounter,  kHbState, kHbUptime, kHbCamera, kHbRate,
+                                   kHbMisses, kHbBus,   kHbFault,  kCrc};
 
 // 0xFF54 CanDiagnostics.
 constexpr SignalSpec kCdTec{"TxErrorCounter", 8, 8, 1, 0, false, ""};
@@ -466,6 +467,18 @@ std::string_view toString(LocalizationMode mode) {
     return "unknown";
 }
 
+std::string_view toString(DaemonFault fault) {
+    switch (fault) {
+        case DaemonFault::kNone:
+            return "none";
+        case DaemonFault::kReloadFailed:
+            return "reload failed";
+        case DaemonFault::kCanLogWrite:
+            return "CAN log write failed";
+    }
+    return "unknown";
+}
+
 std::string_view toString(DaemonState state) {
     switch (state) {
         case DaemonState::kStarting:
@@ -651,6 +664,7 @@ Result<hal::CanFrame> encode(const Heartbeat& m, const ProtocolConfig& c) {
         .set(kHbRate, m.frameRateHz, Range::kSaturate)
         .set(kHbMisses, opt(m.deadlineMisses), Range::kSaturate)
         .set(kHbBus, optEnum(m.busState))
+        .set(kHbFault, optEnum(m.fault))
         .finish(true);
 }
 
@@ -807,6 +821,7 @@ Result<Heartbeat> decodeHeartbeat(const hal::CanFrame& f) {
     m.frameRateHz = r->get(kHbRate);
     m.deadlineMisses = r->getInt<int>(kHbMisses);
     m.busState = r->getEnum<hal::CanBusState>(kHbBus, 3);
+    m.fault = r->getEnum<DaemonFault>(kHbFault, 2);
     return m;
 }
 

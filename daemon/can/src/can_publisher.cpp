@@ -97,6 +97,7 @@ std::vector<hal::CanFrame> CanPublisher::healthFrames(const HealthReport& r, Mon
     hb.frameRateHz = r.frameRateHz;
     hb.deadlineMisses = r.deadlineMisses;
     hb.busState = r.bus.state;
+    hb.fault = r.fault;
     Heartbeat hbNa;
     hbNa.counter = hb.counter;
     hbNa.state = r.state;

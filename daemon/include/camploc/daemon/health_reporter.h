@@ -24,6 +24,7 @@ struct HealthInputs {
     std::uint64_t deadlineMissesTotal = 0;  ///< the loop's count since start
     hal::CanBusStatus bus;
     std::optional<localize::GeodeticFix> lastFix;
+    can::DaemonFault fault = can::DaemonFault::kNone;
 };
 
 class HealthReporter {

@@ -173,6 +173,8 @@ private:
 
     void publish(const std::vector<hal::CanFrame>& frames);
     void publishHealth(MonotonicNs nowNs, can::DaemonState state, bool final);
+    /// Logs (rate-limited) a failing CAN log and send failures, and their end.
+    void checkBus(MonotonicNs nowNs);
     CommandHandlers commandHandlers();
     void applyPendingMap();
     void completeTick(TickState& state, std::optional<Stage2Scheduler::Done> done);
@@ -202,6 +204,14 @@ private:
     std::optional<std::string> reloadError_;
     bool paused_ = false;
     can::CameraState cameraState_ = can::CameraState::kStarting;
+    /// Per-tick warnings, rate-limited on the pipeline's clock: sends the bus
+    /// refused (queue full, link down) and lines the CAN log could not take.
+    RepeatLimiter sendErrors_{"CAN send", "frames not sent", 60 * kNsPerSecond};
+    RepeatLimiter logErrors_{"CAN log", "lines lost", 60 * kNsPerSecond};
+    bool sendFailedThisTick_ = false;
+    bool logFailing_ = false;
+    std::string logError_;
+    std::uint64_t logLinesLostSeen_ = 0;
     Stage2Scheduler stage2_;
     /// Lock-step with stage-2 workers: the tick waiting for its stage 2.
     std::unique_ptr<Pending> pending_;

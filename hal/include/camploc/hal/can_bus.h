@@ -93,6 +93,13 @@ struct CanBusStatus {
     std::uint64_t ackErrorCount = 0;       ///< CAN_ERR_ACK: nobody acknowledged
     std::uint64_t lostArbitrationCount = 0;
     std::uint64_t controllerOverflowCount = 0;  ///< CAN_ERR_CRTL RX/TX overflow
+
+    /// The candump log of sent frames (a candump transport's output, or the
+    /// copy beside another transport): failing now, lines not written, and
+    /// the last error (file, call, errno text). Empty / zero without a log.
+    bool logFailing = false;
+    std::uint64_t logLinesLost = 0;
+    std::string logError;
 };
 
 /// Keeps a CanBusStatus up to date from error frames and send outcomes;

@@ -5,9 +5,9 @@
 //     transport: socketcan        # socketcan | candump | memory
 //     interface: can0             # SocketCAN interface / name on log lines
 //     fd: false                   # CAN FD (CAN_RAW_FD_FRAMES)
-//     log:                        # candump transport only
+//     log:                        # candump: the bus itself; others: a copy beside it
 //       output: camploc-can.log   # frames we send are appended here
-//       input: commands.log       # optional; commands are read (followed) from here
+//       input: commands.log       # candump only, optional; commands are read (followed)
 //     memory_tx_queue: 64         # memory transport only: frames before ENOBUFS
 //
 // Relative log paths are relative to the configuration file's folder.

@@ -21,10 +21,11 @@
 #include <string>
 #include <string_view>
 
+#include <camploc/core/files.h>
 #include <camploc/core/result.h>
 #include <camploc/hal/can_bus.h>
-#include <camploc/hal/unique_fd.h>
 #include <camploc/hal/clock.h>
+#include <camploc/hal/unique_fd.h>
 
 namespace camploc::hal {
 
@@ -48,8 +49,27 @@ struct CandumpLogOptions {
     bool fd = false;                   ///< allow CAN FD frames
     /// Receive only lines for this interface (e.g. a log of several buses).
     bool filterInterface = false;
+    /// After a failed write (disk full) the output is tried again at most
+    /// this often; lines in between are dropped and counted.
+    std::int64_t retryIntervalNs = kNsPerSecond;
 };
 
+/// The output side of a candump log: whole lines only, retried at a bounded
+/// rate after a failure (LineAppender), stamped by the borrowed clock.
+class CandumpLogWriter {
+public:
+    CandumpLogWriter(std::string interface, LineAppender out, const Clock& clock)
+        : interface_(std::move(interface)), out_(std::move(out)), clock_(clock) {}
+    /// Appends the frame's line; kIo names the file and the errno.
+    Status write(const CanFrame& frame);
+    /// Copies logFailing, logLinesLost and logError into `status`.
+    void addTo(CanBusStatus& status) const;
+
+private:
+    std::string interface_;
+    LineAppender out_;
+    const Clock& clock_;
+};
 
 class CandumpLogBus final : public CanBus {
 public:
@@ -62,27 +82,54 @@ public:
     const std::string& name() const override { return options_.interface; }
     bool fdEnabled() const override { return options_.fd; }
     /// Appends one line with a single write(2) to a file opened O_APPEND, so
-    /// concurrent writers never interleave partial lines.
+    /// concurrent writers never interleave partial lines. A failed write
+    /// (kIo, counted in txFailed and logLinesLost) leaves no partial line and
+    /// is retried once per retryIntervalNs; see LineAppender.
     Status send(const CanFrame& frame) override;
     /// The next complete line of the input. A malformed line is counted
     /// (rxMalformed) and reported as kCorrupt naming file and line number;
     /// the following call goes on with the next line.
     Result<std::optional<CanFrame>> receive() override;
-    CanBusStatus status() const override { return tracker_.status(); }
+    CanBusStatus status() const override;
     /// The interface named on the line of the last frame received.
     const std::string& lastInterface() const { return lastInterface_; }
 
 private:
-    CandumpLogBus(CandumpLogOptions options, const Clock& clock, UniqueFd out, UniqueFd in);
+    CandumpLogBus(CandumpLogOptions options, std::optional<CandumpLogWriter> out, UniqueFd in);
 
     CandumpLogOptions options_;
-    const Clock& clock_;
-    UniqueFd out_;
+    std::optional<CandumpLogWriter> out_;
     UniqueFd in_;
     std::string pending_;  ///< input read but not yet split into lines
     std::uint64_t lineNumber_ = 0;
     std::string lastInterface_;
     CanStatusTracker tracker_;
+};
+
+/// A CanBus that sends through another one and appends every frame that
+/// bus took to a candump log: a record of the bus beside the real thing
+/// (`can.log.output` with the socketcan or memory transport). A failed log
+/// write never fails the send: the frame is on the bus, and the failure shows
+/// in status() (logFailing, logLinesLost, logError). Receiving goes to the
+/// inner bus.
+class LoggedCanBus final : public CanBus {
+public:
+    /// `inner` is borrowed and must outlive this bus.
+    LoggedCanBus(CanBus& inner, CandumpLogWriter log) : inner_(inner), log_(std::move(log)) {}
+    /// Takes ownership of `inner`.
+    LoggedCanBus(std::unique_ptr<CanBus> inner, CandumpLogWriter log)
+        : owned_(std::move(inner)), inner_(*owned_), log_(std::move(log)) {}
+
+    const std::string& name() const override { return inner_.name(); }
+    bool fdEnabled() const override { return inner_.fdEnabled(); }
+    Status send(const CanFrame& frame) override;
+    Result<std::optional<CanFrame>> receive() override { return inner_.receive(); }
+    CanBusStatus status() const override;
+
+private:
+    std::unique_ptr<CanBus> owned_;
+    CanBus& inner_;
+    CandumpLogWriter log_;
 };
 
 }  // namespace camploc::hal

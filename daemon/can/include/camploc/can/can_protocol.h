@@ -179,6 +179,15 @@ enum class DaemonState : std::uint8_t {
     kDegraded = 3,
     kStopping = 4
 };
+/// Why the daemon is degraded, beside the camera (Heartbeat Fault): the most
+/// urgent one when several hold.
+enum class DaemonFault : std::uint8_t {
+    kNone = 0,
+    kReloadFailed = 1,  ///< the last SIGHUP reload failed; the old map runs
+    kCanLogWrite = 2,   ///< the CAN log cannot be written (disk full, I/O error)
+};
+std::string_view toString(DaemonFault fault);
+
 std::string_view toString(DaemonState state);
 
 enum class CameraState : std::uint8_t {
@@ -248,6 +257,7 @@ struct Heartbeat {
     std::optional<double> frameRateHz;  ///< 0.2 Hz steps, [0, 50]
     std::optional<int> deadlineMisses;  ///< in the last second; saturates at 250
     std::optional<hal::CanBusState> busState;
+    std::optional<DaemonFault> fault;
 };
 
 struct CanDiagnostics {

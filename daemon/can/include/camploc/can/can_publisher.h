@@ -45,6 +45,7 @@ struct HealthReport {
     std::optional<int> deadlineMisses;  ///< in the last second
     hal::CanBusStatus bus;
     std::optional<localize::GeodeticFix> lastFix;  ///< for J1939 VehiclePosition
+    DaemonFault fault = DaemonFault::kNone;        ///< Heartbeat Fault
 };
 
 class CanPublisher {
