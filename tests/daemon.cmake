@@ -96,7 +96,20 @@ if(CAMPLOC_BUILD_TOOLS)
     # camplocd's command line.
     add_test(NAME cli.camplocd_help COMMAND camplocd --help)
     set_tests_properties(cli.camplocd_help PROPERTIES LABELS cli
-        PASS_REGULAR_EXPRESSION "--max-ticks.*Exit codes:.*3  the map")
+        PASS_REGULAR_EXPRESSION "--max-ticks.*Exit codes:.*3  the map.*64 usage error")
+    # Usage errors exit 64 (sysexits.h EX_USAGE) with a message naming the option.
+    add_test(NAME cli.camplocd_negative_max_ticks_exit_code
+        COMMAND sh -c "\"$0\" --max-ticks -1 >/dev/null 2>&1; test $? -eq 64"
+            $<TARGET_FILE:camplocd>)
+    add_test(NAME cli.camplocd_negative_max_ticks_message COMMAND camplocd --max-ticks -1)
+    set_tests_properties(cli.camplocd_negative_max_ticks_message PROPERTIES
+        PASS_REGULAR_EXPRESSION "--max-ticks: expected a whole number of ticks >= 0 \\(0 = no limit\\), got '-1'")
+    add_test(NAME cli.camplocd_unknown_option_exit_code
+        COMMAND sh -c "\"$0\" --no-such-option >/dev/null 2>&1; test $? -eq 64"
+            $<TARGET_FILE:camplocd>)
+    set_tests_properties(cli.camplocd_negative_max_ticks_exit_code
+        cli.camplocd_negative_max_ticks_message cli.camplocd_unknown_option_exit_code
+        PROPERTIES LABELS cli)
     add_test(NAME cli.camplocd_check_replay_config
         COMMAND camplocd --check-config -c ${PROJECT_SOURCE_DIR}/config/camplocd-replay.yaml)
     set_tests_properties(cli.camplocd_check_replay_config PROPERTIES LABELS cli)

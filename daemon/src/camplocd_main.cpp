@@ -1,11 +1,16 @@
 // camplocd: the camploc localization daemon.
+#include <charconv>
+#include <cstdint>
 #include <cstdlib>
 #include <exception>
 #include <iostream>
 #include <memory>
+#include <string>
+#include <system_error>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <sysexits.h>
 
 #include <camploc/core/log.h>
 #include <camploc/core/yaml.h>
@@ -30,6 +35,7 @@ constexpr int kExitConfig = 2;
 constexpr int kExitMap = 3;
 constexpr int kExitCamera = 4;
 constexpr int kExitCan = 5;
+constexpr int kExitUsage = EX_USAGE;  // 64, sysexits.h
 
 constexpr const char* kExitCodesHelp =
     "Exit codes:\n"
@@ -38,7 +44,8 @@ constexpr const char* kExitCodesHelp =
     "  2  configuration error (the message names the file, line and key)\n"
     "  3  the map cannot be loaded or is invalid\n"
     "  4  the camera cannot be opened or started\n"
-    "  5  the CAN transport cannot be opened\n";
+    "  5  the CAN transport cannot be opened\n"
+    "  64 usage error: an unknown option, a missing or invalid value (e.g. --max-ticks -1)\n";
 
 void logReport(const camploc::Logger& log, const camploc::daemon::RealtimeReport& r) {
     for (const std::string& a : r.applied) {
@@ -62,12 +69,37 @@ int main(int argc, char** argv) {
     app.footer(kExitCodesHelp);
     std::string configPath = "/etc/camploc/camplocd.yaml";
     bool checkOnly = false;
-    std::uint64_t maxTicks = 0;
+    std::int64_t maxTicks = 0;
     app.add_option("-c,--config", configPath, "configuration file")->capture_default_str();
     app.add_flag("--check-config", checkOnly, "validate the configuration and exit");
-    app.add_option("--max-ticks", maxTicks, "stop after this many loop ticks (0 = no limit)");
+    // CLI11's NonNegativeNumber would print its range as a 300-digit double.
+    const CLI::Validator tickCount(
+        [](std::string& text) -> std::string {
+            std::int64_t v = 0;
+            const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), v);
+            if (ec != std::errc() || end != text.data() + text.size() || v < 0) {
+                return "expected a whole number of ticks >= 0 (0 = no limit), got '" + text + "'";
+            }
+            return {};
+        },
+        "COUNT");
+    app.add_option("--max-ticks", maxTicks, "stop after this many loop ticks (0 = no limit)")
+        ->check(tickCount);
     app.set_version_flag("-V,--version", std::string("camplocd ") + daemon::kVersion);
-    CLI11_PARSE(app, argc, argv);
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        // CLI11 prints the message and "Run with --help"; the exit code is
+        // camplocd's own (sysexits.h EX_USAGE), not CLI11's.
+        (void)app.exit(e);
+        return kExitUsage;
+    }
 
     setLogSink(hal::makeDefaultLogSink());
     daemon::DaemonConfig config;
@@ -145,7 +177,7 @@ int main(int argc, char** argv) {
         log.info("CAN {} on {}", hal::toString(config.can.transport), (*bus)->name());
 
         daemon::RunOptions options;
-        options.maxTicks = maxTicks;
+        options.maxTicks = static_cast<std::uint64_t>(maxTicks);
         options.lockStepClock = lockStepClock;
         daemon::DaemonRunner runner(config, std::move(map).value(), **camera, **bus, *clock,
                                     notifier, &signals, options);
