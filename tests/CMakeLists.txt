@@ -46,6 +46,7 @@ endif()
 # damaged maps at start-up, the Debian package, the systemd unit.
 include(fuzz.cmake)
 include(badinput.cmake)
+include(diskfull.cmake)
 include(package.cmake)
 include(systemd.cmake)
 

@@ -339,7 +339,9 @@ void runSend(const CanToolOptions& o) {
     }
     if (o.counter >= 0) {
         command.counter = static_cast<std::uint8_t>(o.counter);
-    } else if (!o.file.empty() && std::filesystem::exists(o.file)) {
+    } else if (!o.file.empty() && std::filesystem::is_regular_file(o.file)) {
+        // Only a regular file has earlier commands: a device such as
+        // /dev/full reads as endless zeros.
         command.counter = nextCounterFromLog(o.file, config);
     }
     Result<hal::CanFrame> frame = can::encode(command, config);

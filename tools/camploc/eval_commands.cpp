@@ -12,6 +12,7 @@
 
 #include <camploc/core/files.h>
 #include <camploc/eval/topo_eval.h>
+#include <camploc/sim/survey.h>
 #include <camploc/topological/topo_map.h>
 
 #include "commands.h"
@@ -223,11 +224,10 @@ void registerEvalCommands(CLI::App& app) {
                 failWith(s.error());
             }
         }
-        if (!a->prPng.empty() &&
-            !cv::imwrite(
-                a->prPng,
-                prChart(fmt::format("{}, {}", r->dataset, fmt::join(a->descriptors, "+")), *r))) {
-            throw std::runtime_error(a->prPng + ": cannot write the chart");
+        if (!a->prPng.empty()) {
+            sim::writeImageFile(
+                prChart(fmt::format("{}, {}", r->dataset, fmt::join(a->descriptors, "+")), *r),
+                a->prPng);
         }
         if (!a->framesCsv.empty()) {
             std::string out = "query,exact_reference";
@@ -639,10 +639,9 @@ void registerEvalTopoCommand(CLI::App* eval) {
                 }
             }
             const std::string png = a->out + "-" + route.name + ".png";
-            if (!cv::imwrite(png, barChart("route " + route.name + ": fraction localized",
-                                           descNames, a->classifiers, values))) {
-                throw std::runtime_error(png + ": cannot write the chart");
-            }
+            sim::writeImageFile(barChart("route " + route.name + ": fraction localized", descNames,
+                                         a->classifiers, values),
+                                png);
         }
         if (haveBorder) {
             // Test images right (ML) by distance to another place's view: one
@@ -659,10 +658,9 @@ void registerEvalTopoCommand(CLI::App* eval) {
                 }
             }
             const std::string png = a->out + "-border.png";
-            if (!cv::imwrite(png, barChart("test images right by distance to another place's view",
-                                           setNames, bands, values))) {
-                throw std::runtime_error(png + ": cannot write the chart");
-            }
+            sim::writeImageFile(barChart("test images right by distance to another place's view",
+                                         setNames, bands, values),
+                                png);
         }
         if (Status s = writeFileAtomically(a->out + ".csv", csv); !s) {
             failWith(s.error());

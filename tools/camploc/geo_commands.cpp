@@ -19,6 +19,7 @@
 
 #include <camploc/core/files.h>
 #include <camploc/eval/geometric_eval.h>
+#include <camploc/sim/survey.h>
 
 #include "commands.h"
 
@@ -119,9 +120,7 @@ void drawPlot(const localize::PosedDataset& data, const std::vector<localize::Ev
             arrow(s.estimate, cv::Scalar(0, 0, 220), 1);
         }
     }
-    if (!cv::imwrite(path, img)) {
-        throw std::runtime_error(fmt::format("{}: cannot write the plot", path));
-    }
+    sim::writeImageFile(img, path);  // throws naming the file and the errno
 }
 
 /// The feature options both evaluations take from the command line alike
@@ -328,9 +327,7 @@ void drawSummaryPlot(const std::string& csvPath, const std::string& path) {
                 {10, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     cv::putText(img, "red lines: 95% / 90% (issue targets with noise); green: 99% / 98% (without)",
                 {10, 40}, cv::FONT_HERSHEY_SIMPLEX, 0.42, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
-    if (!cv::imwrite(path, img)) {
-        throw std::runtime_error(fmt::format("{}: cannot write the plot", path));
-    }
+    sim::writeImageFile(img, path);  // throws naming the file and the errno
 }
 
 void runGridEval(const GeoEvalArgs& a) {

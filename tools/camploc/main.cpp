@@ -1,7 +1,10 @@
 // camploc: the command-line front end (map building, evaluation, recording,
 // decoding, simulation). Each subcommand is a thin layer over the libraries;
 // see commands.h for how areas register theirs.
+#include <cerrno>
+#include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <exception>
 #include <iostream>
 
@@ -43,6 +46,13 @@ int main(int argc, char** argv) {
         return 2;
     } catch (const std::exception& e) {
         std::cerr << "camploc: " << e.what() << "\n";
+        return 1;
+    }
+    // Output printed to a full disk or a closed pipe fails only at the flush:
+    // say so instead of exiting 0 with the output cut short.
+    std::cout.flush();
+    if (std::fflush(stdout) != 0 || std::ferror(stdout) != 0 || !std::cout) {
+        std::cerr << "camploc: writing standard output: " << std::strerror(errno) << "\n";
         return 1;
     }
     return tools::exitCode();

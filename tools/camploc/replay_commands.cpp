@@ -16,6 +16,7 @@
 #include <camploc/core/files.h>
 #include <camploc/hal/recording.h>
 #include <camploc/replay/report.h>
+#include <camploc/sim/survey.h>
 #include <camploc/site/map_file.h>
 #include <camploc/site/site.h>
 
@@ -136,9 +137,7 @@ void drawMap(const localize::SiteDescription& site, const replay::ReplayReport& 
                 cv::Point(10, 45), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(60, 60, 60), 1,
                 cv::LINE_AA);
     drawScaleText(img, scale);
-    if (!cv::imwrite(path, img)) {
-        throw std::runtime_error(fmt::format("{}: cannot write the map plot", path));
-    }
+    sim::writeImageFile(img, path);  // throws naming the file and the errno
 }
 
 void writeText(const std::string& path, const std::string& text) {

@@ -19,6 +19,7 @@
 
 #include <camploc/core/yaml.h>
 #include <camploc/sim/scene.h>
+#include <camploc/sim/survey.h>
 #include <camploc/site/geodesy.h>
 #include <camploc/site/route.h>
 #include <camploc/site/site.h>
@@ -162,9 +163,7 @@ void drawMap(const localize::SiteDescription& site, const localize::Route& route
         cv::putText(img, "N", tip + cv::Point(-16, 6), cv::FONT_HERSHEY_SIMPLEX, 0.5,
                     cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     }
-    if (!cv::imwrite(path, img)) {
-        throw std::runtime_error("--png: cannot write " + path);
-    }
+    sim::writeImageFile(img, path);  // throws naming the file and the errno
 }
 
 void runRoute(const RouteArgs& a) {
