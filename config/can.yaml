@@ -5,6 +5,9 @@
 can:
   # socketcan: a CAN_RAW socket on `interface`; candump: write what would be
   # sent to a candump log (and read commands from another); memory: tests.
+  # With socketcan or memory, `log: {output: FILE}` keeps a candump copy of
+  # what was sent beside the bus (no input). Lines are written whole; a full
+  # disk is retried once a second (docs/can-protocol.md).
   transport: candump
   interface: can0
   fd: false
