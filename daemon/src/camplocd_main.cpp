@@ -35,7 +35,8 @@ constexpr int kExitConfig = 2;
 constexpr int kExitMap = 3;
 constexpr int kExitCamera = 4;
 constexpr int kExitCan = 5;
-constexpr int kExitUsage = EX_USAGE;  // 64, sysexits.h
+constexpr int kExitUsage = EX_USAGE;    // 64, sysexits.h
+constexpr int kExitLogLost = EX_IOERR;  // 74
 
 constexpr const char* kExitCodesHelp =
     "Exit codes:\n"
@@ -45,7 +46,9 @@ constexpr const char* kExitCodesHelp =
     "  3  the map cannot be loaded or is invalid\n"
     "  4  the camera cannot be opened or started\n"
     "  5  the CAN transport cannot be opened\n"
-    "  64 usage error: an unknown option, a missing or invalid value (e.g. --max-ticks -1)\n";
+    "  64 usage error: an unknown option, a missing or invalid value (e.g. --max-ticks -1)\n"
+    "  74 stopped as for 0, but lines of the CAN log could not be written (disk full, I/O\n"
+    "     error; the daemon kept running degraded and logged how many)\n";
 
 void logReport(const camploc::Logger& log, const camploc::daemon::RealtimeReport& r) {
     for (const std::string& a : r.applied) {
@@ -181,8 +184,8 @@ int main(int argc, char** argv) {
         options.lockStepClock = lockStepClock;
         daemon::DaemonRunner runner(config, std::move(map).value(), **camera, **bus, *clock,
                                     notifier, &signals, options);
-        (void)runner.run();
-        return kExitOk;
+        const daemon::RunSummary summary = runner.run();
+        return summary.canLogLinesLost > 0 ? kExitLogLost : kExitOk;
     } catch (const std::exception& e) {
         log.error("internal error: {}", e.what());
         return kExitInternal;

@@ -303,6 +303,12 @@ RunSummary DaemonRunner::run() {
     (void)notifier_.stopping();
     pipeline_.finish();
     camera_.stop();
+    const hal::CanBusStatus bus = pipeline_.busStatus();
+    summary_.canLogLinesLost = bus.logLinesLost;
+    if (bus.logLinesLost > 0) {
+        log_.error("CAN log: {} lines were not written in this run (last error: {})",
+                   bus.logLinesLost, bus.logError);
+    }
     const PipelineStats& s = pipeline_.stats();
     log_.notice(
         "stopped after {} ticks ({}): {} frames, stage 1 {}, stage 2 {} ({} fixes, {} refusals, "

@@ -385,6 +385,43 @@ TEST(Camplocd, SighupAppliesTheLocalizerSettingsAndNamesTheSectionsNeedingAResta
         << "expected stage 2 runs after the reload switched it on: " << err.substr(at, 80);
 }
 
+TEST(Camplocd, ACanLogOnAFullDiskKeepsItLocalizingAndExits74WithTheCount) {
+    const std::filesystem::path dir = fixture().dir / "proc-disk-full";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    // /dev/full: every write of the log fails with ENOSPC.
+    std::ofstream(dir / "camplocd.yaml") << "map: '" << fixture().map.string()
+                                         << "'\n"
+                                            "camera:\n"
+                                            "  driver: recording\n"
+                                            "  recording: {path: '"
+                                         << fixture().drive.string()
+                                         << "', mode: lockstep}\n"
+                                            "can:\n"
+                                            "  transport: candump\n"
+                                            "  log: {output: /dev/full}\n"
+                                            "localizer: {stage2: false}\n";
+    const std::string command =
+        fmt::format("'{}' -c '{}' --max-ticks 40 2>'{}'", CAMPLOCD_PATH,
+                    (dir / "camplocd.yaml").string(), (dir / "stderr.txt").string());
+    const int rc = std::system(command.c_str());
+    const std::string err = readAll(dir / "stderr.txt");
+    ASSERT_TRUE(WIFEXITED(rc)) << err;
+    EXPECT_EQ(WEXITSTATUS(rc), 74) << "expected exit 74 (CAN log lines lost); camplocd said:\n"
+                                   << err;
+    EXPECT_NE(err.find("stopped after 40 ticks (tick limit)"), std::string::npos)
+        << "expected all 40 ticks to run with the log failing:\n"
+        << err;
+    std::size_t failures = 0;
+    for (std::size_t at = err.find("CAN log: /dev/full: write failed: No space left on device");
+         at != std::string::npos;
+         at = err.find("CAN log: /dev/full: write failed: No space left on device", at + 1)) {
+        ++failures;
+    }
+    EXPECT_EQ(failures, 1u) << "expected the failure logged once in 8 s of recording:\n" << err;
+    EXPECT_NE(err.find("lines were not written in this run"), std::string::npos) << err;
+}
+
 /// A frame source (test-only) that hands out synthetic frames until told to
 /// stall, then blocks in next() until released: a stuck camera driver.
 class StallingSource final : public hal::FrameSource {

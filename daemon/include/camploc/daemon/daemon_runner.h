@@ -60,6 +60,8 @@ struct RunSummary {
     bool terminated = false;  ///< SIGTERM/SIGINT or requestStop()
     std::uint64_t reloads = 0;
     std::uint64_t reloadFailures = 0;
+    /// Lines of the CAN log that could not be written (disk full, I/O error).
+    std::uint64_t canLogLinesLost = 0;
 };
 
 class DaemonRunner {

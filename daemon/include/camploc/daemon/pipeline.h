@@ -166,6 +166,8 @@ public:
     bool paused() const { return paused_; }
     /// "tracking place 24 snow-patio 0.97, 10.0 frames/s, latency p99 12.3 ms, ...".
     std::string statusLine() const;
+    /// The CAN transport's status now (counters, the CAN log's state).
+    hal::CanBusStatus busStatus() const { return bus_.status(); }
 
 private:
     struct TickState;
