@@ -17,6 +17,7 @@
 #include <camploc/hal/recording.h>
 #include <camploc/replay/report.h>
 #include <camploc/replay/tum.h>
+#include <camploc/sim/survey.h>
 #include <camploc/site/map_file.h>
 #include <camploc/site/site.h>
 
@@ -140,9 +141,7 @@ void drawMap(const localize::SiteDescription& site, const replay::ReplayReport& 
                 cv::Point(10, 45), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(60, 60, 60), 1,
                 cv::LINE_AA);
     drawScaleText(img, scale);
-    if (!cv::imwrite(path, img)) {
-        throw std::runtime_error(fmt::format("{}: cannot write the map plot", path));
-    }
+    sim::writeImageFile(img, path);  // throws naming the file and the errno
 }
 
 void writeText(const std::string& path, const std::string& text) {

@@ -60,6 +60,8 @@ struct RunSummary {
     bool terminated = false;  ///< SIGTERM/SIGINT or requestStop()
     std::uint64_t reloads = 0;
     std::uint64_t reloadFailures = 0;
+    /// Lines of the CAN log that could not be written (disk full, I/O error).
+    std::uint64_t canLogLinesLost = 0;
 };
 
 class DaemonRunner {
@@ -105,7 +107,9 @@ private:
     MonotonicNs lastStatusSteadyNs_ = 0;
     MonotonicNs lastLogSteadyNs_ = 0;
     MonotonicNs lastFrameSteadyNs_ = 0;
-    RepeatLimiter cameraErrors_{10 * kNsPerSecond};
+    /// Camera failures, rate-limited on the runner's clock (lock-step: the
+    /// recording's).
+    RepeatLimiter cameraErrors_{"camera", "frames missed", 60 * kNsPerSecond};
 
     // A reload in progress: loaded on reloadThread_, taken at a tick boundary.
     std::jthread reloadThread_;
