@@ -1,6 +1,7 @@
 // Tests of stage 2, geometric localization (localize/geometric.h).
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <numbers>
 #include <set>
 #include <tuple>
@@ -390,6 +391,7 @@ TEST(GeoLocalize, IndexedAndLinearSearchesAgreeAndAreRight) {
     mo.selectionRule = true;
     const GeometricModel model(fx.views, fx.k, mo, HeadingBins{0.0, degToRad(45.0)});
     int agree = 0, correctIndexed = 0, correctLinear = 0, total = 0;
+    std::map<std::pair<int, int>, int> truthCount;  // queries per (cell, heading)
     for (int c = 0; c < 10; ++c) {
         for (int h = 0; h < 8; h += 3) {
             const cv::Mat q = fx.place.view(c, h, 2.5, 1.5, -1.0, 3.0, 7000 + c * 8 + h);
@@ -400,6 +402,7 @@ TEST(GeoLocalize, IndexedAndLinearSearchesAgreeAndAreRight) {
             lo.search = SearchMode::kLinear;
             const auto b = localizeGeometricImage(model, q, FeatureOptions{}, fx.k, lo);
             ++total;
+            ++truthCount[{c, h}];
             ASSERT_TRUE(a && b) << "query cell " << c << " heading " << h << " refused";
             agree += a->cell == b->cell && a->headingBin == b->headingBin;
             correctIndexed += a->cell == c && a->headingBin == h;
@@ -408,6 +411,17 @@ TEST(GeoLocalize, IndexedAndLinearSearchesAgreeAndAreRight) {
     }
     EXPECT_GE(agree, total - 1) << "indexed and linear decisions should agree on all but one of "
                                 << total << " queries";
+    // The best constant answer, always the most frequent (cell, heading) of
+    // the queries, is right on 1 of 30 (each query is its own view); the
+    // floor of all but one (measured: 29 of 30 both ways, agreeing on all
+    // 30) stands above it by more than half the queries.
+    int constant = 0;
+    for (const auto& [view, n] : truthCount) {
+        constant = std::max(constant, n);
+    }
+    EXPECT_GE(total - 1, constant + total / 2)
+        << "the floor " << total - 1 << " must stand clearly above the best constant answer ("
+        << constant << " of " << total << " queries)";
     EXPECT_GE(correctLinear, total - 1)
         << "linear scan correct on " << correctLinear << "/" << total;
     EXPECT_GE(correctIndexed, total - 1) << "indexed correct on " << correctIndexed << "/" << total;

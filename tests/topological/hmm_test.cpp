@@ -216,6 +216,17 @@ Synthetic makeSequence(std::size_t places, const std::vector<int>& route, int fr
     return s;
 }
 
+/// The best constant answer's score on a sequence: the frames of its most
+/// frequent true place (what always naming that place gets right).
+int bestConstantCorrect(const std::vector<int>& truth) {
+    std::map<int, int> count;
+    int best = 0;
+    for (int p : truth) {
+        best = std::max(best, ++count[p]);
+    }
+    return best;
+}
+
 Graph chain(std::size_t n) {
     std::vector<std::pair<std::size_t, std::size_t>> e;
     for (std::size_t i = 0; i + 1 < n; ++i) {
@@ -256,7 +267,16 @@ TEST(ForwardFilter, ConvergesAndRecoversAfterATeleport) {
     // Single frames are right about half the time here (measured: ML 28 of
     // 56, HMM 42 of 56; the HMM lags a frame or two at each place change).
     EXPECT_GE(hmmCorrect, mlCorrect + 10) << "the HMM must clearly beat ML on a noisy sequence";
-    EXPECT_GE(hmmCorrect, static_cast<int>(0.7 * static_cast<double>(s.ll.size())));
+    // The floor, 70% of the frames, stands far above the best constant
+    // answer (always the most frequent place: 4 of 56 frames, one visit);
+    // checked here with a margin of a quarter of the frames.
+    const int floor = static_cast<int>(0.7 * static_cast<double>(s.ll.size()));
+    const int constant = bestConstantCorrect(s.truth);
+    EXPECT_GE(floor, constant + static_cast<int>(s.ll.size()) / 4)
+        << "the floor " << floor << " must stand clearly above the best constant answer ("
+        << constant << " of " << s.ll.size() << " frames)";
+    EXPECT_GE(hmmCorrect, floor) << "HMM correct on " << hmmCorrect << " of " << s.ll.size()
+                                 << " frames (measured 42)";
 }
 
 TEST(ForwardFilter, OutlierFramesOnlyPredictAndAreLost) {
@@ -288,7 +308,20 @@ TEST(NaiveBayes, DoesNotCollapseToMlByUnderflow) {
         nbCorrect += b->bestIndex == 3;
         mlCorrect += classifyMaximumLikelihood(s.ll[k]).bestIndex == 3;
     }
-    EXPECT_GT(nbCorrect, mlCorrect) << "accumulated evidence must beat single frames";
+    // The sequence stays in place 3 by design (it tests the accumulation of
+    // evidence, not tracking), so the best constant answer, always place 3,
+    // is right on every frame and no floor on nbCorrect can stand above it.
+    // The floor below only says the filter settles; what shows it
+    // accumulates evidence is the margin over single-frame ML on the same
+    // likelihoods (measured: naive Bayes 18, ML 11 of 20 frames).
+    const int constant = bestConstantCorrect(s.truth);
+    ASSERT_EQ(constant, static_cast<int>(s.ll.size()))
+        << "the sequence is no longer one place: give nbCorrect a floor above the best constant "
+           "answer ("
+        << constant << " of " << s.ll.size() << " frames)";
+    EXPECT_GE(nbCorrect, mlCorrect + 4)
+        << "accumulated evidence must clearly beat single frames (naive Bayes " << nbCorrect
+        << ", ML " << mlCorrect << " of " << s.ll.size() << "; measured 18 and 11)";
     EXPECT_GE(nbCorrect, 15) << "naive Bayes should settle on place 3 within 5 of 20 frames";
 }
 
