@@ -1,7 +1,9 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
+#include <set>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -202,6 +204,40 @@ TEST(Routes, ParsesTeleportsAndNamesBadLines) {
     EXPECT_THAT(bad.error().message, HasSubstr("x2"));
 }
 
+/// An upper bound on the best constant answer's fraction on a ten-fold
+/// route: the most visited place holds at most its visits times the most
+/// images a visit draws, every other visit at least the fewest.
+double constantFractionBound(const EvalRoute& route, const TenfoldOptions& o) {
+    std::map<int, int> visits;
+    int most = 0;
+    for (int id : route.placeIds) {
+        most = std::max(most, ++visits[id]);
+    }
+    const double best = static_cast<double>(most) * o.maxImagesPerVisit;
+    const double rest =
+        static_cast<double>(static_cast<int>(route.placeIds.size()) - most) * o.minImagesPerVisit;
+    return best / (best + rest);
+}
+
+/// The best constant answer on a VPR query set, counted as `score` counts:
+/// the queries that one reference place answers right, for the reference
+/// place that answers most of them.
+int constantCorrect(const VprInput& in, bool tolerant) {
+    std::map<int, int> right;
+    int best = 0;
+    for (std::size_t q = 0; q < in.query.size(); ++q) {
+        if (tolerant) {
+            std::set<int> refs(in.toleranceMatch[q].begin(), in.toleranceMatch[q].end());
+            for (int ref : refs) {
+                best = std::max(best, ++right[ref]);
+            }
+        } else {
+            best = std::max(best, ++right[in.exactMatch[q]]);
+        }
+    }
+    return best;
+}
+
 TEST(Tenfold, HmmLocalizesAndRecoversOnASeparableSurvey) {
     const auto [dir, site, survey] = tinySurvey("topo_tenfold");
     const std::vector<EvalRoute> routes{
@@ -228,7 +264,16 @@ TEST(Tenfold, HmmLocalizesAndRecoversOnASeparableSurvey) {
     EXPECT_EQ(hmm.descriptor, "colour-hist-1x1");
     EXPECT_EQ(hmm.classifier, "hmm");
     EXPECT_GT(hmm.totalImages, 3 * 5 * 3 - 1) << "3 folds x 5 visits x >= 3 images";
-    EXPECT_GE(hmm.fraction(), 0.95) << "separable places must be localized";
+    // The best constant answer, always the place the kidnap route visits
+    // twice, scores at most 0.64 (2 visits of at most 8 images against 3 of
+    // at least 3); the floor stands above that by 0.2. Measured: 82 of 82
+    // images (1.0).
+    const double constant = constantFractionBound(routes[1], o);
+    EXPECT_GE(0.95, constant + 0.2) << "the floor must stand clearly above the best constant "
+                                       "answer (at most "
+                                    << constant << ")";
+    EXPECT_GE(hmm.fraction(), 0.95) << "separable places must be localized (" << hmm.correct
+                                    << " of " << hmm.totalImages << ")";
     EXPECT_LE(hmm.localizeAvg, 1.5);
     EXPECT_GE(hmm.kidnapAvg, 1.0) << "a teleport route reports the kidnapped-robot time";
     EXPECT_LE(hmm.kidnapAvg, 2.0);
@@ -268,7 +313,16 @@ TEST(Tenfold, FusedSetIsOneRowAndTheConfusionCountsEveryTestImage) {
     ASSERT_TRUE(report.ok()) << report.error().message;
     ASSERT_EQ(report->rows.size(), 1u) << "one fused set, one route, one classifier";
     EXPECT_EQ(report->rows[0].descriptor, "colour-hist-1x1+hog-64x24-c8:0.5");
-    EXPECT_GE(report->rows[0].fraction(), 0.95) << "separable places must be localized";
+    // As above: the walk visits place 5 twice, so the best constant answer
+    // scores at most 0.64 and the floor stands 0.2 above it. Measured:
+    // 78 of 78 images (1.0).
+    const double constant = constantFractionBound(routes[0], o);
+    EXPECT_GE(0.95, constant + 0.2) << "the floor must stand clearly above the best constant "
+                                       "answer (at most "
+                                    << constant << ")";
+    EXPECT_GE(report->rows[0].fraction(), 0.95)
+        << "separable places must be localized (" << report->rows[0].correct << " of "
+        << report->rows[0].totalImages << ")";
     ASSERT_EQ(report->checks.size(), 1u);
     const TenfoldCheck& check = report->checks[0];
     ASSERT_EQ(check.confusion.size(), 4u) << "4 x 4 places";
@@ -408,7 +462,13 @@ TEST(CorridorRegression, RecallStaysAboveTheMeasuredFloor) {
     ASSERT_TRUE(r.ok()) << r.error().message;
     ASSERT_EQ(r->methods.size(), 3u);
     // Measured (docs/topological.md): ML 26/111, forward 107/111, Viterbi 111/111
-    // within the ground-truth tolerance.
+    // within the ground-truth tolerance. The best constant answer, the one
+    // reference place inside the most queries' tolerance sets, gets
+    // 5 of 111: every floor stands at least 10 queries above it.
+    const int constant = constantCorrect(*in, /*tolerant=*/true);
+    EXPECT_GE(22, constant + 10) << "the ML floor must stand clearly above the best constant "
+                                    "answer ("
+                                 << constant << " of " << r->methods[0].queries << ")";
     EXPECT_GE(r->methods[0].correctTolerant, 22) << "ML recall@1 floor";
     EXPECT_GE(r->methods[1].correctTolerant, 100) << "forward filter recall@1 floor";
     EXPECT_GE(r->methods[2].correctTolerant, 105) << "Viterbi recall@1 floor";
@@ -454,7 +514,13 @@ TEST(NordlandRegression, LocalContrastForwardFilterStaysAboveTheMeasuredFloor) {
     ASSERT_TRUE(r.ok()) << r.error().message;
     ASSERT_EQ(r->methods.size(), 3u);
     // Measured: forward 1958 / 2000 exact (40 frames to lock on at the start),
-    // Viterbi 2000 / 2000.
+    // Viterbi 2000 / 2000. The best constant answer, always the reference
+    // frame most queries match exactly, gets 1 of 2000: the floors
+    // stand at least 1500 above it.
+    const int constant = constantCorrect(*in, /*tolerant=*/false);
+    EXPECT_GE(1940, constant + 1500) << "the floors must stand clearly above the best constant "
+                                        "answer ("
+                                     << constant << " of " << r->methods[1].queries << ")";
     EXPECT_GE(r->methods[1].correctExact, 1940) << "forward filter recall@1 exact floor (97%)";
     EXPECT_GE(r->methods[2].correctExact, 1960) << "Viterbi recall@1 exact floor (98%)";
     // Control: the same model with a descriptor that recognises almost
