@@ -15,6 +15,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
@@ -211,14 +212,23 @@ struct StatusCounts {
     int offRoute = 0;
     int goalReached = 0;
     int lost = 0;
+    /// The best constant answer's correct places: the frames of the true
+    /// place the window spends most frames in (always naming it).
+    int constantPlace = 0;
     double onRouteShare() const { return static_cast<double>(onRoute) / std::max(1, localized); }
+    double correctShare() const { return static_cast<double>(correctPlace) / std::max(1, frames); }
+    double constantShare() const {
+        return static_cast<double>(constantPlace) / std::max(1, frames);
+    }
 };
 
 StatusCounts countStatuses(const Replay& r, const std::vector<GroundTruth>& truth, std::size_t from,
                            std::size_t to) {
     StatusCounts c;
+    std::map<int, int> framesIn;  // frames per true place
     for (std::size_t i = from; i < to; ++i) {
         ++c.frames;
+        c.constantPlace = std::max(c.constantPlace, ++framesIn[truth[i].placeId]);
         c.correctPlace += r.ticks[i].localization->placeId == truth[i].placeId ? 1 : 0;
         const can::RouteStatus s = *r.ticks[i].guidance->status;
         if (s == can::RouteStatus::kLost) {
@@ -233,12 +243,23 @@ StatusCounts countStatuses(const Replay& r, const std::vector<GroundTruth>& trut
     return c;
 }
 
+/// The share of frames [from, to) that always reporting "on route" gets
+/// right: those whose true place is on `route` before its goal.
+double constantOnRouteShare(const std::vector<GroundTruth>& truth, const std::vector<int>& route,
+                            std::size_t from, std::size_t to) {
+    int right = 0;
+    for (std::size_t i = from; i < to; ++i) {
+        right += std::find(route.begin(), route.end() - 1, truth[i].placeId) != route.end() - 1;
+    }
+    return static_cast<double>(right) / static_cast<double>(std::max<std::size_t>(1, to - from));
+}
+
 std::string describe(const StatusCounts& c) {
     return fmt::format(
-        "{} frames: correct place {}, localized {}, on route {} ({:.3f} of localized), off route "
-        "{}, goal reached {}, lost {}",
-        c.frames, c.correctPlace, c.localized, c.onRoute, c.onRouteShare(), c.offRoute,
-        c.goalReached, c.lost);
+        "{} frames: correct place {} ({:.3f}; the best constant answer {}, {:.3f}), localized "
+        "{}, on route {} ({:.3f} of localized), off route {}, goal reached {}, lost {}",
+        c.frames, c.correctPlace, c.correctShare(), c.constantPlace, c.constantShare(), c.localized,
+        c.onRoute, c.onRouteShare(), c.offRoute, c.goalReached, c.lost);
 }
 
 /// The first frame in the goal place, and the first goal-reached status from it.
@@ -318,8 +339,26 @@ TEST(GuidanceDrive, FarEndToFuelKeepsOnRouteAndEndsInGoalReached) {
     // the fuel station from the garage apron), 48 lost; goal reached in the
     // arrival frame and in 71 of the 73 frames from it. (The untempered map
     // before: 1192 localized, 0.910 on route, 27 goal reached too early.)
+    // The route share cannot carry an accuracy floor: the drive stays on
+    // its route (checked above), so the best constant answer, always "on
+    // route", scores 1.0 before the arrival and no bound can stand above it;
+    // the share bound only limits false off-route statuses. What shows the
+    // camera is used is the share of frames naming the true place: measured
+    // 0.731 before the arrival, where the best constant answer (the place
+    // the drive spends most frames in) gets 155 of 1229 (0.126); the floor
+    // 0.60 stands at least 0.2 above it. (Goal reached at the fuel station
+    // is the same case as the route share: always "goal reached" is right
+    // there.)
+    const double constantOnRoute = constantOnRouteShare(truth, route, 0, arrival.frame);
     EXPECT_GE(before.onRouteShare(), 0.85)
-        << "share of localized frames on route before the arrival (measured 0.928)";
+        << "share of localized frames on route before the arrival (measured 0.928; always on "
+           "route: "
+        << constantOnRoute << ", so this is no accuracy floor)";
+    EXPECT_GE(0.60, before.constantShare() + 0.2)
+        << "the correct-place floor must stand clearly above the best constant answer ("
+        << before.constantShare() << ")";
+    EXPECT_GE(before.correctShare(), 0.60)
+        << "share of frames naming the true place before the arrival (measured 0.731)";
     EXPECT_GE(before.localized, before.frames * 93 / 100)
         << "localized frames before the arrival (measured 1181 of 1229)";
     EXPECT_LE(before.goalReached, 40) << "goal reached before arriving (measured 6)";
@@ -414,8 +453,31 @@ TEST(GuidanceDrive, KidnappedMidRouteReplansWithinTheRelocalizationTime) {
     EXPECT_LE(*replanned, *relocalized + 1)
         << "guidance re-plans within the relocalization time (the same tick; measured 0 frames "
            "after the kidnapping for both)";
-    EXPECT_GE(first.onRouteShare(), 0.90) << "on route before the kidnapping (measured 0.967)";
-    EXPECT_GE(second.onRouteShare(), 0.80) << "on route on the new route (measured 0.843)";
+    // As in the drive above, always "on route" scores 1.0 on both stretches
+    // (the share bounds limit false off-route statuses, they are no accuracy
+    // floor); the correct-place floors stand above the best constant answer
+    // (the stretch's most frequent true place): before the kidnapping
+    // measured 0.799 against the constant's 154 of 299 (0.515), floor 0.70
+    // at least 0.15 above it; on the new route measured 0.670 against 155 of
+    // 509 (0.305), floor 0.55 at least 0.2 above it.
+    EXPECT_GE(first.onRouteShare(), 0.90)
+        << "on route before the kidnapping (measured 0.967; always on route: "
+        << constantOnRouteShare(truth, before, 0, *kidnap) << ")";
+    EXPECT_GE(second.onRouteShare(), 0.80)
+        << "on route on the new route (measured 0.843; always on route: "
+        << constantOnRouteShare(truth, after, settled, arrival.frame) << ")";
+    EXPECT_GE(0.70, first.constantShare() + 0.15)
+        << "the correct-place floor before the kidnapping must stand clearly above the best "
+           "constant answer ("
+        << first.constantShare() << ")";
+    EXPECT_GE(first.correctShare(), 0.70)
+        << "share of frames naming the true place before the kidnapping (measured 0.799)";
+    EXPECT_GE(0.55, second.constantShare() + 0.2)
+        << "the correct-place floor on the new route must stand clearly above the best constant "
+           "answer ("
+        << second.constantShare() << ")";
+    EXPECT_GE(second.correctShare(), 0.55)
+        << "share of frames naming the true place on the new route (measured 0.670)";
     EXPECT_LE(second.goalReached, 40) << "goal reached before arriving (measured 6)";
     ASSERT_TRUE(arrival.goalReached.has_value());
     EXPECT_LE(*arrival.goalReached - arrival.frame, 10u) << "goal reached within 2 s of arriving";
