@@ -256,6 +256,25 @@ TEST(Tenfold, HmmLocalizesAndRecoversOnASeparableSurvey) {
     EXPECT_EQ(check.descriptor, "colour-hist-1x1");
     EXPECT_EQ(check.trainImages, 96 * 2) << "each image trains in 2 of 3 folds";
     EXPECT_EQ(check.testImages, 96) << "each image is tested in 1 of 3 folds";
+    // The best constant answer, always the place with the most test images
+    // (a row of the confusion matrix: the true place), is right on a quarter
+    // of them (four places of 24 images; the training images are as
+    // balanced); both floors stand at least 0.5 above it. Measured: 1.0 on
+    // the training and on the 96 test images.
+    long tested = 0, mostOfOnePlace = 0;
+    for (const std::vector<long>& row : check.confusion) {
+        long n = 0;
+        for (long v : row) {
+            n += v;
+        }
+        tested += n;
+        mostOfOnePlace = std::max(mostOfOnePlace, n);
+    }
+    const double constantAccuracy =
+        static_cast<double>(mostOfOnePlace) / static_cast<double>(std::max(1L, tested));
+    EXPECT_GE(0.95, constantAccuracy + 0.5)
+        << "the accuracy floors must stand clearly above the best constant answer ("
+        << constantAccuracy << ")";
     EXPECT_GE(check.trainAccuracy(), 0.99) << "training images are recognised as their place";
     EXPECT_GE(check.testAccuracy(), 0.95) << "separable test images are recognised";
     ASSERT_EQ(rows->size(), 2u * 2u * 2u) << "route x descriptor x classifier";

@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 #include <vector>
 
@@ -120,6 +122,17 @@ TEST(Pca, DiscriminantFindsTheDirectionThatSeparatesTheClasses) {
         return static_cast<double>(right) / static_cast<double>(z.rows());
     };
     const Eigen::MatrixXd zPca = projectAll(*pca);
+    // The best constant answer, always the most frequent class, is right on
+    // a third of the points (three classes of perClass points); the floor
+    // 0.9 stands at least 0.3 above it. Measured: 0.98 (PCA's axes 0.45).
+    std::map<int, int> perLabel;
+    int mostFrequent = 0;
+    for (int l : labels) {
+        mostFrequent = std::max(mostFrequent, ++perLabel[l]);
+    }
+    const double constant = static_cast<double>(mostFrequent) / static_cast<double>(x.rows());
+    EXPECT_GE(0.9, constant + 0.3)
+        << "the floor must stand clearly above the best constant answer (" << constant << ")";
     EXPECT_GT(nearestMeanAccuracy(y), 0.9) << "the classes are 4 noise deviations apart";
     EXPECT_LT(nearestMeanAccuracy(zPca), 0.75) << "PCA keeps the noise axis";
 }
