@@ -8,7 +8,7 @@ if(CAMPLOC_BUILD_TOOLS)
     set(_scene ${PROJECT_SOURCE_DIR}/config/sites/sample-camp.scene.yaml)
     # Output folders and files: a non-empty folder needs --force, which
     # clears only the command's own files; an output that is an input is
-    # refused (sim, map build, record, replay report, route).
+    # refused (sim, map build, record, replay report, route, eval topo/vpr/geo).
     add_test(NAME cli.output_refusals
         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/sim/output_refusals_cli.sh $<TARGET_FILE:camploc>
             ${_scene} ${CMAKE_CURRENT_BINARY_DIR}/output-refusals)

@@ -72,7 +72,8 @@ expect_file drive_force "$out/drive/index.tsv"
 
 # An output that is an input, spelled another way.
 cp "$scene" "$out/scene.yaml"
-inputs=("$out/scene.yaml" "$out/survey/manifest.csv" "$out/survey/site.yaml"
+printf 'loop: 0 1\n' >"$out/routes.csv"
+inputs=("$out/scene.yaml" "$out/routes.csv" "$out/survey/manifest.csv" "$out/survey/site.yaml"
         "$out/drive/index.tsv" "$out/drive/recording.yaml")
 before=$(md5sum "${inputs[@]}")
 expect_refusal site_over_scene "--out .*: is the input scene" \
@@ -97,6 +98,36 @@ expect_refusal report_over_can_log "--csv .*: is the input --can" \
     --site "$out/survey/site.yaml" --csv "$out/drive/index.tsv"
 expect_refusal route_over_site "--png .*: is the input site" \
     "$camploc" route "$out/survey/site.yaml" --goal main-dome --png "$out/survey/site.yaml"
+# The evaluations: eval topo's prefix (each file it names), eval vpr's and
+# eval geo's outputs against the dataset or survey they read. The datasets
+# folder here is a stand-in: the refusal comes before anything is loaded.
+topo() {
+    "$camploc" eval topo --survey "$out/survey/manifest.csv" --site "$out/survey/site.yaml" \
+        --routes "$out/routes.csv" --threads 1 "$@"
+}
+expect_refusal topo_over_manifest "--out .*manifest.csv: is the input --survey" \
+    topo --out "$out/survey/./manifest"
+expect_refusal topo_over_routes "--out .*routes.csv: is the input --routes" \
+    topo --out "$out/./routes"
+expect_refusal topo_route_png_over_image "--out .*: is inside the input --survey .*images" \
+    topo --out "$out/survey/images/x"
+mkdir -p "$out/datasets/nordland" "$out/datasets/strecha/fountain-P11"
+for opt in --csv --pr-csv --pr-png --frames-csv; do
+    expect_refusal "vpr_into_dataset_${opt#--}" "^camploc: $opt .*: is inside the input --dataset" \
+        env CAMPLOC_DATASETS="$out/datasets" "$camploc" eval vpr --threads 1 \
+        "$opt" "$out/datasets/nordland/out"
+done
+expect_refusal geo_into_dataset "^camploc: --plot .*: is inside the input --dataset" \
+    env CAMPLOC_DATASETS="$out/datasets" "$camploc" eval geo --dataset strecha \
+    --datasets "$out/datasets" --plot "$out/datasets/strecha/fountain-P11/plot.png"
+expect_refusal geo_grid_over_manifest "^camploc: --csv .*manifest.csv: is the input --survey" \
+    "$camploc" eval geo --grid none --survey "$out/survey" --csv "$out/survey/manifest.csv"
+expect_refusal geo_grid_over_image "^camploc: --summary-csv .*: is inside the input --survey" \
+    "$camploc" eval geo --grid none --survey "$out/survey" --summary-csv "$out/survey/images/s.csv"
+expect_refusal geo_summary_plot_over_csv "^camploc: --summary-plot .*: is the input --summary-csv" \
+    "$camploc" eval geo --grid none --survey "$out/survey" --summary-csv "$out/sum.csv" \
+    --summary-plot "$out/./sum.csv"
+
 # Every refusal left the inputs as they were.
 if [[ $(md5sum "${inputs[@]}") != "$before" ]]; then
     echo "FAIL inputs_intact: an input changed: $(md5sum "${inputs[@]}")"

@@ -16,6 +16,7 @@
 #include <camploc/topological/topo_map.h>
 
 #include "commands.h"
+#include "outputs.h"
 #include "progress.h"
 
 namespace camploc::tools {
@@ -173,6 +174,16 @@ void registerEvalCommands(CLI::App& app) {
             localize::findDatasets(a->datasets.empty() ? "../shared/datasets" : a->datasets);
         if (!root) {
             failWith(root.error());
+        }
+        // Every output is checked before the (long) evaluation starts: none
+        // may be a file of the dataset read.
+        const std::vector<InputPath> inputs{{"--dataset", *root / a->dataset}};
+        for (const auto& [option, path] :
+             {std::pair{"--csv", &a->csv}, std::pair{"--pr-csv", &a->prCsv},
+              std::pair{"--pr-png", &a->prPng}, std::pair{"--frames-csv", &a->framesCsv}}) {
+            if (!path->empty()) {
+                refuseOutputThatIsAnInput(option, *path, inputs);
+            }
         }
         Result<localize::VprInput> in =
             a->dataset == "nordland"
@@ -433,12 +444,29 @@ void registerEvalTopoCommand(CLI::App* eval) {
     topo->add_option("--seed", a->seed, "random seed of folds and image draws");
     topo->add_option("--threads", a->threads, "worker threads (0 = all cores)");
     topo->callback([a] {
-        const localize::SiteDescription site = localize::loadSiteDescription(a->site);
-        const localize::SurveyManifest survey = localize::loadSurveyManifest(a->survey);
+        // The prefix names many files (see --out); a file that is one of the
+        // inputs, or lies in the survey's image folder, is refused before the
+        // evaluation starts.
+        const std::filesystem::path surveyPath(a->survey);
+        const std::vector<InputPath> inputs{{"--survey", surveyPath},
+                                            {"--survey", surveyPath.parent_path() / "images"},
+                                            {"--site", a->site},
+                                            {"--routes", a->routes}};
+        std::vector<std::string> suffixes{
+            ".md",         ".csv",        "-checks.csv",     "-confusion.csv",
+            "-border.csv", "-border.png", "-reliability.csv"};
         Result<std::vector<localize::EvalRoute>> routes = localize::loadRoutes(a->routes);
         if (!routes) {
             failWith(routes.error());
         }
+        for (const localize::EvalRoute& r : *routes) {
+            suffixes.push_back("-" + r.name + ".png");
+        }
+        for (const std::string& suffix : suffixes) {
+            refuseOutputThatIsAnInput("--out", a->out + suffix, inputs);
+        }
+        const localize::SiteDescription site = localize::loadSiteDescription(a->site);
+        const localize::SurveyManifest survey = localize::loadSurveyManifest(a->survey);
         std::vector<localize::ClassifierKind> classifiers;
         for (const std::string& c : a->classifiers) {
             Result<localize::ClassifierKind> k = localize::parseClassifier(c);

@@ -22,6 +22,7 @@
 #include <camploc/sim/survey.h>
 
 #include "commands.h"
+#include "outputs.h"
 
 namespace camploc::tools {
 
@@ -149,8 +150,27 @@ localize::LocalizeOptions localizeOptionsFrom(const GeoEvalArgs& a) {
     return lo;
 }
 
+/// Refuses, before any work, an output of `a` that is one of `inputs` (the
+/// dataset or survey files read); --summary-plot is also refused when it
+/// names --summary-csv, which it reads back.
+void refuseOutputsThatAreInputs(const GeoEvalArgs& a, std::vector<InputPath> inputs) {
+    for (const auto& [option, path] : {std::pair{"--csv", &a.csv}, std::pair{"--plot", &a.plot},
+                                       std::pair{"--summary-csv", &a.summaryCsv}}) {
+        if (!path->empty()) {
+            refuseOutputThatIsAnInput(option, *path, inputs);
+        }
+    }
+    if (!a.summaryPlot.empty()) {
+        inputs.push_back({"--summary-csv", a.summaryCsv});
+        refuseOutputThatIsAnInput("--summary-plot", a.summaryPlot, inputs);
+    }
+}
+
 void runGeoEval(const GeoEvalArgs& a) {
     const std::filesystem::path root = datasetsRoot(a.datasetsDir);
+    refuseOutputsThatAreInputs(
+        a, {{"--dataset",
+             root / (a.dataset == "strecha" ? "strecha/fountain-P11" : "kitti/KITTI_sequence_1")}});
     localize::PosedDataset data;
     std::vector<std::pair<std::vector<int>, std::vector<int>>> folds;
     if (a.dataset == "strecha") {
@@ -331,6 +351,11 @@ void drawSummaryPlot(const std::string& csvPath, const std::string& path) {
 }
 
 void runGridEval(const GeoEvalArgs& a) {
+    const std::filesystem::path survey(a.survey);
+    refuseOutputsThatAreInputs(a, {{"--survey", survey / "manifest.csv"},
+                                   {"--survey", survey / "camera.yaml"},
+                                   {"--survey", survey / "site.yaml"},
+                                   {"--survey", survey / "images"}});
     const auto t0 = std::chrono::steady_clock::now();
     Result<localize::GridDataset> loaded = localize::loadSurveyGrid(a.survey, a.grid);
     if (!loaded) {
