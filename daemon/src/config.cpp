@@ -244,6 +244,89 @@ std::optional<localize::RouteGoal> resolveGuidanceGoal(const GuidanceConfig& con
     return localize::RouteGoal::place(place.id);
 }
 
+namespace {
+
+/// The path as the file system resolves it (symbolic links, "..", "./"), so
+/// that two spellings of one file compare equal; files that do not exist yet
+/// are compared by their resolved folder and name.
+std::filesystem::path resolvedPath(const std::filesystem::path& p) {
+    std::error_code ec;
+    std::filesystem::path r = std::filesystem::weakly_canonical(p, ec);
+    if (ec) {
+        r = std::filesystem::absolute(p, ec).lexically_normal();
+    }
+    if (!r.has_filename() && r.has_parent_path() && r != r.root_path()) {
+        r = r.parent_path();
+    }
+    return r;
+}
+
+bool sameFile(const std::filesystem::path& a, const std::filesystem::path& b) {
+    std::error_code ec;
+    if (std::filesystem::exists(a, ec) && std::filesystem::exists(b, ec)) {
+        const bool same = std::filesystem::equivalent(a, b, ec);
+        if (!ec) {
+            return same;
+        }
+    }
+    return resolvedPath(a) == resolvedPath(b);
+}
+
+bool inside(const std::filesystem::path& p, const std::filesystem::path& folder) {
+    const std::filesystem::path child = resolvedPath(p);
+    const std::filesystem::path parent = resolvedPath(folder);
+    auto c = child.begin();
+    for (auto f = parent.begin(); f != parent.end(); ++f, ++c) {
+        if (c == child.end() || *c != *f) {
+            return false;
+        }
+    }
+    return true;
+}
+
+/// The daemon's one output file, can.log.output, must not be one of its
+/// inputs: appending CAN frames to the map, the configuration or a replayed
+/// recording would corrupt it. Checked when the configuration is read, so
+/// --check-config and a reload refuse it as well.
+void refuseOutputsThatAreInputs(const DaemonConfig& c) {
+    const std::filesystem::path& out = c.can.logOutput;
+    if (out.empty()) {
+        return;
+    }
+    struct Input {
+        std::string_view key;
+        std::filesystem::path path;
+        bool folder;
+    };
+    std::vector<Input> inputs{{"map", c.mapPath, false},
+                              {"the configuration file itself", c.sourceFile, false},
+                              {"can.log.input", c.can.logInput, false}};
+    if (c.camera.driver == "recording") {
+        std::error_code ec;
+        inputs.push_back({"camera.recording.path", c.camera.recording.path,
+                          std::filesystem::is_directory(c.camera.recording.path, ec)});
+    }
+    for (const Input& in : inputs) {
+        if (in.path.empty()) {
+            continue;
+        }
+        if (sameFile(out, in.path)) {
+            throw ConfigError(fmt::format(
+                "{}: can.log.output {} is the same file as {} ({}); the CAN log must not "
+                "overwrite an input (choose another path)",
+                c.sourceFile.string(), out.string(), in.key, in.path.string()));
+        }
+        if (in.folder && inside(out, in.path)) {
+            throw ConfigError(fmt::format(
+                "{}: can.log.output {} is inside {} ({}); the CAN log must not be written into "
+                "an input (choose another path)",
+                c.sourceFile.string(), out.string(), in.key, in.path.string()));
+        }
+    }
+}
+
+}  // namespace
+
 DaemonConfig parseDaemonConfig(const std::string& yamlText, const std::string& name) {
     YamlMap root = loadYamlString(yamlText, name);
     DaemonConfig c;
@@ -281,6 +364,7 @@ DaemonConfig parseDaemonConfig(const std::string& yamlText, const std::string& n
         c.guidance = readGuidance(v->asMap());
     }
     root.finish();
+    refuseOutputsThatAreInputs(c);
     return c;
 }
 

@@ -1,3 +1,4 @@
+#include <filesystem>
 #include <fstream>
 
 #include <gmock/gmock.h>
@@ -42,6 +43,31 @@ TEST(DaemonConfig, ErrorsNameFileLineKeyExpectedAndFound) {
                 HasSubstr("log.level: expected one of debug, info, notice, warning, error, found "
                           "'loud'"));
     EXPECT_THAT(errorOf("loop: {rate_hz: 10}\n"), HasSubstr("required key 'map' is missing"));
+}
+
+TEST(DaemonConfig, CanLogOutputThatIsAnInputIsRefusedNamingBothKeys) {
+    const std::string can = "can: {transport: candump, log: {output: ";
+    EXPECT_THAT(
+        errorOf("map: /var/lib/camploc/site.map\n" + can + "/var/lib/camploc/./x/../site.map}}\n"),
+        HasSubstr("can.log.output /var/lib/camploc/./x/../site.map is the same file as "
+                  "map (/var/lib/camploc/site.map)"));
+    EXPECT_THAT(errorOf("map: m\n" + can + "camplocd.yaml}}\n"),
+                HasSubstr("can.log.output /etc/camploc/camplocd.yaml is the same file as the "
+                          "configuration file itself"));
+    EXPECT_THAT(errorOf("map: m\n" + can + "in.log, input: ./in.log}}\n"),
+                HasSubstr("can.log.output /etc/camploc/in.log is the same file as can.log.input "
+                          "(/etc/camploc/./in.log)"));
+    // A replayed recording folder: neither its files nor anything inside it.
+    const std::filesystem::path rec = std::filesystem::path(::testing::TempDir()) / "cfg-rec";
+    std::filesystem::create_directories(rec);
+    const std::string camera =
+        "camera: {driver: recording, recording: {path: " + rec.string() + "}}\n";
+    EXPECT_THAT(
+        errorOf("map: m\n" + camera + can + rec.string() + "/index.tsv}}\n"),
+        HasSubstr("can.log.output " + rec.string() + "/index.tsv is inside camera.recording.path"));
+    // An output beside the inputs is fine.
+    EXPECT_EQ(errorOf("map: m\n" + camera + can + rec.string() + "-can.log}}\n"), "(no error)");
+    EXPECT_EQ(errorOf("map: site.map\n" + can + "camploc-can.log}}\n"), "(no error)");
 }
 
 TEST(DaemonConfig, UnknownKeysAreErrorsAtEveryLevel) {
