@@ -2,6 +2,7 @@
 # The clock, the journal log sink and the recording format.
 camploc_add_test(hal_base_test
     SOURCES hal/clock_test.cpp hal/recording_format_test.cpp hal/journal_log_sink_test.cpp
+        hal/recording_writer_test.cpp
     DEPS camploc::hal opencv_imgcodecs)
 
 # Camera layer tests: pixel conversion, configuration, registry and

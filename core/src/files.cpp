@@ -118,6 +118,7 @@ public:
         return n;
     }
     int truncate(off_t size) override { return ::ftruncate(fd_, size); }
+    int sync(bool fileSystem) override { return fileSystem ? ::syncfs(fd_) : ::fdatasync(fd_); }
     void close() override {
         if (fd_ >= 0) {
             ::close(fd_);
@@ -195,6 +196,16 @@ Status LineAppender::append(std::string_view line, std::int64_t nowNs) {
         needsRepair_ = file_->truncate(wholeSize_) != 0;
     }
     return failure("write", err, nowNs);
+}
+
+Status LineAppender::sync(bool fileSystem) {
+    if (!open_) {
+        return {};
+    }
+    if (file_->sync(fileSystem) != 0) {
+        return ioError(path_, fileSystem ? "syncfs" : "fdatasync");
+    }
+    return {};
 }
 
 Result<std::string> readFile(const std::filesystem::path& path) {

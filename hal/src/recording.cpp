@@ -203,15 +203,16 @@ Result<RecordingHeader> parseRecordingHeader(const std::string& text, const std:
     }
 }
 
-RecordingWriter::RecordingWriter(std::filesystem::path folder, RecordingHeader header, int indexFd)
-    : folder_(std::move(folder)), header_(std::move(header)), indexFd_(indexFd) {}
+RecordingWriter::RecordingWriter(std::filesystem::path folder, RecordingHeader header,
+                                 LineAppender index)
+    : folder_(std::move(folder)), header_(std::move(header)), index_(std::move(index)) {}
 
 RecordingWriter::RecordingWriter(RecordingWriter&& o) noexcept
     : syncEvery(o.syncEvery),
       syncEachFrame(o.syncEachFrame),
       folder_(std::move(o.folder_)),
       header_(std::move(o.header_)),
-      indexFd_(std::exchange(o.indexFd_, -1)),
+      index_(std::exchange(o.index_, std::nullopt)),
       frames_(o.frames_) {}
 
 RecordingWriter& RecordingWriter::operator=(RecordingWriter&& o) noexcept {
@@ -221,7 +222,7 @@ RecordingWriter& RecordingWriter::operator=(RecordingWriter&& o) noexcept {
         syncEachFrame = o.syncEachFrame;
         folder_ = std::move(o.folder_);
         header_ = std::move(o.header_);
-        indexFd_ = std::exchange(o.indexFd_, -1);
+        index_ = std::exchange(o.index_, std::nullopt);
         frames_ = o.frames_;
     }
     return *this;
@@ -247,21 +248,28 @@ Result<RecordingWriter> RecordingWriter::create(const std::filesystem::path& fol
     if (Status s = writeFileAtomically(folder / kHeaderFile, formatRecordingHeader(header)); !s) {
         return s.error();
     }
+    // Created here with O_EXCL, so that a writer never appends to an index
+    // another writer made meanwhile; the appender then opens it for appending.
     const std::filesystem::path index = folder / kIndexFile;
-    const int fd = ::open(index.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_APPEND | O_CLOEXEC, 0644);
+    const int fd = ::open(index.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0644);
     if (fd < 0) {
         return fail(ErrorCode::kIo,
                     fmt::format("{}: cannot create: {}", index.string(), std::strerror(errno)));
     }
-    if (Status s = writeAll(fd, std::string(kIndexMagic) + "\n", index); !s) {
-        ::close(fd);
+    ::close(fd);
+    // No retry interval: a recording stops at its first failed line.
+    Result<LineAppender> appender = LineAppender::open(index, 0);
+    if (!appender) {
+        return appender.error();
+    }
+    if (Status s = appender->append(std::string(kIndexMagic) + "\n", 0); !s) {
         return s.error();
     }
-    return RecordingWriter(folder, header, fd);
+    return RecordingWriter(folder, header, std::move(appender).value());
 }
 
 Status RecordingWriter::append(const Frame& frame) {
-    if (indexFd_ < 0) {
+    if (!index_) {
         return fail(ErrorCode::kInvalidArgument,
                     fmt::format("{}: recording is closed", folder_.string()));
     }
@@ -302,28 +310,25 @@ Status RecordingWriter::append(const Frame& frame) {
             return s;
         }
     }
-    if (Status s = writeAll(indexFd_, formatIndexLine(e) + "\n", folder_ / kIndexFile); !s) {
+    if (Status s = index_->append(formatIndexLine(e) + "\n", 0); !s) {
         return s;
     }
     ++frames_;
     if (syncEvery > 0 && frames_ % static_cast<std::uint64_t>(syncEvery) == 0) {
-        ::fdatasync(indexFd_);
+        (void)index_->sync();
     }
     return {};
 }
 
 Status RecordingWriter::close() {
-    if (indexFd_ < 0) {
+    if (!index_) {
         return {};
     }
-    const int fd = std::exchange(indexFd_, -1);
     // Without per-frame syncs the images are made durable here, together.
-    const bool synced = (syncEachFrame ? ::fdatasync(fd) : ::syncfs(fd)) == 0;
-    const bool closed = ::close(fd) == 0;
-    if (!synced || !closed) {
-        return fail(ErrorCode::kIo,
-                    fmt::format("{}: closing the index failed: {}", (folder_ / kIndexFile).string(),
-                                std::strerror(errno)));
+    const Status s = index_->sync(!syncEachFrame);
+    index_.reset();
+    if (!s) {
+        return fail(ErrorCode::kIo, fmt::format("closing the index failed: {}", s.error().message));
     }
     return {};
 }

@@ -40,6 +40,13 @@ public:
     virtual ssize_t write(std::string_view data) = 0;
     /// ftruncate(2) to `size` bytes: 0, or -1.
     virtual int truncate(off_t size) = 0;
+    /// fdatasync(2) of the file, or with `fileSystem` syncfs(2) of the file
+    /// system holding it: 0, or -1. A file that keeps nothing on disk (a test
+    /// double) has nothing to sync.
+    virtual int sync(bool fileSystem) {
+        (void)fileSystem;
+        return 0;
+    }
     virtual void close() = 0;
 };
 
@@ -77,6 +84,9 @@ public:
     /// that only moves forward). kIo: the line was not written (failed now or
     /// dropped until the next retry); the message names the file and errno.
     Status append(std::string_view line, std::int64_t nowNs);
+    /// Makes the lines written durable (AppendFile::sync); nothing to do
+    /// before the file is open. kIo names the file, the call and the errno.
+    Status sync(bool fileSystem = false);
     const AppendStatus& status() const { return status_; }
     const std::filesystem::path& path() const { return path_; }
 

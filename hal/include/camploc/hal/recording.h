@@ -31,6 +31,7 @@
 #include <vector>
 
 #include <camploc/core/camera_intrinsics.h>
+#include <camploc/core/files.h>
 #include <camploc/core/frame.h>
 #include <camploc/core/result.h>
 
@@ -82,7 +83,11 @@ public:
     ~RecordingWriter();
 
     /// Writes the frame's image, then its index line. `syncEvery` frames the
-    /// index is fdatasync'ed (and always on close()).
+    /// index is fdatasync'ed (and always on close()). Index lines are whole:
+    /// each is one write, and a write cut short (a full disk) is cut back to
+    /// the last whole line (LineAppender), so the index never holds a torn
+    /// line; the error (kIo) names index.tsv and the errno, and the frame is
+    /// not counted.
     Status append(const Frame& frame);
     /// Flushes and closes; further appends fail.
     Status close();
@@ -97,11 +102,11 @@ public:
     bool syncEachFrame = true;
 
 private:
-    RecordingWriter(std::filesystem::path folder, RecordingHeader header, int indexFd);
+    RecordingWriter(std::filesystem::path folder, RecordingHeader header, LineAppender index);
 
     std::filesystem::path folder_;
     RecordingHeader header_;
-    int indexFd_ = -1;
+    std::optional<LineAppender> index_;  ///< empty once closed
     std::uint64_t frames_ = 0;
 };
 
