@@ -96,6 +96,12 @@ expect_refusal record_into_input "--out .*: is inside the input --input" \
 expect_refusal report_over_can_log "--csv .*: is the input --can" \
     "$camploc" replay report --can "$out/drive/index.tsv" --recording "$out/drive" \
     --site "$out/survey/site.yaml" --csv "$out/drive/index.tsv"
+expect_refusal report_tum_over_map_site "--tum .*site.yaml: is the input --site" \
+    "$camploc" replay report --can "$out/drive/index.tsv" --recording "$out/drive" \
+    --site "$out/survey/site.yaml" --tum "$out/survey/./site.yaml"
+expect_refusal report_tum_gt_over_index "--tum-gt .*index.tsv: is the input --(can|recording)" \
+    "$camploc" replay report --can "$out/drive/index.tsv" --recording "$out/drive" \
+    --site "$out/survey/site.yaml" --tum "$out/t.tum" --tum-gt "$out/drive/index.tsv"
 expect_refusal route_over_site "--png .*: is the input site" \
     "$camploc" route "$out/survey/site.yaml" --goal main-dome --png "$out/survey/site.yaml"
 # The evaluations: eval topo's prefix (each file it names), eval vpr's and

@@ -178,8 +178,12 @@ void runReport(const ReplayReportArgs& a) {
                                         {"--recording", folder / "recording.yaml"},
                                         {"--recording", folder / "index.tsv"},
                                         {"--recording", folder / "frames"}};
-    for (const auto& [option, path] : {std::pair{"--markdown", &a.markdown},
-                                       std::pair{"--csv", &a.csv}, std::pair{"--png", &a.png}}) {
+    // --tum's ground truth goes to --tum-gt, or beside --tum as TUM.gt.
+    const std::string tumGt = a.tumGt.empty() && !a.tum.empty() ? a.tum + ".gt" : a.tumGt;
+    for (const auto& [option, path] :
+         {std::pair{"--markdown", &a.markdown}, std::pair{"--csv", &a.csv},
+          std::pair{"--png", &a.png}, std::pair{"--tum", &a.tum},
+          std::pair{a.tumGt.empty() ? "--tum (its .gt)" : "--tum-gt", &tumGt}}) {
         if (!path->empty()) {
             refuseOutputThatIsAnInput(option, *path, inputs);
         }
