@@ -221,4 +221,44 @@ Result<std::string> readFile(const std::filesystem::path& path) {
     return s.str();
 }
 
+namespace {
+
+std::filesystem::path resolvedPath(const std::filesystem::path& p) {
+    std::error_code ec;
+    std::filesystem::path c = std::filesystem::weakly_canonical(p, ec);
+    if (ec) {
+        c = std::filesystem::absolute(p, ec).lexically_normal();
+    }
+    // "dir/" and "dir" are the same folder.
+    if (!c.has_filename() && c.has_parent_path() && c != c.root_path()) {
+        c = c.parent_path();
+    }
+    return c;
+}
+
+}  // namespace
+
+bool samePath(const std::filesystem::path& a, const std::filesystem::path& b) {
+    std::error_code ec;
+    if (std::filesystem::exists(a, ec) && std::filesystem::exists(b, ec)) {
+        const bool same = std::filesystem::equivalent(a, b, ec);
+        if (!ec) {
+            return same;
+        }
+    }
+    return resolvedPath(a) == resolvedPath(b);
+}
+
+bool isInside(const std::filesystem::path& p, const std::filesystem::path& folder) {
+    const std::filesystem::path child = resolvedPath(p);
+    const std::filesystem::path parent = resolvedPath(folder);
+    auto c = child.begin();
+    for (auto f = parent.begin(); f != parent.end(); ++f, ++c) {
+        if (c == child.end() || *c != *f) {
+            return false;
+        }
+    }
+    return true;
+}
+
 }  // namespace camploc

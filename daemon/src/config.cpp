@@ -246,44 +246,6 @@ std::optional<localize::RouteGoal> resolveGuidanceGoal(const GuidanceConfig& con
 
 namespace {
 
-/// The path as the file system resolves it (symbolic links, "..", "./"), so
-/// that two spellings of one file compare equal; files that do not exist yet
-/// are compared by their resolved folder and name.
-std::filesystem::path resolvedPath(const std::filesystem::path& p) {
-    std::error_code ec;
-    std::filesystem::path r = std::filesystem::weakly_canonical(p, ec);
-    if (ec) {
-        r = std::filesystem::absolute(p, ec).lexically_normal();
-    }
-    if (!r.has_filename() && r.has_parent_path() && r != r.root_path()) {
-        r = r.parent_path();
-    }
-    return r;
-}
-
-bool sameFile(const std::filesystem::path& a, const std::filesystem::path& b) {
-    std::error_code ec;
-    if (std::filesystem::exists(a, ec) && std::filesystem::exists(b, ec)) {
-        const bool same = std::filesystem::equivalent(a, b, ec);
-        if (!ec) {
-            return same;
-        }
-    }
-    return resolvedPath(a) == resolvedPath(b);
-}
-
-bool inside(const std::filesystem::path& p, const std::filesystem::path& folder) {
-    const std::filesystem::path child = resolvedPath(p);
-    const std::filesystem::path parent = resolvedPath(folder);
-    auto c = child.begin();
-    for (auto f = parent.begin(); f != parent.end(); ++f, ++c) {
-        if (c == child.end() || *c != *f) {
-            return false;
-        }
-    }
-    return true;
-}
-
 /// The daemon's one output file, can.log.output, must not be one of its
 /// inputs: appending CAN frames to the map, the configuration or a replayed
 /// recording would corrupt it. Checked when the configuration is read, so
@@ -310,13 +272,13 @@ void refuseOutputsThatAreInputs(const DaemonConfig& c) {
         if (in.path.empty()) {
             continue;
         }
-        if (sameFile(out, in.path)) {
+        if (samePath(out, in.path)) {
             throw ConfigError(fmt::format(
                 "{}: can.log.output {} is the same file as {} ({}); the CAN log must not "
                 "overwrite an input (choose another path)",
                 c.sourceFile.string(), out.string(), in.key, in.path.string()));
         }
-        if (in.folder && inside(out, in.path)) {
+        if (in.folder && isInside(out, in.path)) {
             throw ConfigError(fmt::format(
                 "{}: can.log.output {} is inside {} ({}); the CAN log must not be written into "
                 "an input (choose another path)",

@@ -5,47 +5,9 @@
 
 #include <fmt/format.h>
 
+#include <camploc/core/files.h>
+
 namespace camploc::tools {
-
-namespace {
-
-std::filesystem::path canonicalOf(const std::filesystem::path& p) {
-    std::error_code ec;
-    std::filesystem::path c = std::filesystem::weakly_canonical(p, ec);
-    if (ec) {
-        c = std::filesystem::absolute(p, ec).lexically_normal();
-    }
-    // "dir/" and "dir" are the same folder.
-    if (!c.has_filename() && c.has_parent_path() && c != c.root_path()) {
-        c = c.parent_path();
-    }
-    return c;
-}
-
-}  // namespace
-
-bool samePath(const std::filesystem::path& a, const std::filesystem::path& b) {
-    std::error_code ec;
-    if (std::filesystem::exists(a, ec) && std::filesystem::exists(b, ec)) {
-        const bool same = std::filesystem::equivalent(a, b, ec);
-        if (!ec) {
-            return same;
-        }
-    }
-    return canonicalOf(a) == canonicalOf(b);
-}
-
-bool isInside(const std::filesystem::path& p, const std::filesystem::path& folder) {
-    const std::filesystem::path child = canonicalOf(p);
-    const std::filesystem::path parent = canonicalOf(folder);
-    auto c = child.begin();
-    for (auto f = parent.begin(); f != parent.end(); ++f, ++c) {
-        if (c == child.end() || *c != *f) {
-            return false;
-        }
-    }
-    return true;
-}
 
 void refuseOutputThatIsAnInput(const std::string& option, const std::filesystem::path& output,
                                const std::vector<InputPath>& inputs) {

@@ -18,11 +18,6 @@ struct InputPath {
     std::filesystem::path path;
 };
 
-/// True when `a` and `b` are the same file or folder.
-bool samePath(const std::filesystem::path& a, const std::filesystem::path& b);
-/// True when `p` is `folder` or lies inside it.
-bool isInside(const std::filesystem::path& p, const std::filesystem::path& folder);
-
 /// Throws std::invalid_argument naming both when `output` (given as
 /// `option`) is one of `inputs` or lies inside an input that is a folder.
 /// Empty input paths are ignored.

@@ -28,6 +28,13 @@ Status writeAll(int fd, std::string_view data, const std::filesystem::path& what
 /// Reads a whole file. The error names the file.
 Result<std::string> readFile(const std::filesystem::path& path);
 
+/// True when `a` and `b` are the same file or folder: the file system decides
+/// when both exist, otherwise the paths as it would resolve them (symbolic
+/// links, "..", "./", a trailing "/"), so a file not written yet compares too.
+bool samePath(const std::filesystem::path& a, const std::filesystem::path& b);
+/// True when `p` is `folder` or lies inside it (compared as samePath does).
+bool isInside(const std::filesystem::path& p, const std::filesystem::path& folder);
+
 /// An append-only file as LineAppender uses it: the seam that lets a test fail
 /// the Nth write, write part of a line or refuse to open. Calls follow POSIX:
 /// -1 with errno set on failure.
