@@ -6,10 +6,15 @@ namespace camploc::daemon {
 
 bool HealthReporter::due(MonotonicNs nowNs, can::CameraState camera) const {
     const bool cameraChanged = sent_ && camera != lastCamera_;
-    return !sent_ || cameraChanged || nowNs - lastNs_ >= kNsPerSecond;
+    return !sent_ || retry_ || cameraChanged || nowNs - lastNs_ >= kNsPerSecond;
 }
 
 std::vector<hal::CanFrame> HealthReporter::report(MonotonicNs nowNs, const HealthInputs& in) {
+    previousNs_ = lastNs_;
+    previousSent_ = sent_;
+    previousFrames_ = framesAtLast_;
+    previousMisses_ = missesAtLast_;
+    retry_ = false;
     const double windowS = sent_ ? nsToSeconds(nowNs - lastNs_) : 0.0;
     frameRateHz_ = windowS > 0.0 ? (in.framesTotal - framesAtLast_) / windowS : 0.0;
     std::vector<hal::CanFrame> out = frames(nowNs, in);
@@ -17,6 +22,14 @@ std::vector<hal::CanFrame> HealthReporter::report(MonotonicNs nowNs, const Healt
     sent_ = true;
     framesAtLast_ = in.framesTotal;
     return out;
+}
+
+void HealthReporter::dropped() {
+    lastNs_ = previousNs_;
+    sent_ = previousSent_;
+    framesAtLast_ = previousFrames_;
+    missesAtLast_ = previousMisses_;
+    retry_ = true;
 }
 
 std::vector<hal::CanFrame> HealthReporter::finalReport(MonotonicNs nowNs, const HealthInputs& in) {

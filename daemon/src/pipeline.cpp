@@ -139,10 +139,12 @@ void Pipeline::setReloadError(std::optional<std::string> message) {
     reloadError_ = std::move(message);
 }
 
-void Pipeline::publish(const std::vector<hal::CanFrame>& frames) {
+bool Pipeline::publish(const std::vector<hal::CanFrame>& frames) {
+    bool queued = true;
     for (const hal::CanFrame& f : frames) {
         if (Status s = bus_.send(f); !s) {
             ++stats_.sendFailures;
+            queued = queued && s.error().code != ErrorCode::kBusy;
             // kIo is the candump log's write: checkBus() reports it with the
             // bus status's log fields.
             if (s.error().code != ErrorCode::kIo) {
@@ -155,6 +157,7 @@ void Pipeline::publish(const std::vector<hal::CanFrame>& frames) {
             }
         }
     }
+    return queued;
 }
 
 CommandHandlers Pipeline::commandHandlers() {
@@ -456,7 +459,13 @@ void Pipeline::publishHealth(MonotonicNs nowNs, can::DaemonState state, bool fin
     h.fault = logFailing_    ? can::DaemonFault::kCanLogWrite
               : reloadError_ ? can::DaemonFault::kReloadFailed
                              : can::DaemonFault::kNone;
-    publish(final ? health_.finalReport(nowNs, h) : health_.report(nowNs, h));
+    if (final) {
+        publish(health_.finalReport(nowNs, h));
+    } else if (!publish(health_.report(nowNs, h))) {
+        // A full queue (a flooded bus): the 10 Hz frames are superseded next
+        // tick anyway, the 1 Hz ones would be missing for a second.
+        health_.dropped();
+    }
 }
 
 void Pipeline::finish() {

@@ -597,6 +597,63 @@ TEST(DaemonPipeline, HeartbeatAtOneHertzAndAtOnceWhenTheCameraStateChanges) {
         << "heartbeats (tick:camera state) were " << seen << "; expected 0:0 10:0 15:4 25:0 35:0";
 }
 
+/// A bus whose transmit queue is full while `saturated` (a flooded bus:
+/// every send fails as ENOBUFS does) and a MemoryBus otherwise.
+class SaturableBus final : public hal::CanBus {
+public:
+    bool saturated = false;
+    hal::MemoryBus wire{"mem0", 4096};
+
+    const std::string& name() const override { return wire.name(); }
+    bool fdEnabled() const override { return false; }
+    Status send(const hal::CanFrame& frame) override {
+        if (saturated) {
+            return fail(ErrorCode::kBusy, "mem0: transmit queue full, frame dropped");
+        }
+        return wire.send(frame);
+    }
+    Result<std::optional<hal::CanFrame>> receive() override { return wire.receive(); }
+    hal::CanBusStatus status() const override { return wire.status(); }
+};
+
+// On a saturated bus the 10 Hz frames are superseded a tick later, but a
+// dropped heartbeat would leave the controller two seconds without one: the
+// health frames whose send found the queue full go again on the next tick,
+// and the 1 Hz rhythm restarts from the report that went out.
+TEST(DaemonPipeline, HealthFramesDroppedOnAFullTransmitQueueGoAgainOnTheNextTick) {
+    Result<std::shared_ptr<const SiteMap>> map = loadSiteMap(fixture().map);
+    ASSERT_TRUE(map.ok()) << map.error().message;
+    hal::SimulatedClock clock(kNsPerSecond);
+    SaturableBus bus;
+    PipelineOptions o;
+    o.localizer.stage2Worker = false;
+    Pipeline pipeline(o, *map, bus, clock);
+    // 10 Hz ticks without frames; the queue is full for ticks 8-12, so the
+    // heartbeat due at tick 10 cannot go out until tick 13.
+    std::vector<int> heartbeatTicks;
+    for (int i = 0; i < 36; ++i) {
+        bus.saturated = i >= 8 && i <= 12;
+        TickInput in;
+        in.camera = can::CameraState::kOk;
+        pipeline.tick(std::move(in));
+        for (const hal::CanFrame& f : bus.wire.drainTransmitted()) {
+            if (can::parseJ1939Id(f.id).pgn == can::kPgnHeartbeat) {
+                heartbeatTicks.push_back(i);
+            }
+        }
+        clock.advance(100 * kNsPerMillisecond);
+    }
+    std::string seen;
+    for (int t : heartbeatTicks) {
+        seen += fmt::format("{} ", t);
+    }
+    const std::vector<int> want{0, 13, 23, 33};
+    EXPECT_EQ(heartbeatTicks, want)
+        << "heartbeats went out at ticks " << seen
+        << "; expected 0 13 23 33 (tick 10's dropped, sent again at 13, the first tick with "
+           "room, then 1 s from there)";
+}
+
 /// The CAN_RAW socket under SocketCanBus, played by the test: it records
 /// what is written, fails writes with ENETDOWN while the link is down, and
 /// delivers error frames as the kernel would (CAN_RAW_ERR_FILTER).

@@ -16,7 +16,10 @@
 #    sends hit ENOBUFS): camplocd keeps running and its LocalizationStatus
 #    and heartbeats still go out (in the flood's 4 s at least 2 heartbeats,
 #    1 Hz, and 4 LocalizationStatus: the loop asks for 10 Hz, the loaded TCG
-#    guest manages 2-3 ticks a second).
+#    guest manages 2-8 ticks a second). The heartbeat follows a tick's pose
+#    frames, so it is the one that finds can0's queue full: seen once, 1
+#    heartbeat in the flood's 4 s while 32 LocalizationStatus went out,
+#    before camplocd sent a dropped heartbeat again on the next tick.
 # b) `ip link set can0 down`, 3 s, `up`: camplocd keeps running, logs the
 #    link going down and coming back, sends nothing while it is down,
 #    publishing resumes (at least 3 LocalizationStatus within 3 s of `up`), without a burst (at most 12 LocalizationStatus in the first

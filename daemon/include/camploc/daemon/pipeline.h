@@ -174,7 +174,8 @@ private:
     struct TickState;
     struct Pending;
 
-    void publish(const std::vector<hal::CanFrame>& frames);
+    /// Sends `frames`; false when the transmit queue had no room for one.
+    bool publish(const std::vector<hal::CanFrame>& frames);
     void publishHealth(MonotonicNs nowNs, can::DaemonState state, bool final);
     /// Logs (rate-limited) a failing CAN log and send failures, and their end.
     void checkBus(MonotonicNs nowNs);
