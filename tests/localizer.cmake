@@ -5,4 +5,5 @@
 # The map errors test damages each section of that map in turn.
 camploc_add_test(localizer_test
     SOURCES localizer/localizer_test.cpp localizer/map_errors_test.cpp
+        localizer/pose_tracker_test.cpp
     DEPS camploc::localizer camploc::mapping opencv_imgproc)

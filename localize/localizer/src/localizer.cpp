@@ -67,7 +67,12 @@ Result<PlaceBelief> Localizer::observe(const cv::Mat& image) {
     return topo_->localize(image);
 }
 
-std::optional<std::size_t> Localizer::stage2Place(const std::optional<PlaceBelief>& belief) const {
+std::optional<std::size_t> Localizer::stage2Place(const std::optional<PlaceBelief>& belief,
+                                                  std::optional<std::size_t> trackedPlace) const {
+    if (trackedPlace && options_.settings.stage2 && *trackedPlace < map_->geometric.size() &&
+        map_->geometric[*trackedPlace] != nullptr) {
+        return trackedPlace;
+    }
     if (belief && !belief->lost && belief->bestIndex >= 0 &&
         belief->confidence >= options_.stage2ConfidenceAbove && options_.settings.stage2 &&
         map_->geometric[static_cast<std::size_t>(belief->bestIndex)] != nullptr) {
@@ -91,8 +96,8 @@ Stage2Request Localizer::stage2Request(std::size_t placeIndex, const Frame& fram
 }
 
 Stage2Verdict Localizer::judge(const std::optional<PlaceBelief>& belief,
-                               const Stage2Outcome& outcome,
-                               std::optional<PoseEstimate>* pose) const {
+                               const Stage2Outcome& outcome, std::optional<PoseEstimate>* pose,
+                               bool tracking) const {
     if (pose != nullptr) {
         pose->reset();
     }
@@ -100,7 +105,7 @@ Stage2Verdict Localizer::judge(const std::optional<PlaceBelief>& belief,
         return Stage2Verdict::kRefused;
     }
     // A fix of a place the belief has since left is not published.
-    if (belief && belief->bestIndex != static_cast<int>(outcome.placeIndex)) {
+    if (!tracking && belief && belief->bestIndex != static_cast<int>(outcome.placeIndex)) {
         return Stage2Verdict::kStale;
     }
     if (pose != nullptr) {
@@ -136,6 +141,57 @@ LocalizerResult Localizer::localize(const Frame& frame, const std::function<Mono
         r.verdict = judge(r.belief, *r.stage2, &r.pose);
     }
     return r;
+}
+
+void TrackedPose::reset() {
+    tracker_.reset();
+    place_.reset();
+    disagreeRun_ = 0;
+}
+
+std::optional<PoseEstimate> TrackedPose::step(const SiteMap& map, MonotonicNs frameNs,
+                                              const std::optional<PlaceBelief>& belief,
+                                              const std::optional<PoseEstimate>& fix) {
+    if (!s_.tracker) {
+        return fix;
+    }
+    // Stage 1 as the consistency check: confident, repeatedly, of a place
+    // neither the tracked one nor next to it, the track is not to be trusted.
+    if (place_ && belief && !belief->lost && belief->bestIndex >= 0 &&
+        belief->confidence >= s_.stage1ConfidentAbove) {
+        const auto named = static_cast<std::size_t>(belief->bestIndex);
+        const std::vector<std::size_t>& next = map.site->neighbours(*place_);
+        const bool agrees =
+            named == *place_ || std::find(next.begin(), next.end(), named) != next.end();
+        disagreeRun_ = agrees ? 0 : disagreeRun_ + 1;
+        if (disagreeRun_ >= s_.stage1DisagreementsToDrop) {
+            reset();
+            ++stage1Drops_;
+        }
+    }
+    bool fresh = false;
+    if (fix && fix->origin == PoseOrigin::kContinuous) {
+        const PoseTracker::FixVerdict v = tracker_.addFix(fix->captureNs, fix->pose);
+        fresh = v != PoseTracker::FixVerdict::kRejected &&
+                v != PoseTracker::FixVerdict::kOutOfOrder && fix->captureNs == frameNs;
+    }
+    const MonotonicNs at = std::max(frameNs, tracker_.lastFixNs());
+    std::optional<SitePose> tracked = tracker_.poseAt(at);
+    if (!tracked) {
+        place_.reset();
+        return fix;  // a cell answer, or nothing, as without the tracker
+    }
+    place_ = map.site->placeAt(Eigen::Vector2d(tracked->xEastM, tracked->yNorthM), place_,
+                               s_.placeHysteresisM);
+    PoseEstimate e;
+    e.pose = *tracked;
+    e.origin = fresh ? PoseOrigin::kContinuous : PoseOrigin::kTracked;
+    e.captureNs = at;
+    e.inliers = fix ? fix->inliers : 0;
+    if (Result<GeodeticFix> g = map.geodesy->toGeodetic(e.pose)) {
+        e.geodetic = *g;
+    }
+    return e;
 }
 
 }  // namespace camploc::localize

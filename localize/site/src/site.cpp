@@ -305,6 +305,27 @@ std::optional<std::size_t> SiteDescription::indexOfName(std::string_view name) c
     return std::nullopt;
 }
 
+std::optional<std::size_t> SiteDescription::placeAt(const Eigen::Vector2d& p,
+                                                    std::optional<std::size_t> current,
+                                                    double hysteresisM) const {
+    if (current && *current < places_.size()) {
+        const std::optional<double> d = places_[*current].signedEdgeDistanceM(p);
+        if (d && *d >= -hysteresisM) {
+            return current;
+        }
+    }
+    std::optional<std::size_t> best;
+    double bestD = 0.0;
+    for (std::size_t i = 0; i < places_.size(); ++i) {
+        const std::optional<double> d = places_[i].signedEdgeDistanceM(p);
+        if (d && *d >= 0.0 && (!best || *d > bestD)) {
+            best = i;
+            bestD = *d;
+        }
+    }
+    return best;
+}
+
 std::vector<int> SiteDescription::hopDistances(std::size_t from) const {
     std::vector<int> dist(places_.size(), -1);
     std::deque<std::size_t> queue{from};

@@ -29,6 +29,7 @@
 #include <camploc/core/result.h>
 #include <camploc/core/time.h>
 #include <camploc/geometric/geometric.h>
+#include <camploc/localizer/pose_tracker.h>
 #include <camploc/localizer/site_map.h>
 #include <camploc/site/geodesy.h>
 #include <camploc/topological/topo_model.h>
@@ -61,6 +62,22 @@ struct LocalizerSettings {
     /// 1.09 m off (median / p90), against 53 poses 4.95 / 11.8 m
     /// (docs/geometric.md).
     bool stage2Resection = true;
+    /// Track the pose between stage-2 fixes (PoseTracker, TrackedPose):
+    /// publish the tracked pose on every frame while its sigma is within
+    /// the bound, take the place from the tracked position, and run stage
+    /// 2 in that place.
+    bool tracker = true;
+    PoseTrackerSettings trackerSettings;
+    /// How far past its place's edge a tracked position may go before the
+    /// place changes, m.
+    double placeHysteresisM = 0.5;
+    /// Consecutive frames on which stage 1 is confident of a place that is
+    /// neither the tracked place nor next to it before the track is dropped
+    /// (the rover is elsewhere: a kidnapping, or a track gone astray).
+    int stage1DisagreementsToDrop = 2;
+    /// Stage 1 is confident at this best-place posterior (the daemon's
+    /// "confident" threshold).
+    double stage1ConfidentAbove = 0.8;
 };
 
 /// The stages' options for a set of settings: the one mapping from the
@@ -103,6 +120,7 @@ struct Stage2Outcome {
 enum class PoseOrigin : std::uint8_t {
     kContinuous,  ///< stage 2's continuous pose (with covariance)
     kCell,        ///< stage 2's cell answer (the cell's position, the bin's heading)
+    kTracked,     ///< the pose tracker's, predicted from earlier continuous poses
 };
 
 /// The pose to publish and what it rests on.
@@ -164,15 +182,20 @@ public:
 
     /// Stage 1 on a frame: the updated belief.
     Result<PlaceBelief> observe(const cv::Mat& image);
-    /// The place stage 2 runs on for this belief, if any.
-    std::optional<std::size_t> stage2Place(const std::optional<PlaceBelief>& belief) const;
+    /// The place stage 2 runs on for this belief, if any: `trackedPlace`
+    /// (TrackedPose::place()) when it has a geometric model, else the
+    /// believed place when stage 1 is confident.
+    std::optional<std::size_t> stage2Place(
+        const std::optional<PlaceBelief>& belief,
+        std::optional<std::size_t> trackedPlace = std::nullopt) const;
     /// A stage-2 run of `frame` in place `placeIndex`, with today's options.
     Stage2Request stage2Request(std::size_t placeIndex, const Frame& frame) const;
     /// Judges a stage-2 outcome against the belief of the tick that
     /// publishes it (the outcome may be from an earlier frame): the pose to
-    /// publish, or why there is none.
+    /// publish, or why there is none. While `tracking`, a fix of another
+    /// place than the belief's is not stale: the tracker's gate judges it.
     Stage2Verdict judge(const std::optional<PlaceBelief>& belief, const Stage2Outcome& outcome,
-                        std::optional<PoseEstimate>* pose) const;
+                        std::optional<PoseEstimate>* pose, bool tracking = false) const;
 
     /// All of it, inline: stage 1, stage 2 when called for (budgeted on
     /// `now` when given, see runStage2), the pose to publish.
@@ -184,6 +207,39 @@ private:
     Options options_;
     StageOptions stages_;
     std::unique_ptr<TopoLocalizer> topo_;
+};
+
+/// The Localizer's last step when the tracker is on: each frame's stage-2
+/// pose (if any) goes into a PoseTracker, and the pose to publish is the
+/// tracked one at the frame's capture time, in the place that holds it.
+/// It is kept beside the Localizer, not in it, so that a copy of the
+/// Localizer running ahead on the next frame does not fork the track.
+class TrackedPose {
+public:
+    explicit TrackedPose(const LocalizerSettings& settings)
+        : s_(settings), tracker_(settings.trackerSettings) {}
+
+    /// The frame captured at `frameNs`, stage 1's belief on it and the
+    /// stage-2 pose judged on this tick (possibly of an earlier frame): the
+    /// pose to publish. Off, or without a track, that is `fix` unchanged.
+    std::optional<PoseEstimate> step(const SiteMap& map, MonotonicNs frameNs,
+                                     const std::optional<PlaceBelief>& belief,
+                                     const std::optional<PoseEstimate>& fix);
+    /// The place holding the tracked position, while there is a track.
+    std::optional<std::size_t> place() const { return place_; }
+    bool tracking() const { return s_.tracker && tracker_.tracking(); }
+    void reset();
+    const PoseTracker::Counts& counts() const { return tracker_.counts(); }
+
+    /// Tracks dropped because stage 1 kept naming a place elsewhere.
+    std::uint64_t stage1Drops() const { return stage1Drops_; }
+
+private:
+    LocalizerSettings s_;
+    PoseTracker tracker_;
+    std::optional<std::size_t> place_;
+    int disagreeRun_ = 0;
+    std::uint64_t stage1Drops_ = 0;
 };
 
 }  // namespace camploc::localize

@@ -126,6 +126,13 @@ public:
     /// Fewest edges from place `from` to every place (breadth-first search);
     /// -1 for places that cannot be reached.
     std::vector<int> hopDistances(std::size_t from) const;
+    /// The place whose extent holds `p`: `current` while p is inside it or
+    /// within `hysteresisM` outside its edge (so a position jittering on a
+    /// shared edge does not flip the place every frame), else the place p
+    /// is deepest inside; nullopt when no extent holds p (between places,
+    /// or places without extents).
+    std::optional<std::size_t> placeAt(const Eigen::Vector2d& p, std::optional<std::size_t> current,
+                                       double hysteresisM) const;
 
 private:
     std::string name_;
