@@ -85,6 +85,21 @@ LocalizerConfig readLocalizer(YamlMap m) {
     if (auto v = m.optional("stage2_resection")) {
         c.stage2Resection = v->asBool();
     }
+    if (auto v = m.optional("tracker")) {
+        c.tracker = v->asBool();
+    }
+    if (auto v = m.optional("tracker_max_sigma_m")) {
+        c.trackerSettings.maxPositionSigmaM = v->asDouble(0.01, 100.0);
+    }
+    if (auto v = m.optional("tracker_acceleration_sigma")) {
+        c.trackerSettings.accelerationSigma = v->asDouble(0.001, 100.0);
+    }
+    if (auto v = m.optional("tracker_yaw_acceleration_sigma")) {
+        c.trackerSettings.yawAccelerationSigma = v->asDouble(0.001, 100.0);
+    }
+    if (auto v = m.optional("place_hysteresis_m")) {
+        c.placeHysteresisM = v->asDouble(0.0, 100.0);
+    }
     const std::optional<YamlValue> confident = m.optional("confident_above");
     if (confident) {
         c.mode.confidentAbove = confident->asDouble(0.0, 1.0);

@@ -41,8 +41,9 @@ Stage2Scheduler::Mode stage2Mode(const PipelineOptions& o) {
 }
 
 can::PoseSource toCan(localize::PoseOrigin o) {
-    return o == localize::PoseOrigin::kContinuous ? can::PoseSource::kContinuous
-                                                  : can::PoseSource::kCell;
+    // A tracked pose is metric (predicted from continuous poses, its sigma
+    // grown since): a continuous pose on the bus.
+    return o == localize::PoseOrigin::kCell ? can::PoseSource::kCell : can::PoseSource::kContinuous;
 }
 
 }  // namespace
@@ -96,6 +97,10 @@ Pipeline::~Pipeline() {
 void Pipeline::rebuildLocalizer() {
     localizer_ = std::make_unique<localize::Localizer>(
         map_, localizerOptions(options_.localizer, options_.queryIntrinsics));
+    // A new track: place indices are the map's.
+    localize::LocalizerSettings tracking = options_.localizer;
+    tracking.stage1ConfidentAbove = options_.localizer.mode.confidentAbove;
+    tracked_ = localize::TrackedPose(tracking);
 }
 
 void Pipeline::rebuildGuidance(std::optional<localize::RouteGoal> goal) {
@@ -164,6 +169,7 @@ CommandHandlers Pipeline::commandHandlers() {
     CommandHandlers h;
     h.resetBelief = [this] {
         localizer_->reset();
+        tracked_.reset();
         modes_.reset();
         stage2_.invalidate();
         ++stats_.resets;
@@ -217,7 +223,7 @@ void Pipeline::tick(TickInput in) {
     std::unique_ptr<Stage2Scheduler::Speculation> spec;
     if (pending_) {
         if (in.frame && !paused_ && !pendingMap_) {
-            spec = stage2_.speculate(*localizer_, *in.frame, stats_.ticks + 1);
+            spec = stage2_.speculate(*localizer_, *in.frame, stats_.ticks + 1, tracked_.place());
         }
         flush();
     }
@@ -274,7 +280,8 @@ void Pipeline::tick(TickInput in) {
 
     // Stage 2 on the place the Localizer picks for this belief.
     std::optional<Stage2Scheduler::Done> fresh;
-    if (const std::optional<std::size_t> place = localizer_->stage2Place(st.belief)) {
+    if (const std::optional<std::size_t> place =
+            localizer_->stage2Place(st.belief, tracked_.place())) {
         localize::Stage2Request request = localizer_->stage2Request(*place, *in.frame);
         switch (stage2_.mode()) {
             case Stage2Scheduler::Mode::kWorker:
@@ -316,7 +323,8 @@ void Pipeline::completeTick(TickState& st, std::optional<Stage2Scheduler::Done> 
     if (done) {
         ++stats_.stage2Runs;
         stats_.stage2.record(done->outcome.durationNs);
-        localize::Stage2Verdict verdict = localizer_->judge(belief, done->outcome, &pose);
+        localize::Stage2Verdict verdict =
+            localizer_->judge(belief, done->outcome, &pose, tracked_.tracking());
         if (verdict == localize::Stage2Verdict::kFix && done->generation != stage2_.generation()) {
             verdict = localize::Stage2Verdict::kStale;  // started before a reset or map swap
             pose.reset();
@@ -343,6 +351,9 @@ void Pipeline::completeTick(TickState& st, std::optional<Stage2Scheduler::Done> 
         mi.confidence = belief->confidence;
         mi.beliefLost = belief->lost;
     }
+    if (st.haveFrame) {
+        pose = tracked_.step(*map_, st.frameCaptureNs, belief, pose);
+    }
     mi.geometricFix = pose.has_value();
     const LocalizerMode mode = modes_.update(mi);
 
@@ -350,8 +361,12 @@ void Pipeline::completeTick(TickState& st, std::optional<Stage2Scheduler::Done> 
     can::PoseReport report;
     if (belief) {
         report.captureNs = st.frameCaptureNs;
-        if (belief->bestIndex >= 0 && !belief->lost) {
-            const auto index = static_cast<std::size_t>(belief->bestIndex);
+        std::optional<std::size_t> place = tracked_.place();
+        if (!place && belief->bestIndex >= 0 && !belief->lost) {
+            place = static_cast<std::size_t>(belief->bestIndex);
+        }
+        if (place) {
+            const std::size_t index = *place;
             report.placeId = site.places()[index].id;
             // The route planner already knows, per place, whether it or a
             // neighbour is restricted.
@@ -376,6 +391,12 @@ void Pipeline::completeTick(TickState& st, std::optional<Stage2Scheduler::Done> 
         }
     }
     report.mode = toCan(mode);
+    if (mode == LocalizerMode::kTracking && pose &&
+        pose->origin == localize::PoseOrigin::kTracked) {
+        // Tracking on a pose the tracker predicted: the controller learns
+        // that this tick's pose rests on no fix of its own.
+        report.mode = can::LocalizationMode::kDeadReckoning;
+    }
     publish(publisher_.poseFrames(report, nowNs));
     if (guidance_->goal()) {
         localize::GuidanceInput gi;

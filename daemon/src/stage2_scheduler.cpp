@@ -104,7 +104,8 @@ std::future<Stage2Scheduler::Done> Stage2Scheduler::launch(localize::Stage2Reque
 }
 
 std::unique_ptr<Stage2Scheduler::Speculation> Stage2Scheduler::speculate(
-    const localize::Localizer& localizer, const Frame& frame, std::uint64_t tick) const {
+    const localize::Localizer& localizer, const Frame& frame, std::uint64_t tick,
+    std::optional<std::size_t> trackedPlace) const {
     auto spec = std::make_unique<Speculation>();
     spec->localizer = std::make_unique<localize::Localizer>(localizer);
     spec->generation = generation_;
@@ -112,7 +113,7 @@ std::unique_ptr<Stage2Scheduler::Speculation> Stage2Scheduler::speculate(
     spec->belief = spec->localizer->observe(frame.image);
     spec->stage1Ns = steadyNowNs() - t0;
     if (spec->belief) {
-        spec->stage2Place = spec->localizer->stage2Place(spec->belief.value());
+        spec->stage2Place = spec->localizer->stage2Place(spec->belief.value(), trackedPlace);
     }
     if (spec->stage2Place) {
         spec->stage2 = launch(spec->localizer->stage2Request(*spec->stage2Place, frame), tick);

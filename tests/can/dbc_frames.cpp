@@ -11,6 +11,7 @@
 // JSON is hand-formatted here: the content is numbers and names from the
 // codec's own tables, nothing that needs escaping, so a JSON library would
 // add a dependency for no gain.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -99,12 +100,12 @@ int main(int argc, char** argv) {
         add(frames, "site position NA", SitePosition{0, {}, {}}, c);
         add(frames, "site heading", SiteHeading{7, std::numbers::pi / 3, 0.042, 0.0123}, c);
         add(frames, "site heading NA", SiteHeading{8, {}, {}, {}}, c);
-        for (int mode = 0; mode <= 5; ++mode) {
+        for (int mode = 0; mode <= 6; ++mode) {
             LocalizationStatus s;
             s.counter = static_cast<std::uint8_t>(mode);
             s.mode = static_cast<LocalizationMode>(mode);
             s.placeId = 10 * mode;
-            s.confidence = 0.2 * mode;
+            s.confidence = std::min(1.0, 0.2 * mode);
             s.nearRestricted = mode == 3;
             s.estimateAgeS = 0.031 * (mode + 1);
             s.inlierCount = 37 * mode;

@@ -464,6 +464,8 @@ std::string_view toString(LocalizationMode mode) {
             return "lost";
         case LocalizationMode::kDegraded:
             return "degraded";
+        case LocalizationMode::kDeadReckoning:
+            return "dead-reckoning";
     }
     return "unknown";
 }
@@ -796,7 +798,7 @@ Result<LocalizationStatus> decodeLocalizationStatus(const hal::CanFrame& f) {
     }
     LocalizationStatus m;
     m.counter = r->counter();
-    m.mode = r->getEnum<LocalizationMode>(kLsMode, 5);
+    m.mode = r->getEnum<LocalizationMode>(kLsMode, 6);
     m.placeId = r->getInt<int>(kLsPlace);
     if (const std::optional<double> pct = r->get(kLsConfidence)) {
         m.confidence = *pct / 100.0;

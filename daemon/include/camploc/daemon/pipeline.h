@@ -194,6 +194,8 @@ private:
     hal::Clock& clock_;
     Logger log_;
     std::unique_ptr<localize::Localizer> localizer_;
+    /// The pose between fixes (off unless the settings turn it on).
+    localize::TrackedPose tracked_{localize::LocalizerSettings{}};
     ModeMachine modes_;
     can::CanPublisher publisher_;
     CommandDispatcher commands_;

@@ -86,9 +86,11 @@ public:
     /// Lock-step overlap: starts the request on the job threads.
     std::future<Done> launch(localize::Stage2Request request, std::uint64_t tick) const;
     /// Lock-step overlap: stage 1 of `frame` on a copy of `localizer`, and the
-    /// stage 2 it calls for, started for tick `tick`.
+    /// stage 2 it calls for (in `trackedPlace` when given, see
+    /// Localizer::stage2Place), started for tick `tick`.
     std::unique_ptr<Speculation> speculate(const localize::Localizer& localizer, const Frame& frame,
-                                           std::uint64_t tick) const;
+                                           std::uint64_t tick,
+                                           std::optional<std::size_t> trackedPlace) const;
 
 private:
     Done execute(const localize::Stage2Request& request, std::uint64_t generation,

@@ -158,7 +158,8 @@ enum class LocalizationMode : std::uint8_t {
     kTracking = 2,         ///< place and metric pose known
     kTopologicalOnly = 3,  ///< place known, no metric pose
     kLost = 4,
-    kDegraded = 5,  ///< running with a fault (camera, deadlines)
+    kDegraded = 5,       ///< running with a fault (camera, deadlines)
+    kDeadReckoning = 6,  ///< metric pose predicted by the tracker, no fix this frame
 };
 std::string_view toString(LocalizationMode mode);
 
