@@ -176,7 +176,7 @@ TEST(ReplayReport, KnownAnswers) {
     EXPECT_THAT(formatReportMarkdown(r), HasSubstr("| correct place | 80.0 % (16 of 20) |"));
     const std::string csv = formatReportCsv(r);
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21) << "header + one row per frame";
-    EXPECT_THAT(csv, HasSubstr("\n15,4000000000,101.500,50.000,0.00,2,,,,,,,,,,,,,\n"))
+    EXPECT_THAT(csv, HasSubstr("\n15,4000000000,101.500,50.000,0.00,2,,,,,,,,,,,,,,,\n"))
         << "the frame without an estimate has empty estimate fields (and no border distance)";
     EXPECT_TRUE(r.byBorderDistance.empty()) << "no frame has a border distance";
     EXPECT_THAT(text, Not(HasSubstr("place's edge")));
@@ -207,8 +207,8 @@ TEST(ReplayReport, CorrectPlaceByDistanceToThePlacesEdge) {
     EXPECT_THAT(formatReportText(r),
                 HasSubstr("edge 0-3 m: 66.7 % of 3, 3-6 m: 66.7 % of 3, 6-10 m: 75.0 % of 4, "
                           ">= 10 m: 100.0 % of 9"));
-    EXPECT_THAT(formatReportCsv(r), HasSubstr(",unknown,18.00\n"))
-        << "frame 18's border distance is the last column";
+    EXPECT_THAT(formatReportCsv(r), HasSubstr(",unknown,18.00,,\n"))
+        << "frame 18's border distance before the (empty, no sigma) NEES columns";
 }
 
 TEST(ReplayReport, CoverageCountsErrorsWithinOneAndThreeOfTheirSigmas) {
@@ -245,7 +245,7 @@ TEST(ReplayReport, CoverageCountsErrorsWithinOneAndThreeOfTheirSigmas) {
                           "sigma (18 poses"));
     EXPECT_THAT(formatReportMarkdown(r), HasSubstr("| heading error against its published sigma | "
                                                    "16.7 % within 1 sigma, 44.4 % within 3 sigma"));
-    EXPECT_THAT(formatReportCsv(r), HasSubstr(",0.550,2.50,unknown,\n")) << "the sigma columns";
+    EXPECT_THAT(formatReportCsv(r), HasSubstr(",0.550,2.50,unknown,,")) << "the sigma columns";
 
     std::vector<Estimate> unsigned_;
     for (const TruthFrame& f : t) {
@@ -287,8 +287,8 @@ TEST(ReplayReport, SplitsContinuousPosesFromCellAnswersByThePoseSource) {
     EXPECT_EQ(r.cellAnswers.positionCoverage.within3, 0u) << "5 m is beyond 3 x 1 m";
     EXPECT_NEAR(r.continuous.headingErrorDeg.median, 0.5, 1e-6);
     EXPECT_NEAR(r.cellAnswers.headingCoverage.sigma.median, 103.923, 1e-3);
-    EXPECT_THAT(formatReportCsv(r), HasSubstr(",0.200,1.00,continuous,\n"));
-    EXPECT_THAT(formatReportCsv(r), HasSubstr(",1.000,13.00,cell,\n"));
+    EXPECT_THAT(formatReportCsv(r), HasSubstr(",0.200,1.00,continuous,,"));
+    EXPECT_THAT(formatReportCsv(r), HasSubstr(",1.000,13.00,cell,,"));
     const std::string text = formatReportText(r);
     EXPECT_THAT(text, HasSubstr("frames with a site position 20 (10 continuous poses, 10 cell "
                                 "answers)"));
@@ -299,6 +299,110 @@ TEST(ReplayReport, SplitsContinuousPosesFromCellAnswersByThePoseSource) {
 
     const ReplayReport none = computeReport(t, {}, {}, ReportOptions{});
     EXPECT_THAT(formatReportText(none), HasSubstr("continuous poses           none"));
+}
+
+TEST(ReplayReport, NeesIsTheSquaredErrorInSigmasAgainstItsChiSquareBound) {
+    const std::vector<TruthFrame> t = drive();
+    std::vector<Estimate> e;
+    // Frames 0-3: 0.2 m off with a 0.1 m sigma (NEES 4), heading 1 deg off
+    // with a 0.5 deg sigma (NEES 4). Frames 4-7: one sigma off in both (NEES
+    // 1). Frames 8-9: 0.3 m off (NEES 9), heading exact (NEES 0). Frames 10-19:
+    // no estimate.
+    for (int i = 0; i < 10; ++i) {
+        const double dx = i < 4 ? 0.2 : i < 8 ? 0.1 : 0.3;
+        const double dyawDeg = i < 4 ? 1.0 : i < 8 ? 0.5 : 0.0;
+        Estimate x = estimateOf(t[i], 10.0, t[i].placeId, dx, dyawDeg);
+        x.positionSigmaM = 0.1;
+        x.headingSigmaRad = 0.5 * std::numbers::pi / 180.0;
+        e.push_back(x);
+    }
+    const ReplayReport r = computeReport(t, e, {}, ReportOptions{});
+    ASSERT_TRUE(r.perFrame[0].positionNees.has_value());
+    EXPECT_NEAR(*r.perFrame[0].positionNees, 4.0, 1e-9) << "0.2 m error, 0.1 m sigma";
+    EXPECT_NEAR(*r.perFrame[0].headingNees, 4.0, 1e-9) << "1 deg error, 0.5 deg sigma";
+    EXPECT_NEAR(*r.perFrame[8].positionNees, 9.0, 1e-9) << "0.3 m error, 0.1 m sigma";
+    EXPECT_FALSE(r.perFrame[12].positionNees.has_value()) << "no estimate, no NEES";
+    const Nees& pn = r.poses.positionCoverage.nees;
+    EXPECT_EQ(pn.dof, 2) << "one distance against one position sigma: 2 dof";
+    EXPECT_DOUBLE_EQ(pn.bound, 5.991);
+    EXPECT_EQ(pn.count, 10u);
+    EXPECT_NEAR(pn.mean, (4 * 4.0 + 4 * 1.0 + 2 * 9.0) / 10.0, 1e-9) << "expected 3.8";
+    EXPECT_EQ(pn.withinBound, 8u) << "NEES 4 and 1 within 5.991, 9 beyond";
+    const Nees& hn = r.poses.headingCoverage.nees;
+    EXPECT_EQ(hn.dof, 1);
+    EXPECT_DOUBLE_EQ(hn.bound, 3.841);
+    EXPECT_NEAR(hn.mean, (4 * 4.0 + 4 * 1.0) / 10.0, 1e-9) << "expected 2.0";
+    EXPECT_EQ(hn.withinBound, 6u) << "NEES 1 and 0 within 3.841, 4 beyond";
+    EXPECT_EQ(r.continuous.positionCoverage.nees.count, 0u) << "no PoseSource: cell answers";
+    EXPECT_NEAR(r.cellAnswers.positionCoverage.nees.mean, 3.8, 1e-9);
+
+    const std::string text = formatReportText(r);
+    EXPECT_THAT(text, HasSubstr("position NEES              mean 3.80 (expected about 2 when "
+                                "sigma is calibrated), 80.0 % within the chi-square 95 % bound "
+                                "5.991 (2 dof, 10 poses)"));
+    EXPECT_THAT(text, HasSubstr("heading NEES               mean 2.00 (expected about 1 when "
+                                "sigma is calibrated), 60.0 % within the chi-square 95 % bound "
+                                "3.841 (1 dof, 10 poses)"));
+    const std::string md = formatReportMarkdown(r);
+    EXPECT_THAT(md, HasSubstr("| position NEES | mean 3.80 (expected about 2"));
+    EXPECT_THAT(md, HasSubstr("| heading NEES, cell answers | mean 2.00 (expected about 1"));
+    const std::string csv = formatReportCsv(r);
+    EXPECT_THAT(csv, HasSubstr(",position_nees,heading_nees\n")) << "the last two columns";
+    EXPECT_THAT(csv, HasSubstr(",unknown,,4.000,4.000\n")) << "frame 0's NEES";
+    EXPECT_THAT(csv, HasSubstr(",unknown,,9.000,0.000\n")) << "frame 8's NEES";
+
+    const ReplayReport none = computeReport(t, {}, {}, ReportOptions{});
+    EXPECT_EQ(none.poses.positionCoverage.nees.count, 0u);
+}
+
+TEST(ReplayReport, PositionErrorByEvidenceAgeAndPosesFromTheFirstOne) {
+    const std::vector<TruthFrame> t = drive();
+    std::vector<Estimate> e;
+    // Frames 0-1 and 7: a place without a position; 5-6: no estimate. Frames
+    // 2-4: 50 ms old evidence, 0.1 m off; 8-11: 0.2 s (the bin's lower edge)
+    // and 0.5 s old, 0.5 m off; 12-19: 3.2 s old, 2 m off (frame 19: 3 m).
+    for (int i = 0; i < 20; ++i) {
+        if (i == 5 || i == 6) {
+            continue;
+        }
+        const double ageMs = i < 5 ? 50.0 : i == 8 ? 200.0 : i < 12 ? 500.0 : 3200.0;
+        const double dx = i < 5 ? 0.1 : i < 12 ? 0.5 : i < 19 ? 2.0 : 3.0;
+        Estimate x = estimateOf(t[i], ageMs, t[i].placeId, dx, 0.0);
+        if (i < 2 || i == 7) {
+            x.xEastM.reset();
+            x.yNorthM.reset();
+            x.yawRad.reset();
+        }
+        e.push_back(x);
+    }
+    const ReplayReport r = computeReport(t, e, {}, ReportOptions{});
+    EXPECT_EQ(r.framesFromFirstPose, 18u) << "frames 2 to 19";
+    EXPECT_EQ(r.framesWithPoseFromFirstPose, 15u) << "all but frames 5, 6 and 7";
+    EXPECT_NEAR(r.poseFractionFromFirstPose(), 15.0 / 18.0, 1e-12);
+    ASSERT_EQ(r.byEvidenceAge.size(), 4u) << "< 0.2 s, 0.2-1 s, 1-3 s, >= 3 s";
+    const std::size_t counts[4] = {3, 4, 0, 8};
+    const double medians[4] = {0.1, 0.5, 0.0, 2.0};
+    for (std::size_t b = 0; b < 4; ++b) {
+        EXPECT_EQ(r.byEvidenceAge[b].positionErrorM.count, counts[b]) << "bin " << b;
+        EXPECT_NEAR(r.byEvidenceAge[b].positionErrorM.median, medians[b], 1e-9) << "bin " << b;
+    }
+    EXPECT_NEAR(r.byEvidenceAge[3].positionErrorM.p90, 2.3, 1e-9) << "seven 2 m and one 3 m";
+    EXPECT_TRUE(std::isinf(r.byEvidenceAge[3].toS)) << "the last bin has no upper end";
+
+    const std::string text = formatReportText(r);
+    EXPECT_THAT(text, HasSubstr("pose on 83.3 % of the frames from the first pose on (15 of 18)"));
+    EXPECT_THAT(text, HasSubstr("position error by evidence age < 0.2 s: median 0.100 m, p90 "
+                                "0.100 m (3 poses); 0.2-1 s: median 0.500 m, p90 0.500 m (4 "
+                                "poses); 1-3 s: none; >= 3 s: median 2.000 m, p90 2.300 m (8 "
+                                "poses)"));
+    const std::string md = formatReportMarkdown(r);
+    EXPECT_THAT(md, HasSubstr("| frames with a site position from the first one on | 83.3 % (15 "
+                              "of 18) |"));
+    EXPECT_THAT(md, HasSubstr("| position error by evidence age | < 0.2 s: median 0.100 m"));
+
+    const ReplayReport none = computeReport(t, {}, {}, ReportOptions{});
+    EXPECT_EQ(none.framesFromFirstPose, 0u);
+    EXPECT_TRUE(none.byEvidenceAge.empty()) << "no pose, no bins";
 }
 
 TEST(ReplayReport, PlacesWithoutPositionsReportNoPositionError) {

@@ -148,6 +148,16 @@ std::vector<BorderBand> borderBands() {
     return {{0.0, 3.0}, {3.0, 6.0}, {6.0, 10.0}, {10.0, std::numeric_limits<double>::infinity()}};
 }
 
+std::vector<AgeBin> evidenceAgeBins() {
+    std::vector<AgeBin> bins(4);
+    const double edges[] = {0.0, 0.2, 1.0, 3.0, std::numeric_limits<double>::infinity()};
+    for (std::size_t b = 0; b < bins.size(); ++b) {
+        bins[b].fromS = edges[b];
+        bins[b].toS = edges[b + 1];
+    }
+    return bins;
+}
+
 ReplayReport computeReport(const std::vector<TruthFrame>& truth,
                            const std::vector<Estimate>& estimates,
                            const std::vector<HeartbeatSample>& heartbeats,
@@ -170,7 +180,7 @@ ReplayReport computeReport(const std::vector<TruthFrame>& truth,
         matchEstimates(truth, estimates, tol, &r.unmatchedEstimates);
     // Samples of one PoseErrors, turned into its distributions at the end.
     struct Samples {
-        std::vector<double> pos, head, posSigma, headSigma;
+        std::vector<double> pos, head, posSigma, headSigma, posNees, headNees;
     };
     Samples all, continuous, cell;
     std::vector<double> lat;
@@ -186,6 +196,7 @@ ReplayReport computeReport(const std::vector<TruthFrame>& truth,
         if (m.positionErrorSigmas) {
             cover(p.positionCoverage, *m.positionErrorSigmas);
             s.posSigma.push_back(*e.positionSigmaM);
+            s.posNees.push_back(*m.positionNees);
         }
         if (m.headingErrorDeg) {
             s.head.push_back(*m.headingErrorDeg);
@@ -193,6 +204,7 @@ ReplayReport computeReport(const std::vector<TruthFrame>& truth,
         if (m.headingErrorSigmas) {
             cover(p.headingCoverage, *m.headingErrorSigmas);
             s.headSigma.push_back(*e.headingSigmaRad * 180.0 / std::numbers::pi);
+            s.headNees.push_back(*m.headingNees);
         }
     };
     for (std::size_t i = 0; i < truth.size(); ++i) {
@@ -214,12 +226,14 @@ ReplayReport computeReport(const std::vector<TruthFrame>& truth,
                 std::hypot(*e.xEastM - truth[i].pose.xEastM, *e.yNorthM - truth[i].pose.yNorthM);
             if (e.positionSigmaM && *e.positionSigmaM > 0) {
                 m.positionErrorSigmas = *m.positionErrorM / *e.positionSigmaM;
+                m.positionNees = *m.positionErrorSigmas * *m.positionErrorSigmas;
             }
             if (e.yawRad) {
                 const double errRad = std::abs(wrapAngleRad(*e.yawRad - truth[i].pose.yawRad));
                 m.headingErrorDeg = errRad * 180.0 / std::numbers::pi;
                 if (e.headingSigmaRad && *e.headingSigmaRad > 0) {
                     m.headingErrorSigmas = errRad / *e.headingSigmaRad;
+                    m.headingNees = *m.headingErrorSigmas * *m.headingErrorSigmas;
                 }
             }
             add(r.poses, all, m, e);
@@ -233,16 +247,56 @@ ReplayReport computeReport(const std::vector<TruthFrame>& truth,
             lat.push_back(*e.ageS * 1000.0);
         }
     }
-    auto finish = [](PoseErrors& p, const Samples& s) {
+    auto nees = [](int dof, double bound, const std::vector<double>& values) {
+        Nees n;
+        n.dof = dof;
+        n.bound = bound;
+        n.count = values.size();
+        for (const double v : values) {
+            n.mean += v;
+            n.withinBound += v <= bound ? 1 : 0;
+        }
+        n.mean = n.count ? n.mean / static_cast<double>(n.count) : 0.0;
+        return n;
+    };
+    auto finish = [&nees](PoseErrors& p, const Samples& s) {
         p.positionErrorM = distribution(s.pos);
         p.headingErrorDeg = distribution(s.head);
         p.positionCoverage.sigma = distribution(s.posSigma);
         p.headingCoverage.sigma = distribution(s.headSigma);
+        p.positionCoverage.nees = nees(2, kChiSquare95Dof2, s.posNees);
+        p.headingCoverage.nees = nees(1, kChiSquare95Dof1, s.headNees);
     };
     finish(r.poses, all);
     finish(r.continuous, continuous);
     finish(r.cellAnswers, cell);
     r.latencyMs = distribution(lat);
+    std::vector<AgeBin> ageBins = evidenceAgeBins();
+    std::vector<std::vector<double>> ageErrors(ageBins.size());
+    bool anyAge = false;
+    for (const MatchedFrame& m : r.perFrame) {
+        const bool pose = m.positionErrorM.has_value();
+        if (pose || r.framesFromFirstPose > 0) {
+            ++r.framesFromFirstPose;
+            r.framesWithPoseFromFirstPose += pose ? 1 : 0;
+        }
+        if (!pose || !m.estimate->ageS) {
+            continue;
+        }
+        anyAge = true;
+        for (std::size_t b = 0; b < ageBins.size(); ++b) {
+            if (*m.estimate->ageS < ageBins[b].toS || b + 1 == ageBins.size()) {
+                ageErrors[b].push_back(*m.positionErrorM);
+                break;
+            }
+        }
+    }
+    if (anyAge) {
+        for (std::size_t b = 0; b < ageBins.size(); ++b) {
+            ageBins[b].positionErrorM = distribution(ageErrors[b]);
+        }
+        r.byEvidenceAge = std::move(ageBins);
+    }
     for (std::size_t i = 0; i < truth.size(); ++i) {
         const std::optional<double>& d = truth[i].borderDistanceM;
         if (truth[i].placeId < 0 || !d) {
@@ -315,6 +369,36 @@ std::string coverageText(const Coverage& c, const char* unit) {
         c.sigma.p90, unit);
 }
 
+// "mean 2.10 (expected about 2 when sigma is calibrated), 94.4 % within the
+// chi-square 95 % bound 5.991 (18 poses)".
+std::string neesText(const Nees& n) {
+    if (n.count == 0) {
+        return "no sigma published";
+    }
+    return fmt::format(
+        "mean {:.2f} (expected about {} when sigma is calibrated), {:.1f} % within the chi-square "
+        "95 % bound {:.3f} ({} dof, {} poses)",
+        n.mean, n.dof, 100.0 * n.withinBoundFraction(), n.bound, n.dof, n.count);
+}
+
+// "< 0.2 s: median 0.120 m, p90 0.300 m (40 poses); 0.2-1 s: none; ...".
+std::string ageText(const std::vector<AgeBin>& bins) {
+    std::string s;
+    for (const AgeBin& b : bins) {
+        if (!s.empty()) {
+            s += "; ";
+        }
+        s += b.fromS == 0.0      ? fmt::format("< {:g} s", b.toS)
+             : std::isinf(b.toS) ? fmt::format(">= {:g} s", b.fromS)
+                                 : fmt::format("{:g}-{:g} s", b.fromS, b.toS);
+        const Distribution& d = b.positionErrorM;
+        s += d.count ? fmt::format(": median {:.3f} m, p90 {:.3f} m ({} poses)", d.median, d.p90,
+                                   d.count)
+                     : std::string(": none");
+    }
+    return s;
+}
+
 // "0-3 m: 56.0 % of 84, 3-6 m: ..., >= 10 m: ...".
 std::string borderText(const std::vector<BorderBand>& bands) {
     std::string s;
@@ -371,6 +455,15 @@ std::string formatReportText(const ReplayReport& r) {
                          coverageText(r.poses.positionCoverage, "m"));
         s += fmt::format("heading error vs sigma     {}\n",
                          coverageText(r.poses.headingCoverage, "deg"));
+        s +=
+            fmt::format("position NEES              {}\n", neesText(r.poses.positionCoverage.nees));
+        s += fmt::format("heading NEES               {}\n", neesText(r.poses.headingCoverage.nees));
+        s += fmt::format("pose on {:.1f} % of the frames from the first pose on ({} of {})\n",
+                         100.0 * r.poseFractionFromFirstPose(), r.framesWithPoseFromFirstPose,
+                         r.framesFromFirstPose);
+        if (!r.byEvidenceAge.empty()) {
+            s += fmt::format("position error by evidence age {}\n", ageText(r.byEvidenceAge));
+        }
     }
     s += fmt::format("continuous poses           {}\n", poseSetText(r.continuous));
     s += fmt::format("cell answers               {}\n", poseSetText(r.cellAnswers));
@@ -420,6 +513,17 @@ std::string formatReportMarkdown(const ReplayReport& r) {
                          coverageText(p->positionCoverage, "m"));
         s += fmt::format("| heading error against its published sigma{} | {} |\n", which,
                          coverageText(p->headingCoverage, "deg"));
+        s += fmt::format("| position NEES{} | {} |\n", which, neesText(p->positionCoverage.nees));
+        s += fmt::format("| heading NEES{} | {} |\n", which, neesText(p->headingCoverage.nees));
+    }
+    if (r.poses.count > 0) {
+        s += fmt::format(
+            "| frames with a site position from the first one on | {:.1f} % ({} of {}) |\n",
+            100.0 * r.poseFractionFromFirstPose(), r.framesWithPoseFromFirstPose,
+            r.framesFromFirstPose);
+    }
+    if (!r.byEvidenceAge.empty()) {
+        s += fmt::format("| position error by evidence age | {} |\n", ageText(r.byEvidenceAge));
     }
     s += fmt::format("| relocalization after kidnapping | {} |\n", kidnapText(r));
     s += fmt::format("| frame rate (heartbeat, daemon's clock) | {} |\n",
@@ -436,7 +540,8 @@ std::string formatReportCsv(const ReplayReport& r) {
     std::string s =
         "sequence,capture_ns,truth_x_m,truth_y_m,truth_yaw_deg,truth_place,est_place,mode,"
         "est_x_m,est_y_m,est_yaw_deg,place_correct,position_error_m,heading_error_deg,age_ms,"
-        "position_sigma_m,heading_sigma_deg,pose_source,border_distance_m\n";
+        "position_sigma_m,heading_sigma_deg,pose_source,border_distance_m,position_nees,heading_"
+        "nees\n";
     auto opt = [](const auto& v, const char* f) {
         return v ? fmt::format(fmt::runtime(f), *v) : std::string();
     };
@@ -456,16 +561,17 @@ std::string formatReportCsv(const ReplayReport& r) {
         if (e && e->hasPosition()) {
             source = e->poseSource == 0 ? "continuous" : e->poseSource == 1 ? "cell" : "unknown";
         }
-        s += fmt::format("{},{},{:.3f},{:.3f},{:.2f},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                         m.truth.sequence, m.truth.captureNs, m.truth.pose.xEastM,
-                         m.truth.pose.yNorthM, m.truth.pose.yawRad * 180.0 / std::numbers::pi,
-                         m.truth.placeId, e ? opt(e->placeId, "{}") : "",
-                         e ? opt(e->mode, "{}") : "", e ? opt(e->xEastM, "{:.3f}") : "",
-                         e ? opt(e->yNorthM, "{:.3f}") : "", opt(yawDeg, "{:.2f}"),
-                         e ? (m.placeCorrect ? "1" : "0") : "", opt(m.positionErrorM, "{:.3f}"),
-                         opt(m.headingErrorDeg, "{:.2f}"), opt(ageMs, "{:.1f}"),
-                         e ? opt(e->positionSigmaM, "{:.3f}") : "", opt(headingSigmaDeg, "{:.2f}"),
-                         source, opt(m.truth.borderDistanceM, "{:.2f}"));
+        s += fmt::format(
+            "{},{},{:.3f},{:.3f},{:.2f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            m.truth.sequence, m.truth.captureNs, m.truth.pose.xEastM, m.truth.pose.yNorthM,
+            m.truth.pose.yawRad * 180.0 / std::numbers::pi, m.truth.placeId,
+            e ? opt(e->placeId, "{}") : "", e ? opt(e->mode, "{}") : "",
+            e ? opt(e->xEastM, "{:.3f}") : "", e ? opt(e->yNorthM, "{:.3f}") : "",
+            opt(yawDeg, "{:.2f}"), e ? (m.placeCorrect ? "1" : "0") : "",
+            opt(m.positionErrorM, "{:.3f}"), opt(m.headingErrorDeg, "{:.2f}"), opt(ageMs, "{:.1f}"),
+            e ? opt(e->positionSigmaM, "{:.3f}") : "", opt(headingSigmaDeg, "{:.2f}"), source,
+            opt(m.truth.borderDistanceM, "{:.2f}"), opt(m.positionNees, "{:.3f}"),
+            opt(m.headingNees, "{:.3f}"));
     }
     return s;
 }

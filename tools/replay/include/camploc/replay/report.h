@@ -86,6 +86,13 @@ struct MatchedFrame {
     /// below 3.
     std::optional<double> positionErrorSigmas;
     std::optional<double> headingErrorSigmas;
+    /// The normalised estimation error squared, when the sigma is known.
+    /// SiteHeading carries one position sigma (the root of the mean of the x
+    /// and y variances), so the position's is distance^2 / sigma^2, chi-square
+    /// with 2 degrees of freedom for a calibrated Gaussian; the heading's is
+    /// (error / sigma)^2, 1 degree of freedom.
+    std::optional<double> positionNees;
+    std::optional<double> headingNees;
 };
 
 struct Kidnapping {
@@ -105,6 +112,27 @@ struct Distribution {
     double max = 0;
 };
 
+/// The 95 % quantiles of the chi-square distribution with 1 and 2 degrees
+/// of freedom: a calibrated filter's NEES is below them 95 % of the time.
+/// Written by hand (as tabulated, e.g. scipy.stats.chi2.ppf(0.95, k)): the
+/// project does not depend on Boost.Math, and two fixed values do not
+/// justify a new dependency.
+inline constexpr double kChiSquare95Dof1 = 3.841;
+inline constexpr double kChiSquare95Dof2 = 5.991;
+
+/// The normalised estimation errors squared of a set of poses: a calibrated
+/// filter's mean is about its degrees of freedom (2 for the position, 1 for
+/// the heading); above it, the published sigma is too small.
+struct Nees {
+    int dof = 0;
+    double bound = 0.0;  ///< the chi-square 95 % quantile for dof
+    std::size_t count = 0;
+    double mean = 0.0;
+    std::size_t withinBound = 0;  ///< NEES <= bound
+
+    double withinBoundFraction() const { return count ? double(withinBound) / double(count) : 0.0; }
+};
+
 /// How well the published uncertainty covers the real error: of the metric
 /// poses that carry a sigma, how many err by at most 1 and at most 3 sigma (a
 /// Gaussian: 68 % and 99.7 %; in the plane, for the position's distance
@@ -114,6 +142,7 @@ struct Coverage {
     std::size_t within1 = 0;
     std::size_t within3 = 0;
     Distribution sigma;  ///< the published sigmas (m or deg)
+    Nees nees;           ///< of the same poses
 
     double within1Fraction() const { return count ? double(within1) / double(count) : 0.0; }
     double within3Fraction() const { return count ? double(within3) / double(count) : 0.0; }
@@ -142,6 +171,19 @@ struct BorderBand {
 /// The bands of ReplayReport::byBorderDistance: 0-3, 3-6, 6-10 m and beyond.
 std::vector<BorderBand> borderBands();
 
+/// Site positions whose evidence is [fromS, toS) old: the EstimateAge of the
+/// estimate they came with, the send time minus the capture time of the
+/// frame the pose is from. A pose carried forward between fixes ages; its
+/// error should grow no faster than its published sigma.
+struct AgeBin {
+    double fromS = 0.0;
+    double toS = 0.0;  ///< infinity for the last bin
+    Distribution positionErrorM;
+};
+
+/// The bins of ReplayReport::byEvidenceAge: < 0.2 s, 0.2-1 s, 1-3 s, >= 3 s.
+std::vector<AgeBin> evidenceAgeBins();
+
 struct ReplayReport {
     std::size_t frames = 0;        ///< recorded frames with ground truth
     std::size_t matched = 0;       ///< with an estimate
@@ -159,7 +201,21 @@ struct ReplayReport {
     /// Correct place by distance to the true place's edge (frames whose
     /// truth has borderDistanceM); empty when no frame has one.
     std::vector<BorderBand> byBorderDistance;
+    /// Position error by the age of the pose's evidence (site positions that
+    /// came with an EstimateAge); empty when none did.
+    std::vector<AgeBin> byEvidenceAge;
+    /// Frames from the first with a site position (inclusive) to the end of
+    /// the drive, and how many of them have one: how often a pose is
+    /// published once there has been one.
+    std::size_t framesFromFirstPose = 0;
+    std::size_t framesWithPoseFromFirstPose = 0;
     std::vector<MatchedFrame> perFrame;
+
+    double poseFractionFromFirstPose() const {
+        return framesFromFirstPose ? static_cast<double>(framesWithPoseFromFirstPose) /
+                                         static_cast<double>(framesFromFirstPose)
+                                   : 0.0;
+    }
 
     double placeCorrectFraction() const {
         return inPlace ? static_cast<double>(placeCorrect) / static_cast<double>(inPlace) : 0.0;
