@@ -11,5 +11,17 @@ if(CAMPLOC_BUILD_TOOLS)
     target_include_directories(replay_can_log_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/camploc)
     add_test(NAME cli.replay_report_help COMMAND camploc replay report --help)
     set_tests_properties(cli.replay_report_help PROPERTIES LABELS cli
-        PASS_REGULAR_EXPRESSION "--can.*--recording.*--map.*--tum.*TUM format.*--tum-gt")
+        PASS_REGULAR_EXPRESSION "--can.*--recording.*--map.*--png.*--plot-time.*--tum.*TUM format.*--tum-gt")
+    # --plot-time on a simulated drive whose CAN log is written from its
+    # ground truth with known errors (no map, no camplocd).
+    add_executable(replay_can_log_writer replay/replay_can_log_writer.cpp)
+    target_link_libraries(replay_can_log_writer PRIVATE camploc::can camploc::hal fmt::fmt)
+    camploc_target_defaults(replay_can_log_writer)
+    add_test(NAME cli.replay_report_plot_time
+        COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/replay/plot_time_cli.sh $<TARGET_FILE:camploc>
+            $<TARGET_FILE:replay_can_log_writer>
+            ${PROJECT_SOURCE_DIR}/config/sites/sample-camp.scene.yaml
+            ${CMAKE_CURRENT_BINARY_DIR}/replay-plot-time)
+    set_tests_properties(cli.replay_report_plot_time PROPERTIES LABELS cli TIMEOUT 300
+        PASS_REGULAR_EXPRESSION "ok: replay report --plot-time holds")
 endif()

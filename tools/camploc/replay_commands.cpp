@@ -38,6 +38,7 @@ struct ReplayReportArgs {
     std::string markdown;
     std::string csv;
     std::string png;
+    std::string plotTime;
     std::string tum;
     std::string tumGt;
     double toleranceMs = 0;
@@ -144,6 +145,116 @@ void drawMap(const localize::SiteDescription& site, const replay::ReplayReport& 
     sim::writeImageFile(img, path);  // throws naming the file and the errno
 }
 
+/// A step of 1, 2 or 5 times a power of ten that cuts `span` into about
+/// `ticks` intervals.
+double niceStep(double span, int ticks) {
+    const double raw = std::max(span, 1e-9) / ticks;
+    const double p = std::pow(10.0, std::floor(std::log10(raw)));
+    for (const double m : {1.0, 2.0, 5.0}) {
+        if (m * p >= raw) {
+            return m * p;
+        }
+    }
+    return 10.0 * p;
+}
+
+/// Error and published uncertainty over the drive: the position error (red)
+/// and three times the published position sigma (blue) of every frame with a
+/// site position against its capture time from the first frame, each line
+/// broken where a frame has none; magenta crosses where the estimate named
+/// the wrong place (on the error, or on the time axis for a frame without a
+/// position); grey vertical lines at kidnappings.
+void drawTimePlot(const replay::ReplayReport& r, const std::string& title,
+                  const std::string& path) {
+    const int widthPx = 1200, heightPx = 520, left = 70, right = 20, top = 70, bottom = 50;
+    const int plotW = widthPx - left - right, plotH = heightPx - top - bottom;
+    const MonotonicNs t0 = r.perFrame.empty() ? 0 : r.perFrame.front().truth.captureNs;
+    double tMax = 1.0, yMax = 0.1;
+    for (const replay::MatchedFrame& m : r.perFrame) {
+        tMax = std::max(tMax, nsToSeconds(m.truth.captureNs - t0));
+        if (m.positionErrorM) {
+            yMax = std::max(yMax, *m.positionErrorM);
+        }
+        if (m.positionErrorM && m.estimate->positionSigmaM) {
+            yMax = std::max(yMax, 3.0 * *m.estimate->positionSigmaM);
+        }
+    }
+    const double yStep = niceStep(yMax, 8);
+    yMax = std::ceil(yMax / yStep) * yStep;
+    const double tStep = niceStep(tMax, 12);
+    auto px = [&](double tS, double yM) {
+        return cv::Point(static_cast<int>(std::lround(left + tS / tMax * plotW)),
+                         static_cast<int>(std::lround(top + plotH - yM / yMax * plotH)));
+    };
+    cv::Mat img(heightPx, widthPx, CV_8UC3, cv::Scalar(255, 255, 255));
+    const cv::Scalar grid(225, 225, 225), ink(60, 60, 60);
+    for (double y = 0; y <= yMax + 1e-9; y += yStep) {
+        cv::line(img, px(0, y), px(tMax, y), grid, 1);
+        cv::putText(img, fmt::format("{:g}", y), px(0, y) + cv::Point(-50, 4),
+                    cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1, cv::LINE_AA);
+    }
+    for (double t = 0; t <= tMax + 1e-9; t += tStep) {
+        cv::line(img, px(t, 0), px(t, yMax), grid, 1);
+        cv::putText(img, fmt::format("{:g}", t), px(t, 0) + cv::Point(-8, 18),
+                    cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1, cv::LINE_AA);
+    }
+    cv::rectangle(img, px(0, yMax), px(tMax, 0), ink, 1);
+    cv::putText(img, "drive time (s)", cv::Point(left + plotW / 2 - 50, heightPx - 10),
+                cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
+    cv::putText(img, "m", cv::Point(left - 50, top - 8), cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1,
+                cv::LINE_AA);
+    for (const replay::Kidnapping& k : r.kidnappings) {
+        const double t = nsToSeconds(r.perFrame[k.frame].truth.captureNs - t0);
+        cv::line(img, px(t, 0), px(t, yMax), cv::Scalar(150, 150, 150), 1);
+    }
+    // One polyline per run of consecutive frames that have the value.
+    auto series = [&](auto value, const cv::Scalar& colour) {
+        std::vector<cv::Point> run;
+        auto flush = [&] {
+            if (run.size() == 1) {
+                cv::circle(img, run.front(), 1, colour, cv::FILLED, cv::LINE_AA);
+            } else if (run.size() > 1) {
+                cv::polylines(img, std::vector<std::vector<cv::Point>>{run}, false, colour, 1,
+                              cv::LINE_AA);
+            }
+            run.clear();
+        };
+        for (const replay::MatchedFrame& m : r.perFrame) {
+            const std::optional<double> v = value(m);
+            if (!v) {
+                flush();
+                continue;
+            }
+            run.push_back(px(nsToSeconds(m.truth.captureNs - t0), std::min(*v, yMax)));
+        }
+        flush();
+    };
+    series(
+        [](const replay::MatchedFrame& m) -> std::optional<double> {
+            if (!m.positionErrorM || !m.estimate->positionSigmaM) {
+                return std::nullopt;
+            }
+            return 3.0 * *m.estimate->positionSigmaM;
+        },
+        cv::Scalar(200, 90, 0));
+    series([](const replay::MatchedFrame& m) { return m.positionErrorM; }, cv::Scalar(0, 0, 220));
+    for (const replay::MatchedFrame& m : r.perFrame) {
+        if (m.estimate && m.truth.placeId >= 0 && !m.placeCorrect) {
+            cv::drawMarker(img,
+                           px(nsToSeconds(m.truth.captureNs - t0),
+                              std::min(m.positionErrorM.value_or(0.0), yMax)),
+                           cv::Scalar(200, 0, 200), cv::MARKER_TILTED_CROSS, 7, 1);
+        }
+    }
+    cv::putText(img, title, cv::Point(10, 22), cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0),
+                1, cv::LINE_AA);
+    cv::putText(img,
+                "red: position error, blue: 3 x published position sigma, magenta x: wrong "
+                "place, grey: kidnapping",
+                cv::Point(10, 45), cv::FONT_HERSHEY_SIMPLEX, 0.4, ink, 1, cv::LINE_AA);
+    sim::writeImageFile(img, path);  // throws naming the file and the errno
+}
+
 void writeText(const std::string& path, const std::string& text) {
     if (Status s = writeFileAtomically(path, text); !s) {
         throw std::runtime_error(s.error().message);
@@ -182,7 +293,8 @@ void runReport(const ReplayReportArgs& a) {
     const std::string tumGt = a.tumGt.empty() && !a.tum.empty() ? a.tum + ".gt" : a.tumGt;
     for (const auto& [option, path] :
          {std::pair{"--markdown", &a.markdown}, std::pair{"--csv", &a.csv},
-          std::pair{"--png", &a.png}, std::pair{"--tum", &a.tum},
+          std::pair{"--png", &a.png}, std::pair{"--plot-time", &a.plotTime},
+          std::pair{"--tum", &a.tum},
           std::pair{a.tumGt.empty() ? "--tum (its .gt)" : "--tum-gt", &tumGt}}) {
         if (!path->empty()) {
             refuseOutputThatIsAnInput(option, *path, inputs);
@@ -251,6 +363,13 @@ void runReport(const ReplayReportArgs& a) {
                         100.0 * r.placeCorrectFraction(), r.poses.positionErrorM.median),
             a.png);
     }
+    if (!a.plotTime.empty()) {
+        drawTimePlot(r,
+                     fmt::format("{}: position error and 3 sigma over time, {} of {} frames with a "
+                                 "site position",
+                                 site.name(), r.poses.count, r.frames),
+                     a.plotTime);
+    }
 }
 
 }  // namespace
@@ -262,7 +381,7 @@ void registerReplayCommands(CLI::App& app) {
         "report",
         "compare camplocd's CAN output for a recorded drive with its ground truth: correct "
         "place, position and heading errors, relocalization after kidnappings, throughput, "
-        "latency; text, Markdown, CSV and a PNG of the camp map");
+        "latency; text, Markdown, CSV, a PNG of the camp map and one of the error over time");
     report->add_option("--can", a->canLog, "candump log written by camplocd")
         ->required()
         ->check(CLI::ExistingFile);
@@ -274,6 +393,9 @@ void registerReplayCommands(CLI::App& app) {
     report->add_option("--markdown", a->markdown, "write the summary as a Markdown table");
     report->add_option("--csv", a->csv, "write one CSV row per recorded frame");
     report->add_option("--png", a->png, "write the camp map with true and estimated trajectories");
+    report->add_option("--plot-time", a->plotTime,
+                       "write a PNG of the position error and 3 x its published sigma over the "
+                       "drive's time, wrong places marked");
     report->add_option("--tum", a->tum,
                        "write the estimated trajectory in TUM format (timestamp tx ty tz qx qy "
                        "qz qw; every frame with a site position and heading, at its capture "
