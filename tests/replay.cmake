@@ -9,6 +9,14 @@ if(CAMPLOC_BUILD_TOOLS)
         SOURCES replay/can_log_test.cpp ${PROJECT_SOURCE_DIR}/tools/camploc/replay_can_log.cpp
         DEPS camploc::replay camploc::daemon camploc::hal)
     target_include_directories(replay_can_log_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/camploc)
+    # The camp map's place labels (tools/camploc/camp_map_drawing.cpp, part of
+    # the camploc executable), on the sample camp.
+    camploc_add_test(camp_map_labels_test
+        SOURCES replay/camp_map_labels_test.cpp ${PROJECT_SOURCE_DIR}/tools/camploc/camp_map_drawing.cpp
+        DEPS camploc::sim camploc::site opencv_imgproc)
+    target_include_directories(camp_map_labels_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/camploc)
+    target_compile_definitions(camp_map_labels_test PRIVATE
+        CAMPLOC_SAMPLE_SCENE="${PROJECT_SOURCE_DIR}/config/sites/sample-camp.scene.yaml")
     add_test(NAME cli.replay_report_help COMMAND camploc replay report --help)
     set_tests_properties(cli.replay_report_help PROPERTIES LABELS cli
         PASS_REGULAR_EXPRESSION "--can.*--recording.*--map.*--png.*--plot-time.*--tum.*TUM format.*--tum-gt")

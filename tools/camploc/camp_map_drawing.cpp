@@ -1,6 +1,8 @@
 #include "camp_map_drawing.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <limits>
 #include <string>
 #include <vector>
@@ -47,6 +49,36 @@ void SiteBounds::grow(double x, double y) {
     maxX = std::max(maxX, x);
     minY = std::min(minY, y);
     maxY = std::max(maxY, y);
+}
+
+CampCanvas fittedCanvas(const SiteBounds& b, int sizePx, int marginPx, int headerPx) {
+    const double span = std::max({b.maxX - b.minX, b.maxY - b.minY, 1.0});
+    const double scale = (sizePx - 2 * marginPx) / span;
+    const double minX = b.minX, minY = b.minY;
+    CampCanvas c;
+    c.size = cv::Size(sizePx, sizePx + headerPx);
+    c.pxPerM = scale;
+    c.px = [=](double x, double y) {
+        return cv::Point(
+            static_cast<int>(std::lround(marginPx + (x - minX) * scale)),
+            static_cast<int>(std::lround(headerPx + sizePx - marginPx - (y - minY) * scale)));
+    };
+    return c;
+}
+
+CampCanvas scaledCanvas(const SiteBounds& b, double pxPerM, double marginM, int headerPx,
+                        int footerPx) {
+    const double minX = b.minX, maxY = b.maxY;
+    CampCanvas c;
+    c.size =
+        cv::Size(static_cast<int>((b.maxX - b.minX + 2 * marginM) * pxPerM),
+                 static_cast<int>((b.maxY - b.minY + 2 * marginM) * pxPerM) + headerPx + footerPx);
+    c.pxPerM = pxPerM;
+    c.px = [=](double x, double y) {
+        return cv::Point(static_cast<int>(std::lround((x - minX + marginM) * pxPerM)),
+                         headerPx + static_cast<int>(std::lround((maxY + marginM - y) * pxPerM)));
+    };
+    return c;
 }
 
 bool SiteBounds::empty() const {
@@ -121,28 +153,128 @@ void drawEdges(cv::Mat& img, const localize::SiteDescription& site, const CampPr
     }
 }
 
-void drawPlaceLabels(cv::Mat& img, const localize::SiteDescription& site, const CampProjection& px,
-                     const LabelStyle& style) {
+namespace {
+
+// The style's usual label of a place whose centre is at c.
+std::vector<LabelText> usualLabel(const localize::Place& p, cv::Point c, const LabelStyle& style) {
+    if (style.oneLine) {
+        return {{fmt::format("{} {}", p.id, p.name), c + cv::Point(5, -5), cv::FONT_HERSHEY_SIMPLEX,
+                 0.33}};
+    }
+    return {{std::to_string(p.id), c + cv::Point(4, -4), cv::FONT_HERSHEY_SIMPLEX, 0.45},
+            {p.name, c + cv::Point(-static_cast<int>(p.name.size()) * 3, 14),
+             cv::FONT_HERSHEY_PLAIN, 0.8}};
+}
+
+cv::Rect labelBox(const std::vector<LabelText>& texts) {
+    cv::Rect box;
+    for (const LabelText& t : texts) {
+        int baseline = 0;
+        const cv::Size size = cv::getTextSize(t.text, t.font, t.scale, 1, &baseline);
+        const cv::Rect r(t.origin.x - 1, t.origin.y - size.height - 1, size.width + 2,
+                         size.height + baseline + 2);
+        box = box.area() == 0 ? r : (box | r);
+    }
+    return box;
+}
+
+}  // namespace
+
+cv::Rect centreDot(cv::Point anchor, const LabelStyle& style) {
+    const int r = style.dotRadiusPx;
+    return {anchor.x - r, anchor.y - r, 2 * r + 1, 2 * r + 1};
+}
+
+std::vector<PlaceLabel> placeLabels(const localize::SiteDescription& site, const CampProjection& px,
+                                    const LabelStyle& style, cv::Size canvas) {
+    // A handful of fixed candidate positions tried in order: a greedy
+    // placement is enough for a few dozen labels, and keeps the usual
+    // position wherever it is free (no label moves without a reason).
+    const cv::Rect inside(cv::Point(0, 0), canvas);
+    // Every other place's dot is in the way too: a label over another
+    // place's dot reads as that place's. (The usual label may touch its own;
+    // a moved one may not.)
+    std::vector<std::pair<int, cv::Rect>> dots;
+    for (const localize::Place& p : site.places()) {
+        if (const auto centre = placeCentre(p)) {
+            dots.emplace_back(p.id, centreDot(px(centre->x(), centre->y()), style));
+        }
+    }
+    std::vector<PlaceLabel> placed;
     for (const localize::Place& p : site.places()) {
         const auto centre = placeCentre(p);
         if (!centre) {
             continue;
         }
-        const cv::Point c = px(centre->x(), centre->y());
-        cv::circle(img, c, style.dotRadiusPx, style.dot, cv::FILLED,
+        PlaceLabel label;
+        label.placeId = p.id;
+        label.anchor = px(centre->x(), centre->y());
+        label.texts = usualLabel(p, label.anchor, style);
+        const cv::Rect usual = labelBox(label.texts);
+        // The usual box mirrored to the other side of the centre; a label
+        // centred on it is instead moved by half its width and more.
+        const int mirror = 2 * (label.anchor.x - (usual.x + usual.width / 2));
+        std::vector<int> dxs{0, mirror, mirror / 2};  // beside, other side, centred
+        if (std::abs(mirror) < usual.width / 2) {
+            dxs = {0, usual.width / 2 + 6, -(usual.width / 2 + 6)};
+        }
+        std::vector<cv::Point> shifts;
+        for (const int k : {0, -1, 1, -2, 2, -3, 3}) {
+            for (const int dx : dxs) {
+                shifts.emplace_back(dx, k * (usual.height + 1));
+            }
+        }
+        cv::Point best = shifts.front();
+        double bestCost = std::numeric_limits<double>::infinity();
+        for (const cv::Point& d : shifts) {
+            const cv::Rect box = usual + d;
+            double cost = 0.0;
+            for (const PlaceLabel& q : placed) {
+                cost += (box & q.box).area();
+            }
+            for (const auto& [id, dot] : dots) {
+                cost += id == p.id && d == cv::Point(0, 0) ? 0 : (box & dot).area();
+            }
+            cost += box.area() - (box & inside).area();  // outside the image
+            if (cost < bestCost) {
+                bestCost = cost;
+                best = d;
+            }
+            if (cost == 0.0) {
+                break;
+            }
+        }
+        for (LabelText& t : label.texts) {
+            t.origin += best;
+        }
+        label.box = usual + best;
+        label.moved = best != cv::Point(0, 0);
+        placed.push_back(std::move(label));
+    }
+    return placed;
+}
+
+std::vector<PlaceLabel> drawPlaceLabels(cv::Mat& img, const localize::SiteDescription& site,
+                                        const CampProjection& px, const LabelStyle& style) {
+    const std::vector<PlaceLabel> labels = placeLabels(site, px, style, img.size());
+    for (const PlaceLabel& label : labels) {
+        const localize::Place& p = site.places()[*site.indexOfId(label.placeId)];
+        cv::circle(img, label.anchor, style.dotRadiusPx, style.dot, cv::FILLED,
                    style.dotAntialiased ? cv::LINE_AA : cv::LINE_8);
         const cv::Scalar ink =
             style.restrictedInk && isRestricted(p) ? *style.restrictedInk : style.ink;
-        if (style.oneLine) {
-            cv::putText(img, fmt::format("{} {}", p.id, p.name), c + cv::Point(5, -5),
-                        cv::FONT_HERSHEY_SIMPLEX, 0.33, ink, 1, cv::LINE_AA);
-        } else {
-            cv::putText(img, std::to_string(p.id), c + cv::Point(4, -4), cv::FONT_HERSHEY_SIMPLEX,
-                        0.45, ink, 1, cv::LINE_AA);
-            cv::putText(img, p.name, c + cv::Point(-static_cast<int>(p.name.size()) * 3, 14),
-                        cv::FONT_HERSHEY_PLAIN, 0.8, ink, 1, cv::LINE_AA);
+        for (const LabelText& t : label.texts) {
+            cv::putText(img, t.text, t.origin, t.font, t.scale, ink, 1, cv::LINE_AA);
+        }
+        if (label.moved) {
+            // A leader from the dot to the nearest point of the moved label.
+            const cv::Rect& b = label.box;
+            const cv::Point near(std::clamp(label.anchor.x, b.x, b.x + b.width - 1),
+                                 std::clamp(label.anchor.y, b.y, b.y + b.height - 1));
+            cv::line(img, label.anchor, near, ink, 1, cv::LINE_AA);
         }
     }
+    return labels;
 }
 
 void drawScaleBar(cv::Mat& img, double pxPerM, double lengthM) {

@@ -7,6 +7,8 @@
 
 #include <functional>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include <Eigen/Core>
 #include <opencv2/core.hpp>
@@ -28,6 +30,20 @@ SiteBounds siteBounds(const localize::SiteDescription& site);
 
 /// Site metres (x east, y north) to image pixels.
 using CampProjection = std::function<cv::Point(double xM, double yM)>;
+
+/// A map's image size and projection.
+struct CampCanvas {
+    cv::Size size;
+    double pxPerM = 1.0;
+    CampProjection px;
+};
+/// `camploc replay report --png`: the bounds fitted into a sizePx square with
+/// marginPx around them, below a headerPx title band.
+CampCanvas fittedCanvas(const SiteBounds& bounds, int sizePx, int marginPx, int headerPx);
+/// `camploc route --png`: pxPerM, marginM around the bounds, headerPx above
+/// and footerPx below.
+CampCanvas scaledCanvas(const SiteBounds& bounds, double pxPerM, double marginM, int headerPx,
+                        int footerPx);
 
 struct PlaceStyle {
     std::optional<cv::Scalar> fill;  ///< every place; none: only restricted ones are filled
@@ -61,8 +77,38 @@ struct LabelStyle {
     cv::Scalar ink;
     std::optional<cv::Scalar> restrictedInk;
 };
-void drawPlaceLabels(cv::Mat& img, const localize::SiteDescription& site, const CampProjection& px,
-                     const LabelStyle& style);
+
+/// One line of a place label, as cv::putText draws it.
+struct LabelText {
+    std::string text;
+    cv::Point origin;  ///< bottom left of the text (cv::putText's org)
+    int font = 0;
+    double scale = 1.0;
+};
+/// A place's label: its text lines and the box that holds them.
+struct PlaceLabel {
+    int placeId = 0;
+    cv::Point anchor;  ///< the place's centre
+    std::vector<LabelText> texts;
+    cv::Rect box;        ///< the lines' cv::getTextSize boxes (baseline included), 1 px around
+    bool moved = false;  ///< not at the style's usual position (drawn with a leader line)
+};
+/// Where drawPlaceLabels writes each place's label on a `canvas`-sized
+/// image, so that no two overlap: each in turn takes the style's usual
+/// position beside its centre or, when that box meets a label placed before
+/// or another place's dot or leaves the canvas, the first free one of a few alternatives (mirrored
+/// to the other side of the centre or centred on it, then one to three text
+/// heights above or below, each of those three ways); when none is free, the one that overlaps the
+/// placed labels and the dots least. No label covers another place's
+/// dot (centreDot), nor a moved one its own, where a free position exists. Places without a centre
+/// have no label.
+std::vector<PlaceLabel> placeLabels(const localize::SiteDescription& site, const CampProjection& px,
+                                    const LabelStyle& style, cv::Size canvas);
+/// The box of the dot drawPlaceLabels draws at a place's centre.
+cv::Rect centreDot(cv::Point anchor, const LabelStyle& style);
+/// Draws the centre dots and the labels of placeLabels and returns them.
+std::vector<PlaceLabel> drawPlaceLabels(cv::Mat& img, const localize::SiteDescription& site,
+                                        const CampProjection& px, const LabelStyle& style);
 
 /// A scale: a `lengthM` bar with its length written beside it, at the
 /// bottom left.

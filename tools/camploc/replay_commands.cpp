@@ -91,16 +91,10 @@ void drawMap(const localize::SiteDescription& site, const replay::ReplayReport& 
     for (const replay::MatchedFrame& m : r.perFrame) {
         bounds.grow(m.truth.pose.xEastM, m.truth.pose.yNorthM);
     }
-    const double minX = bounds.minX, maxX = bounds.maxX, minY = bounds.minY, maxY = bounds.maxY;
-    const int sizePx = 1000, marginPx = 50, headerPx = 60;
-    const double span = std::max({maxX - minX, maxY - minY, 1.0});
-    const double scale = (sizePx - 2 * marginPx) / span;
-    const CampProjection px = [&](double x, double y) {
-        return cv::Point(
-            static_cast<int>(std::lround(marginPx + (x - minX) * scale)),
-            static_cast<int>(std::lround(headerPx + sizePx - marginPx - (y - minY) * scale)));
-    };
-    cv::Mat img(sizePx + headerPx, sizePx, CV_8UC3, cv::Scalar(255, 255, 255));
+    const CampCanvas canvas = fittedCanvas(bounds, 1000, 50, 60);
+    const CampProjection& px = canvas.px;
+    const double scale = canvas.pxPerM;
+    cv::Mat img(canvas.size, CV_8UC3, cv::Scalar(255, 255, 255));
     PlaceStyle places;
     places.restrictedFill = cv::Scalar(200, 200, 245);
     places.outline = places.restrictedOutline = cv::Scalar(180, 180, 180);

@@ -92,20 +92,13 @@ void drawMap(const localize::SiteDescription& site, const localize::Route& route
     if (bounds.empty()) {
         throw std::runtime_error("--png: the site has no centroids or extents to draw");
     }
-    const double minX = bounds.minX, maxX = bounds.maxX, minY = bounds.minY, maxY = bounds.maxY;
-    const double marginM = 12.0;
-    const int headerPx = 46, footerPx = 40;
-    const int widthPx = static_cast<int>((maxX - minX + 2 * marginM) * pxPerM);
-    const int heightPx =
-        static_cast<int>((maxY - minY + 2 * marginM) * pxPerM) + headerPx + footerPx;
+    const CampCanvas canvas = scaledCanvas(bounds, pxPerM, 12.0, 46, 40);
+    const int widthPx = canvas.size.width, heightPx = canvas.size.height;
     if (widthPx > 8000 || heightPx > 8000) {
         throw std::runtime_error(
             fmt::format("--png: {}x{} px is too large; lower --px-per-m", widthPx, heightPx));
     }
-    const CampProjection toPx = [&](double x, double y) {
-        return cv::Point(static_cast<int>(std::lround((x - minX + marginM) * pxPerM)),
-                         headerPx + static_cast<int>(std::lround((maxY + marginM - y) * pxPerM)));
-    };
+    const CampProjection& toPx = canvas.px;
     auto px = [&](const Eigen::Vector2d& p) { return toPx(p.x(), p.y()); };
     cv::Mat img(heightPx, widthPx, CV_8UC3, cv::Scalar(255, 255, 255));
     const cv::Scalar red(40, 40, 210), routeBlue(200, 110, 20);
