@@ -124,6 +124,43 @@ TEST(ReplayMatch, ALateStagePosePublishedWithItsFramesCaptureCompletesThatFrame)
     EXPECT_EQ(m[3]->positionSigmaM, std::optional<double>(0.5));
 }
 
+TEST(ReplayMatch, APoseCarriedForwardIsScoredOnTheFrameOfItsTick) {
+    // A tracker's publications in lock-step: frame 2 has a fix (age 0); the
+    // ticks of frames 3-6 publish the pose carried forward, stamped with the
+    // fix's capture time (EstimateAge 0.2 .. 0.8 s, the age of the evidence),
+    // each 0.1 m further off with a growing sigma; frame 7 has a new fix.
+    const std::vector<TruthFrame> t = drive();
+    std::vector<Estimate> e;
+    for (int i = 2; i <= 7; ++i) {
+        const int fix = i == 7 ? 7 : 2;
+        Estimate x = estimateOf(t[i], 0.0, t[i].placeId, 0.1 * (i - fix), 0.0);
+        x.sendNs = t[i].captureNs;  // sent in frame i's tick
+        x.ageS = nsToSeconds(t[i].captureNs - t[fix].captureNs);
+        x.positionSigmaM = 0.1 + 0.1 * (i - fix);
+        x.poseSource = 0;
+        e.push_back(x);
+    }
+    std::size_t unmatched = 99;
+    const auto m = matchEstimates(t, e, kFrameNs / 2, &unmatched);
+    EXPECT_EQ(unmatched, 0u);
+    for (int i = 2; i <= 7; ++i) {
+        ASSERT_TRUE(m[i].has_value()) << "frame " << i << ": expected the pose of its tick";
+        EXPECT_EQ(m[i]->sendNs, t[i].captureNs) << "frame " << i;
+    }
+    EXPECT_FALSE(m[8].has_value());
+    const ReplayReport r = computeReport(t, e, {}, ReportOptions{});
+    EXPECT_EQ(r.poses.count, 6u) << "the fixes and the four carried poses";
+    EXPECT_EQ(r.framesWithPoseFromFirstPose, 6u);
+    ASSERT_TRUE(r.perFrame[5].positionErrorM.has_value());
+    EXPECT_NEAR(*r.perFrame[5].positionErrorM, 0.3, 1e-9)
+        << "frame 5's carried pose against frame 5's truth";
+    EXPECT_NEAR(*r.perFrame[5].positionNees, 0.3 * 0.3 / (0.4 * 0.4), 1e-9);
+    ASSERT_EQ(r.byEvidenceAge.size(), 4u);
+    EXPECT_EQ(r.byEvidenceAge[0].positionErrorM.count, 2u) << "the fixes of frames 2 and 7";
+    EXPECT_EQ(r.byEvidenceAge[1].positionErrorM.count, 4u) << "carried 0.2, 0.4, 0.6, 0.8 s";
+    EXPECT_NEAR(r.byEvidenceAge[1].positionErrorM.median, 0.25, 1e-9);
+}
+
 TEST(ReplayReport, KnownAnswers) {
     const std::vector<TruthFrame> t = drive();
     std::vector<Estimate> e;

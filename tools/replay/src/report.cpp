@@ -69,15 +69,10 @@ std::vector<std::optional<Estimate>> matchEstimates(const std::vector<TruthFrame
     }
     std::stable_sort(bySend.begin(), bySend.end(),
                      [](const Estimate* a, const Estimate* b) { return a->sendNs < b->sendNs; });
-    std::size_t missed = 0;
-    for (const Estimate* e : bySend) {
-        const std::optional<MonotonicNs> c = e->captureNs();
-        if (!c || order.empty()) {
-            ++missed;
-            continue;
-        }
+    // The frame whose capture time is nearest `c`, with that distance.
+    auto nearest = [&](MonotonicNs c) {
         auto it =
-            std::lower_bound(order.begin(), order.end(), *c,
+            std::lower_bound(order.begin(), order.end(), c,
                              [&](std::size_t i, MonotonicNs t) { return truth[i].captureNs < t; });
         std::size_t best = truth.size();
         MonotonicNs bestD = std::numeric_limits<MonotonicNs>::max();
@@ -85,12 +80,24 @@ std::vector<std::optional<Estimate>> matchEstimates(const std::vector<TruthFrame
             if (cand == order.end()) {
                 continue;
             }
-            const MonotonicNs d = std::llabs(truth[*cand].captureNs - *c);
+            const MonotonicNs d = std::llabs(truth[*cand].captureNs - c);
             if (d < bestD) {
                 bestD = d;
                 best = *cand;
             }
         }
+        return std::pair{best, bestD};
+    };
+    // Frames holding a pose carried forward (below) rather than their own.
+    std::vector<bool> carried(truth.size(), false);
+    std::size_t missed = 0;
+    for (const Estimate* e : bySend) {
+        const std::optional<MonotonicNs> c = e->captureNs();
+        if (!c || order.empty()) {
+            ++missed;
+            continue;
+        }
+        const auto [best, bestD] = nearest(*c);
         if (best == truth.size() || bestD > toleranceNs) {
             ++missed;
             continue;
@@ -99,9 +106,23 @@ std::vector<std::optional<Estimate>> matchEstimates(const std::vector<TruthFrame
         // Capture times come from EstimateAge (1 ms resolution): those within
         // 1 ms of each other are one capture.
         constexpr MonotonicNs kSameCaptureNs = kNsPerMillisecond;
-        if (bestD + kSameCaptureNs < bestDelta[best]) {
+        if (carried[best] || bestD + kSameCaptureNs < bestDelta[best]) {
             bestDelta[best] = bestD;
             out[best] = *e;
+            carried[best] = false;
+        } else if (bestD <= bestDelta[best] + kSameCaptureNs && out[best]->hasPosition() &&
+                   e->hasPosition()) {
+            // A second site position for a capture that already has one: a
+            // pose carried forward between fixes (a tracker's prediction,
+            // stamped with its evidence's capture time, so its EstimateAge is
+            // the time since that evidence). It is the pose of the tick that
+            // sent it: scored on the frame captured at its send time, when
+            // that frame has no estimate of its own.
+            const auto [tick, tickD] = nearest(e->sendNs);
+            if (tick != truth.size() && tick != best && tickD <= toleranceNs && !out[tick]) {
+                out[tick] = *e;
+                carried[tick] = true;
+            }
         } else if (bestD <= bestDelta[best] + kSameCaptureNs && !out[best]->hasPosition() &&
                    e->hasPosition()) {
             // A stage-2 pose that finished after its frame's own tick is

@@ -235,8 +235,13 @@ std::vector<std::size_t> findKidnappings(const std::vector<TruthFrame>& truth, d
 /// nearest to the frame's among the estimates within toleranceNs. When that
 /// one has no site position and a later one with the same capture time has
 /// (a late stage-2 pose, published with its frame's capture time), the
-/// position, heading and sigmas are the later one's. Returns one entry per
-/// truth frame; `unmatched` counts estimates that matched no frame.
+/// position, heading and sigmas are the later one's. When it has a site
+/// position and a later one with the same capture time has another (a pose
+/// carried forward between fixes, whose EstimateAge is the age of its
+/// evidence), the later one goes to the frame captured nearest its send time
+/// (within toleranceNs), the tick that published it, if that frame has no
+/// estimate of its own. Returns one entry per truth frame; `unmatched` counts
+/// estimates that matched no frame.
 std::vector<std::optional<Estimate>> matchEstimates(const std::vector<TruthFrame>& truth,
                                                     const std::vector<Estimate>& estimates,
                                                     MonotonicNs toleranceNs,
