@@ -380,6 +380,12 @@ TEST(ReplayReport, NeesIsTheSquaredErrorInSigmasAgainstItsChiSquareBound) {
     EXPECT_THAT(text, HasSubstr("heading NEES               mean 2.00 (expected about 1 when "
                                 "sigma is calibrated), 60.0 % within the chi-square 95 % bound "
                                 "3.841 (1 dof, 10 poses)"));
+    EXPECT_THAT(text, HasSubstr("cell answers               10: position median 0.200 m, p90 "
+                                "0.300 m, 100.0 % within 3 sigma (sigma median 0.100 m), NEES "
+                                "mean 3.80; heading"))
+        << "within 3 sigma, yet the NEES says the sigma is too small";
+    EXPECT_THAT(text, HasSubstr("% within 3 sigma, NEES mean 2.00\n"))
+        << "the cell answers' heading NEES";
     const std::string md = formatReportMarkdown(r);
     EXPECT_THAT(md, HasSubstr("| position NEES | mean 3.80 (expected about 2"));
     EXPECT_THAT(md, HasSubstr("| heading NEES, cell answers | mean 2.00 (expected about 1"));

@@ -441,12 +441,15 @@ std::string poseSetText(const PoseErrors& p) {
     }
     const Coverage& pc = p.positionCoverage;
     const Coverage& hc = p.headingCoverage;
+    auto neesMean = [](const Nees& n) {
+        return n.count ? fmt::format(", NEES mean {:.2f}", n.mean) : std::string();
+    };
     return fmt::format(
         "{}: position median {:.3f} m, p90 {:.3f} m, {:.1f} % within 3 sigma (sigma median {:.3f} "
-        "m); heading median {:.2f} deg, p90 {:.2f} deg, {:.1f} % within 3 sigma",
+        "m){}; heading median {:.2f} deg, p90 {:.2f} deg, {:.1f} % within 3 sigma{}",
         p.count, p.positionErrorM.median, p.positionErrorM.p90, 100.0 * pc.within3Fraction(),
-        pc.sigma.median, p.headingErrorDeg.median, p.headingErrorDeg.p90,
-        100.0 * hc.within3Fraction());
+        pc.sigma.median, neesMean(pc.nees), p.headingErrorDeg.median, p.headingErrorDeg.p90,
+        100.0 * hc.within3Fraction(), neesMean(hc.nees));
 }
 
 }  // namespace
