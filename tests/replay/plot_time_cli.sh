@@ -18,8 +18,11 @@ fail() {
 "$writer" "$out/drive" "$out/can.log"
 report=(replay report --can "$out/can.log" --recording "$out/drive" --site "$out/site.yaml")
 
-if ! "$camploc" "${report[@]}" --plot-time "$out/time.png" >"$out/report.txt" 2>"$out/report.err"; then
-    fail "plot_written: expected exit 0, got: $(head -c 400 "$out/report.err")"
+rc=0
+"$camploc" "${report[@]}" --plot-time "$out/time.png" >"$out/report.txt" 2>"$out/report.err" ||
+    rc=$?
+if [[ $rc -ne 0 ]]; then
+    fail "plot_written: expected exit 0, got $rc: $(head -c 400 "$out/report.err")"
 elif [[ ! -s $out/time.png ]]; then
     fail "plot_written: expected a non-empty $out/time.png"
 else
@@ -32,25 +35,26 @@ else
     fi
 fi
 
-before=$(md5sum "$out/can.log")
-rc=0
-"$camploc" "${report[@]}" --plot-time "$out/./can.log" >/dev/null 2>"$out/refusal.err" || rc=$?
-if [[ $rc -eq 0 ]]; then
-    fail "plot_over_can_log: expected a refusal (non-zero exit), it exited 0"
-elif ! grep -Eq -- "--plot-time .*can.log: is the input --can" "$out/refusal.err"; then
-    fail "plot_over_can_log: expected '--plot-time ...: is the input --can', got: $(head -c 400 "$out/refusal.err")"
-elif [[ $(md5sum "$out/can.log") != "$before" ]]; then
-    fail "plot_over_can_log: the CAN log changed"
-else
-    echo "ok plot_over_can_log (exit $rc)"
-fi
-rc=0
-"$camploc" "${report[@]}" --plot-time "$out/drive/index.tsv" >/dev/null 2>"$out/refusal2.err" || rc=$?
-if [[ $rc -eq 0 ]] || ! grep -Eq -- "--plot-time .*index.tsv: is the input --recording" "$out/refusal2.err"; then
-    fail "plot_over_index: expected a refusal naming --recording, got exit $rc: $(head -c 400 "$out/refusal2.err")"
-else
-    echo "ok plot_over_index (exit $rc)"
-fi
+# expect_refusal NAME PATTERN PATH: --plot-time PATH exits non-zero, its
+# stderr matches PATTERN (grep -E) and PATH is unchanged.
+expect_refusal() {
+    local name=$1 pattern=$2 path=$3 rc=0 before
+    before=$(md5sum <"$path")
+    "$camploc" "${report[@]}" --plot-time "$path" >/dev/null 2>"$out/$name.err" || rc=$?
+    if [[ $rc -eq 0 ]]; then
+        fail "$name: expected a refusal (non-zero exit), it exited 0"
+    elif ! grep -Eq -- "$pattern" "$out/$name.err"; then
+        fail "$name: expected stderr to match '$pattern', got: $(head -c 400 "$out/$name.err")"
+    elif [[ $(md5sum <"$path") != "$before" ]]; then
+        fail "$name: $path changed"
+    else
+        echo "ok $name (exit $rc)"
+    fi
+}
+expect_refusal plot_over_can_log "--plot-time .*can.log: is the input --can" "$out/./can.log"
+expect_refusal plot_over_index "--plot-time .*index.tsv: is the input --recording" \
+    "$out/drive/index.tsv"
+expect_refusal plot_over_site "--plot-time .*site.yaml: is the input --site" "$out/site.yaml"
 
 if ((failures > 0)); then
     echo "FAIL: $failures checks failed"
