@@ -69,15 +69,10 @@ std::vector<std::optional<Estimate>> matchEstimates(const std::vector<TruthFrame
     }
     std::stable_sort(bySend.begin(), bySend.end(),
                      [](const Estimate* a, const Estimate* b) { return a->sendNs < b->sendNs; });
-    std::size_t missed = 0;
-    for (const Estimate* e : bySend) {
-        const std::optional<MonotonicNs> c = e->captureNs();
-        if (!c || order.empty()) {
-            ++missed;
-            continue;
-        }
+    // The frame whose capture time is nearest `c`, with that distance.
+    auto nearest = [&](MonotonicNs c) {
         auto it =
-            std::lower_bound(order.begin(), order.end(), *c,
+            std::lower_bound(order.begin(), order.end(), c,
                              [&](std::size_t i, MonotonicNs t) { return truth[i].captureNs < t; });
         std::size_t best = truth.size();
         MonotonicNs bestD = std::numeric_limits<MonotonicNs>::max();
@@ -85,12 +80,24 @@ std::vector<std::optional<Estimate>> matchEstimates(const std::vector<TruthFrame
             if (cand == order.end()) {
                 continue;
             }
-            const MonotonicNs d = std::llabs(truth[*cand].captureNs - *c);
+            const MonotonicNs d = std::llabs(truth[*cand].captureNs - c);
             if (d < bestD) {
                 bestD = d;
                 best = *cand;
             }
         }
+        return std::pair{best, bestD};
+    };
+    // Frames holding a pose carried forward (below) rather than their own.
+    std::vector<bool> carried(truth.size(), false);
+    std::size_t missed = 0;
+    for (const Estimate* e : bySend) {
+        const std::optional<MonotonicNs> c = e->captureNs();
+        if (!c || order.empty()) {
+            ++missed;
+            continue;
+        }
+        const auto [best, bestD] = nearest(*c);
         if (best == truth.size() || bestD > toleranceNs) {
             ++missed;
             continue;
@@ -99,9 +106,23 @@ std::vector<std::optional<Estimate>> matchEstimates(const std::vector<TruthFrame
         // Capture times come from EstimateAge (1 ms resolution): those within
         // 1 ms of each other are one capture.
         constexpr MonotonicNs kSameCaptureNs = kNsPerMillisecond;
-        if (bestD + kSameCaptureNs < bestDelta[best]) {
+        if (carried[best] || bestD + kSameCaptureNs < bestDelta[best]) {
             bestDelta[best] = bestD;
             out[best] = *e;
+            carried[best] = false;
+        } else if (bestD <= bestDelta[best] + kSameCaptureNs && out[best]->hasPosition() &&
+                   e->hasPosition()) {
+            // A second site position for a capture that already has one: a
+            // pose carried forward between fixes (a tracker's prediction,
+            // stamped with its evidence's capture time, so its EstimateAge is
+            // the time since that evidence). It is the pose of the tick that
+            // sent it: scored on the frame captured at its send time, when
+            // that frame has no estimate of its own.
+            const auto [tick, tickD] = nearest(e->sendNs);
+            if (tick != truth.size() && tick != best && tickD <= toleranceNs && !out[tick]) {
+                out[tick] = *e;
+                carried[tick] = true;
+            }
         } else if (bestD <= bestDelta[best] + kSameCaptureNs && !out[best]->hasPosition() &&
                    e->hasPosition()) {
             // A stage-2 pose that finished after its frame's own tick is
@@ -148,6 +169,16 @@ std::vector<BorderBand> borderBands() {
     return {{0.0, 3.0}, {3.0, 6.0}, {6.0, 10.0}, {10.0, std::numeric_limits<double>::infinity()}};
 }
 
+std::vector<AgeBin> evidenceAgeBins() {
+    std::vector<AgeBin> bins(4);
+    const double edges[] = {0.0, 0.2, 1.0, 3.0, std::numeric_limits<double>::infinity()};
+    for (std::size_t b = 0; b < bins.size(); ++b) {
+        bins[b].fromS = edges[b];
+        bins[b].toS = edges[b + 1];
+    }
+    return bins;
+}
+
 ReplayReport computeReport(const std::vector<TruthFrame>& truth,
                            const std::vector<Estimate>& estimates,
                            const std::vector<HeartbeatSample>& heartbeats,
@@ -170,7 +201,7 @@ ReplayReport computeReport(const std::vector<TruthFrame>& truth,
         matchEstimates(truth, estimates, tol, &r.unmatchedEstimates);
     // Samples of one PoseErrors, turned into its distributions at the end.
     struct Samples {
-        std::vector<double> pos, head, posSigma, headSigma;
+        std::vector<double> pos, head, posSigma, headSigma, posNees, headNees;
     };
     Samples all, continuous, cell;
     std::vector<double> lat;
@@ -186,6 +217,7 @@ ReplayReport computeReport(const std::vector<TruthFrame>& truth,
         if (m.positionErrorSigmas) {
             cover(p.positionCoverage, *m.positionErrorSigmas);
             s.posSigma.push_back(*e.positionSigmaM);
+            s.posNees.push_back(*m.positionNees);
         }
         if (m.headingErrorDeg) {
             s.head.push_back(*m.headingErrorDeg);
@@ -193,6 +225,7 @@ ReplayReport computeReport(const std::vector<TruthFrame>& truth,
         if (m.headingErrorSigmas) {
             cover(p.headingCoverage, *m.headingErrorSigmas);
             s.headSigma.push_back(*e.headingSigmaRad * 180.0 / std::numbers::pi);
+            s.headNees.push_back(*m.headingNees);
         }
     };
     for (std::size_t i = 0; i < truth.size(); ++i) {
@@ -214,12 +247,14 @@ ReplayReport computeReport(const std::vector<TruthFrame>& truth,
                 std::hypot(*e.xEastM - truth[i].pose.xEastM, *e.yNorthM - truth[i].pose.yNorthM);
             if (e.positionSigmaM && *e.positionSigmaM > 0) {
                 m.positionErrorSigmas = *m.positionErrorM / *e.positionSigmaM;
+                m.positionNees = *m.positionErrorSigmas * *m.positionErrorSigmas;
             }
             if (e.yawRad) {
                 const double errRad = std::abs(wrapAngleRad(*e.yawRad - truth[i].pose.yawRad));
                 m.headingErrorDeg = errRad * 180.0 / std::numbers::pi;
                 if (e.headingSigmaRad && *e.headingSigmaRad > 0) {
                     m.headingErrorSigmas = errRad / *e.headingSigmaRad;
+                    m.headingNees = *m.headingErrorSigmas * *m.headingErrorSigmas;
                 }
             }
             add(r.poses, all, m, e);
@@ -233,16 +268,56 @@ ReplayReport computeReport(const std::vector<TruthFrame>& truth,
             lat.push_back(*e.ageS * 1000.0);
         }
     }
-    auto finish = [](PoseErrors& p, const Samples& s) {
+    auto nees = [](int dof, double bound, const std::vector<double>& values) {
+        Nees n;
+        n.dof = dof;
+        n.bound = bound;
+        n.count = values.size();
+        for (const double v : values) {
+            n.mean += v;
+            n.withinBound += v <= bound ? 1 : 0;
+        }
+        n.mean = n.count ? n.mean / static_cast<double>(n.count) : 0.0;
+        return n;
+    };
+    auto finish = [&nees](PoseErrors& p, const Samples& s) {
         p.positionErrorM = distribution(s.pos);
         p.headingErrorDeg = distribution(s.head);
         p.positionCoverage.sigma = distribution(s.posSigma);
         p.headingCoverage.sigma = distribution(s.headSigma);
+        p.positionCoverage.nees = nees(2, kChiSquare95Dof2, s.posNees);
+        p.headingCoverage.nees = nees(1, kChiSquare95Dof1, s.headNees);
     };
     finish(r.poses, all);
     finish(r.continuous, continuous);
     finish(r.cellAnswers, cell);
     r.latencyMs = distribution(lat);
+    std::vector<AgeBin> ageBins = evidenceAgeBins();
+    std::vector<std::vector<double>> ageErrors(ageBins.size());
+    bool anyAge = false;
+    for (const MatchedFrame& m : r.perFrame) {
+        const bool pose = m.positionErrorM.has_value();
+        if (pose || r.framesFromFirstPose > 0) {
+            ++r.framesFromFirstPose;
+            r.framesWithPoseFromFirstPose += pose ? 1 : 0;
+        }
+        if (!pose || !m.estimate->ageS) {
+            continue;
+        }
+        anyAge = true;
+        for (std::size_t b = 0; b < ageBins.size(); ++b) {
+            if (*m.estimate->ageS < ageBins[b].toS || b + 1 == ageBins.size()) {
+                ageErrors[b].push_back(*m.positionErrorM);
+                break;
+            }
+        }
+    }
+    if (anyAge) {
+        for (std::size_t b = 0; b < ageBins.size(); ++b) {
+            ageBins[b].positionErrorM = distribution(ageErrors[b]);
+        }
+        r.byEvidenceAge = std::move(ageBins);
+    }
     for (std::size_t i = 0; i < truth.size(); ++i) {
         const std::optional<double>& d = truth[i].borderDistanceM;
         if (truth[i].placeId < 0 || !d) {
@@ -315,6 +390,36 @@ std::string coverageText(const Coverage& c, const char* unit) {
         c.sigma.p90, unit);
 }
 
+// "mean 2.10 (expected about 2 when sigma is calibrated), 94.4 % within the
+// chi-square 95 % bound 5.991 (18 poses)".
+std::string neesText(const Nees& n) {
+    if (n.count == 0) {
+        return "no sigma published";
+    }
+    return fmt::format(
+        "mean {:.2f} (expected about {} when sigma is calibrated), {:.1f} % within the chi-square "
+        "95 % bound {:.3f} ({} dof, {} poses)",
+        n.mean, n.dof, 100.0 * n.withinBoundFraction(), n.bound, n.dof, n.count);
+}
+
+// "< 0.2 s: median 0.120 m, p90 0.300 m (40 poses); 0.2-1 s: none; ...".
+std::string ageText(const std::vector<AgeBin>& bins) {
+    std::string s;
+    for (const AgeBin& b : bins) {
+        if (!s.empty()) {
+            s += "; ";
+        }
+        s += b.fromS == 0.0      ? fmt::format("< {:g} s", b.toS)
+             : std::isinf(b.toS) ? fmt::format(">= {:g} s", b.fromS)
+                                 : fmt::format("{:g}-{:g} s", b.fromS, b.toS);
+        const Distribution& d = b.positionErrorM;
+        s += d.count ? fmt::format(": median {:.3f} m, p90 {:.3f} m ({} poses)", d.median, d.p90,
+                                   d.count)
+                     : std::string(": none");
+    }
+    return s;
+}
+
 // "0-3 m: 56.0 % of 84, 3-6 m: ..., >= 10 m: ...".
 std::string borderText(const std::vector<BorderBand>& bands) {
     std::string s;
@@ -336,12 +441,15 @@ std::string poseSetText(const PoseErrors& p) {
     }
     const Coverage& pc = p.positionCoverage;
     const Coverage& hc = p.headingCoverage;
+    auto neesMean = [](const Nees& n) {
+        return n.count ? fmt::format(", NEES mean {:.2f}", n.mean) : std::string();
+    };
     return fmt::format(
         "{}: position median {:.3f} m, p90 {:.3f} m, {:.1f} % within 3 sigma (sigma median {:.3f} "
-        "m); heading median {:.2f} deg, p90 {:.2f} deg, {:.1f} % within 3 sigma",
+        "m){}; heading median {:.2f} deg, p90 {:.2f} deg, {:.1f} % within 3 sigma{}",
         p.count, p.positionErrorM.median, p.positionErrorM.p90, 100.0 * pc.within3Fraction(),
-        pc.sigma.median, p.headingErrorDeg.median, p.headingErrorDeg.p90,
-        100.0 * hc.within3Fraction());
+        pc.sigma.median, neesMean(pc.nees), p.headingErrorDeg.median, p.headingErrorDeg.p90,
+        100.0 * hc.within3Fraction(), neesMean(hc.nees));
 }
 
 }  // namespace
@@ -371,6 +479,15 @@ std::string formatReportText(const ReplayReport& r) {
                          coverageText(r.poses.positionCoverage, "m"));
         s += fmt::format("heading error vs sigma     {}\n",
                          coverageText(r.poses.headingCoverage, "deg"));
+        s +=
+            fmt::format("position NEES              {}\n", neesText(r.poses.positionCoverage.nees));
+        s += fmt::format("heading NEES               {}\n", neesText(r.poses.headingCoverage.nees));
+        s += fmt::format("pose on {:.1f} % of the frames from the first pose on ({} of {})\n",
+                         100.0 * r.poseFractionFromFirstPose(), r.framesWithPoseFromFirstPose,
+                         r.framesFromFirstPose);
+        if (!r.byEvidenceAge.empty()) {
+            s += fmt::format("position error by evidence age {}\n", ageText(r.byEvidenceAge));
+        }
     }
     s += fmt::format("continuous poses           {}\n", poseSetText(r.continuous));
     s += fmt::format("cell answers               {}\n", poseSetText(r.cellAnswers));
@@ -420,6 +537,17 @@ std::string formatReportMarkdown(const ReplayReport& r) {
                          coverageText(p->positionCoverage, "m"));
         s += fmt::format("| heading error against its published sigma{} | {} |\n", which,
                          coverageText(p->headingCoverage, "deg"));
+        s += fmt::format("| position NEES{} | {} |\n", which, neesText(p->positionCoverage.nees));
+        s += fmt::format("| heading NEES{} | {} |\n", which, neesText(p->headingCoverage.nees));
+    }
+    if (r.poses.count > 0) {
+        s += fmt::format(
+            "| frames with a site position from the first one on | {:.1f} % ({} of {}) |\n",
+            100.0 * r.poseFractionFromFirstPose(), r.framesWithPoseFromFirstPose,
+            r.framesFromFirstPose);
+    }
+    if (!r.byEvidenceAge.empty()) {
+        s += fmt::format("| position error by evidence age | {} |\n", ageText(r.byEvidenceAge));
     }
     s += fmt::format("| relocalization after kidnapping | {} |\n", kidnapText(r));
     s += fmt::format("| frame rate (heartbeat, daemon's clock) | {} |\n",
@@ -436,7 +564,8 @@ std::string formatReportCsv(const ReplayReport& r) {
     std::string s =
         "sequence,capture_ns,truth_x_m,truth_y_m,truth_yaw_deg,truth_place,est_place,mode,"
         "est_x_m,est_y_m,est_yaw_deg,place_correct,position_error_m,heading_error_deg,age_ms,"
-        "position_sigma_m,heading_sigma_deg,pose_source,border_distance_m\n";
+        "position_sigma_m,heading_sigma_deg,pose_source,border_distance_m,position_nees,heading_"
+        "nees\n";
     auto opt = [](const auto& v, const char* f) {
         return v ? fmt::format(fmt::runtime(f), *v) : std::string();
     };
@@ -456,16 +585,17 @@ std::string formatReportCsv(const ReplayReport& r) {
         if (e && e->hasPosition()) {
             source = e->poseSource == 0 ? "continuous" : e->poseSource == 1 ? "cell" : "unknown";
         }
-        s += fmt::format("{},{},{:.3f},{:.3f},{:.2f},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                         m.truth.sequence, m.truth.captureNs, m.truth.pose.xEastM,
-                         m.truth.pose.yNorthM, m.truth.pose.yawRad * 180.0 / std::numbers::pi,
-                         m.truth.placeId, e ? opt(e->placeId, "{}") : "",
-                         e ? opt(e->mode, "{}") : "", e ? opt(e->xEastM, "{:.3f}") : "",
-                         e ? opt(e->yNorthM, "{:.3f}") : "", opt(yawDeg, "{:.2f}"),
-                         e ? (m.placeCorrect ? "1" : "0") : "", opt(m.positionErrorM, "{:.3f}"),
-                         opt(m.headingErrorDeg, "{:.2f}"), opt(ageMs, "{:.1f}"),
-                         e ? opt(e->positionSigmaM, "{:.3f}") : "", opt(headingSigmaDeg, "{:.2f}"),
-                         source, opt(m.truth.borderDistanceM, "{:.2f}"));
+        s += fmt::format(
+            "{},{},{:.3f},{:.3f},{:.2f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            m.truth.sequence, m.truth.captureNs, m.truth.pose.xEastM, m.truth.pose.yNorthM,
+            m.truth.pose.yawRad * 180.0 / std::numbers::pi, m.truth.placeId,
+            e ? opt(e->placeId, "{}") : "", e ? opt(e->mode, "{}") : "",
+            e ? opt(e->xEastM, "{:.3f}") : "", e ? opt(e->yNorthM, "{:.3f}") : "",
+            opt(yawDeg, "{:.2f}"), e ? (m.placeCorrect ? "1" : "0") : "",
+            opt(m.positionErrorM, "{:.3f}"), opt(m.headingErrorDeg, "{:.2f}"), opt(ageMs, "{:.1f}"),
+            e ? opt(e->positionSigmaM, "{:.3f}") : "", opt(headingSigmaDeg, "{:.2f}"), source,
+            opt(m.truth.borderDistanceM, "{:.2f}"), opt(m.positionNees, "{:.3f}"),
+            opt(m.headingNees, "{:.3f}"));
     }
     return s;
 }
