@@ -65,6 +65,11 @@ localizer:
   stage2_resection: true       # continuous pose by resection on points triangulated between
                                # survey views (camera level at the survey's height); false:
                                # from the bearings of the agreeing views (docs/geometric.md)
+  tracker: true                # the pose between stage-2 fixes (docs/daemon.md, docs/tracking.md)
+  tracker_max_sigma_m: 1.5     # no tracked pose past this position sigma
+  tracker_acceleration_sigma: 0.5      # m/s^2, the motion model's noise
+  tracker_yaw_acceleration_sigma: 0.5  # rad/s^2
+  place_hysteresis_m: 0.5      # how far past its place's edge the tracked position goes before the place changes
   # The mode machine (daemon/mode_machine.h).
   confident_above: 0.8         # best-place posterior that counts as confident
   unconfident_below: 0.5       # below this counts towards "lost"; <= confident_above

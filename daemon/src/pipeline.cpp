@@ -351,13 +351,16 @@ void Pipeline::completeTick(TickState& st, std::optional<Stage2Scheduler::Done> 
         mi.confidence = belief->confidence;
         mi.beliefLost = belief->lost;
     }
+    const MonotonicNs nowNs = st.nowNs ? *st.nowNs : clock_.nowNs();
     if (st.haveFrame) {
         pose = tracked_.step(*map_, st.frameCaptureNs, belief, pose);
+    } else if (tracked_.tracking()) {
+        // A dropped frame (or none yet): the track goes on to this tick.
+        pose = tracked_.step(*map_, nowNs, std::nullopt, pose);
     }
     mi.geometricFix = pose.has_value();
     const LocalizerMode mode = modes_.update(mi);
 
-    const MonotonicNs nowNs = st.nowNs ? *st.nowNs : clock_.nowNs();
     can::PoseReport report;
     if (belief) {
         report.captureNs = st.frameCaptureNs;

@@ -141,6 +141,26 @@ TEST(DaemonConfig, DefaultsWithoutDeviceSections) {
                      .localizer.stage2Resection);
 }
 
+TEST(DaemonConfig, TrackerSettingsAreReadAndCheckedAndTheTrackerIsOnByDefault) {
+    const DaemonConfig d = parseDaemonConfig("map: m\n", "/etc/camploc/camplocd.yaml");
+    EXPECT_TRUE(d.localizer.tracker) << "the tracker is on unless the file turns it off";
+    const DaemonConfig c = parseDaemonConfig(
+        "map: m\nlocalizer: {tracker: false, tracker_max_sigma_m: 2.5, "
+        "tracker_acceleration_sigma: 0.8, tracker_yaw_acceleration_sigma: 0.3, "
+        "place_hysteresis_m: 1.0}\n",
+        "/etc/camploc/camplocd.yaml");
+    EXPECT_FALSE(c.localizer.tracker);
+    EXPECT_DOUBLE_EQ(c.localizer.trackerSettings.maxPositionSigmaM, 2.5);
+    EXPECT_DOUBLE_EQ(c.localizer.trackerSettings.accelerationSigma, 0.8);
+    EXPECT_DOUBLE_EQ(c.localizer.trackerSettings.yawAccelerationSigma, 0.3);
+    EXPECT_DOUBLE_EQ(c.localizer.placeHysteresisM, 1.0);
+    EXPECT_THAT(errorOf("map: m\nlocalizer: {tracker_max_sigma_m: 0}\n"),
+                HasSubstr("tracker_max_sigma_m"))
+        << "a zero sigma bound would never publish a tracked pose: refused, naming the key";
+    EXPECT_THAT(errorOf("map: m\nlocalizer: {place_hysteresis_m: -1}\n"),
+                HasSubstr("place_hysteresis_m"));
+}
+
 TEST(DaemonConfig, ChangedSectionsCompareContentNotLayout) {
     const std::string a =
         "# rover 3\nmap: site.map\nloop: {rate_hz: 10}\ncamera:\n  driver: v4l2\n"

@@ -358,6 +358,126 @@ TEST(DaemonPipeline, LockStepStage2OnThePatioGivesPosesWithinMeasuredBounds) {
         << cy90 << " deg) instead";
 }
 
+// The tracker through dropped frames on the patio drive: of every three
+// patio frames two are dropped (the tick comes, the frame does not).
+// Without the tracker those ticks get no pose; with it, ticks near a fix
+// get the tracked pose, say so (LocalizationStatus Mode 6, dead
+// reckoning) with a sigma that grows until the next fix, and their errors
+// stay within measured bounds well below the constant answer's.
+TEST(DaemonPipeline, TheTrackerPublishesPosesThroughDroppedFramesThatSayTheyAreDeadReckoned) {
+    Result<std::shared_ptr<const SiteMap>> map = loadSiteMap(fixture().patioMap);
+    ASSERT_TRUE(map.ok()) << map.error().message;
+    Result<hal::RecordingReader> rec = hal::RecordingReader::open(fixture().drive);
+    ASSERT_TRUE(rec.ok());
+    const std::vector<hal::RecordingEntry>& truth = rec->entries();
+    const int patioId = 24;
+    struct Run {
+        int droppedPosed = 0;  ///< dropped patio frames whose tick had a metric pose
+        int dropped = 0;
+        int deadReckoned = 0;
+        int sigmaShrank = 0;
+        std::vector<double> err;
+        std::vector<Eigen::Vector2d> truth;
+    };
+    const auto run = [&](bool tracker) {
+        Run r;
+        hal::SimulatedClock clock(lockStepStartNs(replayCamera()));
+        const hal::FrameSourceRegistry registry = hal::FrameSourceRegistry::withBuiltinDrivers();
+        Result<std::unique_ptr<hal::FrameSource>> camera = registry.create(replayCamera(), clock);
+        EXPECT_TRUE(camera.ok());
+        EXPECT_TRUE((*camera)->start().ok());
+        hal::MemoryBus bus("mem0", 4096);
+        PipelineOptions o;
+        o.lockStepClock = &clock;
+        o.localizer.stage2Worker = false;
+        o.localizer.tracker = tracker;
+        Pipeline pipeline(o, *map, bus, clock);
+        int patioFrame = 0;
+        double lastSigma = -1.0;  // of the last metric pose in a row; negative: none
+        for (std::size_t i = 0;; ++i) {
+            Result<Frame> f = (*camera)->next(kNsPerSecond);
+            if (!f) {
+                break;
+            }
+            const bool patio = i < truth.size() && truth[i].truth->placeId == patioId;
+            const bool drop = patio && patioFrame++ % 3 != 0;
+            TickInput in;
+            in.camera = can::CameraState::kOk;
+            if (!drop) {
+                in.frame = std::move(f).value();
+            }
+            pipeline.tick(std::move(in));
+            DecodedTick t;
+            for (const hal::CanFrame& sent : bus.drainTransmitted()) {
+                const std::uint32_t pgn = can::parseJ1939Id(sent.id).pgn;
+                if (pgn == can::kPgnSitePosition) {
+                    t.position = can::decodeSitePosition(sent).value();
+                } else if (pgn == can::kPgnSiteHeading) {
+                    t.heading = can::decodeSiteHeading(sent).value();
+                } else if (pgn == can::kPgnLocalizationStatus) {
+                    t.status = can::decodeLocalizationStatus(sent).value();
+                }
+            }
+            const bool metric = t.position && t.position->xEastM && t.status &&
+                                t.status->poseSource == can::PoseSource::kContinuous;
+            if (!metric) {
+                lastSigma = -1.0;
+                continue;
+            }
+            const double sigma =
+                t.heading && t.heading->positionSigmaM ? *t.heading->positionSigmaM : -1.0;
+            if (drop) {
+                ++r.droppedPosed;
+            }
+            if (t.status->mode == can::LocalizationMode::kDeadReckoning) {
+                ++r.deadReckoned;
+                EXPECT_GE(sigma, 0.0) << "tick " << i << ": a dead-reckoned pose has a sigma";
+                r.sigmaShrank += sigma >= 0.0 && lastSigma >= 0.0 && sigma < lastSigma ? 1 : 0;
+                const SitePose& g = truth[i].truth->pose;
+                r.err.push_back(
+                    std::hypot(*t.position->xEastM - g.xEastM, *t.position->yNorthM - g.yNorthM));
+                r.truth.emplace_back(g.xEastM, g.yNorthM);
+            }
+            lastSigma = sigma;
+        }
+        r.dropped = patioFrame - (patioFrame + 2) / 3;
+        return r;
+    };
+    const Run off = run(false);
+    const Run on = run(true);
+    Eigen::Vector2d mean = Eigen::Vector2d::Zero();
+    for (const Eigen::Vector2d& g : on.truth) {
+        mean += g;
+    }
+    mean /= std::max<double>(1.0, static_cast<double>(on.truth.size()));
+    std::vector<double> constErr;
+    for (const Eigen::Vector2d& g : on.truth) {
+        constErr.push_back((g - mean).norm());
+    }
+    const double p50 = quantile(on.err, 0.5), p90 = quantile(on.err, 0.9);
+    const double c50 = quantile(constErr, 0.5);
+    fmt::print(
+        "tracker through dropped patio frames: {} dropped; a metric pose on {} of them without "
+        "the tracker, {} with it ({} dead reckoning: error p50 {:.2f} m p90 {:.2f} m; the "
+        "constant answer p50 {:.2f} m)\n",
+        on.dropped, off.droppedPosed, on.droppedPosed, on.deadReckoned, p50, p90, c50);
+    EXPECT_EQ(off.droppedPosed, 0) << "without the tracker a tick without a frame has no pose";
+    EXPECT_GE(on.dropped, 30) << "the drive drops enough patio frames to measure";
+    // Measured (24 December): 48 patio frames dropped, 14 of them with a
+    // metric pose, 13 dead-reckoned poses (dropped frames and kept ones
+    // stage 2 found no pose on) with errors p50 0.09 m p90 0.90 m; the
+    // constant answer p50 1.10 m. Stage 2 poses 21 of the 72 patio frames
+    // when none is dropped, so with two in three dropped the fixes are
+    // sparse and the track often passes its 1.5 m sigma bound between them.
+    EXPECT_GE(on.droppedPosed, 10) << "dropped patio frames with a metric pose";
+    EXPECT_GE(on.deadReckoned, 10) << "dead-reckoned poses";
+    EXPECT_EQ(on.sigmaShrank, 0) << "between fixes the published sigma only grows";
+    constexpr double kP50BoundM = 0.3, kP90BoundM = 1.2;
+    EXPECT_LE(p50, kP50BoundM) << "dead-reckoned position error median, metres";
+    EXPECT_LE(p90, kP90BoundM) << "dead-reckoned position error p90, metres";
+    EXPECT_LE(2 * kP50BoundM, c50) << "the p50 bound is not clearly below the constant answer's";
+}
+
 TEST(DaemonPipeline, ModeMachineDegradesOnCameraLossRecoversAndObeysResetCommand) {
     constexpr double kCameraLostFromS = 10.0;
     Result<localize::MapFileReader> reader = localize::MapFileReader::open(fixture().map);

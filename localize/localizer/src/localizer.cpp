@@ -69,6 +69,9 @@ Result<PlaceBelief> Localizer::observe(const cv::Mat& image) {
 
 std::optional<std::size_t> Localizer::stage2Place(const std::optional<PlaceBelief>& belief,
                                                   std::optional<std::size_t> trackedPlace) const {
+    if (!belief) {
+        return std::nullopt;  // no frame this tick (or stage 1 failed on it)
+    }
     if (trackedPlace && options_.settings.stage2 && *trackedPlace < map_->geometric.size() &&
         map_->geometric[*trackedPlace] != nullptr) {
         return trackedPlace;

@@ -182,9 +182,10 @@ public:
 
     /// Stage 1 on a frame: the updated belief.
     Result<PlaceBelief> observe(const cv::Mat& image);
-    /// The place stage 2 runs on for this belief, if any: `trackedPlace`
-    /// (TrackedPose::place()) when it has a geometric model, else the
-    /// believed place when stage 1 is confident.
+    /// The place stage 2 runs on for this belief, if any (none without a
+    /// belief: no frame this tick): `trackedPlace` (TrackedPose::place())
+    /// when it has a geometric model, else the believed place when stage 1
+    /// is confident.
     std::optional<std::size_t> stage2Place(
         const std::optional<PlaceBelief>& belief,
         std::optional<std::size_t> trackedPlace = std::nullopt) const;
