@@ -217,6 +217,7 @@ CommandHandlers Pipeline::commandHandlers() {
         if (std::optional<can::OdometryReading> r = odometry_.receive(f, clock_.nowNs())) {
             ++stats_.odometrySamples;
             tracked_.addOdometry({r->tNs, r->speedMps, r->yawRateRadS});
+            odometryWorst_ = can::worse(odometryWorst_, odometry_.state(r->tNs));
         }
     };
     h.pause = [this] { paused_ = true; };
@@ -268,7 +269,8 @@ void Pipeline::tick(TickInput in) {
     std::unique_ptr<Stage2Scheduler::Speculation> spec;
     if (pending_) {
         if (in.frame && !paused_ && !pendingMap_) {
-            spec = stage2_.speculate(*localizer_, *in.frame, stats_.ticks + 1, tracked_.place());
+            spec =
+                stage2_.speculate(*localizer_, *in.frame, stats_.ticks + 1, tracked_.stage2Place());
         }
         flush();
     }
@@ -327,7 +329,7 @@ void Pipeline::tick(TickInput in) {
     // Stage 2 on the place the Localizer picks for this belief.
     std::optional<Stage2Scheduler::Done> fresh;
     if (const std::optional<std::size_t> place =
-            localizer_->stage2Place(st.belief, tracked_.place())) {
+            localizer_->stage2Place(st.belief, tracked_.stage2Place())) {
         localize::Stage2Request request = localizer_->stage2Request(*place, *in.frame);
         switch (stage2_.mode()) {
             case Stage2Scheduler::Mode::kWorker:
@@ -501,7 +503,10 @@ void Pipeline::completeTick(TickState& st, std::optional<Stage2Scheduler::Done> 
 }
 
 void Pipeline::checkOdometry(MonotonicNs nowNs) {
-    const can::OdometryState state = odometry_.state(nowNs);
+    const can::OdometryState now = odometry_.state(nowNs);
+    const can::OdometryState between = odometryWorst_;
+    const can::OdometryState state = can::worse(now, between);
+    odometryWorst_ = can::OdometryState::kNotConfigured;
     stats_.odometry = odometry_.counts();
     if (state == odometryState_) {
         return;
@@ -509,12 +514,16 @@ void Pipeline::checkOdometry(MonotonicNs nowNs) {
     if (state == can::OdometryState::kOk) {
         log_.notice("odometry: {} (was {}): the tracker uses it again", can::toString(state),
                     can::toString(odometryState_));
-    } else if (state != can::OdometryState::kNotConfigured) {
+    } else if (state != can::OdometryState::kNotConfigured && now == state) {
         log_.warning(
             "odometry: speed {}, yaw rate {}: the tracker runs on what is left (camera "
             "only when neither is ok)",
             can::toString(odometry_.speedState(nowNs)),
             can::toString(odometry_.yawRateState(nowNs)));
+    } else if (state != can::OdometryState::kNotConfigured) {
+        // Over already: a single wild or refused sample between two ticks.
+        log_.warning("odometry: {} since the last tick, {} now: those samples were refused",
+                     can::toString(between), can::toString(now));
     }
     odometryState_ = state;
 }

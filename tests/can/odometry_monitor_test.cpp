@@ -101,7 +101,7 @@ TEST(OdometryMonitor, StaleStuckAndOutOfRangeAreDetectedRefusedAndRecover) {
     }
     EXPECT_EQ(m.state(t), OdometryState::kOk) << "back with the messages";
     EXPECT_EQ(m.counts().staleSpells, 2u) << "one spell of each signal";
-    // The yaw rate frozen at 0.123 rad/s: stuck after 1 s (stuck_after_s).
+    // The yaw rate frozen at 0.123 rad/s: stuck after 0.4 s (stuck_after_s).
     int firstRefused = -1;
     for (int i = 0; i < 75; ++i) {
         const std::optional<OdometryReading> r = sample(1.0 + 0.001 * i, 0.123);
@@ -111,11 +111,11 @@ TEST(OdometryMonitor, StaleStuckAndOutOfRangeAreDetectedRefusedAndRecover) {
         ASSERT_TRUE(r.has_value());
         EXPECT_TRUE(r->speedMps.has_value()) << "the speed still goes in, sample " << i;
     }
-    EXPECT_EQ(firstRefused, 50) << "refused from 1 s of one raw value (50 samples at 50 Hz)";
+    EXPECT_EQ(firstRefused, 20) << "refused from 0.4 s of one raw value (20 samples at 50 Hz)";
     EXPECT_EQ(m.yawRateState(t), OdometryState::kStuck);
     EXPECT_EQ(m.speedState(t), OdometryState::kOk);
     EXPECT_EQ(m.state(t), OdometryState::kStuck) << "the worse of the two";
-    EXPECT_EQ(m.counts().stuck, 25u);
+    EXPECT_EQ(m.counts().stuck, 55u);
     sample(1.0, 0.2);
     EXPECT_EQ(m.state(t), OdometryState::kOk) << "a moving value again";
     // A wheel standing still reads 0 for as long as it stands: not stuck.

@@ -155,7 +155,8 @@ TEST(DaemonConfig, TrackerSettingsAreReadAndCheckedAndTheTrackerIsOnByDefault) {
         "tracker_acceleration_sigma: 0.8, tracker_yaw_acceleration_sigma: 0.3, "
         "tracker_fix_sigma_scale: 1.5, place_hysteresis_m: 1.0, confident_above: 0.7, "
         "unconfident_below: 0.3, tracker_kidnap_distance_m: 45, tracker_odometry_speed_sigma: "
-        "0.3, tracker_odometry_yaw_rate_sigma: 0.04, tracker_lateral_speed_sigma: 0.2}\n",
+        "0.3, tracker_odometry_yaw_rate_sigma: 0.04, tracker_lateral_speed_sigma: 0.2, "
+        "tracker_challenger_fixes: 3}\n",
         "/etc/camploc/camplocd.yaml");
     EXPECT_FALSE(c.localizer.tracker);
     EXPECT_DOUBLE_EQ(c.localizer.trackerSettings.maxPositionSigmaM, 2.5);
@@ -168,6 +169,11 @@ TEST(DaemonConfig, TrackerSettingsAreReadAndCheckedAndTheTrackerIsOnByDefault) {
     EXPECT_DOUBLE_EQ(c.localizer.trackerSettings.odometryYawRateSigma, 0.04);
     EXPECT_DOUBLE_EQ(c.localizer.trackerSettings.lateralSpeedSigma, 0.2);
     EXPECT_DOUBLE_EQ(trackedPoseOptions(c.localizer).stage1ElsewhereM, 45.0);
+    EXPECT_EQ(trackedPoseOptions(c.localizer).challengerFixesToDrop, 3);
+    EXPECT_EQ(trackedPoseOptions(d.localizer).challengerFixesToDrop, 1)
+        << "one verified view of the place stage 1 names instead drops the track by default";
+    EXPECT_THAT(errorOf("map: m\nlocalizer: {tracker_challenger_fixes: 0}\n"),
+                HasSubstr("tracker_challenger_fixes"));
     EXPECT_DOUBLE_EQ(d.localizer.trackerSettings.fixSigmaScale, 2.0)
         << "stage 2's sigmas are doubled in the tracker unless the file says otherwise";
     const localize::TrackedPose::Options o = trackedPoseOptions(c.localizer);

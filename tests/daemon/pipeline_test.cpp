@@ -767,6 +767,63 @@ TEST(DaemonPipeline, ConfiguredGoalFromTheFirstTickCommandsOverrideItAndMapSwaps
     EXPECT_EQ(pipeline.stats().mapSwaps, 4u);
 }
 
+// The odometry's faults reach TrackerStatus on the tick they happen in, even
+// one that lasts a single sample (a wild wheel speed is refused and the next
+// sample is fine again, 20 ms later): each tick reports the worst state a
+// sample left since the last one, then the state now.
+TEST(DaemonPipeline, OdometryFaultsReachTrackerStatusEvenWhenTheyLastOneSample) {
+    Result<std::shared_ptr<const SiteMap>> map = loadSiteMap(fixture().map);
+    ASSERT_TRUE(map.ok()) << map.error().message;
+    hal::SimulatedClock clock(kNsPerSecond);
+    hal::MemoryBus bus("mem0", 4096);
+    PipelineOptions o;
+    o.localizer.stage2Worker = false;
+    o.odometry.protocol = can::OdometryProtocol::kJ1939;
+    o.odometry.sourceAddress = 0x0B;
+    Pipeline pipeline(o, *map, bus, clock);
+    // 10 Hz ticks without frames, CCVS1 and VDC2 at 50 Hz before each:
+    // ticks 0-4 fine, tick 5's interval holds one 60 m/s sample, ticks 6-9
+    // fine, no messages for ticks 10-12, then the yaw rate frozen.
+    std::string seen;
+    int sample = 0;
+    for (int tick = 0; tick < 22; ++tick) {
+        const MonotonicNs t0 = clock.nowNs() - 100 * kNsPerMillisecond;
+        for (int k = 1; k <= 5 && (tick < 10 || tick > 12); ++k, ++sample) {
+            const bool odd = sample % 2 != 0;  // the lowest bit moves, as a sensor's noise does
+            const double speed = tick == 5 && k == 3 ? 60.0 : 2.0 + (odd ? 1.0 / 256 / 3.6 : 0.0);
+            const double yawRate = tick > 12 ? 0.05 : 0.05 + (odd ? 1.0 / 8192 : 0.0);
+            hal::CanFrame v = can::encode(can::Ccvs1{speed}, 0x0B).value();
+            hal::CanFrame w = can::encode(can::Vdc2{yawRate}, 0x0B).value();
+            v.timestampNs = w.timestampNs = t0 + k * 20 * kNsPerMillisecond;
+            bus.inject(v);
+            bus.inject(w);
+        }
+        TickInput in;
+        in.camera = can::CameraState::kOk;
+        pipeline.tick(std::move(in));
+        for (const hal::CanFrame& f : bus.drainTransmitted()) {
+            if (can::parseJ1939Id(f.id).pgn == can::kPgnTrackerStatus) {
+                Result<can::TrackerStatus> ts = can::decodeTrackerStatus(f);
+                ASSERT_TRUE(ts.ok()) << ts.error().message;
+                seen += fmt::format(
+                    "{}:{} ", tick,
+                    static_cast<int>(ts->odometry.value_or(can::OdometryState::kNotConfigured)));
+            }
+        }
+        clock.advance(100 * kNsPerMillisecond);
+    }
+    // 1 ok, 2 stale, 3 out of range, 4 stuck. Tick 0: stale (its first
+    // sample is a speed, the yaw rate none yet). Tick 5: the wild sample.
+    // No messages from tick 10: stale from tick 12 (more than 0.2 s after
+    // the last sample; tick 11 is 0.2 s exactly), and on tick 13, whose
+    // first sample came while the yaw rate was still stale. The yaw rate
+    // frozen from tick 13's first sample: refused 0.4 s later, tick 17.
+    EXPECT_EQ(seen,
+              "0:2 1:1 2:1 3:1 4:1 5:3 6:1 7:1 8:1 9:1 10:1 11:1 12:2 13:2 14:1 15:1 16:1 17:4 "
+              "18:4 19:4 20:4 21:4 ")
+        << "tick:OdometryState of each TrackerStatus";
+}
+
 TEST(DaemonPipeline, HeartbeatAtOneHertzAndAtOnceWhenTheCameraStateChanges) {
     Result<std::shared_ptr<const SiteMap>> map = loadSiteMap(fixture().map);
     ASSERT_TRUE(map.ok()) << map.error().message;

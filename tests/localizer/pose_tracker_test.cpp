@@ -382,40 +382,88 @@ TEST(TrackedPose, ThePlaceHoldsTheTrackedPositionWithHysteresis) {
     EXPECT_GT(between->pose.xEastM, 9.0 + 0.2 * 9) << "moved on east since the last fix";
 }
 
-// Stage 1 confident of a place next to nobody the track is in, twice in a
-// row (a kidnapping): the track is dropped and the stage-2 answer is
-// published as it is. Naming a neighbouring place does not count.
-TEST(TrackedPose, StageOneConfidentElsewhereTwiceDropsTheTrack) {
+// Stage 1 confident of a place away from the track (next to nobody the
+// track is in, beyond the kidnapping distance) makes that place the
+// challenger: stage 2 runs there on every other frame. Stage 1 alone does
+// not end the track (near edges it names a wrong place for many frames); a
+// fix that confirms the track forgives it; stage 2 verifying a view of the
+// challenger while stage 1 keeps naming it (a kidnapping) drops the track,
+// and that answer goes out.
+TEST(TrackedPose, StageOneElsewhereAndStageTwoThereDropTheTrack) {
     const SiteMap map = threePlaces();
     TrackedPose::Options s;
     s.on = true;
+    s.stage1ElsewhereM = 30.0;
     TrackedPose tracked(s);
     MonotonicNs t = kNsPerSecond;
     for (int i = 0; i < 5; ++i, t += kFixPeriodNs) {
         tracked.step(map, t, belief(0, 1.0), continuousAt(t, 5.0, 5.0));
     }
     ASSERT_TRUE(tracked.tracking());
+    EXPECT_EQ(tracked.stage2Place(), std::optional<std::size_t>(0))
+        << "stage 2 in the track's place";
     tracked.step(map, t, belief(1, 1.0), std::nullopt);
     t += kFixPeriodNs;
-    tracked.step(map, t, belief(1, 1.0), std::nullopt);
-    t += kFixPeriodNs;
-    EXPECT_TRUE(tracked.tracking()) << "the neighbouring place agrees with the track";
+    EXPECT_EQ(tracked.stage2Place(), std::optional<std::size_t>(0))
+        << "the neighbouring place agrees with the track";
     tracked.step(map, t, belief(2, 0.5), std::nullopt);
     t += kFixPeriodNs;
-    EXPECT_TRUE(tracked.tracking()) << "an unconfident stage 1 does not count";
-    tracked.step(map, t, belief(2, 1.0), std::nullopt);
+    EXPECT_EQ(tracked.stage2Place(), std::optional<std::size_t>(0))
+        << "an unconfident stage 1 does not count";
+
+    // Stage 1 names the far place, many times: the track holds, and stage 2
+    // alternates between the two places.
+    std::vector<std::size_t> stage2Places;
+    for (int i = 0; i < 6; ++i, t += kFixPeriodNs) {
+        tracked.step(map, t, belief(2, 1.0), std::nullopt);
+        ASSERT_TRUE(tracked.tracking()) << "stage 1 alone, frame " << i;
+        stage2Places.push_back(tracked.stage2Place().value_or(99));
+    }
+    EXPECT_EQ(stage2Places, (std::vector<std::size_t>{2, 0, 2, 0, 2, 0}));
+
+    // A fix inside the gate in the track's place: the disagreement is
+    // forgiven, a cell answer of the far place on the next frame alone
+    // drops nothing.
+    tracked.step(map, t, belief(2, 1.0), continuousAt(t, 5.0, 5.0));
     t += kFixPeriodNs;
-    EXPECT_TRUE(tracked.tracking()) << "once is not enough";
+    EXPECT_EQ(tracked.stage2Place(), std::optional<std::size_t>(0)) << "the track confirmed";
     PoseEstimate cell;
     cell.origin = PoseOrigin::kCell;
     cell.pose = fixAt(105.0, 5.0, 0.0, 5.0, 1.0);
+    cell.placeIndex = 2;
+    cell.inliers = 20;
+    cell.captureNs = t;
+    tracked.step(map, t, belief(2, 1.0), cell);
+    t += kFixPeriodNs;
+    EXPECT_TRUE(tracked.tracking()) << "once stage 1, with stage 2 there not asked yet";
+    EXPECT_EQ(tracked.stage1Drops(), 0u);
     cell.captureNs = t;
     std::optional<PoseEstimate> p = tracked.step(map, t, belief(2, 1.0), cell);
-    EXPECT_FALSE(tracked.tracking()) << "twice drops the track";
+    EXPECT_FALSE(tracked.tracking())
+        << "stage 1 twice and stage 2's verified view of the far place drop the track";
     EXPECT_EQ(tracked.stage1Drops(), 1u);
+    EXPECT_EQ(tracked.lastEnd(), TrackedPose::End::kStage1Elsewhere);
     EXPECT_FALSE(tracked.place().has_value());
     ASSERT_TRUE(p.has_value());
     EXPECT_EQ(p->origin, PoseOrigin::kCell) << "without a track the stage-2 answer goes out";
+
+    // Again with a continuous pose of the far place: it starts the new track
+    // there.
+    t += kFixPeriodNs;
+    for (int i = 0; i < 5; ++i, t += kFixPeriodNs) {
+        tracked.step(map, t, belief(0, 1.0), continuousAt(t, 5.0, 5.0));
+    }
+    for (int i = 0; i < 2; ++i, t += kFixPeriodNs) {
+        tracked.step(map, t, belief(2, 1.0), std::nullopt);
+    }
+    PoseEstimate there = continuousAt(t, 105.0, 5.0);
+    there.placeIndex = 2;
+    p = tracked.step(map, t, belief(2, 1.0), there);
+    EXPECT_TRUE(tracked.tracking()) << "a new track at the far place's fix";
+    EXPECT_EQ(tracked.place(), std::optional<std::size_t>(2));
+    EXPECT_EQ(tracked.stage1Drops(), 2u);
+    ASSERT_TRUE(p.has_value());
+    EXPECT_NEAR(p->pose.xEastM, 105.0, 1e-6) << "published from the new track";
 }
 
 // Each way a track ends is told apart (TrackerStatus LastTrackEnd on the
@@ -444,15 +492,19 @@ TEST(TrackedPose, SaysWhyTheLastTrackEndedAndTheAgeOfItsFix) {
     fixes(5, 5.0);
     tracked.step(map, t, belief(2, 1.0), std::nullopt);
     t += kFixPeriodNs;
-    tracked.step(map, t, belief(2, 1.0), std::nullopt);
+    PoseEstimate there = continuousAt(t, 105.0, 5.0);
+    there.placeIndex = 2;
+    tracked.step(map, t, belief(2, 1.0), there);
     t += kFixPeriodNs;
     EXPECT_EQ(tracked.lastEnd(), TrackedPose::End::kStage1Elsewhere);
+    EXPECT_EQ(tracked.place(), std::optional<std::size_t>(2)) << "a new track at the far fix";
 
+    tracked.reset();
     fixes(5, 5.0);
     tracked.step(map, t, belief(0, 1.0), continuousAt(t, 8.0, 5.0));  // 3 m off: rejected
     t += kFixPeriodNs;
     EXPECT_EQ(tracked.rejectedInTrack(), 1) << "one fix beyond the gate";
-    EXPECT_EQ(tracked.lastEnd(), TrackedPose::End::kStage1Elsewhere) << "a rejection ends nothing";
+    EXPECT_EQ(tracked.lastEnd(), TrackedPose::End::kReset) << "a rejection ends nothing";
     fixes(2, 8.0);
     EXPECT_EQ(tracked.lastEnd(), TrackedPose::End::kGateRestart) << "three rejected in a row";
     EXPECT_TRUE(tracked.tracking()) << "restarted at the last fix";

@@ -155,8 +155,7 @@ OdometryState OdometryMonitor::yawRateState(MonotonicNs nowNs) {
 }
 
 OdometryState OdometryMonitor::state(MonotonicNs nowNs) {
-    const OdometryState a = speedState(nowNs), b = yawRateState(nowNs);
-    return static_cast<std::uint8_t>(a) >= static_cast<std::uint8_t>(b) ? a : b;
+    return worse(speedState(nowNs), yawRateState(nowNs));
 }
 
 }  // namespace camploc::can

@@ -117,6 +117,7 @@ Stage2Verdict Localizer::judge(const std::optional<PlaceBelief>& belief,
         e.pose = f.pose ? *f.pose : f.binPose;
         e.origin = f.pose ? PoseOrigin::kContinuous : PoseOrigin::kCell;
         e.captureNs = outcome.captureNs;
+        e.placeIndex = outcome.placeIndex;
         for (const VerifiedView& v : f.verified) {
             e.inliers = std::max(e.inliers, v.inliers);
         }
@@ -154,6 +155,7 @@ TrackedPose::Options TrackedPose::optionsFor(const LocalizerSettings& settings,
     o.placeHysteresisM = settings.placeHysteresisM;
     o.stage1DisagreementsToDrop = settings.stage1DisagreementsToDrop;
     o.stage1ElsewhereM = settings.stage1ElsewhereM;
+    o.challengerFixesToDrop = settings.challengerFixesToDrop;
     o.stage1ConfidentAbove = stage1ConfidentAbove;
     return o;
 }
@@ -162,8 +164,15 @@ void TrackedPose::end(End why) {
     tracker_.reset();
     place_.reset();
     last_.reset();
-    disagreeRun_ = 0;
+    clearChallenge();
     lastEnd_ = why;
+}
+
+void TrackedPose::clearChallenge() {
+    disagreeRun_ = 0;
+    challenger_.reset();
+    challengerFixes_ = 0;
+    challengeTurn_ = false;
 }
 
 void TrackedPose::reset() {
@@ -178,9 +187,50 @@ std::optional<PoseEstimate> TrackedPose::step(const SiteMap& map, MonotonicNs fr
     if (!s_.on) {
         return fix;
     }
-    // Stage 1 as the consistency check: confident, repeatedly, of a place
-    // neither the tracked one nor next to it, the track is not to be trusted.
-    if (place_ && belief && !belief->lost && belief->bestIndex >= 0 &&
+    bool fresh = false;
+    std::optional<PoseTracker::FixVerdict> verdict;
+    const auto addFix = [&] {
+        verdict = tracker_.addFix(fix->captureNs, fix->pose);
+        fresh = *verdict != PoseTracker::FixVerdict::kRejected &&
+                *verdict != PoseTracker::FixVerdict::kOutOfOrder && fix->captureNs == frameNs;
+        if (*verdict == PoseTracker::FixVerdict::kRestarted) {
+            lastEnd_ = End::kGateRestart;
+        }
+    };
+    const bool continuousFix = fix && fix->origin == PoseOrigin::kContinuous;
+    if (continuousFix) {
+        addFix();
+        switch (*verdict) {
+            case PoseTracker::FixVerdict::kStarted:
+            case PoseTracker::FixVerdict::kRestarted:
+            case PoseTracker::FixVerdict::kApplied:
+                // A new track, or stage 2 confirms this one: stage 1's
+                // disagreement so far is forgiven.
+                clearChallenge();
+                break;
+            case PoseTracker::FixVerdict::kRejected:
+                if (challenger_ && fix->placeIndex == *challenger_) {
+                    ++challengerFixes_;
+                }
+                break;
+            case PoseTracker::FixVerdict::kOutOfOrder:
+                break;
+        }
+    } else if (fix && fix->inliers > 0 && challenger_ && fix->placeIndex == *challenger_) {
+        // A cell answer there: stage 2 verified a view of the challenger,
+        // without a continuous pose.
+        ++challengerFixes_;
+    }
+    // Stage 1 as the consistency check: confident of a place neither the
+    // tracked one nor next to it, that place becomes the challenger, and
+    // stage 2 runs there on every other frame. Stage 1 alone does not end
+    // a track: near places' edges it names a wrong place for many frames
+    // in a row (a view from one side looks like the neighbour's). The
+    // track ends when stage 1 keeps disagreeing and stage 2 finds the
+    // rover in the challenger, away from the track, more than once without
+    // a fix that confirms the track in between (a kidnapping).
+    const bool confirmed = verdict == PoseTracker::FixVerdict::kApplied;
+    if (!confirmed && place_ && belief && !belief->lost && belief->bestIndex >= 0 &&
         belief->confidence >= s_.stage1ConfidentAbove) {
         const auto named = static_cast<std::size_t>(belief->bestIndex);
         const std::vector<std::size_t>& next = map.site->neighbours(*place_);
@@ -192,20 +242,29 @@ std::optional<PoseEstimate> TrackedPose::step(const SiteMap& map, MonotonicNs fr
                 Eigen::Vector2d(last_->xEastM, last_->yNorthM));
             agrees = d && -*d <= s_.stage1ElsewhereM + 3.0 * last_->positionSigmaM();
         }
-        disagreeRun_ = agrees ? 0 : disagreeRun_ + 1;
-        if (disagreeRun_ >= s_.stage1DisagreementsToDrop) {
-            end(End::kStage1Elsewhere);
-            ++stage1Drops_;
+        if (agrees) {
+            clearChallenge();
+        } else {
+            ++disagreeRun_;
+            if (challenger_ != named) {
+                challenger_ = named;
+                challengerFixes_ = 0;
+            }
         }
     }
-    bool fresh = false;
-    if (fix && fix->origin == PoseOrigin::kContinuous) {
-        const PoseTracker::FixVerdict v = tracker_.addFix(fix->captureNs, fix->pose);
-        fresh = v != PoseTracker::FixVerdict::kRejected &&
-                v != PoseTracker::FixVerdict::kOutOfOrder && fix->captureNs == frameNs;
-        if (v == PoseTracker::FixVerdict::kRestarted) {
-            lastEnd_ = End::kGateRestart;
+    if (disagreeRun_ >= s_.stage1DisagreementsToDrop &&
+        challengerFixes_ >= s_.challengerFixesToDrop) {
+        const bool fromChallenger = continuousFix && fix->placeIndex == challenger_;
+        end(End::kStage1Elsewhere);
+        ++stage1Drops_;
+        // This tick's fix, from the challenger and beyond the dropped
+        // track's gate, starts the new one.
+        if (fromChallenger) {
+            addFix();
         }
+    }
+    if (challenger_) {
+        challengeTurn_ = !challengeTurn_;
     }
     const bool wasTracking = tracker_.tracking();
     const MonotonicNs at = std::max(frameNs, tracker_.lastFixNs());

@@ -206,6 +206,10 @@ private:
     /// The drive system's odometry from the bus, checked, for the tracker.
     can::OdometryMonitor odometry_;
     can::OdometryState odometryState_ = can::OdometryState::kNotConfigured;
+    /// The worst state a sample left since the last tick: a single wild or
+    /// refused value lasts one sample (20 ms), shorter than a tick, and is
+    /// still reported on CAN and in the log.
+    can::OdometryState odometryWorst_ = can::OdometryState::kNotConfigured;
     ModeMachine modes_;
     can::CanPublisher publisher_;
     CommandDispatcher commands_;

@@ -70,7 +70,8 @@ localizer:
   tracker_acceleration_sigma: 0.5      # m/s^2, the motion model's noise
   tracker_yaw_acceleration_sigma: 0.5  # rad/s^2
   tracker_fix_sigma_scale: 2.0 # each stage-2 fix's sigma times this in the tracker
-  tracker_kidnap_distance_m: 30 # stage 1 naming a place this far from the track (twice) drops it
+  tracker_kidnap_distance_m: 30 # stage 1 naming a place this far from the track (twice) challenges it
+  tracker_challenger_fixes: 1  # stage 2's verified views of that place that then drop the track
   tracker_odometry_speed_sigma: 0.4       # m/s, one wheel-speed sample's weight (odometry:)
   tracker_odometry_yaw_rate_sigma: 0.05   # rad/s, one yaw-rate sample's weight
   tracker_lateral_speed_sigma: 0.1        # m/s, slip across the heading
@@ -107,4 +108,4 @@ realtime:
 #  stale_after_s: 0.2          # no message for this long: stale, the tracker goes on without it
 #  max_speed_mps: 10           # faster is refused as out of range
 #  max_yaw_rate: 2.0           # rad/s; faster is refused as out of range
-#  stuck_after_s: 1.0          # one raw value this long (a still wheel's 0 apart): stuck, refused
+#  stuck_after_s: 0.4          # one raw value this long (a still wheel's 0 apart): stuck, refused

@@ -211,6 +211,10 @@ enum class OdometryState : std::uint8_t {
     kStuck = 4,       ///< the last values were one raw value for odometry.stuck_after_s
 };
 std::string_view toString(OdometryState state);
+/// The worse of two states: the higher value (not configured is the best).
+constexpr OdometryState worse(OdometryState a, OdometryState b) {
+    return static_cast<std::uint8_t>(a) >= static_cast<std::uint8_t>(b) ? a : b;
+}
 
 enum class DaemonState : std::uint8_t {
     kStarting = 0,

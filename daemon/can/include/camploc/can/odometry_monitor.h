@@ -31,7 +31,7 @@ struct OdometryConfig {
     double staleAfterS = 0.2;     ///< no message for this long: stale
     double maxSpeedMps = 10.0;    ///< faster is out of range
     double maxYawRateRadS = 2.0;  ///< faster is out of range
-    double stuckAfterS = 1.0;     ///< the same raw value for this long: stuck
+    double stuckAfterS = 0.4;     ///< the same raw value for this long: stuck
 };
 
 struct OdometryCounts {

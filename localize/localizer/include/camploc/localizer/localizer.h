@@ -72,9 +72,14 @@ struct LocalizerSettings {
     /// place changes, m.
     double placeHysteresisM = 0.5;
     /// Consecutive frames on which stage 1 is confident of a place that is
-    /// neither the tracked place nor next to it before the track is dropped
-    /// (the rover is elsewhere: a kidnapping, or a track gone astray).
+    /// neither the tracked place nor next to it (the challenger) before the
+    /// track can be dropped (the rover is elsewhere: a kidnapping, or a
+    /// track gone astray) ...
     int stage1DisagreementsToDrop = 2;
+    /// ... and stage 2's verified views of the challenger (continuous poses
+    /// beyond the track's gate, or cell answers) since the track was last
+    /// confirmed, needed to drop it.
+    int challengerFixesToDrop = 1;
     /// ... and only when that place's extent is farther than this (plus 3
     /// sigma) from the tracked position, m: stage 1 confusing a place a few
     /// metres away (across a corner, near an edge) is not a kidnapping.
@@ -128,8 +133,9 @@ enum class PoseOrigin : std::uint8_t {
 struct PoseEstimate {
     SitePose pose;
     PoseOrigin origin = PoseOrigin::kCell;
-    MonotonicNs captureNs = 0;  ///< of the frame the pose is from: its true age
-    int inliers = 0;            ///< the best verified view's inliers
+    MonotonicNs captureNs = 0;   ///< of the frame the pose is from: its true age
+    int inliers = 0;             ///< the best verified view's inliers
+    std::size_t placeIndex = 0;  ///< the place stage 2 ran in
     std::optional<GeodeticFix> geodetic;
 };
 
@@ -233,6 +239,9 @@ public:
         PoseTrackerSettings tracker;
         double placeHysteresisM = 0.5;
         int stage1DisagreementsToDrop = 2;
+        /// Of stage 2's fixes in the place stage 1 names instead, beyond the
+        /// gate, with none inside it meanwhile, before the track is dropped.
+        int challengerFixesToDrop = 1;
         double stage1ElsewhereM = 30.0;
         /// Stage 1 is confident at this best-place posterior (the daemon's
         /// "confident" threshold).
@@ -251,6 +260,13 @@ public:
                                      const std::optional<PoseEstimate>& fix);
     /// The place holding the tracked position, while there is a track.
     std::optional<std::size_t> place() const { return place_; }
+    /// The place the next frame's stage 2 is to run in (Localizer::stage2Place's
+    /// `trackedPlace`): the tracked place, or, while stage 1 keeps naming a
+    /// place away from the track, that place on every other frame, so that
+    /// stage 2 can confirm either the track or stage 1.
+    std::optional<std::size_t> stage2Place() const {
+        return challenger_ && challengeTurn_ ? challenger_ : place_;
+    }
     bool tracking() const { return s_.on && tracker_.tracking(); }
     bool on() const { return s_.on; }
     /// Capture time of the track's last fix, while there is a track.
@@ -277,13 +293,20 @@ private:
     Options s_;
     PoseTracker tracker_;
     std::optional<std::size_t> place_;
+    /// Frames in a row on which stage 1 confidently named a place away
+    /// from the track, the last such place (the challenger) and stage 2's
+    /// fixes there beyond the gate since the track was last confirmed.
     int disagreeRun_ = 0;
+    std::optional<std::size_t> challenger_;
+    int challengerFixes_ = 0;
+    bool challengeTurn_ = false;
     std::uint64_t stage1Drops_ = 0;
     End lastEnd_ = End::kNone;
     /// The last tracked pose published.
     std::optional<SitePose> last_;
 
     void end(End why);
+    void clearChallenge();
 };
 
 }  // namespace camploc::localize
