@@ -19,7 +19,7 @@ if(CAMPLOC_BUILD_TOOLS)
         CAMPLOC_SAMPLE_SCENE="${PROJECT_SOURCE_DIR}/config/sites/sample-camp.scene.yaml")
     add_test(NAME cli.replay_report_help COMMAND camploc replay report --help)
     set_tests_properties(cli.replay_report_help PROPERTIES LABELS cli
-        PASS_REGULAR_EXPRESSION "--can.*--recording.*--map.*--png.*--plot-time.*--tum.*TUM format.*--tum-gt")
+        PASS_REGULAR_EXPRESSION "--can.*--recording.*--map.*--png.*--plot-time.*--tum.*TUM format.*--tum-gt.*--window")
     # --plot-time on a simulated drive whose CAN log is written from its
     # ground truth with known errors (no map, no camplocd).
     add_executable(replay_can_log_writer replay/replay_can_log_writer.cpp)

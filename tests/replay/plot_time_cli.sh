@@ -56,6 +56,27 @@ expect_refusal plot_over_index "--plot-time .*index.tsv: is the input --recordin
     "$out/drive/index.tsv"
 expect_refusal plot_over_site "--plot-time .*site.yaml: is the input --site" "$out/site.yaml"
 
+# --window: a stretch scored on its own, and a malformed one refused with the
+# form it expects.
+rc=0
+"$camploc" "${report[@]}" --window start:0:5 >"$out/window.txt" 2>"$out/window.err" || rc=$?
+if [[ $rc -ne 0 ]]; then
+    fail "window: expected exit 0, got $rc: $(head -c 400 "$out/window.err")"
+elif ! grep -Eq '^window start 0-5 s: [0-9]+ frames, [0-9]+ with a site position' "$out/window.txt"; then
+    fail "window: expected a 'window start 0-5 s: N frames, ...' line, got: $(grep -i window "$out/window.txt" | head -c 400)"
+else
+    echo "ok window ($(grep '^window' "$out/window.txt" | head -c 120))"
+fi
+rc=0
+"$camploc" "${report[@]}" --window 5:0 >/dev/null 2>"$out/window-bad.err" || rc=$?
+if [[ $rc -eq 0 ]]; then
+    fail "window_bad: expected a refusal of --window 5:0, it exited 0"
+elif ! grep -q "LABEL:START_S:END_S" "$out/window-bad.err"; then
+    fail "window_bad: expected stderr to name LABEL:START_S:END_S, got: $(head -c 400 "$out/window-bad.err")"
+else
+    echo "ok window_bad (exit $rc)"
+fi
+
 if ((failures > 0)); then
     echo "FAIL: $failures checks failed"
     exit 1

@@ -213,7 +213,7 @@ TEST(ReplayReport, KnownAnswers) {
     EXPECT_THAT(formatReportMarkdown(r), HasSubstr("| correct place | 80.0 % (16 of 20) |"));
     const std::string csv = formatReportCsv(r);
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21) << "header + one row per frame";
-    EXPECT_THAT(csv, HasSubstr("\n15,4000000000,101.500,50.000,0.00,2,,,,,,,,,,,,,,,\n"))
+    EXPECT_THAT(csv, HasSubstr("\n15,4000000000,101.500,50.000,0.00,2,,,,,,,,,,,,,,,,,\n"))
         << "the frame without an estimate has empty estimate fields (and no border distance)";
     EXPECT_TRUE(r.byBorderDistance.empty()) << "no frame has a border distance";
     EXPECT_THAT(text, Not(HasSubstr("place's edge")));
@@ -244,7 +244,7 @@ TEST(ReplayReport, CorrectPlaceByDistanceToThePlacesEdge) {
     EXPECT_THAT(formatReportText(r),
                 HasSubstr("edge 0-3 m: 66.7 % of 3, 3-6 m: 66.7 % of 3, 6-10 m: 75.0 % of 4, "
                           ">= 10 m: 100.0 % of 9"));
-    EXPECT_THAT(formatReportCsv(r), HasSubstr(",unknown,18.00,,\n"))
+    EXPECT_THAT(formatReportCsv(r), HasSubstr(",unknown,18.00,,,,\n"))
         << "frame 18's border distance before the (empty, no sigma) NEES columns";
 }
 
@@ -369,6 +369,73 @@ TEST(ReplayReport, DeadReckonedPosesAreTheContinuousOnesThatSayMode6) {
     EXPECT_THAT(formatReportText(none), HasSubstr("  of them dead reckoning   none"));
 }
 
+// A window (a whiteout, an odometry fault) is scored on its own: the poses
+// captured in it, when the odometry was said not ok, how many frames after
+// its end the tracker had a fix again, and the largest jump of the published
+// position beyond the truth's motion.
+TEST(ReplayReport, AWindowIsScoredOnItsOwn) {
+    const std::vector<TruthFrame> t = drive();  // 0.3 m a frame along x, frames 0-9
+    std::vector<Estimate> e;
+    for (int i = 0; i < 10; ++i) {
+        // Frames 2-5 (0.4-1.0 s) dead reckoned with the odometry stale from
+        // frame 3; frame 5 jumps 0.5 m ahead (0.2 m off before, 0.7 m after,
+        // then 0.1 m); fixes again from frame 7.
+        const double dx = i < 2 ? 0.0 : i < 5 ? 0.2 : i == 5 ? 0.7 : 0.1;
+        Estimate x = estimateOf(t[i], 10.0, 1, dx, 0.0);
+        x.positionSigmaM = 0.1;
+        x.poseSource = 0;
+        const bool dead = i >= 2 && i <= 6;
+        x.mode = dead ? Estimate::kModeDeadReckoning : 2;
+        x.trackState = dead ? 3 : Estimate::kTrackStateTracking;
+        x.odometryState = i >= 3 && i <= 5 ? 2 : Estimate::kOdometryOk;
+        x.trackerSeen = true;
+        e.push_back(x);
+    }
+    ReportOptions o;
+    o.windows = {{"dropout", 0.4, 1.2}, {"calm", 1.6, 1.8}};
+    const ReplayReport r = computeReport(t, e, {}, o);
+    ASSERT_EQ(r.windows.size(), 2u);
+    const WindowScore& w = r.windows[0];
+    EXPECT_EQ(w.frames, 4u) << "frames 2-5, captured 0.4-1.0 s after the first";
+    EXPECT_EQ(w.poses.count, 4u);
+    EXPECT_EQ(w.deadReckoned, 4u);
+    EXPECT_TRUE(w.trackedBefore) << "frame 1, before the window, was tracking";
+    EXPECT_NEAR(w.poses.positionErrorM.max, 0.7, 1e-9) << "frame 5";
+    EXPECT_EQ(w.poses.positionCoverage.within3, 3u) << "0.7 m is beyond 3 x 0.1 m";
+    ASSERT_TRUE(w.odometryNoticedAfterS.has_value());
+    EXPECT_NEAR(*w.odometryNoticedAfterS, 0.2, 1e-9) << "frame 3, 0.2 s into the window";
+    EXPECT_EQ(w.odometryNoticedState, 2);
+    ASSERT_TRUE(w.framesToTrackingAfter.has_value());
+    EXPECT_EQ(*w.framesToTrackingAfter, 2) << "frame 6 is the first after the window, 7 tracks";
+    ASSERT_TRUE(w.largestJumpM.has_value());
+    EXPECT_NEAR(*w.largestJumpM, 0.5, 1e-9) << "frame 5 moved 0.8 m, the truth 0.3 m";
+    const WindowScore& calm = r.windows[1];
+    EXPECT_FALSE(calm.odometryNoticedAfterS.has_value()) << "ok from frame 6 on";
+    EXPECT_EQ(calm.framesToTrackingAfter, 1);
+    EXPECT_THAT(
+        formatReportText(r),
+        HasSubstr(
+            "window dropout 0.4-1.2 s: 4 frames, 4 with a site position (4 dead "
+            "reckoning), a track before; position median 0.200 m, max 0.700 m, 75.0 % within 3 "
+            "sigma (sigma max 0.100 m); odometry not ok after 0.20 s (state 2); "
+            "tracking again 2 frames after; largest jump 0.500 m"));
+    EXPECT_THAT(formatReportCsv(r), HasSubstr(",track_state,odometry_state\n"));
+}
+
+TEST(ReplayWindow, ParsesLabelStartAndEndAndSaysWhatIsWrong) {
+    Result<WindowSpec> w = parseWindowSpec("odometry:dropout:40:42.5");
+    ASSERT_TRUE(w) << w.error().message;
+    EXPECT_EQ(w->label, "odometry:dropout") << "the label may hold colons; the times are last";
+    EXPECT_DOUBLE_EQ(w->startS, 40.0);
+    EXPECT_DOUBLE_EQ(w->endS, 42.5);
+    for (const char* bad :
+         {"40:50", "whiteout:50:40", "whiteout:x:50", "whiteout:-1:5", ":40:50", "whiteout:40:"}) {
+        Result<WindowSpec> b = parseWindowSpec(bad);
+        ASSERT_FALSE(b) << bad << " should be refused";
+        EXPECT_THAT(b.error().message, HasSubstr("LABEL:START_S:END_S")) << bad;
+    }
+}
+
 TEST(ReplayReport, NeesIsTheSquaredErrorInSigmasAgainstItsChiSquareBound) {
     const std::vector<TruthFrame> t = drive();
     std::vector<Estimate> e;
@@ -421,9 +488,10 @@ TEST(ReplayReport, NeesIsTheSquaredErrorInSigmasAgainstItsChiSquareBound) {
     EXPECT_THAT(md, HasSubstr("| position NEES | mean 3.80 (expected about 2"));
     EXPECT_THAT(md, HasSubstr("| heading NEES, cell answers | mean 2.00 (expected about 1"));
     const std::string csv = formatReportCsv(r);
-    EXPECT_THAT(csv, HasSubstr(",position_nees,heading_nees\n")) << "the last two columns";
-    EXPECT_THAT(csv, HasSubstr(",unknown,,4.000,4.000\n")) << "frame 0's NEES";
-    EXPECT_THAT(csv, HasSubstr(",unknown,,9.000,0.000\n")) << "frame 8's NEES";
+    EXPECT_THAT(csv, HasSubstr(",position_nees,heading_nees,track_state,odometry_state\n"))
+        << "the last two columns";
+    EXPECT_THAT(csv, HasSubstr(",unknown,,4.000,4.000,,\n")) << "frame 0's NEES";
+    EXPECT_THAT(csv, HasSubstr(",unknown,,9.000,0.000,,\n")) << "frame 8's NEES";
 
     const ReplayReport none = computeReport(t, {}, {}, ReportOptions{});
     EXPECT_EQ(none.poses.positionCoverage.nees.count, 0u);

@@ -117,8 +117,15 @@ ReplayCanLog decodeReplayCanLog(const std::filesystem::path& path) {
             if (auto m = decoded(can::decodeTrackerStatus(f), out.badCrc);
                 m && !out.estimates.empty() && !out.estimates.back().trackerSeen &&
                 t >= out.estimates.back().sendNs && t - out.estimates.back().sendNs < kSameTickNs) {
-                out.estimates.back().fixAgeS = m->fixAgeS;
-                out.estimates.back().trackerSeen = true;
+                replay::Estimate& e = out.estimates.back();
+                e.fixAgeS = m->fixAgeS;
+                e.trackerSeen = true;
+                if (m->state) {
+                    e.trackState = static_cast<int>(*m->state);
+                }
+                if (m->odometry) {
+                    e.odometryState = static_cast<int>(*m->odometry);
+                }
             }
         } else if (pgn == can::kPgnHeartbeat) {
             if (auto m = decoded(can::decodeHeartbeat(f), out.badCrc)) {

@@ -43,7 +43,8 @@ struct ReplayReportArgs {
     std::string tumGt;
     double toleranceMs = 0;
     double kidnapJumpM = 5.0;
-    std::int64_t playedFromNs = -1;  ///< -1: not played through a device
+    std::vector<std::string> windows;  ///< LABEL:START_S:END_S
+    std::int64_t playedFromNs = -1;    ///< -1: not played through a device
 };
 
 std::vector<replay::TruthFrame> readTruth(const std::filesystem::path& folder) {
@@ -328,6 +329,9 @@ void runReport(const ReplayReportArgs& a) {
     replay::ReportOptions o;
     o.toleranceNs = static_cast<MonotonicNs>(a.toleranceMs * 1e6);
     o.kidnapJumpM = a.kidnapJumpM;
+    for (const std::string& w : a.windows) {
+        o.windows.push_back(replay::parseWindowSpec(w).value());  // checked by the option
+    }
     const replay::ReplayReport r = replay::computeReport(truth, log.estimates, log.heartbeats, o);
     fmt::print("replay report: {} against {} (site {})\n", a.canLog, a.recording, site.name());
     if (log.badLines || log.badCrc) {
@@ -404,6 +408,17 @@ void registerReplayCommands(CLI::App& app) {
         ->add_option("--kidnap-jump-m", a->kidnapJumpM,
                      "a ground-truth jump longer than this between frames is a kidnapping")
         ->check(CLI::PositiveNumber);
+    report
+        ->add_option("--window", a->windows,
+                     "score the stretch LABEL:START_S:END_S (seconds from the first frame, as "
+                     "`camploc sim drive --whiteout` and the odometry faults take them) on its "
+                     "own: errors and 3-sigma coverage in it, when the odometry was reported not "
+                     "ok, frames to tracking again after it, the largest position jump "
+                     "(repeatable)")
+        ->check([](const std::string& v) {
+            Result<replay::WindowSpec> w = replay::parseWindowSpec(v);
+            return w ? std::string() : w.error().message;
+        });
     report
         ->add_option("--played-from-ns", a->playedFromNs,
                      "the drive was played (looped) into a V4L2 output device by `camploc "

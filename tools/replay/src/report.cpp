@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -179,6 +180,35 @@ std::vector<AgeBin> evidenceAgeBins() {
     return bins;
 }
 
+Result<WindowSpec> parseWindowSpec(const std::string& text) {
+    const std::size_t b = text.rfind(':');
+    const std::size_t a =
+        b == std::string::npos || b == 0 ? std::string::npos : text.rfind(':', b - 1);
+    auto bad = [&text](const char* why) {
+        return fail(ErrorCode::kInvalidArgument,
+                    fmt::format("window '{}': {} (expected LABEL:START_S:END_S, e.g. "
+                                "whiteout:40:50)",
+                                text, why));
+    };
+    if (a == std::string::npos || a == 0) {
+        return bad("no label and two times");
+    }
+    auto number = [](std::string_view v, double* out) {
+        const auto [ptr, ec] = std::from_chars(v.data(), v.data() + v.size(), *out);
+        return ec == std::errc() && ptr == v.data() + v.size() && std::isfinite(*out);
+    };
+    WindowSpec w;
+    w.label = text.substr(0, a);
+    const std::string_view all(text);
+    if (!number(all.substr(a + 1, b - a - 1), &w.startS) || !number(all.substr(b + 1), &w.endS)) {
+        return bad("the times are not numbers");
+    }
+    if (w.startS < 0.0 || w.endS <= w.startS) {
+        return bad("the end must come after the start, both at or after 0 s");
+    }
+    return w;
+}
+
 ReplayReport computeReport(const std::vector<TruthFrame>& truth,
                            const std::vector<Estimate>& estimates,
                            const std::vector<HeartbeatSample>& heartbeats,
@@ -339,6 +369,58 @@ ReplayReport computeReport(const std::vector<TruthFrame>& truth,
             }
         }
     }
+    // Windows: the stretch [start, end) and what the daemon did around it.
+    const MonotonicNs firstNs = truth.empty() ? 0 : truth.front().captureNs;
+    auto secondsOf = [firstNs](MonotonicNs t) { return static_cast<double>(t - firstNs) / 1e9; };
+    constexpr double kAfterS = 2.0;
+    for (const WindowSpec& spec : options.windows) {
+        WindowScore w;
+        w.spec = spec;
+        Samples ws;
+        for (std::size_t i = 0; i < truth.size(); ++i) {
+            const double t = secondsOf(truth[i].captureNs);
+            const MatchedFrame& m = r.perFrame[i];
+            const Estimate* e = m.estimate ? &*m.estimate : nullptr;
+            if (t < spec.startS && e) {
+                w.trackedBefore = e->trackState == Estimate::kTrackStateTracking ||
+                                  e->trackState == Estimate::kTrackStateDeadReckoning;
+            }
+            if (t >= spec.startS && t < spec.endS) {
+                ++w.frames;
+                if (e && m.positionErrorM) {
+                    add(w.poses, ws, m, *e);
+                    w.deadReckoned += e->deadReckoned() ? 1 : 0;
+                }
+            }
+            if (e && t >= spec.startS && t < spec.endS + kAfterS && !w.odometryNoticedAfterS &&
+                e->odometryState && *e->odometryState != Estimate::kOdometryOk) {
+                w.odometryNoticedAfterS = t - spec.startS;
+                w.odometryNoticedState = *e->odometryState;
+            }
+            if (t >= spec.endS && !w.framesToTrackingAfter && e &&
+                e->trackState == Estimate::kTrackStateTracking) {
+                std::size_t first = i;
+                while (first > 0 && secondsOf(truth[first - 1].captureNs) >= spec.endS) {
+                    --first;
+                }
+                w.framesToTrackingAfter = static_cast<int>(i - first + 1);
+            }
+            if (i > 0 && t >= spec.startS && t < spec.endS + kAfterS) {
+                const MatchedFrame& p = r.perFrame[i - 1];
+                if (e && e->continuousPose() && p.estimate && p.estimate->continuousPose()) {
+                    const double published = std::hypot(*e->xEastM - *p.estimate->xEastM,
+                                                        *e->yNorthM - *p.estimate->yNorthM);
+                    const double moved =
+                        std::hypot(truth[i].pose.xEastM - truth[i - 1].pose.xEastM,
+                                   truth[i].pose.yNorthM - truth[i - 1].pose.yNorthM);
+                    const double jump = std::max(0.0, published - moved);
+                    w.largestJumpM = std::max(w.largestJumpM.value_or(0.0), jump);
+                }
+            }
+        }
+        finish(w.poses, ws);
+        r.windows.push_back(std::move(w));
+    }
     const std::vector<std::size_t> kidnaps = findKidnappings(truth, options.kidnapJumpM);
     for (std::size_t k = 0; k < kidnaps.size(); ++k) {
         Kidnapping kn;
@@ -459,6 +541,30 @@ std::string poseSetText(const PoseErrors& p) {
 
 }  // namespace
 
+std::string windowText(const WindowScore& w) {
+    std::string s =
+        fmt::format("{} frames, {} with a site position ({} dead reckoning), {} before", w.frames,
+                    w.poses.count, w.deadReckoned, w.trackedBefore ? "a track" : "no track");
+    if (w.poses.count) {
+        s += fmt::format(
+            "; position median {:.3f} m, max {:.3f} m, {:.1f} % within 3 sigma (sigma max "
+            "{:.3f} m)",
+            w.poses.positionErrorM.median, w.poses.positionErrorM.max,
+            100.0 * w.poses.positionCoverage.within3Fraction(), w.poses.positionCoverage.sigma.max);
+    }
+    s += "; odometry ";
+    s += w.odometryNoticedAfterS ? fmt::format("not ok after {:.2f} s (state {})",
+                                               *w.odometryNoticedAfterS, *w.odometryNoticedState)
+                                 : std::string("ok throughout");
+    s += "; tracking again ";
+    s += w.framesToTrackingAfter ? fmt::format("{} frames after", *w.framesToTrackingAfter)
+                                 : std::string("never after");
+    if (w.largestJumpM) {
+        s += fmt::format("; largest jump {:.3f} m", *w.largestJumpM);
+    }
+    return s;
+}
+
 std::string formatReportText(const ReplayReport& r) {
     std::string s;
     s += fmt::format("frames with ground truth   {}\n", r.frames);
@@ -498,6 +604,10 @@ std::string formatReportText(const ReplayReport& r) {
     s += fmt::format("  of them dead reckoning   {}\n", poseSetText(r.deadReckoned));
     s += fmt::format("cell answers               {}\n", poseSetText(r.cellAnswers));
     s += fmt::format("relocalization after kidnapping: {}\n", kidnapText(r));
+    for (const WindowScore& w : r.windows) {
+        s += fmt::format("window {} {:g}-{:g} s: {}\n", w.spec.label, w.spec.startS, w.spec.endS,
+                         windowText(w));
+    }
     // The heartbeat rate is on the daemon's clock: in lock-step replay the
     // recording's rate, not the machine's speed (tools/demo.sh times that).
     s += fmt::format("frame rate (heartbeat)     {}\n",
@@ -574,7 +684,7 @@ std::string formatReportCsv(const ReplayReport& r) {
         "sequence,capture_ns,truth_x_m,truth_y_m,truth_yaw_deg,truth_place,est_place,mode,"
         "est_x_m,est_y_m,est_yaw_deg,place_correct,position_error_m,heading_error_deg,age_ms,"
         "position_sigma_m,heading_sigma_deg,pose_source,border_distance_m,position_nees,heading_"
-        "nees\n";
+        "nees,track_state,odometry_state\n";
     auto opt = [](const auto& v, const char* f) {
         return v ? fmt::format(fmt::runtime(f), *v) : std::string();
     };
@@ -595,7 +705,7 @@ std::string formatReportCsv(const ReplayReport& r) {
             source = e->poseSource == 0 ? "continuous" : e->poseSource == 1 ? "cell" : "unknown";
         }
         s += fmt::format(
-            "{},{},{:.3f},{:.3f},{:.2f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            "{},{},{:.3f},{:.3f},{:.2f},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
             m.truth.sequence, m.truth.captureNs, m.truth.pose.xEastM, m.truth.pose.yNorthM,
             m.truth.pose.yawRad * 180.0 / std::numbers::pi, m.truth.placeId,
             e ? opt(e->placeId, "{}") : "", e ? opt(e->mode, "{}") : "",
@@ -604,7 +714,8 @@ std::string formatReportCsv(const ReplayReport& r) {
             opt(m.positionErrorM, "{:.3f}"), opt(m.headingErrorDeg, "{:.2f}"), opt(ageMs, "{:.1f}"),
             e ? opt(e->positionSigmaM, "{:.3f}") : "", opt(headingSigmaDeg, "{:.2f}"), source,
             opt(m.truth.borderDistanceM, "{:.2f}"), opt(m.positionNees, "{:.3f}"),
-            opt(m.headingNees, "{:.3f}"));
+            opt(m.headingNees, "{:.3f}"), e ? opt(e->trackState, "{}") : "",
+            e ? opt(e->odometryState, "{}") : "");
     }
     return s;
 }

@@ -23,6 +23,7 @@
 #include <vector>
 
 #include <camploc/core/pose.h>
+#include <camploc/core/result.h>
 #include <camploc/core/time.h>
 
 namespace camploc::replay {
@@ -35,7 +36,13 @@ struct Estimate {
     /// last fix, while it has a track.
     std::optional<double> fixAgeS;
     bool trackerSeen = false;  ///< a TrackerStatus of this tick was read
-    std::optional<int> mode;   ///< LocalizationMode, raw
+    /// TrackerStatus TrackState and OdometryState of the same tick, raw.
+    std::optional<int> trackState;
+    std::optional<int> odometryState;
+    static constexpr int kTrackStateTracking = 2;  ///< a fix of this tick's frame
+    static constexpr int kTrackStateDeadReckoning = 3;
+    static constexpr int kOdometryOk = 1;
+    std::optional<int> mode;  ///< LocalizationMode, raw
     std::optional<int> placeId;
     std::optional<double> confidence;
     std::optional<double> xEastM;  ///< SitePosition (both or neither)
@@ -76,12 +83,25 @@ struct HeartbeatSample {
     std::optional<int> deadlineMisses;
 };
 
+/// A stretch of the drive scored on its own (a whiteout, an odometry fault
+/// the simulator put there): seconds from the first recorded frame's
+/// capture, as `camploc sim drive` takes them.
+struct WindowSpec {
+    std::string label;
+    double startS = 0.0;
+    double endS = 0.0;
+};
+
+/// Parses LABEL:START_S:END_S (END_S > START_S >= 0).
+Result<WindowSpec> parseWindowSpec(const std::string& text);
+
 struct ReportOptions {
     /// An estimate matches a frame when its capture time is within this of
     /// the frame's; default: set from the recording (half the smallest frame
     /// interval) when 0.
     MonotonicNs toleranceNs = 0;
     double kidnapJumpM = 5.0;
+    std::vector<WindowSpec> windows;
 };
 
 /// A recorded frame with the estimate matched to it (the first one sent for
@@ -197,6 +217,30 @@ struct AgeBin {
 /// The bins of ReplayReport::byEvidenceAge: < 0.2 s, 0.2-1 s, 1-3 s, >= 3 s.
 std::vector<AgeBin> evidenceAgeBins();
 
+/// A window's figures.
+struct WindowScore {
+    WindowSpec spec;
+    std::size_t frames = 0;        ///< captured in [start, end)
+    PoseErrors poses;              ///< their published site positions
+    std::size_t deadReckoned = 0;  ///< of those, the tracker's predictions
+    /// From the window's start to the first TrackerStatus in it (or within
+    /// 2 s after) with the odometry not ok (stale, out of range, stuck): how
+    /// soon the daemon noticed an odometry fault, s, and the state it said.
+    std::optional<double> odometryNoticedAfterS;
+    std::optional<int> odometryNoticedState;
+    /// Frames from the window's end (the first frame at or after it counts
+    /// 1) to the first whose tick had a fix of its own (TrackState tracking).
+    std::optional<int> framesToTrackingAfter;
+    /// The largest jump of the published continuous pose between
+    /// consecutive frames beyond the truth's own motion, from the window's
+    /// start to 2 s past its end (frames with a continuous pose on both
+    /// sides: a cell answer's jumps come with its cell-sized sigma), m.
+    std::optional<double> largestJumpM;
+    /// The tracker had a track (TrackState tracking or dead reckoning) on
+    /// the last frame before the window: what the window did to a track.
+    bool trackedBefore = false;
+};
+
 struct ReplayReport {
     std::size_t frames = 0;        ///< recorded frames with ground truth
     std::size_t matched = 0;       ///< with an estimate
@@ -221,6 +265,7 @@ struct ReplayReport {
     /// Frames from the first with a site position (inclusive) to the end of
     /// the drive, and how many of them have one: how often a pose is
     /// published once there has been one.
+    std::vector<WindowScore> windows;  ///< one per ReportOptions::windows
     std::size_t framesFromFirstPose = 0;
     std::size_t framesWithPoseFromFirstPose = 0;
     std::vector<MatchedFrame> perFrame;
