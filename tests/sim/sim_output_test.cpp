@@ -7,6 +7,7 @@
 #include <optional>
 #include <set>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
@@ -363,6 +364,76 @@ TEST(SimDrive, OdometryLogCarriesTheMotionWithItsErrorsAndFaults) {
     ASSERT_GT(moving, 50);
     EXPECT_NEAR(scaleSum / moving, 1.03, 0.005) << "the wheel speed's scale error";
     EXPECT_NEAR(biasSum / turning, 0.005, 0.0015) << "the yaw-rate bias";
+}
+
+// Rover motion: the speed ramps at no more than the acceleration, the rover
+// stands at each stop, turns on the spot only for large heading changes and
+// drives in arcs (moving and turning at once) otherwise, never faster than
+// the speed or the turn rate; it ends where the route does.
+TEST(SimDrive, RoverMotionAcceleratesBrakesAndTurnsInArcs) {
+    const CameraModel cam = CameraModel::withFieldOfView(64, 24, 90.0);
+    DriveOptions o;
+    o.route = {"main-dome", "route-dome-garage", "garage-apron", "snow-patio"};
+    o.rateHz = 10.0;
+    o.speedMps = 4.0;
+    o.turnRateDegPerS = 30.0;
+    o.dwellS = 1.0;
+    o.motion = DriveMotion::kRover;
+    o.accelerationMps2 = 0.5;
+    Result<std::vector<DriveFrame>> frames = planDrive(sampleCamp(), cam, o);
+    ASSERT_TRUE(frames.ok()) << frames.error().message;
+    const double dt = 0.1;
+    int arcs = 0, onTheSpot = 0, standing = 0, cruising = 0;
+    double worstAccel = 0.0, fastest = 0.0, fastestTurn = 0.0;
+    double lastSpeed = 0.0;
+    for (std::size_t i = 1; i < frames->size(); ++i) {
+        const SitePose& a = (*frames)[i - 1].pose;
+        const SitePose& b = (*frames)[i].pose;
+        const double speed = std::hypot(b.xEastM - a.xEastM, b.yNorthM - a.yNorthM) / dt;
+        const double yawRate = std::abs(wrapAngleRad(b.yawRad - a.yawRad)) / dt;
+        worstAccel = std::max(worstAccel, std::abs(speed - lastSpeed) / dt);
+        fastest = std::max(fastest, speed);
+        fastestTurn = std::max(fastestTurn, yawRate);
+        const bool moving = speed > 0.05, turning = yawRate > degToRad(1.0);
+        arcs += moving && turning;
+        onTheSpot += !moving && turning;
+        standing += !moving && !turning;
+        cruising += speed > 0.95 * o.speedMps;
+        lastSpeed = speed;
+    }
+    // Frame-to-frame speeds are averages over a frame period: the frame in
+    // which the rover comes to stand moves only part of it, so the change in
+    // average speed may exceed the acceleration by up to half (measured:
+    // 0.73 m/s^2 at 0.5, on the stopping frame).
+    EXPECT_LE(worstAccel, 1.5 * o.accelerationMps2) << "m/s^2 between frames";
+    EXPECT_LE(fastest, 1.01 * o.speedMps) << "m/s";
+    EXPECT_LE(fastestTurn, 1.01 * degToRad(o.turnRateDegPerS)) << "rad/s";
+    EXPECT_GE(arcs, 10) << "frames moving and turning at once";
+    EXPECT_GE(standing, 3 * 10) << "a 1 s stop at each of the three stops after the first";
+    EXPECT_GE(cruising, 20) << "frames at the cruising speed";
+    const ScenePlace* patio = sampleCamp().placeByName("snow-patio");
+    EXPECT_NEAR(frames->back().pose.xEastM, patio->place.centroidM->x(), 0.06);
+    EXPECT_NEAR(frames->back().pose.yNorthM, patio->place.centroidM->y(), 0.06);
+    fmt::print(
+        "rover motion: {} frames, {} in arcs, {} turning on the spot, {} standing, {} "
+        "cruising; worst acceleration {:.2f} m/s^2\n",
+        frames->size(), arcs, onTheSpot, standing, cruising, worstAccel);
+    DriveOptions legs = o;
+    legs.motion = DriveMotion::kLegs;
+    Result<std::vector<DriveFrame>> straight = planDrive(sampleCamp(), cam, legs);
+    ASSERT_TRUE(straight.ok());
+    int legArcs = 0;
+    for (std::size_t i = 1; i < straight->size(); ++i) {
+        const SitePose& a = (*straight)[i - 1].pose;
+        const SitePose& b = (*straight)[i].pose;
+        legArcs += std::hypot(b.xEastM - a.xEastM, b.yNorthM - a.yNorthM) > 0.005 &&
+                   std::abs(wrapAngleRad(b.yawRad - a.yawRad)) > degToRad(0.1);
+    }
+    EXPECT_LE(legArcs, 3)
+        << "the default legs motion turns on the spot: at most the last part-step of each "
+           "leg's turn goes with its first metres";
+    o.accelerationMps2 = 0.0;
+    EXPECT_FALSE(planDrive(sampleCamp(), cam, o).ok()) << "a zero acceleration is refused";
 }
 
 TEST(SimDrive, BadRoutesAreRefused) {

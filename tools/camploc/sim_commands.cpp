@@ -2,6 +2,7 @@
 // site). A thin front end over camploc::sim.
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -247,6 +248,21 @@ void registerDrive(CLI::App* sim) {
     cmd->add_option("--turn-rate-deg-s", a->options.turnRateDegPerS, "turning rate on the spot")
         ->capture_default_str();
     cmd->add_option("--dwell-s", a->options.dwellS, "time spent stopped at each place")
+        ->capture_default_str();
+    cmd->add_option("--motion", a->options.motion,
+                    "legs: straight legs at constant speed, turns on the spot; rover: as a "
+                    "tracked rover drives (accelerates and brakes, turns in arcs within "
+                    "--arc-max-deg of the new heading, on the spot beyond)")
+        ->transform(CLI::CheckedTransformer(
+            std::map<std::string, sim::DriveMotion>{{"legs", sim::DriveMotion::kLegs},
+                                                    {"rover", sim::DriveMotion::kRover}},
+            CLI::ignore_case))
+        ->default_str("legs");
+    cmd->add_option("--acceleration-mps2", a->options.accelerationMps2,
+                    "rover motion: speeding up and braking, m/s^2")
+        ->capture_default_str();
+    cmd->add_option("--arc-max-deg", a->options.arcMaxDeg,
+                    "rover motion: heading changes beyond this start with a turn on the spot")
         ->capture_default_str();
     cmd->add_option("--conditions", a->conditions,
                     "weather of the drive: presets joined by '+' (clear, overcast, low-sun, "

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -24,6 +25,12 @@ Result<std::vector<DriveFrame>> planDrive(const Scene& scene, const CameraModel&
     }
     if (options.route.empty()) {
         return fail(ErrorCode::kInvalidArgument, "drive: the route is empty");
+    }
+    if (!(options.accelerationMps2 > 0 && options.accelerationMps2 <= 20)) {
+        return fail(ErrorCode::kInvalidArgument, "drive: acceleration must be in (0, 20] m/s^2");
+    }
+    if (!(options.arcMaxDeg >= 0 && options.arcMaxDeg < 90)) {
+        return fail(ErrorCode::kInvalidArgument, "drive: arc limit must be in [0, 90) deg");
     }
     struct Stop {
         Eigen::Vector2d atM;
@@ -82,6 +89,55 @@ Result<std::vector<DriveFrame>> planDrive(const Scene& scene, const CameraModel&
             emit(0.0, false);
         }
     };
+    // Rover motion: the kinematics integrated in small steps, a frame
+    // emitted every frame period. The rover heads for the stop, turning at
+    // up to the turn rate; it drives while the heading error is within the
+    // arc limit (slower the larger the error: cos), and on the spot beyond
+    // it; its speed changes by at most the acceleration, and it brakes so
+    // as to stand at the stop. A hand-written integration: the motion is a
+    // few lines of unicycle kinematics, not worth a dependency.
+    double speed = 0.0;
+    double sinceFrameS = 0.0;
+    const double maxYawRate = degToRad(options.turnRateDegPerS);
+    const double arcMax = degToRad(options.arcMaxDeg);
+    auto driveRover = [&](const Eigen::Vector2d& to) {
+        constexpr double kStepS = 0.005;
+        constexpr double kArrivedM = 0.05;
+        double yawRateNow = 0.0;
+        for (int guard = 0; guard < 10'000'000; ++guard) {
+            const Eigen::Vector2d d = to - pos;
+            const double dist = d.norm();
+            if (dist < kArrivedM && speed < 0.05) {
+                speed = 0.0;  // there (not moved onto it: that would be a jump)
+                if (sinceFrameS > 0.0) {
+                    // Standing out the rest of this frame period: frames
+                    // keep one period of motion each.
+                    sinceFrameS = 0.0;
+                    emit(0.0, false);
+                }
+                return;
+            }
+            const double error = wrapAngleRad(std::atan2(d.y(), d.x()) - yaw);
+            // Turn towards it: proportional near the heading, at the full
+            // rate beyond (a tracked vehicle's yaw rate is limited, not its
+            // radius).
+            yawRateNow = std::clamp(3.0 * error, -maxYawRate, maxYawRate);
+            double wanted = std::abs(error) <= arcMax ? options.speedMps * std::cos(error) : 0.0;
+            // Braking distance to stand at the stop (aiming a little short
+            // of it, so that the last metres end at a crawl, not a jolt).
+            wanted = std::min(wanted, std::sqrt(2.0 * options.accelerationMps2 *
+                                                std::max(0.0, dist - 0.5 * kArrivedM)));
+            const double dv = options.accelerationMps2 * kStepS;
+            speed = std::clamp(wanted, speed - dv, speed + dv);
+            yaw += yawRateNow * kStepS;
+            pos += speed * kStepS * Eigen::Vector2d(std::cos(yaw), std::sin(yaw));
+            sinceFrameS += kStepS;
+            if (sinceFrameS >= dt - 1e-9) {
+                sinceFrameS -= dt;
+                emit(yawRateNow, false);
+            }
+        }
+    };
     emit(0.0, false);
     dwell();
     const double turnStep = degToRad(options.turnRateDegPerS) * dt;
@@ -89,6 +145,7 @@ Result<std::vector<DriveFrame>> planDrive(const Scene& scene, const CameraModel&
         const Stop& stop = stops[s];
         if (stop.teleport) {
             pos = stop.atM;
+            speed = 0.0;
             if (s + 1 < stops.size()) {
                 const Eigen::Vector2d d = stops[s + 1].atM - pos;
                 if (d.norm() > 1e-6) {
@@ -102,6 +159,11 @@ Result<std::vector<DriveFrame>> planDrive(const Scene& scene, const CameraModel&
         const Eigen::Vector2d start = pos;
         const Eigen::Vector2d d = stop.atM - start;
         if (d.norm() < 1e-6) {
+            dwell();
+            continue;
+        }
+        if (options.motion == DriveMotion::kRover) {
+            driveRover(stop.atM);
             dwell();
             continue;
         }

@@ -24,12 +24,26 @@
 
 namespace camploc::sim {
 
+/// How the simulated rover moves between the route's places.
+enum class DriveMotion : std::uint8_t {
+    /// Straight legs at constant speed, turns on the spot (the default: every
+    /// figure measured before the rover motion existed used it).
+    kLegs,
+    /// As a tracked rover drives: accelerates from and brakes to each stop,
+    /// turns while driving (arcs) when the new heading is within
+    /// DriveOptions::arcMaxDeg, on the spot beyond it, and slows in turns.
+    kRover,
+};
+
 struct DriveOptions {
     std::vector<std::string> route;  ///< place names, '*' prefix = teleport there
     double rateHz = 10.0;
     double speedMps = 1.5;
-    double turnRateDegPerS = 30.0;
+    double turnRateDegPerS = 30.0;  ///< the largest yaw rate (on the spot, in arcs)
     double dwellS = 1.0;
+    DriveMotion motion = DriveMotion::kLegs;
+    double accelerationMps2 = 0.5;  ///< rover motion: speeding up and braking
+    double arcMaxDeg = 60.0;        ///< rover motion: larger heading changes start on the spot
     double exposureS = 1.0 / 60.0;  ///< turning smears the image by yaw rate x exposure
     std::vector<std::pair<double, double>> whiteoutS;  ///< [start, end) windows, seconds
     Conditions conditions;                             ///< the weather of the whole drive
