@@ -5,7 +5,7 @@
 # sample camp's three routes. Regenerates docs/tracking.md and
 # docs/tracking-time.png.
 #
-#   tools/tracking.sh            build, survey, map, drives, 22 replays
+#   tools/tracking.sh            build, survey, map, drives, 26 replays
 #                                (about 12 minutes on two cores)
 #
 # Which figures were tuned on what: the tracker's settings were chosen on
@@ -34,10 +34,36 @@ sample_camp_survey "$out/survey" >/dev/null
 sample_camp_map "$out/survey" "$out/site.map" >/dev/null
 
 echo "== drives (with the drive system's odometry beside the frames)"
-sample_camp_drive "$out/kidnap" 5 --odometry >/dev/null
+# Every drive moves as a tracked rover does (`--motion rover`: accelerating
+# and braking, arcs as well as turns on the spot).
+sample_camp_drive "$out/kidnap" 5 --odometry --motion rover >/dev/null
 for route in supply-run camp-tour; do
     "$camploc" sim drive "$sample_camp_scene" -o "$out/$route" --route-name "$route" \
-        --rate-hz 5 --seed 2 --odometry >/dev/null
+        --rate-hz 5 --seed 2 --odometry --motion rover >/dev/null
+done
+
+# Faults: whiteouts and the three odometry faults, each twice or more, on
+# supply-run (seed 3), scored as windows of the replay (seconds from the
+# first frame); the same drive with faultless odometry (faults-clean: the
+# same frames) says what the faults themselves did.
+whiteouts=(30:40 150:160)
+dropouts=(60:62 180:182)
+freezes=(90:95 210:215)
+wilds=(120 240 270)
+faults=()
+fault_args=()
+for w in "${whiteouts[@]}"; do faults+=("whiteout:$w"); done
+for w in "${dropouts[@]}"; do faults+=("odometry-dropout:$w"); fault_args+=(--odometry-dropout "$w"); done
+for w in "${freezes[@]}"; do faults+=("frozen-yaw-rate:$w"); fault_args+=(--odometry-freeze "$w"); done
+for t in "${wilds[@]}"; do faults+=("wild-speed:$t:$t.4"); fault_args+=(--odometry-wild "$t"); done
+whiteout_args=()
+for w in "${whiteouts[@]}"; do whiteout_args+=(--whiteout "$w"); done
+for d in faults faults-clean; do
+    extra=()
+    [[ $d == faults ]] && extra=("${fault_args[@]}")
+    "$camploc" sim drive "$sample_camp_scene" -o "$out/$d" --route-name supply-run \
+        --rate-hz 5 --seed 3 --odometry --motion rover "${whiteout_args[@]}" "${extra[@]}" \
+        >/dev/null
 done
 
 # replay DRIVE LABEL TRACKER ODOMETRY [KEY: VALUE ...]: camplocd lock-step
@@ -71,6 +97,10 @@ YAML
     "$camplocd" -c "$dir/camplocd.yaml" 2>"$dir/camplocd.err"
     local plot=()
     [[ $drive == kidnap && $label == odometry ]] && plot=(--plot-time "$out/time.png")
+    if [[ $drive == faults || $drive == faults-clean ]]; then
+        local w
+        for w in "${faults[@]}"; do plot+=(--window "$w"); done
+    fi
     "$camploc" replay report --can "$dir/can.log" --recording "$out/$drive" \
         --map "$out/site.map" --csv "$dir/frames.csv" "${plot[@]}" >"$dir/report.txt"
 }
@@ -79,6 +109,8 @@ for drive in kidnap supply-run camp-tour; do
     replay "$drive" camera on no
     replay "$drive" odometry on yes
 done
+replay faults odometry on yes
+replay faults-clean odometry on yes
 # Chosen on kidnap, camera only: the fix sigma scale and the sigma bound
 # (the defaults, scale 2 and bound 3 m, are the "camera" run).
 grid=("1 1.5" "2 1.5" "3 1.5" "1 3" "3 3" "2 2" "2 4" "2 6")
@@ -97,6 +129,12 @@ for g in "${odo_grid[@]}"; do
 done
 for d in 10 20; do
     replay kidnap "odometry-kidnap-$d" on yes "tracker_kidnap_distance_m: $d"
+done
+# Chosen on kidnap, with odometry: how many of stage 2's verified views of
+# the place stage 1 names instead end a track (1, the default, is the
+# "odometry" run).
+for n in 2 3; do
+    replay kidnap "odometry-challenger-$n" on yes "tracker_challenger_fixes: $n"
 done
 
 # figure DIR: one table row's cells from a report and its CSV.
@@ -127,14 +165,19 @@ figures() {
     echo "the demo's map; \`camploc replay report\` scores every frame."
     echo
     echo "The tracker (\`localize::PoseTracker\`, docs/architecture.md) is a"
-    echo "constant-velocity Kalman filter on (x, y, yaw) between stage-2"
-    echo "continuous poses: camera only (no odometry yet), fixes applied at"
-    echo "their frame's capture time, a chi-square gate, restarted after three"
-    echo "rejected fixes in a row, dropped when its position sigma passes"
-    echo "3 m or when stage 1 twice names a place confidently that is neither"
-    echo "the tracked place nor next to it. While it tracks, the place is the"
-    echo "one whose extent holds the tracked position (0.5 m hysteresis) and"
-    echo "stage 2 runs there."
+    echo "Kalman filter on the rover's planar pose and velocity (with the"
+    echo "odometry's speed scale and yaw-rate bias): stage-2 continuous poses"
+    echo "applied at their frame's capture time through a chi-square gate"
+    echo "(restarted after three rejected fixes in a row), predicted with a"
+    echo "constant-velocity model or, where the drive system sends it, with"
+    echo "wheel speed and yaw rate from CAN. No tracked pose is published past"
+    echo "a 3 m position sigma. While it tracks, the place is the one whose"
+    echo "extent holds the tracked position (0.5 m hysteresis) and stage 2 runs"
+    echo "there. Stage 1 confident of a place more than 30 m away makes that"
+    echo "place the challenger: stage 2 runs there on every other frame, a fix"
+    echo "confirming the track forgives stage 1, and a verified view of the"
+    echo "challenger (stage 1 having named it twice) ends the track, which"
+    echo "starts again there (a kidnapping)."
     echo
     echo "Tuned on: all on \`kidnap\`. The acceleration noise (0.5 m/s^2) from a"
     echo "3 x 3 grid (0.25 / 0.5 / 1 m/s^2 by sigma bound 0.75 / 1.5 / 3 m) with"
@@ -143,7 +186,13 @@ figures() {
     echo "doubled in the tracker) and the sigma bound"
     echo "(\`localizer.tracker_max_sigma_m\`, 3 m) from the table below."
     echo "\`supply-run\` and \`camp-tour\` are held out: the same camp and map,"
-    echo "other routes, seed 2."
+    echo "other routes, seed 2 (camp-tour's replay showed why stage 1 ended good"
+    echo "tracks, which led to the challenger below: it is held out for the"
+    echo "settings, not for that design). Those choices were made when the"
+    echo "drives moved in straight legs at constant speed; every drive here"
+    echo "now moves as a tracked rover does (\`sim drive --motion rover\`), and"
+    echo "the settings were not chosen again on these drives (the grids below"
+    echo "are re-measured on them)."
     echo
     echo "| drive | tracker | correct place % | within 3 m of an edge % | pose on % of frames after the first | metric poses | of them dead reckoning | metric position median m | p90 m | within 3 sigma % | every published position: median m | p90 m |"
     echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
@@ -161,18 +210,17 @@ figures() {
     echo
     echo "## Choosing the fix sigma scale and the sigma bound (kidnap only)"
     echo
-    echo "Stage 2's own sigmas come from one frame's inliers; taken as they are,"
-    echo "too few of the tracker's metric poses are within 3 sigma (scale 1)."
-    echo "Scale 2 is the smallest with at least 95 % within 3 sigma. Widened"
-    echo "fixes make a track reach its sigma bound sooner, so more frames fall"
-    echo "back to cell answers; with the bound at 3 m instead of 1.5 m the"
-    echo "tracked pose (its sigma published with it) replaces them again. The"
-    echo "position error of every published pose, the figure the vehicle"
-    echo "controller lives with, is in the last two columns. 3 m was chosen"
-    echo "with the kidnapping check of the time (any place not next to the"
-    echo "tracked one); with the 30 m check a bound of 4 or 6 m gives a"
-    echo "lower median there at a larger metric p90, and the bound has not been"
-    echo "chosen again."
+    echo "Chosen when the drives still moved in straight legs at constant"
+    echo "speed: stage 2's own sigmas come from one frame's inliers and, taken"
+    echo "as they were, too few of the tracker's metric poses were within 3"
+    echo "sigma; scale 2 was the smallest with at least 95 % there, and the 3 m"
+    echo "bound let the tracked pose (its sigma published with it) replace the"
+    echo "cell answers that widened fixes brought back. On the rover drives"
+    echo "below (accelerating, braking, arcs) no setting reaches 95 % camera"
+    echo "only: the constant-velocity model's noise (0.5 m/s^2, chosen on the"
+    echo "straight legs) is too small for them, and it has not been chosen"
+    echo "again. The position error of every published pose, the figure the"
+    echo "vehicle controller lives with, is in the last two columns."
     echo
     echo "| fix sigma scale | sigma bound m | correct place % | within 3 m of an edge % | pose on % of frames after the first | metric poses | of them dead reckoning | metric position median m | p90 m | within 3 sigma % | every published position: median m | p90 m |"
     echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
@@ -187,13 +235,15 @@ figures() {
     echo
     echo "The simulated odometry (\`camploc sim drive --odometry\`: 50 Hz CCVS1 and"
     echo "VDC2, wheel speed 3 % fast, yaw-rate bias 0.005 rad/s, white noise"
-    echo "0.02 m/s and 0.003 rad/s) is far less noisy than the weights chosen"
-    echo "here: the simulated rover starts, stops and turns from one frame to the"
-    echo "next, which the constant-velocity model between samples cannot follow,"
-    echo "and the wider weights stand for that. Stage 1 naming a place that is"
-    echo "not next to the tracked one dropped good tracks near the corners of"
-    echo "places (a place 20 m away across a corner); the kidnapping check now"
-    echo "counts a place only beyond the distance below."
+    echo "0.02 m/s and 0.003 rad/s, slip 0.05 m/s while turning) is far less"
+    echo "noisy than the weights (0.4 m/s, 0.05 rad/s), chosen when the drives"
+    echo "still started, stopped and turned from one frame to the next (99.7 %"
+    echo "within 3 sigma there, against 84.1 % for 0.05 / 0.01). On the rover"
+    echo "drives the grid is flat in coverage (91-93 %) and the narrower"
+    echo "weights give the lower errors; not chosen again. The kidnapping"
+    echo "distance: stage 1 naming a place not next to the tracked one, a place"
+    echo "20 m away across a corner, is not evidence of a kidnapping; only"
+    echo "places beyond the distance below are challengers."
     echo
     echo "| speed sigma m/s | yaw-rate sigma rad/s | kidnapping distance m | correct place % | within 3 m of an edge % | pose on % of frames after the first | metric poses | of them dead reckoning | metric position median m | p90 m | within 3 sigma % | every published position: median m | p90 m |"
     echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
@@ -207,12 +257,79 @@ figures() {
         echo "| 0.4 | 0.05 | $d | $(figures "$out/kidnap-odometry-kidnap-$d") |"
     done
     echo
+    echo "## Choosing when stage 1 ends a track (kidnap only)"
+    echo
+    echo "Stage 1 alone used to end a track when it named a place more than"
+    echo "30 m away twice in a row: on the drives that dropped good tracks at"
+    echo "places' edges, where stage 1 names a wrong place for many frames,"
+    echo "and what followed were cell answers of the wrong place, tens of"
+    echo "metres off (before this change, with odometry: kidnap 13.1 m,"
+    echo "supply-run 13.6 m, camp-tour 54.9 m p90 of every published"
+    echo "position). The cause was found on camp-tour's replay, so camp-tour"
+    echo "is not a clean held-out drive for this choice; supply-run still is."
+    echo "Now stage 2 has to see the challenger too; how many of its verified"
+    echo "views (continuous poses beyond the gate, or cell answers) it takes:"
+    echo
+    echo "| verified views of the challenger | correct place % | within 3 m of an edge % | pose on % of frames after the first | metric poses | of them dead reckoning | metric position median m | p90 m | within 3 sigma % | every published position: median m | p90 m | kidnapping: frames to the right place |"
+    echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+    for n in 1 2 3; do
+        local_dir=$out/kidnap-odometry-challenger-$n
+        [[ $n == 1 ]] && local_dir=$out/kidnap-odometry
+        reloc=$(sed -n 's/^relocalization after kidnapping: frame [0-9]* to place [0-9]*: \([0-9]*\) frames.*/\1/p' "$local_dir/report.txt")
+        echo "| $n | $(figures "$local_dir") | ${reloc:-none} |"
+    done
+    echo
+    echo "1 gives the lowest p90 of every published position on kidnap (chosen"
+    echo "on the straight-leg drives: 6.8 m, against 11.1 and 11.5 m; the"
+    echo "same order here). It costs the kidnapping's recovery: stage 2"
+    echo "verifies no view of the new place for several frames after the"
+    echo "teleport, and meanwhile the old track goes on with its small sigma"
+    echo "(2 frames to the right place with stage 1 alone)."
+    echo
     echo "![error and 3 sigma over the kidnap drive, tracker on with odometry](tracking-time.png)"
     echo
     echo "## Kidnapping"
     echo
     for t in off camera odometry; do
         echo "- $t: $(sed -n 's/^relocalization after kidnapping: //p' "$out/kidnap-$t/report.txt")"
+    done
+    echo
+    echo "## Whiteouts and odometry faults (held out)"
+    echo
+    echo "\`supply-run\` again, seed 3, with 10 s whiteouts from 30 s and 150 s"
+    echo "(\`sim drive --whiteout\`) and the drive system's odometry failing"
+    echo "three ways, each more than once: no messages for 2 s (from 60 s and"
+    echo "180 s), the yaw rate frozen for 5 s (from 90 s and 210 s), one"
+    echo "60 m/s wheel speed (at 120 s, 240 s and 270 s)"
+    echo "(\`--odometry-dropout\`, \`--odometry-freeze\`, \`--odometry-wild\`);"
+    echo "camera + odometry, defaults. Each window is scored on its own by"
+    echo "\`camploc replay report --window\`: whether there was a track just"
+    echo "before it, the poses captured in it, how soon TrackerStatus said the"
+    echo "odometry was not ok (2 stale, 3 out of range, 4 stuck), the frames"
+    echo "after it to the tracker's next fix, and the largest jump of the"
+    echo "published continuous pose beyond the rover's own motion (to 2 s"
+    echo "after the window). The second table is the same drive (the same"
+    echo "frames, whiteouts included) with faultless odometry: what is left"
+    echo "when the faults are taken away."
+    for d in faults faults-clean; do
+        echo
+        [[ $d == faults ]] && echo "With the faults:" || echo "The same windows, odometry without faults:"
+        echo
+        echo "| window | track before | frames | with a site position | of them dead reckoning | position median m | max m | within 3 sigma % | odometry not ok after s | state | frames to a fix after | largest jump m |"
+        echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+        sed -n 's/^window \([^ ]*\) \([0-9.]*-[0-9.]*\) s: \([0-9]*\) frames, \([0-9]*\) with a site position (\([0-9]*\) dead reckoning), \([a-z ]*\) before\(.*\)$/\1 \2|\6|\3|\4|\5|\7/p' \
+            "$out/$d-odometry/report.txt" | while IFS='|' read -r name before frames poses dead rest; do
+            local_med=$(sed -n 's/.*position median \([0-9.]*\) m, max \([0-9.]*\) m, \([0-9.]*\) % within 3 sigma.*/\1 | \2 | \3/p' <<<"$rest")
+            [[ -n $local_med ]] || local_med="- | - | -"
+            noticed=$(sed -n 's/.*odometry not ok after \([0-9.]*\) s (state \([0-9]\)).*/\1 | \2/p' <<<"$rest")
+            [[ -n $noticed ]] || noticed="ok throughout | -"
+            again=$(sed -n 's/.*tracking again \([0-9]*\) frames after.*/\1/p' <<<"$rest")
+            jump=$(sed -n 's/.*largest jump \([0-9.]*\) m.*/\1/p' <<<"$rest")
+            echo "| $name s | $before | $frames | $poses | $dead | $local_med | $noticed | ${again:-never} | ${jump:--} |"
+        done
+        echo
+        echo "Whole drive: $(sed -n 's/^position error  *\(median .*\)/every published position \1/p' "$out/$d-odometry/report.txt");"
+        echo "$(sed -n 's/^pose on \([0-9.]*\) %.*/pose on \1 % of the frames after the first/p' "$out/$d-odometry/report.txt")."
     done
     echo
     echo "## What limits it"
@@ -224,11 +341,18 @@ figures() {
     echo "the daemon publishes stage 2's cell answers. With the drive system's"
     echo "odometry (docs/daemon.md, Odometry; played from the recording through"
     echo "the bus's receive side) the track goes on through those gaps until"
-    echo "stage 1 or the fixes say the rover is elsewhere; the frames left"
-    echo "without a metric pose are those before the first fix and after a"
-    echo "track is dropped, until stage 2 gives a continuous pose again."
-    echo "The simulated drives move in straight legs and turns on the spot;"
-    echo "arcs, slopes and slip while turning are not simulated."
+    echo "the fixes or stage 1 with stage 2 say the rover is elsewhere; the"
+    echo "frames left without a metric pose are those before the first fix and"
+    echo "after a track ends, until stage 2 gives a continuous pose again, and"
+    echo "their cell answers are where the large errors are. Stage 2 also"
+    echo "verifies views of wrong places (few inliers, consistent over"
+    echo "frames); a track started from such fixes is wrong with a small"
+    echo "sigma until stage 1 and stage 2 elsewhere end it."
+    echo "The simulated drives move as a tracked rover does (\`sim drive"
+    echo "--motion rover\`: 0.5 m/s^2 up and down, arcs within 60 degrees of the"
+    echo "new heading, turns on the spot beyond, stops at every place); slopes"
+    echo "are not simulated, and the odometry's slip is white noise while"
+    echo "turning, not the side slip of a real track on snow."
 } >docs/tracking.md
 cp "$out/time.png" docs/tracking-time.png
 echo "wrote docs/tracking.md and docs/tracking-time.png"
