@@ -30,10 +30,18 @@ bench_vivid_loop() {
 }
 bench_camera_link() { ln -sfn "$cap" /tmp/bench-camera; }
 
-# bench_camplocd_config FILE CANLOG MAP [LOCALIZER]: camplocd on
-# /tmp/bench-camera in real time (10 Hz), its CAN output in a candump log;
-# LOCALIZER is the configuration's localizer mapping (default stage 1 only).
+# bench_camplocd_config FILE CAN MAP [LOCALIZER] [EXTRA]: camplocd on
+# /tmp/bench-camera in real time (10 Hz). CAN is the candump log its output
+# goes to, or socketcan:IFACE for SocketCAN on IFACE; LOCALIZER is the
+# configuration's localizer mapping (default stage 1 only); EXTRA is YAML
+# appended as it is (an odometry: section).
 bench_camplocd_config() {
+    local can="  transport: candump
+  log: {output: $2}"
+    if [[ $2 == socketcan:* ]]; then
+        can="  transport: socketcan
+  interface: ${2#socketcan:}"
+    fi
     cat >"$1" <<CONF
 log: {level: info}
 loop: {rate_hz: 10}
@@ -49,9 +57,9 @@ camera:
     reopen_initial_ms: 100
     reopen_max_ms: 800
 can:
-  transport: candump
-  log: {output: $2}
+$can
 localizer: ${4:-{stage2: false\}}
+${5:-}
 CONF
 }
 

@@ -25,21 +25,8 @@ echo "odometry log: $n frames ($(head -n 1 "$prep/odometry.log") ... $(tail -n 1
 
 bench_vivid_loop
 bench_camera_link
-cat >"$w/rt.yaml" <<CONF
-log: {level: info}
-loop: {rate_hz: 10}
-map: $prep/site.map
-camera:
-  driver: v4l2
-  width_px: 640
-  height_px: 480
-  v4l2: {device: /tmp/bench-camera, pixel_format: yuyv, buffers: 4}
-can:
-  transport: socketcan
-  interface: vcan0
-odometry: {protocol: j1939}
-localizer: {stage2: true, stage2_budget_ms: 1000, tracker: true}
-CONF
+bench_camplocd_config "$w/rt.yaml" socketcan:vcan0 "$prep/site.map" \
+    "{stage2: true, stage2_budget_ms: 1000, tracker: true}" "odometry: {protocol: j1939}"
 bench_play "$prep/drive" "$w/play"
 stdbuf -oL camploc can decode --interface vcan0 --json >"$w/live.json" 2>"$w/live.err" &
 live=$!
