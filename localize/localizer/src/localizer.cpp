@@ -227,8 +227,9 @@ std::optional<PoseEstimate> TrackedPose::step(const SiteMap& map, MonotonicNs fr
     // a track: near places' edges it names a wrong place for many frames
     // in a row (a view from one side looks like the neighbour's). The
     // track ends when stage 1 keeps disagreeing and stage 2 finds the
-    // rover in the challenger, away from the track, more than once without
-    // a fix that confirms the track in between (a kidnapping).
+    // rover in the challenger, away from the track, challengerFixesToDrop
+    // times without a fix that confirms the track in between (a
+    // kidnapping).
     const bool confirmed = verdict == PoseTracker::FixVerdict::kApplied;
     if (!confirmed && place_ && belief && !belief->lost && belief->bestIndex >= 0 &&
         belief->confidence >= s_.stage1ConfidentAbove) {

@@ -239,8 +239,9 @@ public:
         PoseTrackerSettings tracker;
         double placeHysteresisM = 0.5;
         int stage1DisagreementsToDrop = 2;
-        /// Of stage 2's fixes in the place stage 1 names instead, beyond the
-        /// gate, with none inside it meanwhile, before the track is dropped.
+        /// LocalizerSettings::challengerFixesToDrop: stage 2's verified views
+        /// of the place stage 1 names instead (continuous poses beyond the
+        /// gate, or cell answers), with no fix inside the gate meanwhile.
         int challengerFixesToDrop = 1;
         double stage1ElsewhereM = 30.0;
         /// Stage 1 is confident at this best-place posterior (the daemon's
