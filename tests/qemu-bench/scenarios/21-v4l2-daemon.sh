@@ -2,11 +2,11 @@
 # device. `camploc camera play --loop` feeds the drive rendered on the host
 # (21-v4l2-daemon.prepare) into vivid's output node, paced by its
 # timestamps; camplocd (V4L2 driver on vivid's looped capture node, real
-# time at 10 Hz, both stages with the prepare hook's localizer settings, CAN
-# in a candump log) runs for four passes and a bit. `camploc replay report
-# --played-from-ns` matches each estimate to the frame the device showed at
-# its capture time; frames the real-time path dropped have no estimate and
-# are not counted. Passes when
+# time at 10 Hz, both stages with the prepare hook's localizer settings, the
+# tracker off, CAN in a candump log) runs for four passes and a bit.
+# `camploc replay report --played-from-ns` matches each estimate to the
+# frame the device showed at its capture time; frames the real-time path
+# dropped have no estimate and are not counted. Passes when
 # - the correct-place fraction of the estimated frames inside a place is at
 #   least the lock-step run's (the same drive from the recording, on the
 #   host) minus 0.10, and at least 30 % of the passes' frames have an
