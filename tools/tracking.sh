@@ -136,6 +136,12 @@ done
 for n in 2 3; do
     replay kidnap "odometry-challenger-$n" on yes "tracker_challenger_fixes: $n"
 done
+# Chosen on kidnap, camera only: how long a track goes without a fix before
+# stage 2 also looks where stage 1 says (0.5 s, the default, is the "camera"
+# run; 0 never).
+for a in 0 1 2; do
+    replay kidnap "search-$a" on no "tracker_search_after_s: $a"
+done
 
 # figure DIR: one table row's cells from a report and its CSV.
 figures() {
@@ -287,6 +293,35 @@ figures() {
     echo "(2 frames to the right place with stage 1 alone)."
     echo
     echo "![error and 3 sigma over the kidnap drive, tracker on with odometry](tracking-time.png)"
+    echo
+    echo "## When stage 2 also looks where stage 1 says (kidnap only, camera only)"
+    echo
+    echo "A track without fixes may lag behind the rover (its velocity came"
+    echo "from one fix and a prior, or the rover stopped or turned), and its"
+    echo "place's views are then not the ones the camera sees: stage 2 keeps"
+    echo "failing there while stage 1 names the right place, a neighbour, which"
+    echo "does not challenge the track. After \`localizer.tracker_search_after_s\`"
+    echo "without a fix, stage 2 runs in stage 1's place on every other frame."
+    echo "Found on the bench's sparse map (20 survey views a place, 8 m/s), where"
+    echo "it took the lock-step continuous poses' median from 9.0 to 6.6 m; on"
+    echo "the sample camp's drives, whose tracks seldom go half a second without"
+    echo "a fix, it changes little:"
+    echo
+    echo "| seconds without a fix | correct place % | within 3 m of an edge % | pose on % of frames after the first | metric poses | of them dead reckoning | metric position median m | p90 m | within 3 sigma % | every published position: median m | p90 m |"
+    echo "|---|---|---|---|---|---|---|---|---|---|---|"
+    for a in 0 0.5 1 2; do
+        local_dir=$out/kidnap-search-$a
+        [[ $a == 0.5 ]] && local_dir=$out/kidnap-camera
+        echo "| $a$([[ $a == 0 ]] && echo ' (never)') | $(figures "$local_dir") |"
+    done
+    echo
+    echo "0.5 s gives the lowest p90 of the metric poses and the lowest median"
+    echo "of every published position on kidnap. On the held-out drives, camera"
+    echo "only, against never (the last run of this script before it): supply-run"
+    echo "correct place 85.8 -> 86.1 %, within 3 m of an edge 72.9 -> 74.6 %;"
+    echo "camp-tour correct place 80.0 -> 79.4 %, pose on 93.6 -> 92.3 %: a cost"
+    echo "there, where stage 2 in stage 1's place finds nothing and the tracked"
+    echo "place is asked half as often."
     echo
     echo "## Kidnapping"
     echo

@@ -115,6 +115,9 @@ LocalizerConfig readLocalizer(YamlMap m) {
     if (auto v = m.optional("tracker_challenger_fixes")) {
         c.challengerFixesToDrop = static_cast<int>(v->asInt(1, 100));
     }
+    if (auto v = m.optional("tracker_search_after_s")) {
+        c.searchStage1AfterS = v->asDouble(0.0, 60.0);
+    }
     if (auto v = m.optional("place_hysteresis_m")) {
         c.placeHysteresisM = v->asDouble(0.0, 100.0);
     }

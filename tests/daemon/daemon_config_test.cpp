@@ -156,7 +156,7 @@ TEST(DaemonConfig, TrackerSettingsAreReadAndCheckedAndTheTrackerIsOnByDefault) {
         "tracker_fix_sigma_scale: 1.5, place_hysteresis_m: 1.0, confident_above: 0.7, "
         "unconfident_below: 0.3, tracker_kidnap_distance_m: 45, tracker_odometry_speed_sigma: "
         "0.3, tracker_odometry_yaw_rate_sigma: 0.04, tracker_lateral_speed_sigma: 0.2, "
-        "tracker_challenger_fixes: 3}\n",
+        "tracker_challenger_fixes: 3, tracker_search_after_s: 1.5}\n",
         "/etc/camploc/camplocd.yaml");
     EXPECT_FALSE(c.localizer.tracker);
     EXPECT_DOUBLE_EQ(c.localizer.trackerSettings.maxPositionSigmaM, 2.5);
@@ -174,6 +174,11 @@ TEST(DaemonConfig, TrackerSettingsAreReadAndCheckedAndTheTrackerIsOnByDefault) {
         << "one verified view of the place stage 1 names instead drops the track by default";
     EXPECT_THAT(errorOf("map: m\nlocalizer: {tracker_challenger_fixes: 0}\n"),
                 HasSubstr("tracker_challenger_fixes"));
+    EXPECT_DOUBLE_EQ(trackedPoseOptions(c.localizer).searchStage1AfterS, 1.5);
+    EXPECT_DOUBLE_EQ(trackedPoseOptions(d.localizer).searchStage1AfterS, 0.5)
+        << "after 0.5 s without a fix stage 2 also looks where stage 1 says, by default";
+    EXPECT_THAT(errorOf("map: m\nlocalizer: {tracker_search_after_s: -1}\n"),
+                HasSubstr("tracker_search_after_s"));
     EXPECT_DOUBLE_EQ(d.localizer.trackerSettings.fixSigmaScale, 2.0)
         << "stage 2's sigmas are doubled in the tracker unless the file says otherwise";
     const localize::TrackedPose::Options o = trackedPoseOptions(c.localizer);

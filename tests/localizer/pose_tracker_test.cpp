@@ -466,6 +466,59 @@ TEST(TrackedPose, StageOneElsewhereAndStageTwoThereDropTheTrack) {
     EXPECT_NEAR(p->pose.xEastM, 105.0, 1e-6) << "published from the new track";
 }
 
+// A track that goes without fixes while stage 1 is confident of another
+// place, a neighbour too, sends stage 2 there on every other frame once
+// searchStage1AfterS has passed since its last fix (the camera may see that
+// place's views now); a fix inside the gate ends the search. Stage 1
+// naming a neighbour does not challenge the track: it never ends it.
+TEST(TrackedPose, WithoutFixesStageTwoAlsoLooksWhereStageOneSays) {
+    const SiteMap map = threePlaces();
+    TrackedPose::Options s;
+    s.on = true;
+    s.searchStage1AfterS = 0.5;
+    TrackedPose tracked(s);
+    MonotonicNs t = kNsPerSecond;
+    // West at 1 m/s: the track stays well inside it for the second below.
+    for (int i = 0; i < 5; ++i, t += kFixPeriodNs) {
+        tracked.step(map, t, belief(0, 1.0), continuousAt(t, 2.0 + 0.1 * i, 5.0));
+    }
+    ASSERT_TRUE(tracked.tracking());
+    const MonotonicNs lastFix = t - kFixPeriodNs;
+    std::vector<std::size_t> stage2Places;
+    for (int i = 0; i < 6; ++i, t += kFixPeriodNs) {
+        tracked.step(map, t, belief(1, 1.0), std::nullopt);
+        ASSERT_TRUE(tracked.tracking()) << "frame " << i;
+        stage2Places.push_back(tracked.stage2Place().value_or(99));
+    }
+    // Frames 0.2 .. 1.2 s after the last fix: the tracked place up to 0.5 s,
+    // then middle and west in turn.
+    EXPECT_EQ(stage2Places, (std::vector<std::size_t>{0, 0, 1, 0, 1, 0}))
+        << "first frame " << nsToSeconds(t - 6 * kFixPeriodNs - lastFix) << " s after the fix";
+    EXPECT_EQ(tracked.stage1Drops(), 0u) << "a neighbour does not challenge the track";
+    // A fix inside the gate (of the middle place's views): back to the
+    // tracked place only.
+    PoseEstimate fix = continuousAt(t, 3.1, 5.0);
+    fix.placeIndex = 1;
+    tracked.step(map, t, belief(1, 1.0), fix);
+    t += kFixPeriodNs;
+    EXPECT_EQ(tracked.stage2Place(), std::optional<std::size_t>(0)) << "the track confirmed";
+    tracked.step(map, t, belief(1, 1.0), std::nullopt);
+    EXPECT_EQ(tracked.stage2Place(), std::optional<std::size_t>(0))
+        << "0.2 s after a fix: no search yet";
+
+    // Off (0): never.
+    s.searchStage1AfterS = 0.0;
+    TrackedPose never(s);
+    t = kNsPerSecond;
+    for (int i = 0; i < 5; ++i, t += kFixPeriodNs) {
+        never.step(map, t, belief(0, 1.0), continuousAt(t, 2.0 + 0.1 * i, 5.0));
+    }
+    for (int i = 0; i < 10; ++i, t += kFixPeriodNs) {
+        never.step(map, t, belief(1, 1.0), std::nullopt);
+        EXPECT_EQ(never.stage2Place(), std::optional<std::size_t>(0)) << "frame " << i;
+    }
+}
+
 // Each way a track ends is told apart (TrackerStatus LastTrackEnd on the
 // bus): the sigma bound passed between fixes, stage 1 elsewhere, a run of
 // fixes beyond the gate (restarted at the last), a reset.

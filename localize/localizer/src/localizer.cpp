@@ -156,6 +156,7 @@ TrackedPose::Options TrackedPose::optionsFor(const LocalizerSettings& settings,
     o.stage1DisagreementsToDrop = settings.stage1DisagreementsToDrop;
     o.stage1ElsewhereM = settings.stage1ElsewhereM;
     o.challengerFixesToDrop = settings.challengerFixesToDrop;
+    o.searchStage1AfterS = settings.searchStage1AfterS;
     o.stage1ConfidentAbove = stage1ConfidentAbove;
     return o;
 }
@@ -165,6 +166,7 @@ void TrackedPose::end(End why) {
     place_.reset();
     last_.reset();
     clearChallenge();
+    searched_.reset();
     lastEnd_ = why;
 }
 
@@ -172,7 +174,6 @@ void TrackedPose::clearChallenge() {
     disagreeRun_ = 0;
     challenger_.reset();
     challengerFixes_ = 0;
-    challengeTurn_ = false;
 }
 
 void TrackedPose::reset() {
@@ -231,8 +232,20 @@ std::optional<PoseEstimate> TrackedPose::step(const SiteMap& map, MonotonicNs fr
     // times without a fix that confirms the track in between (a
     // kidnapping).
     const bool confirmed = verdict == PoseTracker::FixVerdict::kApplied;
-    if (!confirmed && place_ && belief && !belief->lost && belief->bestIndex >= 0 &&
-        belief->confidence >= s_.stage1ConfidentAbove) {
+    const bool stage1Confident = belief && !belief->lost && belief->bestIndex >= 0 &&
+                                 belief->confidence >= s_.stage1ConfidentAbove;
+    // A track without fixes for a while, stage 1 confident of another
+    // place: the camera may see that place's views now (the track is
+    // slow, or past an edge), so stage 2 looks there too. Its fixes go
+    // through the gate like any other.
+    searched_.reset();
+    if (stage1Confident && place_ && tracker_.tracking() && s_.searchStage1AfterS > 0.0 &&
+        static_cast<std::size_t>(belief->bestIndex) != *place_ &&
+        frameNs - tracker_.lastFixNs() >
+            static_cast<MonotonicNs>(s_.searchStage1AfterS * kNsPerSecond)) {
+        searched_ = static_cast<std::size_t>(belief->bestIndex);
+    }
+    if (!confirmed && place_ && stage1Confident) {
         const auto named = static_cast<std::size_t>(belief->bestIndex);
         const std::vector<std::size_t>& next = map.site->neighbours(*place_);
         bool agrees = named == *place_ || std::find(next.begin(), next.end(), named) != next.end();
@@ -264,8 +277,10 @@ std::optional<PoseEstimate> TrackedPose::step(const SiteMap& map, MonotonicNs fr
             addFix();
         }
     }
-    if (challenger_) {
-        challengeTurn_ = !challengeTurn_;
+    if (challenger_ || searched_) {
+        turn_ = !turn_;
+    } else {
+        turn_ = false;
     }
     const bool wasTracking = tracker_.tracking();
     const MonotonicNs at = std::max(frameNs, tracker_.lastFixNs());

@@ -84,6 +84,11 @@ struct LocalizerSettings {
     /// sigma) from the tracked position, m: stage 1 confusing a place a few
     /// metres away (across a corner, near an edge) is not a kidnapping.
     double stage1ElsewhereM = 30.0;
+    /// When the track has gone this long without a fix and stage 1 is
+    /// confident of another place (a neighbour too), stage 2 runs there on
+    /// every other frame, s: the tracked place's views may no longer be
+    /// the ones the camera sees. 0 never.
+    double searchStage1AfterS = 0.5;
 };
 
 /// The stages' options for a set of settings: the one mapping from the
@@ -244,6 +249,8 @@ public:
         /// gate, or cell answers), with no fix inside the gate meanwhile.
         int challengerFixesToDrop = 1;
         double stage1ElsewhereM = 30.0;
+        /// LocalizerSettings::searchStage1AfterS.
+        double searchStage1AfterS = 0.5;
         /// Stage 1 is confident at this best-place posterior (the daemon's
         /// "confident" threshold).
         double stage1ConfidentAbove = 0.8;
@@ -262,11 +269,15 @@ public:
     /// The place holding the tracked position, while there is a track.
     std::optional<std::size_t> place() const { return place_; }
     /// The place the next frame's stage 2 is to run in (Localizer::stage2Place's
-    /// `trackedPlace`): the tracked place, or, while stage 1 keeps naming a
-    /// place away from the track, that place on every other frame, so that
-    /// stage 2 can confirm either the track or stage 1.
+    /// `trackedPlace`): the tracked place, or, on every other frame, the
+    /// place stage 1 names instead while it keeps naming one away from the
+    /// track (the challenger), or while the track goes without fixes, so
+    /// that stage 2 can confirm either the track or stage 1.
     std::optional<std::size_t> stage2Place() const {
-        return challenger_ && challengeTurn_ ? challenger_ : place_;
+        if (turn_ && (challenger_ || searched_)) {
+            return challenger_ ? challenger_ : searched_;
+        }
+        return place_;
     }
     bool tracking() const { return s_.on && tracker_.tracking(); }
     bool on() const { return s_.on; }
@@ -300,7 +311,12 @@ private:
     int disagreeRun_ = 0;
     std::optional<std::size_t> challenger_;
     int challengerFixes_ = 0;
-    bool challengeTurn_ = false;
+    /// The place stage 1 confidently names instead of the tracked one (or
+    /// its neighbour) while the track has had no fix for searchStage1AfterS.
+    std::optional<std::size_t> searched_;
+    /// Whether the next frame's stage 2 goes to the challenger (or the
+    /// searched place); flips every frame while there is one.
+    bool turn_ = false;
     std::uint64_t stage1Drops_ = 0;
     End lastEnd_ = End::kNone;
     /// The last tracked pose published.
