@@ -5,8 +5,8 @@
 # sample camp's three routes. Regenerates docs/tracking.md and
 # docs/tracking-time.png.
 #
-#   tools/tracking.sh            build, survey, map, drives, 26 replays
-#                                (about 12 minutes on two cores)
+#   tools/tracking.sh            build, survey, map, drives, 29 replays
+#                                (about 10 minutes on two cores)
 #
 # Which figures were tuned on what: the tracker's settings were chosen on
 # the `kidnap` drive (the demo's); `supply-run` and `camp-tour` (seed 2)
@@ -328,6 +328,20 @@ figures() {
     for t in off camera odometry; do
         echo "- $t: $(sed -n 's/^relocalization after kidnapping: //p' "$out/kidnap-$t/report.txt")"
     done
+    echo
+    echo "From stage 1's second frame naming the challenger to the end of the"
+    echo "track (or a fix that confirms it), TrackerStatus says relocalizing"
+    echo "and the old track's pose goes out with half its distance to the"
+    echo "challenger's centroid added to its sigma (about 63 m here), so only"
+    echo "the teleport's own frame claims a small sigma for a pose 126 m off;"
+    echo "before, all 13 frames to the track's end did (sigma 0.09-0.5 m). That"
+    echo "widening moved no position; it raised the share within 3 sigma"
+    echo "(kidnap camera only 87.5 -> 91.5 %, with odometry 92.0 -> 94.3 %;"
+    echo "held out, camp-tour with odometry 84.0 -> 85.2 %, where 129 of its"
+    echo "3256 published poses were in doubt, supply-run unchanged). The"
+    echo "recovery itself is slow: stage 2 verifies no view of the new place"
+    echo "on the 13 frames from the teleport, and a pose within 1 m of the truth comes 24 frames"
+    echo "after the teleport, with the tracker or without."
     echo
     echo "## Whiteouts and odometry faults (held out)"
     echo

@@ -74,7 +74,8 @@ can::TrackerReport trackerReport(const localize::TrackedPose& tracked,
     } else if (!tracked.tracking()) {
         r.state = can::TrackState::kNoTrack;
     } else {
-        r.state = pose && pose->origin == localize::PoseOrigin::kTracked
+        r.state = tracked.challenged() ? can::TrackState::kRelocalizing
+                  : pose && pose->origin == localize::PoseOrigin::kTracked
                       ? can::TrackState::kDeadReckoning
                       : can::TrackState::kTracking;
         r.lastFixCaptureNs = tracked.lastFixNs();

@@ -202,14 +202,14 @@ TEST(Codec, LocalizationStatusEveryMode) {
 }
 
 TEST(Codec, TrackerStatusRoundTripSaturatesAndNotAvailable) {
-    for (int state = 0; state <= 3; ++state) {
+    for (int state = 0; state <= 4; ++state) {
         TrackerStatus m;
         m.counter = static_cast<std::uint8_t>(state + 9);
         m.state = static_cast<TrackState>(state);
         m.fixAgeS = 1.2346;
-        m.lastEnd = static_cast<TrackEnd>(state + 1);
+        m.lastEnd = static_cast<TrackEnd>(state % 4 + 1);
         m.rejectedFixes = 300;  // saturates
-        m.odometry = static_cast<OdometryState>(state + 1);
+        m.odometry = static_cast<OdometryState>(state % 4 + 1);
         const Result<hal::CanFrame> f = encode(m, kConfig);
         ASSERT_TRUE(f.ok()) << f.error().message;
         EXPECT_EQ(parseJ1939Id(f->id).pgn, kPgnTrackerStatus);

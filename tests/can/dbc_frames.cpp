@@ -126,11 +126,11 @@ int main(int argc, char** argv) {
             add(frames, fmt::format("status mode {}", mode), s, c);
         }
         add(frames, "status NA", LocalizationStatus{}, c);
-        for (int state = 0; state <= 3; ++state) {
+        for (int state = 0; state <= 4; ++state) {
             TrackerStatus t;
             t.counter = static_cast<std::uint8_t>(state + 4);
             t.state = static_cast<TrackState>(state);
-            t.lastEnd = static_cast<TrackEnd>(state + 1);
+            t.lastEnd = static_cast<TrackEnd>(state % 4 + 1);
             t.odometry = static_cast<OdometryState>(state);
             if (state >= 2) {
                 t.fixAgeS = 0.4 + 1.7 * state;

@@ -476,9 +476,11 @@ TEST(DaemonPipeline, TheTrackerPublishesPosesThroughDroppedFramesThatSayTheyAreD
                     t.status && t.status->mode == can::LocalizationMode::kDeadReckoning;
                 // Mode 6 is a tracking tick on a predicted pose; TrackState
                 // says dead reckoning on every predicted pose (also while
-                // the mode machine says lost), always with the pose.
+                // the mode machine says lost), or relocalizing (a track in
+                // doubt has no fix of its own), always with the pose.
                 const std::optional<can::TrackState> state = t.tracker->state;
-                const bool predicted = state == can::TrackState::kDeadReckoning;
+                const bool predicted = state == can::TrackState::kDeadReckoning ||
+                                       state == can::TrackState::kRelocalizing;
                 const bool posed = t.position && t.position->xEastM;
                 const bool agrees = !tracker ? state == can::TrackState::kOff
                                              : (!dead || predicted) && (!predicted || posed);

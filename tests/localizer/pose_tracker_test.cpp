@@ -415,9 +415,20 @@ TEST(TrackedPose, StageOneElsewhereAndStageTwoThereDropTheTrack) {
     // alternates between the two places.
     std::vector<std::size_t> stage2Places;
     for (int i = 0; i < 6; ++i, t += kFixPeriodNs) {
-        tracked.step(map, t, belief(2, 1.0), std::nullopt);
+        const std::optional<PoseEstimate> p = tracked.step(map, t, belief(2, 1.0), std::nullopt);
         ASSERT_TRUE(tracked.tracking()) << "stage 1 alone, frame " << i;
         stage2Places.push_back(tracked.stage2Place().value_or(99));
+        // From the second such frame on the track is in doubt: the pose goes
+        // out with half the distance to the far place (95 m to its edge, the
+        // places having no centroid) as its sigma, so that it does not
+        // claim to be sure where the rover may not be.
+        ASSERT_TRUE(p.has_value()) << "frame " << i;
+        EXPECT_EQ(tracked.challenged(), i >= 1) << "frame " << i;
+        if (i == 0) {
+            EXPECT_LT(p->pose.positionSigmaM(), 1.0) << "once: the track's own sigma";
+        } else {
+            EXPECT_NEAR(p->pose.positionSigmaM(), 47.5, 0.5) << "frame " << i;
+        }
     }
     EXPECT_EQ(stage2Places, (std::vector<std::size_t>{2, 0, 2, 0, 2, 0}));
 
@@ -427,6 +438,7 @@ TEST(TrackedPose, StageOneElsewhereAndStageTwoThereDropTheTrack) {
     tracked.step(map, t, belief(2, 1.0), continuousAt(t, 5.0, 5.0));
     t += kFixPeriodNs;
     EXPECT_EQ(tracked.stage2Place(), std::optional<std::size_t>(0)) << "the track confirmed";
+    EXPECT_FALSE(tracked.challenged()) << "the track confirmed";
     PoseEstimate cell;
     cell.origin = PoseOrigin::kCell;
     cell.pose = fixAt(105.0, 5.0, 0.0, 5.0, 1.0);

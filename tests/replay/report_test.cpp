@@ -161,6 +161,45 @@ TEST(ReplayMatch, APoseCarriedForwardIsScoredOnTheFrameOfItsTick) {
     EXPECT_NEAR(r.byEvidenceAge[1].positionErrorM.median, 0.25, 1e-9);
 }
 
+// After a kidnapping: when the tracker said its track was in doubt, when
+// the place and then the pose were right again, and how many frames
+// meanwhile claimed a small sigma for a pose far off (the old track's).
+TEST(ReplayReport, AKidnappingIsNoticedRelocalizedAndItsConfidentWrongPosesCounted) {
+    const std::vector<TruthFrame> t = drive();
+    std::vector<Estimate> e;
+    for (int i = 0; i < 20; ++i) {
+        Estimate x = estimateOf(t[i], 10.0, t[i].placeId, 0.0, 0.0);
+        x.positionSigmaM = 0.2;
+        x.poseSource = 0;
+        x.trackState = Estimate::kTrackStateTracking;
+        if (i >= 10 && i < 13) {
+            // The old track goes on in place 1, about 100 m from the truth.
+            x.placeId = 1;
+            x.xEastM = 3.0 + 0.3 * (i - 10);
+            x.yNorthM = 0.0;
+        }
+        if (i == 11 || i == 12) {
+            x.trackState = Estimate::kTrackStateRelocalizing;
+            x.positionSigmaM = i == 11 ? 0.5 : 50.0;  // 11 still confident, 12 widened
+        }
+        if (i == 13) {
+            *x.xEastM += 2.0;  // the right place, 2 m off
+        }
+        e.push_back(x);
+    }
+    const ReplayReport r = computeReport(t, e, {}, ReportOptions{});
+    ASSERT_EQ(r.kidnappings.size(), 1u);
+    const Kidnapping& k = r.kidnappings[0];
+    EXPECT_EQ(k.framesToNotice, std::optional<int>(2)) << "frame 11 says relocalizing";
+    EXPECT_EQ(k.framesToRelocalize, std::optional<int>(4)) << "frame 13 names place 2";
+    EXPECT_EQ(k.framesToPose, std::optional<int>(5)) << "frame 13 is 2 m off, 14 on the truth";
+    EXPECT_EQ(k.confidentlyWrong, 2) << "frames 10 (0.2 m) and 11 (0.5 m); 12 claims 50 m";
+    EXPECT_THAT(formatReportText(r),
+                HasSubstr("frame 10 to place 2: 4 frames to the right place (noticed after 2 "
+                          "frames, within 1 m after 5 frames; 2 frames meanwhile over 3 m off "
+                          "claiming a sigma below 1 m)"));
+}
+
 TEST(ReplayReport, KnownAnswers) {
     const std::vector<TruthFrame> t = drive();
     std::vector<Estimate> e;
@@ -209,7 +248,7 @@ TEST(ReplayReport, KnownAnswers) {
 
     const std::string text = formatReportText(r);
     EXPECT_THAT(text, HasSubstr("correct place              80.0 %"));
-    EXPECT_THAT(text, HasSubstr("frame 10 to place 2: 4 frames"));
+    EXPECT_THAT(text, HasSubstr("frame 10 to place 2: 4 frames to the right place"));
     EXPECT_THAT(formatReportMarkdown(r), HasSubstr("| correct place | 80.0 % (16 of 20) |"));
     const std::string csv = formatReportCsv(r);
     EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 21) << "header + one row per frame";

@@ -509,6 +509,8 @@ std::string_view toString(TrackState state) {
             return "tracking";
         case TrackState::kDeadReckoning:
             return "dead-reckoning";
+        case TrackState::kRelocalizing:
+            return "relocalizing";
     }
     return "unknown";
 }
@@ -911,7 +913,7 @@ Result<TrackerStatus> decodeTrackerStatus(const hal::CanFrame& f) {
     }
     TrackerStatus m;
     m.counter = r->counter();
-    m.state = r->getEnum<TrackState>(kTsState, 3);
+    m.state = r->getEnum<TrackState>(kTsState, 4);
     m.fixAgeS = r->get(kTsFixAge);
     m.lastEnd = r->getEnum<TrackEnd>(kTsEnd, 4);
     m.odometry = r->getEnum<OdometryState>(kTsOdometry, 4);

@@ -298,6 +298,21 @@ std::optional<PoseEstimate> TrackedPose::step(const SiteMap& map, MonotonicNs fr
     last_ = tracked;
     PoseEstimate e;
     e.pose = *tracked;
+    if (challenged()) {
+        // Here or at the challenger: one Gaussian over both has about half
+        // their distance as its sigma, so 3 sigma reaches past the
+        // challenger's centroid. The track keeps its own (last_ too: the
+        // check above must not see the widened sigma).
+        const Place& there = map.site->places()[*challenger_];
+        const Eigen::Vector2d here(tracked->xEastM, tracked->yNorthM);
+        double d = 0.0;
+        if (there.centroidM) {
+            d = (*there.centroidM - here).norm();
+        } else if (const std::optional<double> edge = there.signedEdgeDistanceM(here)) {
+            d = std::max(0.0, -*edge);
+        }
+        e.pose.covariance.topLeftCorner<2, 2>() += 0.25 * d * d * Eigen::Matrix2d::Identity();
+    }
     e.origin = fresh ? PoseOrigin::kContinuous : PoseOrigin::kTracked;
     e.captureNs = at;
     e.inliers = fix ? fix->inliers : 0;

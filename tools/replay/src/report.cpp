@@ -383,7 +383,8 @@ ReplayReport computeReport(const std::vector<TruthFrame>& truth,
             const Estimate* e = m.estimate ? &*m.estimate : nullptr;
             if (t < spec.startS && e) {
                 w.trackedBefore = e->trackState == Estimate::kTrackStateTracking ||
-                                  e->trackState == Estimate::kTrackStateDeadReckoning;
+                                  e->trackState == Estimate::kTrackStateDeadReckoning ||
+                                  e->trackState == Estimate::kTrackStateRelocalizing;
             }
             if (t >= spec.startS && t < spec.endS) {
                 ++w.frames;
@@ -428,9 +429,25 @@ ReplayReport computeReport(const std::vector<TruthFrame>& truth,
         kn.toPlaceId = truth[kn.frame].placeId;
         const std::size_t end = k + 1 < kidnaps.size() ? kidnaps[k + 1] : truth.size();
         for (std::size_t i = kn.frame; i < end; ++i) {
-            if (r.perFrame[i].placeCorrect) {
-                kn.framesToRelocalize = static_cast<int>(i - kn.frame + 1);
-                break;
+            const MatchedFrame& m = r.perFrame[i];
+            const int n = static_cast<int>(i - kn.frame + 1);
+            const int state = m.estimate ? m.estimate->trackState.value_or(-1) : -1;
+            if (!kn.framesToNotice &&
+                (m.placeCorrect || state == Estimate::kTrackStateRelocalizing ||
+                 state == Estimate::kTrackStateNoTrack)) {
+                kn.framesToNotice = n;
+            }
+            if (!kn.framesToRelocalize && m.placeCorrect) {
+                kn.framesToRelocalize = n;
+            }
+            if (!kn.framesToPose && m.placeCorrect && m.positionErrorM &&
+                *m.positionErrorM <= Kidnapping::kPoseWithinM) {
+                kn.framesToPose = n;
+            }
+            if (!kn.framesToRelocalize && m.positionErrorM && m.estimate &&
+                m.estimate->positionSigmaM && *m.positionErrorM > Kidnapping::kWrongM &&
+                *m.estimate->positionSigmaM < Kidnapping::kConfidentSigmaM) {
+                ++kn.confidentlyWrong;
             }
         }
         r.kidnappings.push_back(kn);
@@ -459,9 +476,18 @@ std::string kidnapText(const ReplayReport& r) {
     std::string s;
     for (const Kidnapping& k : r.kidnappings) {
         s += s.empty() ? "" : ", ";
+        const auto frames = [](const std::optional<int>& n) {
+            return n ? fmt::format("{} frames", *n) : std::string("never");
+        };
         s += fmt::format("frame {} to place {}: {}", k.frame, k.toPlaceId,
-                         k.framesToRelocalize ? fmt::format("{} frames", *k.framesToRelocalize)
-                                              : std::string("not relocalized"));
+                         k.framesToRelocalize
+                             ? fmt::format("{} frames to the right place", *k.framesToRelocalize)
+                             : std::string("not relocalized"));
+        s += fmt::format(
+            " (noticed after {}, within {:.0f} m after {}; {} frames meanwhile over {:.0f} m "
+            "off claiming a sigma below {:.0f} m)",
+            frames(k.framesToNotice), Kidnapping::kPoseWithinM, frames(k.framesToPose),
+            k.confidentlyWrong, Kidnapping::kWrongM, Kidnapping::kConfidentSigmaM);
     }
     return s;
 }

@@ -187,6 +187,10 @@ enum class TrackState : std::uint8_t {
     kNoTrack = 1,        ///< no track: before the first fixes, or after one ended
     kTracking = 2,       ///< the published pose rests on a fix of this tick's frame
     kDeadReckoning = 3,  ///< the published pose is predicted from earlier fixes
+    /// Stage 1 keeps naming a place away from the track and stage 2 is
+    /// looking there: the track may be lost (a kidnapping), and the pose
+    /// goes out with its sigma widened to reach that place.
+    kRelocalizing = 4,
 };
 std::string_view toString(TrackState state);
 

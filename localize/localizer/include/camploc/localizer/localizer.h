@@ -281,6 +281,13 @@ public:
     }
     bool tracking() const { return s_.on && tracker_.tracking(); }
     bool on() const { return s_.on; }
+    /// Stage 1 has named the challenger often enough to end the track once
+    /// stage 2 verifies a view of it: the track may be lost. Its pose then
+    /// goes out with half the distance to the challenger's centroid added
+    /// to its position sigma in quadrature (the rover is here or there).
+    bool challenged() const {
+        return tracking() && challenger_ && disagreeRun_ >= s_.stage1DisagreementsToDrop;
+    }
     /// Capture time of the track's last fix, while there is a track.
     std::optional<MonotonicNs> lastFixNs() const {
         return tracking() ? std::optional<MonotonicNs>(tracker_.lastFixNs()) : std::nullopt;

@@ -41,6 +41,8 @@ struct Estimate {
     std::optional<int> odometryState;
     static constexpr int kTrackStateTracking = 2;  ///< a fix of this tick's frame
     static constexpr int kTrackStateDeadReckoning = 3;
+    static constexpr int kTrackStateNoTrack = 1;
+    static constexpr int kTrackStateRelocalizing = 4;  ///< the track challenged by stage 1
     static constexpr int kOdometryOk = 1;
     std::optional<int> mode;  ///< LocalizationMode, raw
     std::optional<int> placeId;
@@ -133,6 +135,20 @@ struct Kidnapping {
     /// place (inclusive): 1 = right on the first frame. Empty: not before the
     /// next kidnapping or the end of the drive.
     std::optional<int> framesToRelocalize;
+    /// Frames from the teleport (inclusive) to the first whose tick says
+    /// the track is in doubt (TrackState relocalizing or no track) or whose
+    /// place is correct, whichever comes first.
+    std::optional<int> framesToNotice;
+    /// ... to the first with the correct place and a position within
+    /// kPoseWithinM of the truth.
+    std::optional<int> framesToPose;
+    static constexpr double kPoseWithinM = 1.0;
+    /// Frames from the teleport up to the one with the correct place (or the
+    /// segment's end) whose published position was more than kWrongM off
+    /// while claiming a sigma below kConfidentSigmaM: a confident wrong pose.
+    int confidentlyWrong = 0;
+    static constexpr double kWrongM = 3.0;
+    static constexpr double kConfidentSigmaM = 1.0;
 };
 
 struct Distribution {
@@ -236,7 +252,8 @@ struct WindowScore {
     /// start to 2 s past its end (frames with a continuous pose on both
     /// sides: a cell answer's jumps come with its cell-sized sigma), m.
     std::optional<double> largestJumpM;
-    /// The tracker had a track (TrackState tracking or dead reckoning) on
+    /// The tracker had a track (TrackState tracking, dead reckoning or
+    /// relocalizing) on
     /// the last frame before the window: what the window did to a track.
     bool trackedBefore = false;
 };
