@@ -128,6 +128,35 @@ TEST(PoseTracker, GatesOutliersRestartsAfterARunOfThemAndRefusesOldFixes) {
     EXPECT_EQ(tracker.counts().restarts, 1u);
 }
 
+// Fixes beyond the gate restart the track only when they agree among
+// themselves on where the rover is: stage 2 wrong in different ways (one
+// fix 5 m east, the next 5 m west) is no evidence that the track is wrong,
+// three in a row 5 m east are.
+TEST(PoseTracker, ARunOfRejectedFixesRestartsTheTrackOnlyWhenTheyAgree) {
+    PoseTracker tracker;
+    MonotonicNs t = kNsPerSecond;
+    for (int i = 0; i < 10; ++i, t += kFixPeriodNs) {
+        tracker.addFix(t, fixAt(0.0, 0.0, 0.0));
+    }
+    const std::vector<double> scattered{5.0, -5.0, 5.0, -5.0, 5.0, -5.0};
+    for (std::size_t i = 0; i < scattered.size(); ++i, t += kFixPeriodNs) {
+        EXPECT_EQ(tracker.addFix(t, fixAt(scattered[i], 0.0, 0.0)),
+                  PoseTracker::FixVerdict::kRejected)
+            << "fix " << i << " at x " << scattered[i]
+            << ": rejected, and no run of agreeing ones to restart on";
+    }
+    std::optional<SitePose> p = tracker.poseAt(t);
+    ASSERT_TRUE(p.has_value());
+    EXPECT_NEAR(p->xEastM, 0.0, 0.1) << "the track holds through scattered outliers";
+    EXPECT_EQ(tracker.counts().restarts, 0u);
+    // -5 (the last above), then -5 and -5.1: the third agreeing one restarts.
+    EXPECT_EQ(tracker.addFix(t, fixAt(-5.0, 0.0, 0.0)), PoseTracker::FixVerdict::kRejected);
+    t += kFixPeriodNs;
+    EXPECT_EQ(tracker.addFix(t, fixAt(-5.1, 0.0, 0.0)), PoseTracker::FixVerdict::kRestarted)
+        << "three in a row put the rover 5 m west of the track";
+    EXPECT_EQ(tracker.counts().restarts, 1u);
+}
+
 // Heading due west, the fixes' yaw jitters across +-pi (3.13, -3.13: 0.02
 // rad apart, not 6.26): the yaw difference is wrapped, so every fix is
 // applied and the estimate stays at pi.

@@ -256,6 +256,20 @@ PoseTracker::FixVerdict PoseTracker::addFix(MonotonicNs captureNs, const SitePos
     if (!(d2 <= s_.gateChi2)) {
         ++counts_.rejected;
         ++rejectedInTrack_;
+        // The run goes on only while its fixes put the rover at the same
+        // offset from the track (the track is off by that much): fixes
+        // scattered around it are stage 2's errors, not the track's.
+        const Eigen::Vector2d offset = innovation.head<2>();
+        const Eigen::Matrix2d offsetCov = s.topLeftCorner<2, 2>();
+        if (rejectedRun_ > 0) {
+            const Eigen::Vector2d d = offset - rejectedOffset_;
+            const Eigen::Matrix2d c = offsetCov + rejectedOffsetCov_;
+            if (!(d.dot(c.ldlt().solve(d)) <= s_.rejectedAgreeChi2)) {
+                rejectedRun_ = 0;
+            }
+        }
+        rejectedOffset_ = offset;
+        rejectedOffsetCov_ = offsetCov;
         if (++rejectedRun_ >= s_.rejectionsToRestart) {
             ++counts_.restarts;
             start(captureNs, fix);

@@ -48,7 +48,13 @@ struct PoseTrackerSettings {
     /// of freedom: 16.27 is the chi-square 99.9 % quantile).
     double gateChi2 = 16.27;
     /// Consecutive rejected fixes that restart the track at the latest one.
+    /// They must agree among themselves: each one's offset from the track
+    /// within the gate (2 degrees of freedom, position) of the one
+    /// before's, or the run starts again at it (stage 2 wrong in two ways
+    /// is no evidence that the track is wrong).
     int rejectionsToRestart = 3;
+    /// That gate: chi-square 99.9 % for 2 degrees of freedom.
+    double rejectedAgreeChi2 = 13.82;
     /// The second fix of a track sets its velocity (the difference of the
     /// two) when it is at most this long after the first, s; later, the
     /// track starts again at it.
@@ -162,6 +168,10 @@ private:
     Covariance headP_ = Covariance::Zero();
     bool odometryInTrack_ = false;  ///< a sample was applied since the track started
     int rejectedRun_ = 0;
+    /// The last rejected fix's offset from the track (fix minus predicted
+    /// position) and that offset's covariance, for the run's agreement.
+    Eigen::Vector2d rejectedOffset_ = Eigen::Vector2d::Zero();
+    Eigen::Matrix2d rejectedOffsetCov_ = Eigen::Matrix2d::Identity();
     int rejectedInTrack_ = 0;
     int fixes_ = 0;  ///< in this track, counted up to 2
     Counts counts_;
