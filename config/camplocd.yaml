@@ -71,7 +71,9 @@ localizer:
   tracker_yaw_acceleration_sigma: 0.5  # rad/s^2
   tracker_fix_sigma_scale: 2.0 # each stage-2 fix's sigma times this in the tracker
   tracker_kidnap_distance_m: 30 # stage 1 naming a place this far from the track (twice) challenges it
-  tracker_challenger_fixes: 1  # stage 2's verified views of that place that then drop the track
+  tracker_challenger_fixes: 1  # stage 2's continuous poses of that place that then drop the track
+  tracker_challenger_cell_answers: 1           # ... or its cell answers, camera only (0 never)
+  tracker_challenger_cell_answers_odometry: 0  # ... while odometry carries the track (0 never)
   tracker_search_after_s: 0.5  # s without a fix before stage 2 also looks where stage 1 says
   tracker_odometry_speed_sigma: 0.4       # m/s, one wheel-speed sample's weight (odometry:)
   tracker_odometry_yaw_rate_sigma: 0.05   # rad/s, one yaw-rate sample's weight

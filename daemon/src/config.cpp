@@ -115,6 +115,12 @@ LocalizerConfig readLocalizer(YamlMap m) {
     if (auto v = m.optional("tracker_challenger_fixes")) {
         c.challengerFixesToDrop = static_cast<int>(v->asInt(1, 100));
     }
+    if (auto v = m.optional("tracker_challenger_cell_answers")) {
+        c.challengerCellAnswersToDrop = static_cast<int>(v->asInt(0, 100));
+    }
+    if (auto v = m.optional("tracker_challenger_cell_answers_odometry")) {
+        c.challengerCellAnswersToDropWithOdometry = static_cast<int>(v->asInt(0, 100));
+    }
     if (auto v = m.optional("tracker_search_after_s")) {
         c.searchStage1AfterS = v->asDouble(0.0, 60.0);
     }

@@ -156,7 +156,8 @@ TEST(DaemonConfig, TrackerSettingsAreReadAndCheckedAndTheTrackerIsOnByDefault) {
         "tracker_fix_sigma_scale: 1.5, place_hysteresis_m: 1.0, confident_above: 0.7, "
         "unconfident_below: 0.3, tracker_kidnap_distance_m: 45, tracker_odometry_speed_sigma: "
         "0.3, tracker_odometry_yaw_rate_sigma: 0.04, tracker_lateral_speed_sigma: 0.2, "
-        "tracker_challenger_fixes: 3, tracker_search_after_s: 1.5}\n",
+        "tracker_challenger_fixes: 3, tracker_search_after_s: 1.5, "
+        "tracker_challenger_cell_answers: 2, tracker_challenger_cell_answers_odometry: 4}\n",
         "/etc/camploc/camplocd.yaml");
     EXPECT_FALSE(c.localizer.tracker);
     EXPECT_DOUBLE_EQ(c.localizer.trackerSettings.maxPositionSigmaM, 2.5);
@@ -171,9 +172,17 @@ TEST(DaemonConfig, TrackerSettingsAreReadAndCheckedAndTheTrackerIsOnByDefault) {
     EXPECT_DOUBLE_EQ(trackedPoseOptions(c.localizer).stage1ElsewhereM, 45.0);
     EXPECT_EQ(trackedPoseOptions(c.localizer).challengerFixesToDrop, 3);
     EXPECT_EQ(trackedPoseOptions(d.localizer).challengerFixesToDrop, 1)
-        << "one verified view of the place stage 1 names instead drops the track by default";
+        << "one continuous pose of the place stage 1 names instead drops the track by default";
     EXPECT_THAT(errorOf("map: m\nlocalizer: {tracker_challenger_fixes: 0}\n"),
                 HasSubstr("tracker_challenger_fixes"));
+    EXPECT_EQ(trackedPoseOptions(c.localizer).challengerCellAnswersToDrop, 2);
+    EXPECT_EQ(trackedPoseOptions(c.localizer).challengerCellAnswersToDropWithOdometry, 4);
+    EXPECT_EQ(trackedPoseOptions(d.localizer).challengerCellAnswersToDrop, 1)
+        << "one cell answer of the challenger ends a camera-only track by default";
+    EXPECT_EQ(trackedPoseOptions(d.localizer).challengerCellAnswersToDropWithOdometry, 0)
+        << "cell answers never end a track odometry carries, by default";
+    EXPECT_THAT(errorOf("map: m\nlocalizer: {tracker_challenger_cell_answers_odometry: -1}\n"),
+                HasSubstr("tracker_challenger_cell_answers_odometry"));
     EXPECT_DOUBLE_EQ(trackedPoseOptions(c.localizer).searchStage1AfterS, 1.5);
     EXPECT_DOUBLE_EQ(trackedPoseOptions(d.localizer).searchStage1AfterS, 0.5)
         << "after 0.5 s without a fix stage 2 also looks where stage 1 says, by default";

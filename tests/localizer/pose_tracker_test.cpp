@@ -507,6 +507,66 @@ TEST(TrackedPose, StageOneElsewhereAndStageTwoThereDropTheTrack) {
     EXPECT_NEAR(p->pose.xEastM, 105.0, 1e-6) << "published from the new track";
 }
 
+// Stage 2's cell answers of the challenger are weak evidence (a wrong place
+// is verified for as long as stage 1 names it): while the drive system's
+// odometry carries the track they do not end it (by default), a continuous
+// pose of the challenger does; with challengerCellAnswersToDropWithOdometry
+// set, that many do. Without odometry for a second, one does again.
+TEST(TrackedPose, CellAnswersOfTheChallengerDoNotEndATrackOdometryCarries) {
+    const SiteMap map = threePlaces();
+    const auto run = [&](int cellsWithOdometry, int cellFrames, bool odometry) {
+        TrackedPose::Options s;
+        s.on = true;
+        s.challengerCellAnswersToDropWithOdometry = cellsWithOdometry;
+        TrackedPose tracked(s);
+        MonotonicNs t = kNsPerSecond;
+        const auto standStill = [&] {
+            // 50 Hz wheel speed 0 and yaw rate 0 up to this frame.
+            if (odometry) {
+                for (MonotonicNs u = t - kFixPeriodNs + 20 * kNsPerMillisecond; u <= t;
+                     u += 20 * kNsPerMillisecond) {
+                    tracked.addOdometry(PoseTracker::Odometry{u, 0.0, 0.0});
+                }
+            }
+        };
+        for (int i = 0; i < 5; ++i, t += kFixPeriodNs) {
+            standStill();
+            tracked.step(map, t, belief(0, 1.0), continuousAt(t, 5.0, 5.0));
+        }
+        PoseEstimate cell;
+        cell.origin = PoseOrigin::kCell;
+        cell.pose = fixAt(105.0, 5.0, 0.0, 5.0, 1.0);
+        cell.placeIndex = 2;
+        cell.inliers = 20;
+        for (int i = 0; i < cellFrames; ++i, t += kFixPeriodNs) {
+            standStill();
+            EXPECT_EQ(tracked.odometryCarries(t), odometry) << "frame " << i;
+            cell.captureNs = t;
+            tracked.step(map, t, belief(2, 1.0), cell);
+            if (!tracked.tracking()) {
+                return std::pair<int, TrackedPose::End>{i + 1, tracked.lastEnd()};
+            }
+        }
+        // Then a continuous pose of the challenger.
+        standStill();
+        PoseEstimate there = continuousAt(t, 105.0, 5.0);
+        there.placeIndex = 2;
+        tracked.step(map, t, belief(2, 1.0), there);
+        EXPECT_EQ(tracked.place(), std::optional<std::size_t>(2))
+            << "the challenger's continuous pose starts a track there";
+        return std::pair<int, TrackedPose::End>{tracked.stage1Drops() == 1 ? cellFrames + 1 : -1,
+                                                tracked.lastEnd()};
+    };
+    // Stage 1 names the far place from the first cell frame, which makes it
+    // the challenger: cell answers count from the second frame on.
+    EXPECT_EQ(run(0, 20, true).first, 21)
+        << "odometry: 20 cell answers keep the track, the continuous pose ends it";
+    EXPECT_EQ(run(3, 20, true).first, 4)
+        << "odometry, 3 cell answers end it (the first comes before stage 1 named the place)";
+    EXPECT_EQ(run(0, 20, false).first, 2) << "camera only: one cell answer ends it";
+    EXPECT_EQ(run(0, 20, false).second, TrackedPose::End::kStage1Elsewhere);
+}
+
 // A track that goes without fixes while stage 1 is confident of another
 // place, a neighbour too, sends stage 2 there on every other frame once
 // searchStage1AfterS has passed since its last fix (the camera may see that

@@ -156,6 +156,8 @@ TrackedPose::Options TrackedPose::optionsFor(const LocalizerSettings& settings,
     o.stage1DisagreementsToDrop = settings.stage1DisagreementsToDrop;
     o.stage1ElsewhereM = settings.stage1ElsewhereM;
     o.challengerFixesToDrop = settings.challengerFixesToDrop;
+    o.challengerCellAnswersToDrop = settings.challengerCellAnswersToDrop;
+    o.challengerCellAnswersToDropWithOdometry = settings.challengerCellAnswersToDropWithOdometry;
     o.searchStage1AfterS = settings.searchStage1AfterS;
     o.stage1ConfidentAbove = stage1ConfidentAbove;
     return o;
@@ -174,6 +176,7 @@ void TrackedPose::clearChallenge() {
     disagreeRun_ = 0;
     challenger_.reset();
     challengerFixes_ = 0;
+    challengerCells_ = 0;
 }
 
 void TrackedPose::reset() {
@@ -220,7 +223,7 @@ std::optional<PoseEstimate> TrackedPose::step(const SiteMap& map, MonotonicNs fr
     } else if (fix && fix->inliers > 0 && challenger_ && fix->placeIndex == *challenger_) {
         // A cell answer there: stage 2 verified a view of the challenger,
         // without a continuous pose.
-        ++challengerFixes_;
+        ++challengerCells_;
     }
     // Stage 1 as the consistency check: confident of a place neither the
     // tracked one nor next to it, that place becomes the challenger, and
@@ -228,9 +231,10 @@ std::optional<PoseEstimate> TrackedPose::step(const SiteMap& map, MonotonicNs fr
     // a track: near places' edges it names a wrong place for many frames
     // in a row (a view from one side looks like the neighbour's). The
     // track ends when stage 1 keeps disagreeing and stage 2 finds the
-    // rover in the challenger, away from the track, challengerFixesToDrop
-    // times without a fix that confirms the track in between (a
-    // kidnapping).
+    // rover in the challenger, away from the track, without a fix that
+    // confirms the track in between (a kidnapping): challengerFixesToDrop
+    // continuous poses there, or that many cell answers there as the
+    // options say for a track with or without odometry.
     const bool confirmed = verdict == PoseTracker::FixVerdict::kApplied;
     const bool stage1Confident = belief && !belief->lost && belief->bestIndex >= 0 &&
                                  belief->confidence >= s_.stage1ConfidentAbove;
@@ -263,11 +267,15 @@ std::optional<PoseEstimate> TrackedPose::step(const SiteMap& map, MonotonicNs fr
             if (challenger_ != named) {
                 challenger_ = named;
                 challengerFixes_ = 0;
+                challengerCells_ = 0;
             }
         }
     }
+    const int cellsToDrop = odometryCarries(frameNs) ? s_.challengerCellAnswersToDropWithOdometry
+                                                     : s_.challengerCellAnswersToDrop;
     if (disagreeRun_ >= s_.stage1DisagreementsToDrop &&
-        challengerFixes_ >= s_.challengerFixesToDrop) {
+        (challengerFixes_ >= s_.challengerFixesToDrop ||
+         (cellsToDrop > 0 && challengerCells_ >= cellsToDrop))) {
         const bool fromChallenger = continuousFix && fix->placeIndex == challenger_;
         end(End::kStage1Elsewhere);
         ++stage1Drops_;

@@ -76,10 +76,17 @@ struct LocalizerSettings {
     /// track can be dropped (the rover is elsewhere: a kidnapping, or a
     /// track gone astray) ...
     int stage1DisagreementsToDrop = 2;
-    /// ... and stage 2's verified views of the challenger (continuous poses
-    /// beyond the track's gate, or cell answers) since the track was last
-    /// confirmed, needed to drop it.
+    /// ... and stage 2's continuous poses of the challenger (beyond the
+    /// track's gate) since the track was last confirmed, needed to drop it,
     int challengerFixesToDrop = 1;
+    /// ... or its cell answers (a verified view without a continuous
+    /// pose), 0: cell answers never drop a track. A cell answer is weak
+    /// evidence (sigma 7-9 m, and stage 2 verifies views of wrong places
+    /// for many frames in a row where stage 1 is wrong too): a track the
+    /// drive system's odometry carries takes the second count, a camera-only
+    /// one the first.
+    int challengerCellAnswersToDrop = 1;
+    int challengerCellAnswersToDropWithOdometry = 0;
     /// ... and only when that place's extent is farther than this (plus 3
     /// sigma) from the tracked position, m: stage 1 confusing a place a few
     /// metres away (across a corner, near an edge) is not a kidnapping.
@@ -244,10 +251,14 @@ public:
         PoseTrackerSettings tracker;
         double placeHysteresisM = 0.5;
         int stage1DisagreementsToDrop = 2;
-        /// LocalizerSettings::challengerFixesToDrop: stage 2's verified views
-        /// of the place stage 1 names instead (continuous poses beyond the
-        /// gate, or cell answers), with no fix inside the gate meanwhile.
+        /// LocalizerSettings::challengerFixesToDrop: stage 2's continuous
+        /// poses of the place stage 1 names instead (beyond the gate), with
+        /// no fix inside the gate meanwhile, ...
         int challengerFixesToDrop = 1;
+        /// ... or its cell answers (LocalizerSettings::challengerCellAnswersToDrop,
+        /// and ...WithOdometry while odometry carries the track).
+        int challengerCellAnswersToDrop = 1;
+        int challengerCellAnswersToDropWithOdometry = 0;
         double stage1ElsewhereM = 30.0;
         /// LocalizerSettings::searchStage1AfterS.
         double searchStage1AfterS = 0.5;
@@ -301,8 +312,17 @@ public:
     void addOdometry(const PoseTracker::Odometry& sample) {
         if (s_.on) {
             tracker_.addOdometry(sample);
+            if (sample.speedMps) {
+                lastSpeedNs_ = sample.tNs;
+            }
         }
     }
+    /// The drive system's wheel speed reached the track within the last
+    /// kOdometryCarriesNs before `frameNs`.
+    bool odometryCarries(MonotonicNs frameNs) const {
+        return lastSpeedNs_ && frameNs - *lastSpeedNs_ <= kOdometryCarriesNs;
+    }
+    static constexpr MonotonicNs kOdometryCarriesNs = 1'000'000'000;
     const PoseTracker::Counts& counts() const { return tracker_.counts(); }
 
     /// Tracks dropped because stage 1 kept naming a place elsewhere.
@@ -318,6 +338,9 @@ private:
     int disagreeRun_ = 0;
     std::optional<std::size_t> challenger_;
     int challengerFixes_ = 0;
+    int challengerCells_ = 0;
+    /// Time of the last odometry sample with a wheel speed.
+    std::optional<MonotonicNs> lastSpeedNs_;
     /// The place stage 1 confidently names instead of the tracked one (or
     /// its neighbour) while the track has had no fix for searchStage1AfterS.
     std::optional<std::size_t> searched_;
