@@ -78,7 +78,7 @@ localizer:
   tracker_odometry_speed_sigma: 0.4       # m/s, one wheel-speed sample's weight (odometry:)
   tracker_odometry_yaw_rate_sigma: 0.05   # rad/s, one yaw-rate sample's weight
   tracker_lateral_speed_sigma: 0.1        # m/s, slip across the heading
-  place_hysteresis_m: 0.5      # how far past its place's edge the tracked position goes before the place changes
+  place_hysteresis_m: 0.2      # how far past its place's edge the tracked position goes before the place changes
   # The mode machine (daemon/mode_machine.h).
   confident_above: 0.8         # best-place posterior that counts as confident
   unconfident_below: 0.5       # below this counts towards "lost"; <= confident_above

@@ -130,17 +130,29 @@ done
 for d in 10 20; do
     replay kidnap "odometry-kidnap-$d" on yes "tracker_kidnap_distance_m: $d"
 done
-# Chosen on kidnap, with odometry: how many of stage 2's verified views of
-# the place stage 1 names instead end a track (1, the default, is the
-# "odometry" run).
-for n in 2 3; do
-    replay kidnap "odometry-challenger-$n" on yes "tracker_challenger_fixes: $n"
+# With odometry: how many of stage 2's cell answers of the place stage 1
+# names instead end a track (0, never, the default, is the "odometry" run;
+# 1 was the default before). Chosen looking at all three drives.
+for n in 1 3; do
+    for drive in kidnap supply-run camp-tour; do
+        replay "$drive" "odometry-cells-$n" on yes "tracker_challenger_cell_answers_odometry: $n"
+    done
 done
 # Chosen on kidnap, camera only: how long a track goes without a fix before
 # stage 2 also looks where stage 1 says (0.5 s, the default, is the "camera"
 # run; 0 never).
 for a in 0 1 2; do
     replay kidnap "search-$a" on no "tracker_search_after_s: $a"
+done
+# Chosen on kidnap, with odometry: how far past its edge the tracked
+# position goes before the place changes (0.2 m, the default, is the
+# "odometry" run).
+for h in 0 0.5 1; do
+    replay kidnap "odometry-hysteresis-$h" on yes "place_hysteresis_m: $h"
+done
+# ... and 0.5 m (the default before) on the held-out drives.
+for drive in supply-run camp-tour; do
+    replay "$drive" "odometry-hysteresis-0.5" on yes "place_hysteresis_m: 0.5"
 done
 
 # figure DIR: one table row's cells from a report and its CSV.
@@ -174,16 +186,18 @@ figures() {
     echo "Kalman filter on the rover's planar pose and velocity (with the"
     echo "odometry's speed scale and yaw-rate bias): stage-2 continuous poses"
     echo "applied at their frame's capture time through a chi-square gate"
-    echo "(restarted after three rejected fixes in a row), predicted with a"
+    echo "(restarted after three rejected fixes in a row that agree among"
+    echo "themselves on where the rover is), predicted with a"
     echo "constant-velocity model or, where the drive system sends it, with"
     echo "wheel speed and yaw rate from CAN. No tracked pose is published past"
     echo "a 3 m position sigma. While it tracks, the place is the one whose"
-    echo "extent holds the tracked position (0.5 m hysteresis) and stage 2 runs"
+    echo "extent holds the tracked position (0.2 m hysteresis) and stage 2 runs"
     echo "there. Stage 1 confident of a place more than 30 m away makes that"
     echo "place the challenger: stage 2 runs there on every other frame, a fix"
-    echo "confirming the track forgives stage 1, and a verified view of the"
+    echo "confirming the track forgives stage 1, and a continuous pose of the"
     echo "challenger (stage 1 having named it twice) ends the track, which"
-    echo "starts again there (a kidnapping)."
+    echo "starts again there (a kidnapping); a cell answer there does too"
+    echo "when the track is camera only, never when odometry carries it."
     echo
     echo "Tuned on: all on \`kidnap\`. The acceleration noise (0.5 m/s^2) from a"
     echo "3 x 3 grid (0.25 / 0.5 / 1 m/s^2 by sigma bound 0.75 / 1.5 / 3 m) with"
@@ -245,11 +259,15 @@ figures() {
     echo "noisy than the weights (0.4 m/s, 0.05 rad/s), chosen when the drives"
     echo "still started, stopped and turned from one frame to the next (99.7 %"
     echo "within 3 sigma there, against 84.1 % for 0.05 / 0.01). On the rover"
-    echo "drives the grid is flat in coverage (91-93 %) and the narrower"
+    echo "drives the grid is flat in coverage (91-95 %) and the narrower"
     echo "weights give the lower errors; not chosen again. The kidnapping"
     echo "distance: stage 1 naming a place not next to the tracked one, a place"
     echo "20 m away across a corner, is not evidence of a kidnapping; only"
-    echo "places beyond the distance below are challengers."
+    echo "places beyond the distance below are challengers. It was chosen when"
+    echo "one cell answer of a challenger ended a track with odometry (every"
+    echo "published position's median 0.419 / 0.229 / 0.217 m for none / 20 /"
+    echo "30 m); now that only a continuous pose of it does (below), the"
+    echo "distance makes no difference on kidnap."
     echo
     echo "| speed sigma m/s | yaw-rate sigma rad/s | kidnapping distance m | correct place % | within 3 m of an edge % | pose on % of frames after the first | metric poses | of them dead reckoning | metric position median m | p90 m | within 3 sigma % | every published position: median m | p90 m |"
     echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
@@ -273,24 +291,42 @@ figures() {
     echo "supply-run 13.6 m, camp-tour 54.9 m p90 of every published"
     echo "position). The cause was found on camp-tour's replay, so camp-tour"
     echo "is not a clean held-out drive for this choice; supply-run still is."
-    echo "Now stage 2 has to see the challenger too; how many of its verified"
-    echo "views (continuous poses beyond the gate, or cell answers) it takes:"
+    echo "Now stage 2 has to see the challenger too: one continuous pose"
+    echo "there beyond the track's gate (\`localizer.tracker_challenger_fixes\`,"
+    echo "1, chosen on the straight-leg drives from 1 / 2 / 3 verified views:"
+    echo "p90 of every published position on kidnap 6.8 m against 11.1 and"
+    echo "11.5 m), or cell answers there (a verified view without a"
+    echo "continuous pose). Cell answers are weak evidence: their sigma is"
+    echo "7-9 m, and where stage 1 names a wrong place for many frames stage 2"
+    echo "verifies views of that place too, for as many frames (inliers alike"
+    echo "for right and wrong views: a median of 13-14). With one cell answer"
+    echo "enough, every track end on the held-out drives with odometry but"
+    echo "one was a good track (error under 1 m) ended by a wrong one, and"
+    echo "then cell answers 50-170 m off until stage 2 had a continuous pose"
+    echo "again. A track the drive system's odometry carries (a wheel speed"
+    echo "within the last second) now ends on cell answers only as"
+    echo "\`localizer.tracker_challenger_cell_answers_odometry\` says (default"
+    echo "0, never); a camera-only one still on one"
+    echo "(\`localizer.tracker_challenger_cell_answers\`, 1). This was chosen"
+    echo "looking at all three drives, so none of them is held out for it:"
     echo
-    echo "| verified views of the challenger | correct place % | within 3 m of an edge % | pose on % of frames after the first | metric poses | of them dead reckoning | metric position median m | p90 m | within 3 sigma % | every published position: median m | p90 m | kidnapping: frames to the right place |"
-    echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
-    for n in 1 2 3; do
-        local_dir=$out/kidnap-odometry-challenger-$n
-        [[ $n == 1 ]] && local_dir=$out/kidnap-odometry
-        reloc=$(sed -n 's/^relocalization after kidnapping: frame [0-9]* to place [0-9]*: \([0-9]*\) frames.*/\1/p' "$local_dir/report.txt")
-        echo "| $n | $(figures "$local_dir") | ${reloc:-none} |"
+    echo "| drive | cell answers that end a track with odometry | correct place % | within 3 m of an edge % | pose on % of frames after the first | metric poses | of them dead reckoning | metric position median m | p90 m | within 3 sigma % | every published position: median m | p90 m | kidnapping: frames to the right place |"
+    echo "|---|---|---|---|---|---|---|---|---|---|---|---|---|"
+    for drive in kidnap supply-run camp-tour; do
+        for n in 0 1 3; do
+            local_dir=$out/$drive-odometry-cells-$n
+            [[ $n == 0 ]] && local_dir=$out/$drive-odometry
+            reloc=$(sed -n 's/^relocalization after kidnapping: frame [0-9]* to place [0-9]*: \([0-9]*\) frames.*/\1/p' "$local_dir/report.txt")
+            echo "| $drive | $n$([[ $n == 0 ]] && echo ' (never)') | $(figures "$local_dir") | ${reloc:--} |"
+        done
     done
     echo
-    echo "1 gives the lowest p90 of every published position on kidnap (chosen"
-    echo "on the straight-leg drives: 6.8 m, against 11.1 and 11.5 m; the"
-    echo "same order here). It costs the kidnapping's recovery: stage 2"
-    echo "verifies no view of the new place for several frames after the"
-    echo "teleport, and meanwhile the old track goes on with its small sigma"
-    echo "(2 frames to the right place with stage 1 alone)."
+    echo "Never costs the kidnapping's recovery with odometry: after the"
+    echo "teleport the rover stands still, stage 2 verifies views of the new"
+    echo "place on most frames but gives a continuous pose there only after"
+    echo "about 50, and meanwhile the old track goes out as relocalizing with"
+    echo "a sigma of about 63 m (within 3 sigma of the truth). Camera only the"
+    echo "recovery is as before."
     echo
     echo "![error and 3 sigma over the kidnap drive, tracker on with odometry](tracking-time.png)"
     echo
@@ -323,6 +359,31 @@ figures() {
     echo "there, where stage 2 in stage 1's place finds nothing and the tracked"
     echo "place is asked half as often."
     echo
+    echo "## How far past an edge the place changes (chosen on kidnap, with odometry)"
+    echo
+    echo "While it tracks, the published place is the one whose extent holds"
+    echo "the tracked position, changed only once the position is"
+    echo "\`localizer.place_hysteresis_m\` past the edge (so that a rover"
+    echo "driving along an edge does not flip between two places). Every"
+    echo "frame from the edge to there names the place the rover has left;"
+    echo "with odometry the tracked position is a decimetre or so off, so the"
+    echo "0.5 m set by hand before cost about two frames at every crossing."
+    echo "Chosen on kidnap from the rows below (0.2 m: most of what 0 gains,"
+    echo "some margin against flipping); supply-run and camp-tour are held out"
+    echo "(0.2 m, the default, against 0.5 m):"
+    echo
+    echo "| drive | hysteresis m | correct place % | within 3 m of an edge % | pose on % of frames after the first | metric poses | of them dead reckoning | metric position median m | p90 m | within 3 sigma % | every published position: median m | p90 m |"
+    echo "|---|---|---|---|---|---|---|---|---|---|---|---|"
+    for h in 0 0.2 0.5 1; do
+        local_dir=$out/kidnap-odometry-hysteresis-$h
+        [[ $h == 0.2 ]] && local_dir=$out/kidnap-odometry
+        echo "| kidnap | $h | $(figures "$local_dir") |"
+    done
+    for drive in supply-run camp-tour; do
+        echo "| $drive (held out) | 0.2 | $(figures "$out/$drive-odometry") |"
+        echo "| $drive (held out) | 0.5 | $(figures "$out/$drive-odometry-hysteresis-0.5") |"
+    done
+    echo
     echo "## Kidnapping"
     echo
     for t in off camera odometry; do
@@ -338,10 +399,13 @@ figures() {
     echo "widening moved no position; it raised the share within 3 sigma"
     echo "(kidnap camera only 87.5 -> 91.5 %, with odometry 92.0 -> 94.3 %;"
     echo "held out, camp-tour with odometry 84.0 -> 85.2 %, where 129 of its"
-    echo "3256 published poses were in doubt, supply-run unchanged). The"
-    echo "recovery itself is slow: stage 2 verifies no view of the new place"
-    echo "on the 13 frames from the teleport, and a pose within 1 m of the truth comes 24 frames"
-    echo "after the teleport, with the tracker or without."
+    echo "3256 published poses were in doubt, supply-run unchanged; measured"
+    echo "when cell answers still ended tracks with odometry). The recovery"
+    echo "itself is slow: stage 2 verifies no view of the new place on the 13"
+    echo "frames from the teleport and gives its first continuous pose within"
+    echo "1 m of the truth 24 frames after it (without the tracker, or camera"
+    echo "only); with odometry the track waits for a continuous pose of the"
+    echo "new place (above)."
     echo
     echo "## Whiteouts and odometry faults (held out)"
     echo

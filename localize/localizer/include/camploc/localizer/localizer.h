@@ -70,7 +70,7 @@ struct LocalizerSettings {
     PoseTrackerSettings trackerSettings;
     /// How far past its place's edge a tracked position may go before the
     /// place changes, m.
-    double placeHysteresisM = 0.5;
+    double placeHysteresisM = 0.2;
     /// Consecutive frames on which stage 1 is confident of a place that is
     /// neither the tracked place nor next to it (the challenger) before the
     /// track can be dropped (the rover is elsewhere: a kidnapping, or a
@@ -249,7 +249,7 @@ public:
     struct Options {
         bool on = true;  ///< LocalizerSettings::tracker
         PoseTrackerSettings tracker;
-        double placeHysteresisM = 0.5;
+        double placeHysteresisM = 0.2;
         int stage1DisagreementsToDrop = 2;
         /// LocalizerSettings::challengerFixesToDrop: stage 2's continuous
         /// poses of the place stage 1 names instead (beyond the gate), with
